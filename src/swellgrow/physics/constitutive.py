@@ -1,0 +1,240 @@
+"""Constitutive laws of the specific swelling-growth model (sections 3.6, 4.1-4.4).
+
+Every function takes a :class:`~swellgrow.physics.kinematics.Kinematics` state and
+a :class:`~swellgrow.physics.material.Material`, and is vectorised over material
+points.  Units follow the material (see :mod:`swellgrow.physics.material`).
+
+For the perfectly incompressible material (``K = inf``, appendix B) the stresses
+depend on the Lagrange multiplier ``P`` of the constraint ``Je = 1``, which must
+be passed; the compressible laws are recovered from the incompressible ones by
+``K ln Je -> G - P`` (footnote of appendix B).  Both cases are implemented through
+the single volumetric term :func:`volumetric_stress`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from swellgrow.errors import ParameterError
+from swellgrow.physics.kinematics import Kinematics
+from swellgrow.physics.material import Material
+from swellgrow.physics.mixing import fg_mix_bar, mu_mix_bar, psi_mix_bar
+from swellgrow.physics.tensors import (
+    IDENTITY,
+    dev,
+    inv,
+    scalar_times_identity,
+    trace,
+    transpose,
+)
+
+# ---------------------------------------------------------------------------
+# Free energies
+# ---------------------------------------------------------------------------
+
+
+def psi_mech(kin: Kinematics, mat: Material) -> NDArray:
+    """Mechanical free energy per unit grown reference volume (eq:freeenergyspec).
+
+    ``G/2 (Js^(2/3) tr Ce - 3 - 2 ln Jes) + K/2 (ln Je)^2``; for ``K = inf`` the
+    constrained form eq:app_freeenergyspec, ``G/2 (tr Ces - 3 - 2 ln Js)``.
+    """
+    tr_ces = trace(kin.Ces)
+    if mat.incompressible:
+        return 0.5 * mat.G * (tr_ces - 3.0 - 2.0 * np.log(kin.Js))
+    ln_je = np.log(kin.Je)
+    return 0.5 * mat.G * (tr_ces - 3.0 - 2.0 * np.log(kin.Jes)) + 0.5 * mat.K * ln_je**2
+
+
+def psi_mix(kin: Kinematics, mat: Material) -> NDArray:
+    """Flory-Huggins mixing free energy per unit grown reference volume (eq:psig_mix)."""
+    return mat.mu_star * psi_mix_bar(kin.phi, mat.chi)
+
+
+def psi_g(kin: Kinematics, mat: Material) -> NDArray:
+    """Free energy per unit grown reference volume, mechanical plus mixing (eq:Freeenergy_g)."""
+    return psi_mech(kin, mat) + psi_mix(kin, mat)
+
+
+def psi_R(kin: Kinematics, mat: Material) -> NDArray:
+    """Free energy per unit dry reference volume (eq:Freeenergycombined).
+
+    ``Jg psi_g + mu_0^m (Jg - 1) + mu_0^f Jg (Js - 1)``, with the isochoric
+    constraints eq:constraintcombined1 and eq:constraintgrowth_integ.  For
+    ``alpha != 1`` the chemical term of the formed solid is
+    ``mu_0^m Omega^m xi_R`` with ``Omega^m xi_R = Jg - 1`` as well.
+    """
+    return kin.Jg * psi_g(kin, mat) + mat.mu0m * (kin.Jg - 1.0) + mat.mu0f * kin.Jg * (kin.Js - 1.0)
+
+
+# ---------------------------------------------------------------------------
+# Stresses and chemical potential
+# ---------------------------------------------------------------------------
+
+
+def volumetric_stress(kin: Kinematics, mat: Material, P: ArrayLike | None = None) -> NDArray:
+    """The hydrostatic term ``q`` shared by the stresses and ``mu``.
+
+    ``q = K ln Je`` for a compressible material (eq:cauchy_stress_spec) and
+    ``q = G - P`` for the perfectly incompressible one (appendix B), where ``P`` is
+    the Lagrange multiplier of ``Je = 1``.
+    """
+    if mat.incompressible:
+        if P is None:
+            raise ParameterError(
+                "the perfectly incompressible material (K = inf) needs the Lagrange multiplier P"
+            )
+        return mat.G - np.asarray(P)
+    if P is not None:
+        raise ParameterError("the Lagrange multiplier P applies only to K = inf")
+    return mat.K * np.log(kin.Je)
+
+
+def cauchy_stress(kin: Kinematics, mat: Material, P: ArrayLike | None = None) -> NDArray:
+    """Cauchy stress ``T = (G (Bes - I) + q I) / Jes`` (eq:cauchy_stress_spec, eq:app_cauchy_stress_spec)."""
+    q = volumetric_stress(kin, mat, P)
+    return (mat.G * (kin.Bes - IDENTITY) + scalar_times_identity(q)) / kin.Jes[..., None, None]
+
+
+def piola_stress(kin: Kinematics, mat: Material, P: ArrayLike | None = None) -> NDArray:
+    """First Piola stress ``S = J T F^-T`` (eq:Piolastresseqb)."""
+    T = cauchy_stress(kin, mat, P)
+    return kin.J[..., None, None] * T @ transpose(inv(kin.F))
+
+
+def mandel_stress(kin: Kinematics, mat: Material, P: ArrayLike | None = None) -> NDArray:
+    """Mandel stress ``Mes = G (Ces - I) + q I`` (eq:cauchy_stress_spec, eq:stressdefs)."""
+    q = volumetric_stress(kin, mat, P)
+    return mat.G * (kin.Ces - IDENTITY) + scalar_times_identity(q)
+
+
+def elastic_second_piola(kin: Kinematics, mat: Material, P: ArrayLike | None = None) -> NDArray:
+    """Elastic second Piola stress ``Te = Je Fe^-1 T Fe^-T`` (eq:stressdefs).
+
+    By eq:Constit_energetic it equals ``(2/Js) d psi_g / d Ce`` (compressible case).
+    """
+    T = cauchy_stress(kin, mat, P)
+    Fe_inv = inv(kin.Fe)
+    return kin.Je[..., None, None] * Fe_inv @ T @ transpose(Fe_inv)
+
+
+def chemical_potential(kin: Kinematics, mat: Material, P: ArrayLike | None = None) -> NDArray:
+    """Chemical potential ``mu = mu_0^f + mu^mix(phi) - q phi`` (eq:mu_spec, eq:app_mu_spec)."""
+    q = volumetric_stress(kin, mat, P)
+    return mat.mu0f + mat.mu_star * mu_mix_bar(kin.phi, mat.chi) - q * kin.phi
+
+
+# ---------------------------------------------------------------------------
+# Growth driving stresses
+# ---------------------------------------------------------------------------
+
+
+def fg_mix(kin: Kinematics, mat: Material) -> NDArray:
+    """Mixing part of the volumetric driving stress (eq:fgmixspec)."""
+    return mat.mu_star * fg_mix_bar(kin.phi, mat.chi)
+
+
+def fg_mech(kin: Kinematics, mat: Material) -> NDArray:
+    """Mechanical part of the volumetric driving stress (eq:fgmechspec, eq:app_fgmechspec).
+
+    ``G (ln Jes - (tr Ces - 3)/6) - K/2 (ln Je)^2``; ``G (ln Js - (tr Ces - 3)/6)``
+    for ``K = inf``.  It does not depend on ``P``.
+    """
+    tr_ces = trace(kin.Ces)
+    if mat.incompressible:
+        return mat.G * (np.log(kin.Js) - (tr_ces - 3.0) / 6.0)
+    ln_je = np.log(kin.Je)
+    return mat.G * (np.log(kin.Jes) - (tr_ces - 3.0) / 6.0) - 0.5 * mat.K * ln_je**2
+
+
+def driving_stress(kin: Kinematics, mat: Material, P: ArrayLike | None = None) -> NDArray:
+    """Volumetric growth driving stress ``f_g = tr(T^g) / 3`` (eq:fgtotal).
+
+    ``f_g = Delta mu_0^nis + (alpha - 1)(mu - mu_0^f) + f_g^mix + f_g^mech``
+    (eq:fg_first, appendix A eq:app_Gamma_evln2); with ``alpha = 1`` the isochoric
+    ``Delta mu_0 + f_g^mix + f_g^mech``.  ``P`` is needed only for ``alpha != 1``
+    with ``K = inf``.
+    """
+    fg = mat.dmu0_nis + fg_mix(kin, mat) + fg_mech(kin, mat)
+    if mat.alpha != 1.0:
+        fg = fg + (mat.alpha - 1.0) * (chemical_potential(kin, mat, P) - mat.mu0f)
+    return fg
+
+
+def growth_driving_stress_tensor(
+    kin: Kinematics, mat: Material, P: ArrayLike | None = None
+) -> NDArray:
+    """Growth driving stress tensor ``T^g`` conjugate to ``L^g`` (eq:Tg, eq:app_Tg2).
+
+    ``T^g = Mes + (Delta mu_0^nis + (Js + alpha - 1)(mu - mu_0^f) - psi_g) I``,
+    using ``mu - mu_0^f = d psi_g/d Js - Je tr(T)/3`` (eq:Constit_energetic).
+    """
+    mu_rel = chemical_potential(kin, mat, P) - mat.mu0f
+    scalar = mat.dmu0_nis + (kin.Js + mat.alpha - 1.0) * mu_rel - psi_g(kin, mat)
+    return mandel_stress(kin, mat, P) + scalar_times_identity(scalar)
+
+
+# ---------------------------------------------------------------------------
+# Growth kinetics
+# ---------------------------------------------------------------------------
+
+
+def volumetric_growth_rate(fg: ArrayLike, k_g: float) -> NDArray:
+    """Irreversible piecewise-linear growth law ``Gamma = k_g max(f_g, 0)`` (eq:volgrowthlaw)."""
+    if not k_g >= 0:
+        raise ParameterError(f"the growth constant k_g must be non-negative, got {k_g!r}")
+    return k_g * np.maximum(np.asarray(fg), 0.0)
+
+
+def growth_rate_tensor(
+    kin: Kinematics,
+    mat: Material,
+    k_g: float,
+    P: ArrayLike | None = None,
+    k_dev: float | None = None,
+) -> NDArray:
+    """Growth rate tensor ``L^g = Gamma/3 I + dev(L^g)`` (eq:Lgdecomp).
+
+    The volumetric part follows eq:volgrowthlaw, the directionality eq:spec_gr_direc,
+    ``dev(L^g) = k_dev/3 dev(Mes)``; the paper uses ``k_dev = k_g`` (the default).
+    """
+    k_dev = k_g if k_dev is None else k_dev
+    if not k_dev >= 0:
+        raise ParameterError(f"k_dev must be non-negative, got {k_dev!r}")
+    gamma = volumetric_growth_rate(driving_stress(kin, mat, P), k_g)
+    return scalar_times_identity(gamma / 3.0) + (k_dev / 3.0) * dev(mandel_stress(kin, mat, P))
+
+
+# ---------------------------------------------------------------------------
+# Diffusion
+# ---------------------------------------------------------------------------
+
+MOBILITY_LAWS = ("one", "js_minus_1", "js_minus_1_over_js")
+
+
+def mobility_swelling_factor(Js: ArrayLike, law: str = "one") -> NDArray:
+    """Swelling dependence ``h(Js)`` of the Eulerian mobility (eq:mstardef).
+
+    ``"one"``: ``h = 1`` (the paper's choice); ``"js_minus_1"``: ``h = Js - 1``;
+    ``"js_minus_1_over_js"``: ``h = (Js - 1)/Js``.
+    """
+    Js = np.asarray(Js)
+    if law == "one":
+        return np.ones_like(Js, dtype=np.result_type(Js, float))
+    if law == "js_minus_1":
+        return Js - 1.0
+    if law == "js_minus_1_over_js":
+        return (Js - 1.0) / Js
+    raise ParameterError(f"unknown mobility law {law!r}; choose one of {', '.join(MOBILITY_LAWS)}")
+
+
+def mobility_tensor(kin: Kinematics, m_star: float, law: str = "one") -> NDArray:
+    """Referential mobility ``M_mob = h(Js) m* J C^-1`` with ``C = F^T F`` (eq:mobilityspec).
+
+    ``m* = D / mu*``; pass ``m_star = 1`` for the dimensionless mobility of
+    eq:reacdiff_dimlss.
+    """
+    C = transpose(kin.F) @ kin.F
+    h = mobility_swelling_factor(kin.Js, law)
+    return (m_star * h * kin.J)[..., None, None] * inv(C)

@@ -1,0 +1,511 @@
+"""Closed-form and semi-analytic limits of fast diffusion (sections 5.1, 5.2, appendix B.1).
+
+Two limits are covered:
+
+* ``G/mu* -> 0`` (section 5.1): the volumetric driving stress depends on the
+  swelling only, ``f_g = Delta mu_0 + f_g^mix(phi)`` (eq:fgbar_zero), which gives
+  closed forms for its maximum (eq:maxfg) and the critical conversion energy
+  (eq:maxcost).
+* Uniform swelling-growth under a uniform pressure with infinitely fast diffusion
+  (``tau_g/tau_d -> inf``, section 5.2): the equilibrium solid fraction under a
+  pressure (eq:eqb_sol_incomp, or the compressible pair above it), the exact
+  driving stress ``f_g^inf`` (eq:exact_fg), the exact critical conversion energy
+  and solid fraction (eq:exact_uniform), the free state (eq:free_phi), the
+  homeostatic pressure (eq:Th_sol) and the growth rate at a pressure.
+
+All quantities are dimensionless: ``phi`` the solid volume fraction, ``g = G/mu*``,
+``dmu0_bar = Delta mu_0 / mu*``, ``pb = P_b / G`` and ``k = K/G`` (``inf`` for the
+perfectly incompressible limit), ``eta = dmu0_bar / dmu0_bar^c``.
+
+Numerical note.  Roots are sought in the logit ``s = ln(phi / (1 - phi))`` so that
+both a highly swollen solid (``phi -> 0``) and a nearly dry one (``phi -> 1``, very
+favourable conversion energies ``eta -> -inf`` or very large pressures) are
+resolved to round-off: ``ln(1 - phi)`` is carried exactly even where ``phi``
+rounds to 1.  Physically admissible roots are bracketed on a grid in ``s`` and
+polished with Brent's method; the stable equilibrium (and the critical fraction of
+eq:Th_sol) is the largest root, where the function crosses from positive to
+negative.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+from scipy.special import expit
+
+from swellgrow.errors import GrowthInfeasibleError, NoEquilibriumError, ParameterError
+from swellgrow.physics.mixing import fg_mix_bar, log1m_plus_x
+
+INF = math.inf
+_S_MIN = -80.0  # phi = 1.8e-35: far more swollen than any physical gel
+_GRID_PER_UNIT_S = 6
+_EPS = np.finfo(float).eps
+
+# ---------------------------------------------------------------------------
+# argument checks
+# ---------------------------------------------------------------------------
+
+
+def _check_chi(chi: float) -> None:
+    if not isinstance(chi, int | float) or isinstance(chi, bool) or not math.isfinite(chi):
+        raise ParameterError(f"chi must be a finite number, got {chi!r}")
+
+
+def _check_g(g: float, *, allow_zero: bool) -> None:
+    ok = isinstance(g, int | float) and not isinstance(g, bool) and math.isfinite(g)
+    if not ok or g < 0 or (g == 0 and not allow_zero):
+        allowed = ">= 0" if allow_zero else "> 0"
+        raise ParameterError(f"G/mu* must be a finite number {allowed}, got {g!r}")
+
+
+def _check_k(k: float) -> None:
+    ok = isinstance(k, int | float) and not isinstance(k, bool) and not math.isnan(k)
+    if not ok or k <= 0:
+        raise ParameterError(f"K/G must be positive (or inf), got {k!r}")
+
+
+def _check_pb(pb: float) -> None:
+    if not isinstance(pb, int | float) or isinstance(pb, bool) or not math.isfinite(pb):
+        raise ParameterError(f"the pressure P_b/G must be a finite number, got {pb!r}")
+
+
+def _check_dmu0(dmu0_bar: float) -> None:
+    ok = isinstance(dmu0_bar, int | float) and not isinstance(dmu0_bar, bool)
+    if not ok or math.isnan(dmu0_bar) or dmu0_bar == -INF:
+        raise ParameterError(
+            f"the conversion energy Delta mu_0/mu* must be a number or +inf, got {dmu0_bar!r}"
+        )
+
+
+# ---------------------------------------------------------------------------
+# state in the logit variable s
+# ---------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class _S:
+    """``phi``, ``ln(1 - phi)`` and ``ln(phi)`` at logit ``s`` (arrays)."""
+
+    phi: np.ndarray
+    l1m: np.ndarray
+    lnphi: np.ndarray
+
+    @classmethod
+    def at(cls, s: float | np.ndarray) -> _S:
+        s = np.asarray(s, dtype=float)
+        return cls(phi=expit(s), l1m=-np.logaddexp(0.0, s), lnphi=-np.logaddexp(0.0, -s))
+
+
+def _logit(phi: float) -> float:
+    if phi <= 0.0:
+        return -INF
+    if phi >= 1.0:
+        return INF
+    return math.log(phi) - math.log1p(-phi)
+
+
+def _mu_mix(x: _S, chi: float) -> np.ndarray:
+    # ln(1 - phi) + phi: exact series for small phi, ln(1-phi) carried exactly near 1
+    small = x.phi < 0.05
+    base = np.where(small, log1m_plus_x(np.where(small, x.phi, 0.0)), x.l1m + x.phi)
+    return base + chi * x.phi**2
+
+
+def _fg_mix(x: _S, chi: float) -> np.ndarray:
+    return 1.0 + x.l1m + chi * (2.0 * x.phi - 1.0)
+
+
+def _elastic_ln_je(x: _S, chi: float, g: float, k: float) -> np.ndarray:
+    """``ln Je`` from diffusion equilibrium ``mu^mix = K ln(Je) phi`` (uniform state)."""
+    if math.isinf(k):
+        return np.zeros_like(x.phi)
+    return _mu_mix(x, chi) / (x.phi * g * k)
+
+
+def _fg_uniform(x: _S, chi: float, dmu0: float, g: float, k: float) -> np.ndarray:
+    """Uniform-state driving stress; eq:exact_fg for ``k = inf``."""
+    ln_je = _elastic_ln_je(x, chi, g, k)
+    ln_jes = ln_je - x.lnphi
+    mech = ln_jes - 0.5 * np.expm1(2.0 / 3.0 * ln_jes)
+    if not math.isinf(k):
+        mech = mech - 0.5 * k * ln_je**2
+    return dmu0 + _fg_mix(x, chi) + g * mech
+
+
+def _equilibrium_residual(x: _S, pb: float, chi: float, g: float, k: float) -> np.ndarray:
+    """``(mu - mu_0^f)/mu*`` inside a uniform body at pressure ``pb``.
+
+    Zero at diffusion equilibrium: ``g (Je^(2/3) phi^(1/3) - phi + Je pb) + mu^mix``
+    (eq:eqb_sol_incomp multiplied by ``g``, and the compressible pair above it).
+    """
+    ln_je = _elastic_ln_je(x, chi, g, k)
+    je = np.exp(ln_je)
+    return g * (np.exp(2.0 / 3.0 * ln_je + x.lnphi / 3.0) - x.phi + je * pb) + _mu_mix(x, chi)
+
+
+def _pressure_at(x: _S, chi: float, g: float, k: float) -> np.ndarray:
+    """Inverse of the equilibrium relation: ``pb`` such that ``phi`` is in equilibrium."""
+    ln_je = _elastic_ln_je(x, chi, g, k)
+    mech = np.exp(2.0 / 3.0 * ln_je + x.lnphi / 3.0) - x.phi
+    return -(mech + _mu_mix(x, chi) / g) * np.exp(-ln_je)
+
+
+def _largest_root(h, s_top: float, s_start: float = _S_MIN) -> float | None:
+    """Largest ``s > s_start`` at which ``h`` crosses from >= 0 to < 0, or ``None``.
+
+    ``h`` must tend to ``-inf`` as ``s -> +inf``; ``s_top`` is a first guess of a
+    point beyond the root.  Starting at a known maximum ``s_start`` with
+    ``h(s_start) > 0`` guarantees a crossing even when the root is nearly double.
+    """
+    s_hi = max(s_top, 1.0)
+    for _ in range(60):
+        if h(np.array([s_hi]))[0] < 0:
+            break
+        s_hi = 2.0 * s_hi + 10.0
+    else:  # pragma: no cover - h is not decreasing to -inf: a programming error
+        raise RuntimeError("no upper bracket found")
+    n = int((s_hi - s_start) * _GRID_PER_UNIT_S) + 2
+    grid = np.linspace(s_start, s_hi, n)
+    vals = h(grid)
+    crossing = np.nonzero((vals[:-1] >= 0) & (vals[1:] < 0))[0]
+    if crossing.size == 0:
+        return None
+    i = crossing[-1]
+    if vals[i] == 0:
+        return float(grid[i])
+
+    def scalar(s: float) -> float:
+        return float(h(np.array([s]))[0])
+
+    return float(brentq(scalar, grid[i], grid[i + 1], xtol=1e-14, rtol=4 * _EPS, maxiter=200))
+
+
+# ---------------------------------------------------------------------------
+# section 5.1: the G/mu* -> 0 limit
+# ---------------------------------------------------------------------------
+
+
+def fg_bar_zero(phi, chi: float, dmu0_bar: float):
+    """Driving stress in the limit ``G/mu* -> 0``: ``dmu0_bar + f_g^mix(phi)`` (eq:fgbar_zero)."""
+    _check_chi(chi)
+    return dmu0_bar + fg_mix_bar(phi, chi)
+
+
+def js_max(chi: float) -> float:
+    """Swelling ratio maximising ``f_g^mix``: ``2 chi / (2 chi - 1)`` for ``chi > 1/2``, else inf."""
+    _check_chi(chi)
+    return 2.0 * chi / (2.0 * chi - 1.0) if chi > 0.5 else INF
+
+
+def max_fg_mix(chi: float) -> float:
+    """``max over 1 <= Js < inf`` of ``f_g^mix`` (eq:maxfg).
+
+    ``chi - ln(2 chi)`` for ``chi > 1/2``; ``1 - chi`` (the supremum as ``Js -> inf``)
+    otherwise.
+    """
+    _check_chi(chi)
+    return chi - math.log(2.0 * chi) if chi > 0.5 else 1.0 - chi
+
+
+# ---------------------------------------------------------------------------
+# section 5.2: uniform growth with infinitely fast diffusion
+# ---------------------------------------------------------------------------
+
+
+def fg_bar_inf(phi, chi: float, dmu0_bar: float, g: float):
+    """Exact uniform incompressible driving stress ``f_g^inf`` (eq:exact_fg).
+
+    ``dmu0_bar + f_g^mix(phi) + g (ln(1/phi) - (phi^(-2/3) - 1)/2)``.
+    """
+    return fg_bar_uniform(phi, chi, dmu0_bar, g, INF)
+
+
+def fg_bar_uniform(phi, chi: float, dmu0_bar: float, g: float, k: float = INF):
+    """Uniform driving stress at diffusion equilibrium, compressible or not.
+
+    For ``k = K/G < inf`` the elastic volume ratio follows from diffusion
+    equilibrium, ``ln Je = mu^mix(phi) / (g k phi)``, and ``f_g`` from eq:fgbarmech
+    with ``Ces = Jes^(2/3) I``; ``k = inf`` gives eq:exact_fg.
+    """
+    _check_chi(chi)
+    _check_g(g, allow_zero=True)
+    _check_k(k)
+    phi = np.asarray(phi, dtype=float)
+    s = np.log(phi) - np.log1p(-phi)
+    return _fg_uniform(_S.at(s), chi, dmu0_bar, g, k)
+
+
+def _argmax_fg_inf_s(chi: float, g: float) -> float:
+    """Logit of the ``phi`` maximising ``f_g^inf`` for ``g > 0``."""
+
+    def dfds(s):
+        x = _S.at(s)
+        return -x.phi + (1.0 - x.phi) * (2.0 * chi * x.phi + g * (np.exp(-2.0 / 3.0 * x.lnphi) / 3.0 - 1.0))
+
+    grid = np.linspace(_S_MIN, 40.0, int((40.0 - _S_MIN) * _GRID_PER_UNIT_S) + 2)
+    vals = _fg_uniform(_S.at(grid), chi, 0.0, g, INF)
+    i = int(np.argmax(vals))
+    lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, grid.size - 1)]
+    dlo, dhi = dfds(np.array([lo]))[0], dfds(np.array([hi]))[0]
+    if dlo > 0 > dhi:
+        return float(brentq(lambda s: float(dfds(np.array([s]))[0]), lo, hi, xtol=1e-14, rtol=4 * _EPS))
+    return float(grid[i])  # pragma: no cover - maximum at a grid point exactly
+
+
+def dmu0_crit(chi: float, g: float = 0.0) -> float:
+    """Critical conversion energy ``Delta mu_0^c / mu*`` below which growth never occurs.
+
+    ``g = 0``: ``-max f_g^mix`` (eq:maxcost with eq:maxfg).  ``g > 0``: the exact
+    ``-max_phi (f_g^inf - Delta mu_0)`` of eq:exact_uniform.  Always negative.
+    """
+    _check_chi(chi)
+    _check_g(g, allow_zero=True)
+    if g == 0:
+        return -max_fg_mix(chi)
+    s = _argmax_fg_inf_s(chi, g)
+    return -float(_fg_uniform(_S.at(np.array([s])), chi, 0.0, g, INF)[0])
+
+
+def conversion_energy(
+    chi: float, g: float = 0.0, *, eta: float | None = None, dmu0_bar: float | None = None
+) -> tuple[float, float]:
+    """Return ``(dmu0_bar, eta)`` from exactly one of them, ``eta = dmu0_bar / dmu0_bar^c``.
+
+    ``dmu0_bar^c`` is exact for ``g > 0`` and the ``G/mu* -> 0`` limit for ``g = 0``
+    (section 4.5: the paper converts with the exact value).  ``eta = -inf`` is the
+    infinitely favourable conversion, ``dmu0_bar = +inf``.
+    """
+    if (eta is None) == (dmu0_bar is None):
+        raise ParameterError("give exactly one of eta and dmu0_bar")
+    crit = dmu0_crit(chi, g)
+    if eta is not None:
+        if not isinstance(eta, int | float) or isinstance(eta, bool) or math.isnan(eta) or eta == INF:
+            raise ParameterError(f"eta must be a number below 1 (or -inf), got {eta!r}")
+        return (INF if eta == -INF else eta * crit), float(eta)
+    _check_dmu0(dmu0_bar)
+    return float(dmu0_bar), (-INF if dmu0_bar == INF else dmu0_bar / crit)
+
+
+def _infeasible(chi: float, g: float, dmu0_bar: float) -> GrowthInfeasibleError:
+    crit = dmu0_crit(chi, g)
+    return GrowthInfeasibleError(
+        f"growth is never feasible: Delta mu_0/mu* = {dmu0_bar:.6g} is at or below the critical "
+        f"conversion energy {crit:.6g} (eta = {dmu0_bar / crit:.6g} >= 1) for chi = {chi:g}, "
+        f"G/mu* = {g:g}; choose eta < 1"
+    )
+
+
+def _phi_crit_s(chi: float, dmu0_bar: float, g: float, k: float) -> float:
+    if dmu0_bar == INF:
+        return INF
+
+    def h(s):
+        x = _S.at(s)
+        return dmu0_bar + _fg_mix(x, chi) if g == 0 else _fg_uniform(x, chi, dmu0_bar, g, k)
+
+    # start at the maximum of f_g: the growth-stopping root lies above it (Fig 3)
+    if g == 0:
+        s_max = _logit(1.0 / js_max(chi)) if chi > 0.5 else _S_MIN
+    else:
+        s_max = _argmax_fg_inf_s(chi, g)
+    if not h(np.array([s_max]))[0] > 0:
+        raise _infeasible(chi, g, dmu0_bar)
+    s = _largest_root(h, abs(dmu0_bar) + abs(chi) + 10.0, s_start=s_max)
+    if s is None:  # pragma: no cover - excluded by the check above
+        raise _infeasible(chi, g, dmu0_bar)
+    return s
+
+
+def phi_crit(chi: float, dmu0_bar: float, g: float = 0.0, k: float = INF) -> float:
+    """Critical solid volume fraction ``phi_c``: above it ``f_g < 0`` and growth stops.
+
+    ``g = 0`` uses eq:fgbar_zero (Fig. 4b); ``g > 0`` the exact uniform driving
+    stress (eq:exact_uniform, compressible for finite ``k``).  Raises
+    :class:`GrowthInfeasibleError` for ``eta >= 1``.  ``dmu0_bar = inf`` gives 1.
+    """
+    _check_chi(chi)
+    _check_g(g, allow_zero=True)
+    _check_k(k)
+    _check_dmu0(dmu0_bar)
+    if g == 0 and not math.isinf(k):
+        raise ParameterError("the G/mu* -> 0 limit is incompressible; use k = inf")
+    return float(expit(_phi_crit_s(chi, dmu0_bar, g, k)))
+
+
+def _phi_eq_s(pb: float, chi: float, g: float, k: float) -> float:
+    s = _largest_root(
+        lambda s: _equilibrium_residual(_S.at(s), pb, chi, g, k), g * abs(pb) + abs(chi) + 10.0
+    )
+    if s is None:
+        raise NoEquilibriumError(
+            f"no swelling equilibrium exists at P_b/G = {pb:.6g} (chi = {chi:g}, G/mu* = {g:g}): "
+            "the applied tension exceeds what the mixing free energy can sustain"
+        )
+    return s
+
+
+def phi_eq(pb: float, chi: float, g: float, k: float = INF) -> float:
+    """Equilibrium solid fraction ``phi_eq(P_b/G)`` of a uniform body (eq:eqb_sol_incomp).
+
+    For ``k = inf`` the root of ``(phi^(1/3) - phi) + mu^mix(phi)/g + pb = 0``; for a
+    finite ``k`` of the compressible pair of equations above eq:eqb_sol_incomp.
+    The stable (largest) root is returned.  Raises :class:`NoEquilibriumError` when
+    no equilibrium exists (a large enough negative pressure).
+    """
+    _check_pb(pb)
+    _check_chi(chi)
+    _check_g(g, allow_zero=False)
+    _check_k(k)
+    return float(expit(_phi_eq_s(pb, chi, g, k)))
+
+
+def elastic_volume_ratio_eq(phi, chi: float, g: float, k: float) -> np.ndarray:
+    """``Je`` of the uniform diffusion equilibrium, ``exp(mu^mix(phi) / (g k phi))``."""
+    _check_chi(chi)
+    _check_g(g, allow_zero=False)
+    _check_k(k)
+    phi = np.asarray(phi, dtype=float)
+    return np.exp(_elastic_ln_je(_S.at(np.log(phi) - np.log1p(-phi)), chi, g, k))
+
+
+def pressure_eq(phi, chi: float, g: float, k: float = INF):
+    """Pressure ``P_b/G`` under which ``phi`` is the uniform equilibrium (inverse of :func:`phi_eq`)."""
+    _check_chi(chi)
+    _check_g(g, allow_zero=False)
+    _check_k(k)
+    phi = np.asarray(phi, dtype=float)
+    return _pressure_at(_S.at(np.log(phi) - np.log1p(-phi)), chi, g, k)
+
+
+def phi_free(chi: float, g: float, k: float = INF) -> float:
+    """Free solid fraction ``phi_f = phi_eq(0)`` (eq:free_phi)."""
+    return phi_eq(0.0, chi, g, k)
+
+
+def f_star(chi: float, dmu0_bar: float, g: float) -> float:
+    """Normalisation ``f_g^* = f_g^inf(phi_f)`` of the growth law (section 5.2, 5.3).
+
+    Always the incompressible uniform value, also when a compressible problem is
+    solved (section 5.3).  May be ``<= 0`` when free growth is itself arrested.
+    """
+    _check_dmu0(dmu0_bar)
+    if dmu0_bar == INF:
+        return INF
+    s = _phi_eq_s(0.0, chi, g, INF)
+    return float(_fg_uniform(_S.at(np.array([s])), chi, dmu0_bar, g, INF)[0])
+
+
+def p_homeostatic(chi: float, dmu0_bar: float, g: float, k: float = INF) -> float:
+    """Homeostatic pressure ``P_h/G`` with ``phi_eq(P_h) = phi_c`` (eq:Th_sol).
+
+    Closed form given ``phi_c``: the equilibrium relation solved for the pressure.
+    ``+inf`` for ``dmu0_bar = inf``.
+    """
+    _check_chi(chi)
+    _check_g(g, allow_zero=False)
+    _check_k(k)
+    _check_dmu0(dmu0_bar)
+    s = _phi_crit_s(chi, dmu0_bar, g, k)
+    if s == INF:
+        return INF
+    return float(_pressure_at(_S.at(np.array([s])), chi, g, k)[0])
+
+
+def growth_rate(pb: float, chi: float, dmu0_bar: float, g: float, k: float = INF) -> float:
+    """Dimensionless uniform growth rate ``Gamma_bar`` at pressure ``P_b/G`` (section 5.2).
+
+    ``max(f_g(phi_eq(pb)), 0) / f_g^*`` (eq:gammabar_dimlss); equal to 1 at
+    ``pb = 0`` for an incompressible body.  Raises :class:`GrowthInfeasibleError`
+    when ``f_g^* <= 0`` (free growth arrested, ``P_h <= 0``).
+    """
+    _check_pb(pb)
+    _check_dmu0(dmu0_bar)
+    fstar = f_star(chi, dmu0_bar, g)
+    s = _phi_eq_s(pb, chi, g, k)
+    if dmu0_bar == INF:
+        return 1.0
+    if not fstar > 0:
+        raise GrowthInfeasibleError(
+            f"free growth is arrested (f_g(phi_f)/mu* = {fstar:.6g} <= 0, homeostatic pressure "
+            f"<= 0) for chi = {chi:g}, Delta mu_0/mu* = {dmu0_bar:.6g}: the growth law normalised "
+            "by f_g(phi_f) is undefined"
+        )
+    fg = float(_fg_uniform(_S.at(np.array([s])), chi, dmu0_bar, g, k)[0])
+    return max(fg, 0.0) / fstar
+
+
+# ---------------------------------------------------------------------------
+# everything at once
+# ---------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class FastDiffusionLimits:
+    """The fast-diffusion limits of one material, all dimensionless (see module docstring)."""
+
+    chi: float
+    G_over_mustar: float
+    K_over_G: float
+    dmu0_crit: float
+    dmu0: float
+    eta: float
+    phi_free: float
+    Js_free: float
+    phi_crit: float
+    Js_crit: float
+    Js_max: float
+    P_homeostatic: float
+    f_star: float
+    pressure: float | None = None
+    phi_eq: float | None = None
+    Js_eq: float | None = None
+    growth_rate: float | None = None
+
+    def as_dict(self) -> dict[str, float | None]:
+        return asdict(self)
+
+
+def fast_diffusion_limits(
+    chi: float,
+    g: float,
+    *,
+    eta: float | None = None,
+    dmu0_bar: float | None = None,
+    pb: float | None = None,
+    k: float = INF,
+) -> FastDiffusionLimits:
+    """Evaluate every limit of section 5.1-5.2 for one material (and a pressure)."""
+    _check_g(g, allow_zero=False)
+    dmu0, eta_val = conversion_energy(chi, g, eta=eta, dmu0_bar=dmu0_bar)
+    if eta_val >= 1:
+        raise _infeasible(chi, g, dmu0)
+    pf = phi_free(chi, g, k)
+    pc = phi_crit(chi, dmu0, g, k)
+    extra: dict[str, float] = {}
+    if pb is not None:
+        pe = phi_eq(pb, chi, g, k)
+        extra = dict(
+            pressure=float(pb),
+            phi_eq=pe,
+            Js_eq=1.0 / pe,
+            growth_rate=growth_rate(pb, chi, dmu0, g, k),
+        )
+    return FastDiffusionLimits(
+        chi=float(chi),
+        G_over_mustar=float(g),
+        K_over_G=float(k),
+        dmu0_crit=dmu0_crit(chi, g),
+        dmu0=dmu0,
+        eta=eta_val,
+        phi_free=pf,
+        Js_free=1.0 / pf,
+        phi_crit=pc,
+        Js_crit=1.0 / pc,
+        Js_max=js_max(chi),
+        P_homeostatic=p_homeostatic(chi, dmu0, g, k),
+        f_star=f_star(chi, dmu0, g),
+        **extra,
+    )
