@@ -15,8 +15,15 @@ from swellgrow.physics import limits as L
 def tumor_groups(**overrides):
     t = load("tumor")
     kw = dict(
-        G=t["G"], K=t["K"], temperature=t["temperature"], omega_f=t["omega_f"], chi=t["chi"],
-        dmu0=t["dmu0"], D=t["D"], R0=t["R0"], tau_g=t["tau_g"],
+        G=t["G"],
+        K=t["K"],
+        temperature=t["temperature"],
+        omega_f=t["omega_f"],
+        chi=t["chi"],
+        dmu0=t["dmu0"],
+        D=t["D"],
+        R0=t["R0"],
+        tau_g=t["tau_g"],
     )
     kw.update(overrides)
     return dimensionless_groups(**kw)
@@ -54,8 +61,9 @@ def test_biofilm_table_gives_eta_minus_ten():
     # Table 3: Delta mu_0 = 105.88 MPa corresponds to eta = -10.  The paper's rounding
     # (it evidently used k_B = 1.38e-23 J/K) leaves a 4e-4 relative difference.
     b = load("biofilm")
-    common = dict(G=b["G"], K=math.inf, temperature=b["temperature"], omega_f=b["omega_f"],
-                  chi=b["chi"])
+    common = dict(
+        G=b["G"], K=math.inf, temperature=b["temperature"], omega_f=b["omega_f"], chi=b["chi"]
+    )
     assert dimensionless_groups(dmu0=b["dmu0"], **common).eta == pytest.approx(-10, rel=1e-3)
     assert dimensionless_groups(eta=-10, **common).dmu0 == pytest.approx(105.88e6, rel=1e-3)
 

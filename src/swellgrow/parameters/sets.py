@@ -75,9 +75,7 @@ def available() -> list[str]:
 def load(name: str) -> ParameterSet:
     """Load a stored parameter set by name (``"tumor"``, ``"biofilm"``)."""
     if name not in available():
-        raise ParameterError(
-            f"unknown parameter set {name!r}; available: {', '.join(available())}"
-        )
+        raise ParameterError(f"unknown parameter set {name!r}; available: {', '.join(available())}")
     text = resources.files("swellgrow.parameters").joinpath("data", f"{name}.toml").read_text()
     raw = tomllib.loads(text)
     params: dict[str, Parameter] = {}

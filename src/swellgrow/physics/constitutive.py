@@ -92,7 +92,10 @@ def volumetric_stress(kin: Kinematics, mat: Material, P: ArrayLike | None = None
 
 
 def cauchy_stress(kin: Kinematics, mat: Material, P: ArrayLike | None = None) -> NDArray:
-    """Cauchy stress ``T = (G (Bes - I) + q I) / Jes`` (eq:cauchy_stress_spec, eq:app_cauchy_stress_spec)."""
+    """Cauchy stress ``T = (G (Bes - I) + q I) / Jes``.
+
+    eq:cauchy_stress_spec; eq:app_cauchy_stress_spec for ``K = inf``.
+    """
     q = volumetric_stress(kin, mat, P)
     return (mat.G * (kin.Bes - IDENTITY) + scalar_times_identity(q)) / kin.Jes[..., None, None]
 

@@ -98,7 +98,9 @@ def dimensionless_groups(
         raise ParameterError("give at most one of tau_g and k_g")
     if k_g is not None:
         if not fstar > 0:
-            raise ParameterError("k_g cannot be converted to tau_g: f_g^* <= 0 (free growth arrested)")
+            raise ParameterError(
+                "k_g cannot be converted to tau_g: f_g^* <= 0 (free growth arrested)"
+            )
         tau_g = 1.0 / (_positive("k_g", k_g) * ms * fstar)
     elif tau_g is not None:
         tau_g = _positive("tau_g", tau_g)

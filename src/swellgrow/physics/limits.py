@@ -31,6 +31,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass
+from functools import lru_cache
+from numbers import Real
 
 import numpy as np
 from scipy.optimize import brentq
@@ -49,44 +51,48 @@ _EPS = np.finfo(float).eps
 # ---------------------------------------------------------------------------
 
 
+def _is_real(x: object) -> bool:
+    return isinstance(x, Real) and not isinstance(x, bool)
+
+
 def _check_chi(chi: float) -> None:
-    if not isinstance(chi, int | float) or isinstance(chi, bool) or not math.isfinite(chi):
+    if not _is_real(chi) or not math.isfinite(chi):
         raise ParameterError(f"chi must be a finite number, got {chi!r}")
 
 
 def _check_g(g: float, *, allow_zero: bool) -> None:
-    ok = isinstance(g, int | float) and not isinstance(g, bool) and math.isfinite(g)
+    ok = _is_real(g) and math.isfinite(g)
     if not ok or g < 0 or (g == 0 and not allow_zero):
         allowed = ">= 0" if allow_zero else "> 0"
         raise ParameterError(f"G/mu* must be a finite number {allowed}, got {g!r}")
 
 
 def _check_k(k: float) -> None:
-    ok = isinstance(k, int | float) and not isinstance(k, bool) and not math.isnan(k)
+    ok = _is_real(k) and not math.isnan(k)
     if not ok or k <= 0:
         raise ParameterError(f"K/G must be positive (or inf), got {k!r}")
 
 
 def _check_pb(pb: float) -> None:
-    if not isinstance(pb, int | float) or isinstance(pb, bool) or not math.isfinite(pb):
+    if not _is_real(pb) or not math.isfinite(pb):
         raise ParameterError(f"the pressure P_b/G must be a finite number, got {pb!r}")
 
 
 def _check_dmu0(dmu0_bar: float) -> None:
-    ok = isinstance(dmu0_bar, int | float) and not isinstance(dmu0_bar, bool)
-    if not ok or math.isnan(dmu0_bar) or dmu0_bar == -INF:
+    if not _is_real(dmu0_bar) or math.isnan(dmu0_bar) or dmu0_bar == -INF:
         raise ParameterError(
             f"the conversion energy Delta mu_0/mu* must be a number or +inf, got {dmu0_bar!r}"
         )
 
 
 # ---------------------------------------------------------------------------
-# state in the logit variable s
+# the uniform state in the logit variable s = ln(phi / (1 - phi))
+# (public for the uniform model, which solves the same relations in time)
 # ---------------------------------------------------------------------------
 
 
 @dataclass(frozen=True)
-class _S:
+class LogitState:
     """``phi``, ``ln(1 - phi)`` and ``ln(phi)`` at logit ``s`` (arrays)."""
 
     phi: np.ndarray
@@ -94,7 +100,7 @@ class _S:
     lnphi: np.ndarray
 
     @classmethod
-    def at(cls, s: float | np.ndarray) -> _S:
+    def at(cls, s: float | np.ndarray) -> LogitState:
         s = np.asarray(s, dtype=float)
         return cls(phi=expit(s), l1m=-np.logaddexp(0.0, s), lnphi=-np.logaddexp(0.0, -s))
 
@@ -107,27 +113,29 @@ def _logit(phi: float) -> float:
     return math.log(phi) - math.log1p(-phi)
 
 
-def _mu_mix(x: _S, chi: float) -> np.ndarray:
+def _mu_mix(x: LogitState, chi: float) -> np.ndarray:
     # ln(1 - phi) + phi: exact series for small phi, ln(1-phi) carried exactly near 1
+    base = x.l1m + x.phi
     small = x.phi < 0.05
-    base = np.where(small, log1m_plus_x(np.where(small, x.phi, 0.0)), x.l1m + x.phi)
+    if np.any(small):
+        base = np.where(small, log1m_plus_x(np.where(small, x.phi, 0.0)), base)
     return base + chi * x.phi**2
 
 
-def _fg_mix(x: _S, chi: float) -> np.ndarray:
+def _fg_mix(x: LogitState, chi: float) -> np.ndarray:
     return 1.0 + x.l1m + chi * (2.0 * x.phi - 1.0)
 
 
-def _elastic_ln_je(x: _S, chi: float, g: float, k: float) -> np.ndarray:
+def ln_je_logit(x: LogitState, chi: float, g: float, k: float) -> np.ndarray:
     """``ln Je`` from diffusion equilibrium ``mu^mix = K ln(Je) phi`` (uniform state)."""
     if math.isinf(k):
         return np.zeros_like(x.phi)
     return _mu_mix(x, chi) / (x.phi * g * k)
 
 
-def _fg_uniform(x: _S, chi: float, dmu0: float, g: float, k: float) -> np.ndarray:
-    """Uniform-state driving stress; eq:exact_fg for ``k = inf``."""
-    ln_je = _elastic_ln_je(x, chi, g, k)
+def fg_uniform_logit(x: LogitState, chi: float, dmu0: float, g: float, k: float) -> np.ndarray:
+    """Uniform-state driving stress ``f_g / mu*`` (eq:exact_fg for ``k = inf``)."""
+    ln_je = ln_je_logit(x, chi, g, k)
     ln_jes = ln_je - x.lnphi
     mech = ln_jes - 0.5 * np.expm1(2.0 / 3.0 * ln_jes)
     if not math.isinf(k):
@@ -135,25 +143,27 @@ def _fg_uniform(x: _S, chi: float, dmu0: float, g: float, k: float) -> np.ndarra
     return dmu0 + _fg_mix(x, chi) + g * mech
 
 
-def _equilibrium_residual(x: _S, pb: float, chi: float, g: float, k: float) -> np.ndarray:
+def equilibrium_residual_logit(
+    x: LogitState, pb: float, chi: float, g: float, k: float
+) -> np.ndarray:
     """``(mu - mu_0^f)/mu*`` inside a uniform body at pressure ``pb``.
 
     Zero at diffusion equilibrium: ``g (Je^(2/3) phi^(1/3) - phi + Je pb) + mu^mix``
     (eq:eqb_sol_incomp multiplied by ``g``, and the compressible pair above it).
     """
-    ln_je = _elastic_ln_je(x, chi, g, k)
+    ln_je = ln_je_logit(x, chi, g, k)
     je = np.exp(ln_je)
     return g * (np.exp(2.0 / 3.0 * ln_je + x.lnphi / 3.0) - x.phi + je * pb) + _mu_mix(x, chi)
 
 
-def _pressure_at(x: _S, chi: float, g: float, k: float) -> np.ndarray:
+def pressure_logit(x: LogitState, chi: float, g: float, k: float) -> np.ndarray:
     """Inverse of the equilibrium relation: ``pb`` such that ``phi`` is in equilibrium."""
-    ln_je = _elastic_ln_je(x, chi, g, k)
+    ln_je = ln_je_logit(x, chi, g, k)
     mech = np.exp(2.0 / 3.0 * ln_je + x.lnphi / 3.0) - x.phi
     return -(mech + _mu_mix(x, chi) / g) * np.exp(-ln_je)
 
 
-def _largest_root(h, s_top: float, s_start: float = _S_MIN) -> float | None:
+def largest_root_logit(h, s_top: float, s_start: float = _S_MIN) -> float | None:
     """Largest ``s > s_start`` at which ``h`` crosses from >= 0 to < 0, or ``None``.
 
     ``h`` must tend to ``-inf`` as ``s -> +inf``; ``s_top`` is a first guess of a
@@ -189,13 +199,17 @@ def _largest_root(h, s_top: float, s_start: float = _S_MIN) -> float | None:
 
 
 def fg_bar_zero(phi, chi: float, dmu0_bar: float):
-    """Driving stress in the limit ``G/mu* -> 0``: ``dmu0_bar + f_g^mix(phi)`` (eq:fgbar_zero)."""
+    """Driving stress in the limit ``G/mu* -> 0``: ``dmu0_bar + f_g^mix(phi)`` (eq:fgbar_zero).
+
+    ``-inf`` in the dry state ``phi = 1``.
+    """
     _check_chi(chi)
+    _check_dmu0(dmu0_bar)
     return dmu0_bar + fg_mix_bar(phi, chi)
 
 
 def js_max(chi: float) -> float:
-    """Swelling ratio maximising ``f_g^mix``: ``2 chi / (2 chi - 1)`` for ``chi > 1/2``, else inf."""
+    """Swelling ratio maximising ``f_g^mix``: ``2 chi/(2 chi - 1)`` for ``chi > 1/2``, else inf."""
     _check_chi(chi)
     return 2.0 * chi / (2.0 * chi - 1.0) if chi > 0.5 else INF
 
@@ -235,24 +249,34 @@ def fg_bar_uniform(phi, chi: float, dmu0_bar: float, g: float, k: float = INF):
     _check_k(k)
     phi = np.asarray(phi, dtype=float)
     s = np.log(phi) - np.log1p(-phi)
-    return _fg_uniform(_S.at(s), chi, dmu0_bar, g, k)
+    return fg_uniform_logit(LogitState.at(s), chi, dmu0_bar, g, k)
 
 
 def _argmax_fg_inf_s(chi: float, g: float) -> float:
     """Logit of the ``phi`` maximising ``f_g^inf`` for ``g > 0``."""
 
     def dfds(s):
-        x = _S.at(s)
-        return -x.phi + (1.0 - x.phi) * (2.0 * chi * x.phi + g * (np.exp(-2.0 / 3.0 * x.lnphi) / 3.0 - 1.0))
+        x = LogitState.at(s)
+        return -x.phi + (1.0 - x.phi) * (
+            2.0 * chi * x.phi + g * (np.exp(-2.0 / 3.0 * x.lnphi) / 3.0 - 1.0)
+        )
 
     grid = np.linspace(_S_MIN, 40.0, int((40.0 - _S_MIN) * _GRID_PER_UNIT_S) + 2)
-    vals = _fg_uniform(_S.at(grid), chi, 0.0, g, INF)
+    vals = fg_uniform_logit(LogitState.at(grid), chi, 0.0, g, INF)
     i = int(np.argmax(vals))
     lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, grid.size - 1)]
     dlo, dhi = dfds(np.array([lo]))[0], dfds(np.array([hi]))[0]
     if dlo > 0 > dhi:
-        return float(brentq(lambda s: float(dfds(np.array([s]))[0]), lo, hi, xtol=1e-14, rtol=4 * _EPS))
+        return float(
+            brentq(lambda s: float(dfds(np.array([s]))[0]), lo, hi, xtol=1e-14, rtol=4 * _EPS)
+        )
     return float(grid[i])  # pragma: no cover - maximum at a grid point exactly
+
+
+@lru_cache(maxsize=4096)
+def _dmu0_crit_exact(chi: float, g: float) -> float:
+    s = _argmax_fg_inf_s(chi, g)
+    return -float(fg_uniform_logit(LogitState.at(np.array([s])), chi, 0.0, g, INF)[0])
 
 
 def dmu0_crit(chi: float, g: float = 0.0) -> float:
@@ -265,8 +289,7 @@ def dmu0_crit(chi: float, g: float = 0.0) -> float:
     _check_g(g, allow_zero=True)
     if g == 0:
         return -max_fg_mix(chi)
-    s = _argmax_fg_inf_s(chi, g)
-    return -float(_fg_uniform(_S.at(np.array([s])), chi, 0.0, g, INF)[0])
+    return _dmu0_crit_exact(float(chi), float(g))
 
 
 def conversion_energy(
@@ -282,8 +305,9 @@ def conversion_energy(
         raise ParameterError("give exactly one of eta and dmu0_bar")
     crit = dmu0_crit(chi, g)
     if eta is not None:
-        if not isinstance(eta, int | float) or isinstance(eta, bool) or math.isnan(eta) or eta == INF:
-            raise ParameterError(f"eta must be a number below 1 (or -inf), got {eta!r}")
+        if not _is_real(eta) or math.isnan(eta) or eta == INF:
+            # eta >= 1 is a valid input: the callers then say growth is never feasible
+            raise ParameterError(f"eta must be a finite number (or -inf), got {eta!r}")
         return (INF if eta == -INF else eta * crit), float(eta)
     _check_dmu0(dmu0_bar)
     return float(dmu0_bar), (-INF if dmu0_bar == INF else dmu0_bar / crit)
@@ -298,13 +322,13 @@ def _infeasible(chi: float, g: float, dmu0_bar: float) -> GrowthInfeasibleError:
     )
 
 
-def _phi_crit_s(chi: float, dmu0_bar: float, g: float, k: float) -> float:
+def phi_crit_logit(chi: float, dmu0_bar: float, g: float, k: float) -> float:
     if dmu0_bar == INF:
         return INF
 
     def h(s):
-        x = _S.at(s)
-        return dmu0_bar + _fg_mix(x, chi) if g == 0 else _fg_uniform(x, chi, dmu0_bar, g, k)
+        x = LogitState.at(s)
+        return dmu0_bar + _fg_mix(x, chi) if g == 0 else fg_uniform_logit(x, chi, dmu0_bar, g, k)
 
     # start at the maximum of f_g: the growth-stopping root lies above it (Fig 3)
     if g == 0:
@@ -313,7 +337,7 @@ def _phi_crit_s(chi: float, dmu0_bar: float, g: float, k: float) -> float:
         s_max = _argmax_fg_inf_s(chi, g)
     if not h(np.array([s_max]))[0] > 0:
         raise _infeasible(chi, g, dmu0_bar)
-    s = _largest_root(h, abs(dmu0_bar) + abs(chi) + 10.0, s_start=s_max)
+    s = largest_root_logit(h, abs(dmu0_bar) + abs(chi) + 10.0, s_start=s_max)
     if s is None:  # pragma: no cover - excluded by the check above
         raise _infeasible(chi, g, dmu0_bar)
     return s
@@ -332,12 +356,15 @@ def phi_crit(chi: float, dmu0_bar: float, g: float = 0.0, k: float = INF) -> flo
     _check_dmu0(dmu0_bar)
     if g == 0 and not math.isinf(k):
         raise ParameterError("the G/mu* -> 0 limit is incompressible; use k = inf")
-    return float(expit(_phi_crit_s(chi, dmu0_bar, g, k)))
+    return float(expit(phi_crit_logit(chi, dmu0_bar, g, k)))
 
 
-def _phi_eq_s(pb: float, chi: float, g: float, k: float) -> float:
-    s = _largest_root(
-        lambda s: _equilibrium_residual(_S.at(s), pb, chi, g, k), g * abs(pb) + abs(chi) + 10.0
+@lru_cache(maxsize=4096)
+def phi_eq_logit(pb: float, chi: float, g: float, k: float) -> float:
+    """Logit of :func:`phi_eq` (cached: the free state is needed again and again)."""
+    s = largest_root_logit(
+        lambda s: equilibrium_residual_logit(LogitState.at(s), pb, chi, g, k),
+        g * abs(pb) + abs(chi) + 10.0,
     )
     if s is None:
         raise NoEquilibriumError(
@@ -359,7 +386,7 @@ def phi_eq(pb: float, chi: float, g: float, k: float = INF) -> float:
     _check_chi(chi)
     _check_g(g, allow_zero=False)
     _check_k(k)
-    return float(expit(_phi_eq_s(pb, chi, g, k)))
+    return float(expit(phi_eq_logit(pb, chi, g, k)))
 
 
 def elastic_volume_ratio_eq(phi, chi: float, g: float, k: float) -> np.ndarray:
@@ -368,16 +395,16 @@ def elastic_volume_ratio_eq(phi, chi: float, g: float, k: float) -> np.ndarray:
     _check_g(g, allow_zero=False)
     _check_k(k)
     phi = np.asarray(phi, dtype=float)
-    return np.exp(_elastic_ln_je(_S.at(np.log(phi) - np.log1p(-phi)), chi, g, k))
+    return np.exp(ln_je_logit(LogitState.at(np.log(phi) - np.log1p(-phi)), chi, g, k))
 
 
 def pressure_eq(phi, chi: float, g: float, k: float = INF):
-    """Pressure ``P_b/G`` under which ``phi`` is the uniform equilibrium (inverse of :func:`phi_eq`)."""
+    """Pressure ``P_b/G`` at which ``phi`` is the uniform equilibrium (inverts :func:`phi_eq`)."""
     _check_chi(chi)
     _check_g(g, allow_zero=False)
     _check_k(k)
     phi = np.asarray(phi, dtype=float)
-    return _pressure_at(_S.at(np.log(phi) - np.log1p(-phi)), chi, g, k)
+    return pressure_logit(LogitState.at(np.log(phi) - np.log1p(-phi)), chi, g, k)
 
 
 def phi_free(chi: float, g: float, k: float = INF) -> float:
@@ -394,8 +421,8 @@ def f_star(chi: float, dmu0_bar: float, g: float) -> float:
     _check_dmu0(dmu0_bar)
     if dmu0_bar == INF:
         return INF
-    s = _phi_eq_s(0.0, chi, g, INF)
-    return float(_fg_uniform(_S.at(np.array([s])), chi, dmu0_bar, g, INF)[0])
+    s = phi_eq_logit(0.0, chi, g, INF)
+    return float(fg_uniform_logit(LogitState.at(np.array([s])), chi, dmu0_bar, g, INF)[0])
 
 
 def p_homeostatic(chi: float, dmu0_bar: float, g: float, k: float = INF) -> float:
@@ -408,10 +435,10 @@ def p_homeostatic(chi: float, dmu0_bar: float, g: float, k: float = INF) -> floa
     _check_g(g, allow_zero=False)
     _check_k(k)
     _check_dmu0(dmu0_bar)
-    s = _phi_crit_s(chi, dmu0_bar, g, k)
+    s = phi_crit_logit(chi, dmu0_bar, g, k)
     if s == INF:
         return INF
-    return float(_pressure_at(_S.at(np.array([s])), chi, g, k)[0])
+    return float(pressure_logit(LogitState.at(np.array([s])), chi, g, k)[0])
 
 
 def growth_rate(pb: float, chi: float, dmu0_bar: float, g: float, k: float = INF) -> float:
@@ -424,7 +451,7 @@ def growth_rate(pb: float, chi: float, dmu0_bar: float, g: float, k: float = INF
     _check_pb(pb)
     _check_dmu0(dmu0_bar)
     fstar = f_star(chi, dmu0_bar, g)
-    s = _phi_eq_s(pb, chi, g, k)
+    s = phi_eq_logit(pb, chi, g, k)
     if dmu0_bar == INF:
         return 1.0
     if not fstar > 0:
@@ -433,7 +460,7 @@ def growth_rate(pb: float, chi: float, dmu0_bar: float, g: float, k: float = INF
             f"<= 0) for chi = {chi:g}, Delta mu_0/mu* = {dmu0_bar:.6g}: the growth law normalised "
             "by f_g(phi_f) is undefined"
         )
-    fg = float(_fg_uniform(_S.at(np.array([s])), chi, dmu0_bar, g, k)[0])
+    fg = float(fg_uniform_logit(LogitState.at(np.array([s])), chi, dmu0_bar, g, k)[0])
     return max(fg, 0.0) / fstar
 
 

@@ -1,0 +1,1 @@
+"""The ``swellgrow`` command line (no physics here: it parses, calls and prints)."""

@@ -1,0 +1,1 @@
+"""Writing results to disk (no physics here)."""

@@ -1,0 +1,1 @@
+"""Numerical building blocks (time integration, ...) that know nothing of the physics."""

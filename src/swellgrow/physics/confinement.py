@@ -1,0 +1,104 @@
+"""Pressure exerted by a confining Mooney-Rivlin shell (section 5.2.1).
+
+The shell is non-growing, non-swelling, perfectly incompressible, of inner and
+outer radii ``A`` and ``B`` and free energy eq:confinefreener with stiffening
+parameter ``n`` (``n = 0`` neo-Hookean).  Its pressure on the body depends only on
+the circumferential stretch ``lambda_a`` of its inner surface (eq:Tb_shell), with
+the outer stretch from incompressibility (eq:lamb_confine).  The shell touches the
+body once the body volume exceeds the shell's inner volume (eq:lama_confine).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.optimize import brentq
+
+from swellgrow.errors import ParameterError
+
+
+def _check_shell(B_over_A: float, n: float) -> None:
+    if not isinstance(B_over_A, int | float) or math.isnan(B_over_A) or B_over_A <= 1:
+        raise ParameterError(f"B/A must be a number > 1 (or inf), got {B_over_A!r}")
+    if not isinstance(n, int | float) or not math.isfinite(n) or not 0 <= n <= 1:
+        raise ParameterError(f"the stiffening parameter n must be in [0, 1], got {n!r}")
+
+
+def outer_stretch(lam_a: ArrayLike, B_over_A: float) -> NDArray:
+    """Circumferential stretch of the outer surface (eq:lamb_confine).
+
+    ``lambda_b = (1 + (lambda_a^3 - 1) (A/B)^3)^(1/3)``; 1 for a medium (``B/A = inf``).
+    """
+    lam_a = np.asarray(lam_a, dtype=float)
+    if math.isinf(B_over_A):
+        return np.ones_like(lam_a)
+    return np.cbrt(1.0 + (lam_a**3 - 1.0) / B_over_A**3)
+
+
+def shell_pressure(lam_a: ArrayLike, B_over_A: float, n: float) -> NDArray:
+    """Pressure ``P_b / G_c`` on the body at inner stretch ``lambda_a`` (eq:Tb_shell)."""
+    _check_shell(B_over_A, n)
+    la = np.asarray(lam_a, dtype=float)
+    lb = outer_stretch(la, B_over_A)
+    neo = 4.0 / lb + lb**-4 - la**-4 - 4.0 / la
+    stiff = -4.0 * lb + 2.0 * lb**-2 + 4.0 * la - 2.0 * la**-2
+    return 0.5 * (1.0 - n) * neo + 0.5 * n * stiff
+
+
+def contact_stretch(J_over_Jc: ArrayLike) -> NDArray:
+    """Inner stretch ``lambda_a = max(J/J_c, 1)^(1/3)`` (eq:lama_confine)."""
+    return np.cbrt(np.maximum(np.asarray(J_over_Jc, dtype=float), 1.0))
+
+
+def confinement_pressure(
+    J_over_Jc: ArrayLike, Gc_over_G: float, B_over_A: float, n: float
+) -> NDArray:
+    """Pressure ``P_b / G`` on a body of volume ``J = J_over_Jc * J_c``.
+
+    eq:Tb_shell with the contact condition eq:lama_confine.
+    """
+    if not isinstance(Gc_over_G, int | float) or not math.isfinite(Gc_over_G) or Gc_over_G < 0:
+        raise ParameterError(f"G_c/G must be a finite number >= 0, got {Gc_over_G!r}")
+    return Gc_over_G * shell_pressure(contact_stretch(J_over_Jc), B_over_A, n)
+
+
+def cavitation_pressure() -> float:
+    """Limit of ``P_b / G_c`` as ``lambda_a -> inf`` for a neo-Hookean medium.
+
+    A medium is ``B/A = inf``, neo-Hookean ``n = 0``.
+
+    ``(1/2)(4 + 1) = 5/2`` from eq:Tb_shell with ``lambda_b = 1``.
+    """
+    return 2.5
+
+
+def stretch_at_pressure(
+    pressure_over_Gc: float, B_over_A: float, n: float, lam_max: float = 1e6
+) -> float | None:
+    """Smallest inner stretch ``lambda_a >= 1`` at which the shell pressure reaches a value.
+
+    Used for the homeostatic volume against a shell (section 5.2.1: set ``P_b = P_h``
+    in eq:Tb_shell).  ``None`` when the pressure is never reached, e.g. above the
+    cavitation pressure of a neo-Hookean medium.
+    """
+    _check_shell(B_over_A, n)
+    if not math.isfinite(pressure_over_Gc):
+        return None
+    if pressure_over_Gc <= 0:
+        return 1.0
+
+    def excess(la: float) -> float:
+        return float(shell_pressure(la, B_over_A, n)) - pressure_over_Gc
+
+    # geometric scan: the pressure of a finite neo-Hookean shell rises and then falls
+    grid = np.geomspace(1.0, lam_max, 2000)
+    vals = shell_pressure(grid, B_over_A, n) - pressure_over_Gc
+    above = np.nonzero(vals >= 0)[0]
+    if above.size == 0:
+        return None
+    i = int(above[0])
+    if i == 0:
+        return 1.0
+    return float(brentq(excess, grid[i - 1], grid[i], xtol=1e-15, rtol=4 * np.finfo(float).eps))

@@ -1,0 +1,289 @@
+"""Read and validate scenario files.
+
+Every problem is reported as a :class:`ScenarioError` whose one-line message names
+the key (``section.key``), the offending value and what is allowed.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from swellgrow.errors import ParameterError
+from swellgrow.physics.constitutive import MOBILITY_LAWS
+from swellgrow.scenario.schema import (
+    DiffusionSpec,
+    LoadingSpec,
+    MaterialSpec,
+    Scenario,
+    ShellSpec,
+    SolverSpec,
+    TimeSpec,
+)
+
+MODELS = ("uniform", "spherical")
+
+
+class ScenarioError(ParameterError):
+    """A scenario file is unreadable or has a missing, unknown or invalid entry."""
+
+
+class _Section:
+    """Typed access to one table of the file, remembering which keys were used."""
+
+    def __init__(self, name: str, table: Any) -> None:
+        if not isinstance(table, Mapping):
+            raise ScenarioError(f"{name}: expected a table ([{name}]), got {table!r}")
+        self.name = name
+        self.table = dict(table)
+        self.used: set[str] = set()
+
+    def _key(self, key: str) -> str:
+        return f"{self.name}.{key}" if self.name else key
+
+    def has(self, key: str) -> bool:
+        return key in self.table
+
+    def raw(self, key: str) -> Any:
+        self.used.add(key)
+        return self.table[key]
+
+    def number(
+        self,
+        key: str,
+        *,
+        default: Any = ...,
+        allow_inf: bool = False,
+        low: float | None = None,
+        high: float | None = None,
+        low_open: bool = False,
+        high_open: bool = False,
+        allowed: str | None = None,
+    ) -> float | None:
+        if key not in self.table:
+            if default is ...:
+                raise ScenarioError(f"{self._key(key)}: missing (required{_hint(allowed)})")
+            return default
+        value = self.raw(key)
+        if isinstance(value, str) and value.strip().lower() in ("inf", "+inf", "infinity"):
+            if not allow_inf:
+                raise ScenarioError(f"{self._key(key)}: 'inf' is not allowed here{_hint(allowed)}")
+            return math.inf
+        if isinstance(value, str):
+            raise ScenarioError(
+                f"{self._key(key)}: expected a number, got the string {value!r}"
+                f"{_hint(allowed)} (physical units are not supported in scenario files yet)"
+            )
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise ScenarioError(
+                f"{self._key(key)}: expected a number, got {value!r}{_hint(allowed)}"
+            )
+        value = float(value)
+        if math.isnan(value) or (math.isinf(value) and not allow_inf) or value == -math.inf:
+            raise ScenarioError(f"{self._key(key)}: {value!r} is not allowed{_hint(allowed)}")
+        bad_low = low is not None and (value < low or (low_open and value == low))
+        bad_high = high is not None and (value > high or (high_open and value == high))
+        if bad_low or bad_high:
+            raise ScenarioError(f"{self._key(key)}: {value!r} is out of range{_hint(allowed)}")
+        return value
+
+    def string(self, key: str, choices: tuple[str, ...], default: Any = ...) -> str:
+        if key not in self.table:
+            if default is ...:
+                raise ScenarioError(f"{self._key(key)}: missing (one of {', '.join(choices)})")
+            return default
+        value = self.raw(key)
+        if value not in choices:
+            raise ScenarioError(
+                f"{self._key(key)}: {value!r} is not one of {', '.join(repr(c) for c in choices)}"
+            )
+        return value
+
+    def finish(self) -> None:
+        unknown = sorted(set(self.table) - self.used)
+        if unknown:
+            known = ", ".join(sorted(self.used)) or "none"
+            raise ScenarioError(f"{self._key(unknown[0])}: unknown key (keys used here: {known})")
+
+
+def _hint(allowed: str | None) -> str:
+    return f"; allowed: {allowed}" if allowed else ""
+
+
+def _material(sec: _Section) -> MaterialSpec:
+    chi = sec.number("chi", low=-10, high=10, allowed="a number, typically 0 to 1.2")
+    g = sec.number(
+        "G_over_mustar",
+        low=0,
+        low_open=True,
+        high=1,
+        allowed="0 < G/mu* <= 1 (validated range 1e-6 to 1e-1)",
+    )
+    k = sec.number(
+        "K_over_G",
+        allow_inf=True,
+        low=0,
+        low_open=True,
+        allowed='K/G > 0, or "inf" for perfect incompressibility',
+    )
+    has_eta, has_dmu0 = sec.has("eta"), sec.has("dmu0_bar")
+    if has_eta == has_dmu0:
+        raise ScenarioError("material: give exactly one of eta and dmu0_bar")
+    eta = sec.number(
+        "eta",
+        default=None,
+        high=1,
+        high_open=True,
+        allowed="eta < 1 (eta >= 1: growth is never feasible)",
+    )
+    dmu0 = sec.number("dmu0_bar", default=None, allowed="a finite number")
+    alpha = sec.number("alpha", default=1.0, low=0, low_open=True, allowed="alpha > 0")
+    mobility = sec.string("mobility", MOBILITY_LAWS, default="one")
+    sec.finish()
+    return MaterialSpec(
+        chi=chi, G_over_mustar=g, K_over_G=k, eta=eta, dmu0_bar=dmu0, alpha=alpha, mobility=mobility
+    )
+
+
+def _shell(sec: _Section, t_end: float) -> ShellSpec:
+    shell = ShellSpec(
+        Gc_over_G=sec.number("Gc_over_G", low=0, allowed="G_c/G >= 0"),
+        B_over_A=sec.number(
+            "B_over_A",
+            allow_inf=True,
+            low=1,
+            low_open=True,
+            allowed='B/A > 1, or "inf" for a confining medium',
+        ),
+        n=sec.number("n", low=0, high=1, allowed="0 <= n <= 1 (0 = neo-Hookean)"),
+        Jc_over_J0=sec.number(
+            "Jc_over_J0",
+            default=1.0,
+            low=1,
+            allowed=">= 1 (the body must fit in the undeformed shell at t = 0)",
+        ),
+        burst_time=sec.number(
+            "burst_time", default=None, low=0, high=t_end, allowed="0 <= burst_time <= time.t_end"
+        ),
+    )
+    sec.finish()
+    return shell
+
+
+def _loading(sec: _Section | None, t_end: float) -> LoadingSpec:
+    if sec is None:
+        return LoadingSpec()
+    shell = None
+    if sec.has("shell"):
+        shell = _shell(_Section("loading.shell", sec.raw("shell")), t_end)
+    pg = sec.number("pressure_over_G", default=None, allowed="a finite number (P_b/G)")
+    ph = sec.number("pressure_over_Ph", default=None, allowed="a finite number (P_b/P_h)")
+    given = [
+        name
+        for name, v in (("pressure_over_G", pg), ("pressure_over_Ph", ph), ("shell", shell))
+        if v is not None
+    ]
+    if len(given) > 1:
+        raise ScenarioError(f"loading: give at most one of {', '.join(given)}")
+    sec.finish()
+    return LoadingSpec(pressure_over_G=pg, pressure_over_Ph=ph, shell=shell)
+
+
+def _time(sec: _Section) -> TimeSpec:
+    t_end = sec.number("t_end", low=0, low_open=True, allowed="t_end > 0 (units of tau_g)")
+    if not sec.has("output"):
+        raise ScenarioError("time.output: missing (required; a list of output times)")
+    raw = sec.raw("output")
+    if not isinstance(raw, list) or not raw:
+        raise ScenarioError(f"time.output: expected a non-empty list of times, got {raw!r}")
+    out = []
+    for i, v in enumerate(raw):
+        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+            raise ScenarioError(f"time.output[{i}]: expected a finite number, got {v!r}")
+        if v < 0 or v > t_end:
+            raise ScenarioError(
+                f"time.output[{i}]: {v!r} is outside the simulated interval [0, t_end = {t_end:g}]"
+            )
+        out.append(float(v))
+    if any(b <= a for a, b in zip(out, out[1:], strict=False)):
+        raise ScenarioError(f"time.output: times must be strictly increasing, got {raw!r}")
+    sec.finish()
+    return TimeSpec(t_end=t_end, output=tuple(out))
+
+
+def _solver(sec: _Section | None) -> SolverSpec:
+    if sec is None:
+        return SolverSpec()
+    spec = SolverSpec(
+        rtol=sec.number(
+            "rtol", default=1e-10, low=1e-14, high=1e-3, allowed="1e-14 <= rtol <= 1e-3"
+        ),
+        atol=sec.number(
+            "atol", default=1e-12, low=1e-16, high=1e-3, allowed="1e-16 <= atol <= 1e-3"
+        ),
+    )
+    sec.finish()
+    return spec
+
+
+def parse_scenario(data: Mapping[str, Any]) -> Scenario:
+    """Validate a scenario given as a mapping (the parsed TOML)."""
+    top = _Section("", data)
+    model = top.string("model", MODELS)
+    time = _time(_Section("time", top.raw("time"))) if top.has("time") else None
+    if time is None:
+        raise ScenarioError("time: missing table [time] (t_end and output)")
+    if not top.has("material"):
+        raise ScenarioError("material: missing table [material]")
+    material = _material(_Section("material", top.raw("material")))
+    diffusion = DiffusionSpec()
+    if top.has("diffusion"):
+        dsec = _Section("diffusion", top.raw("diffusion"))
+        ratio = dsec.number(
+            "tau_g_over_tau_d",
+            allow_inf=True,
+            low=0,
+            low_open=True,
+            allowed='tau_g/tau_d > 0, or "inf" (infinitely fast diffusion)',
+        )
+        dsec.finish()
+        diffusion = DiffusionSpec(tau_g_over_tau_d=ratio)
+    loading = _loading(
+        _Section("loading", top.raw("loading")) if top.has("loading") else None, time.t_end
+    )
+    solver = _solver(_Section("solver", top.raw("solver")) if top.has("solver") else None)
+    top.finish()
+    if model == "uniform" and not math.isinf(diffusion.tau_g_over_tau_d):
+        raise ScenarioError(
+            "diffusion.tau_g_over_tau_d: the uniform model is the limit of infinitely fast "
+            f'diffusion and needs "inf", got {diffusion.tau_g_over_tau_d!r}; '
+            'use model = "spherical" for finite values'
+        )
+    return Scenario(
+        model=model,
+        material=material,
+        diffusion=diffusion,
+        loading=loading,
+        time=time,
+        solver=solver,
+        source=dict(data),
+    )
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read and validate a scenario TOML file."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ScenarioError(f"{path}: cannot read the scenario file ({exc.strerror})") from None
+    except UnicodeDecodeError:
+        raise ScenarioError(f"{path}: not a UTF-8 text file") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError(f"{path}: invalid TOML ({exc})") from None
+    return parse_scenario(data)

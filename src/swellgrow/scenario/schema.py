@@ -1,0 +1,89 @@
+"""Validated, typed content of a scenario file (all dimensionless, section 4.5).
+
+Times are in units of the growth time scale ``tau_g``, pressures in units of the
+body's shear modulus ``G``; ``math.inf`` stands for the strings ``"inf"`` of the file.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+
+@dataclass(frozen=True)
+class MaterialSpec:
+    """``[material]``: chi, G/mu*, K/G and the conversion energy (eta or dmu0_bar)."""
+
+    chi: float
+    G_over_mustar: float
+    K_over_G: float
+    eta: float | None = None
+    dmu0_bar: float | None = None
+    alpha: float = 1.0
+    mobility: str = "one"
+
+
+@dataclass(frozen=True)
+class DiffusionSpec:
+    """``[diffusion]``: ``tau_g/tau_d``; ``inf`` is infinitely fast diffusion."""
+
+    tau_g_over_tau_d: float = math.inf
+
+
+@dataclass(frozen=True)
+class ShellSpec:
+    """``[loading.shell]``: a Mooney-Rivlin shell (eq:Tb_shell) and its contact and burst."""
+
+    Gc_over_G: float
+    B_over_A: float
+    n: float
+    Jc_over_J0: float = 1.0
+    burst_time: float | None = None
+
+
+@dataclass(frozen=True)
+class LoadingSpec:
+    """``[loading]``: at most one of a constant pressure (in G or P_h) and a shell."""
+
+    pressure_over_G: float | None = None
+    pressure_over_Ph: float | None = None
+    shell: ShellSpec | None = None
+
+    @property
+    def is_free(self) -> bool:
+        return self.shell is None and not self.pressure_over_G and not self.pressure_over_Ph
+
+
+@dataclass(frozen=True)
+class TimeSpec:
+    """``[time]``: end time and output times (units of ``tau_g``)."""
+
+    t_end: float
+    output: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class SolverSpec:
+    """``[solver]`` (optional): tolerances of the time integration."""
+
+    rtol: float = 1e-10
+    atol: float = 1e-12
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One simulation.  ``source`` is the raw TOML mapping it was read from."""
+
+    model: str
+    material: MaterialSpec
+    diffusion: DiffusionSpec
+    loading: LoadingSpec
+    time: TimeSpec
+    solver: SolverSpec = field(default_factory=SolverSpec)
+    source: dict[str, Any] = field(default_factory=dict, compare=False)
+
+    def as_dict(self) -> dict[str, Any]:
+        d = asdict(self)
+        d.pop("source")
+        return d

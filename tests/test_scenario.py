@@ -1,0 +1,176 @@
+"""Scenario files: what is accepted, and one-line errors for everything else."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+import textwrap
+
+import pytest
+
+from swellgrow.cli.main import main
+from swellgrow.scenario import ScenarioError, load_scenario, parse_scenario
+
+ISSUE_EXAMPLE = """
+model = "uniform"            # infinitely fast diffusion
+[material]
+chi = 0.55
+G_over_mustar = 4e-5
+K_over_G = "inf"             # perfectly incompressible
+eta = 0.95
+[diffusion]
+tau_g_over_tau_d = "inf"
+[loading]
+pressure_over_G = 0.0
+[time]
+t_end = 6.0
+output = [0, 0.5, 1, 2, 4, 6]
+"""
+
+SHELL_EXAMPLE = """
+model = "uniform"
+[material]
+chi = 0.55
+G_over_mustar = 4e-5
+K_over_G = 1e6
+eta = 0.95
+[loading.shell]
+Gc_over_G = 250
+B_over_A = "inf"
+n = 0.9
+Jc_over_J0 = 1.0
+burst_time = 10.0
+[time]
+t_end = 12.0
+output = [0, 6, 12]
+"""
+
+
+def write(tmp_path, text, name="s.toml"):
+    path = tmp_path / name
+    path.write_text(textwrap.dedent(text))
+    return path
+
+
+def test_the_issue_example_parses(tmp_path):
+    scn = load_scenario(write(tmp_path, ISSUE_EXAMPLE))
+    assert scn.model == "uniform"
+    assert scn.material.K_over_G == math.inf
+    assert scn.diffusion.tau_g_over_tau_d == math.inf
+    assert scn.loading.pressure_over_G == 0.0 and scn.loading.is_free
+    assert scn.time.output == (0, 0.5, 1, 2, 4, 6)
+
+
+def test_shell_example_parses(tmp_path):
+    scn = load_scenario(write(tmp_path, SHELL_EXAMPLE))
+    assert scn.loading.shell.burst_time == 10.0
+    assert scn.loading.shell.B_over_A == math.inf
+    assert scn.material.K_over_G == 1e6
+
+
+def mutate(text, old, new):
+    assert old in text
+    return text.replace(old, new)
+
+
+BAD = [
+    (mutate(ISSUE_EXAMPLE, "chi = 0.55", "chi = 'abc'"), "material.chi"),
+    (mutate(ISSUE_EXAMPLE, "chi = 0.55", "chii = 0.55"), "material.chi: missing"),
+    (mutate(ISSUE_EXAMPLE, "eta = 0.95", "eta = 0.95\ncolour = 1"), "material.colour: unknown"),
+    (mutate(ISSUE_EXAMPLE, "eta = 0.95", "eta = 1.0"), "material.eta"),
+    (mutate(ISSUE_EXAMPLE, "eta = 0.95", "eta = 0.95\ndmu0_bar = -0.3"), "exactly one"),
+    (mutate(ISSUE_EXAMPLE, "eta = 0.95", ""), "exactly one"),
+    (mutate(ISSUE_EXAMPLE, 'K_over_G = "inf"', "K_over_G = -3"), "material.K_over_G"),
+    (mutate(ISSUE_EXAMPLE, "G_over_mustar = 4e-5", "G_over_mustar = 0"), "G_over_mustar"),
+    (mutate(ISSUE_EXAMPLE, "G_over_mustar = 4e-5", 'G_over_mustar = "1 kPa"'), "G_over_mustar"),
+    (mutate(ISSUE_EXAMPLE, 'model = "uniform"', 'model = "cubic"'), "model"),
+    (mutate(ISSUE_EXAMPLE, 'tau_g_over_tau_d = "inf"', "tau_g_over_tau_d = 1000"), "spherical"),
+    (mutate(ISSUE_EXAMPLE, "t_end = 6.0", "t_end = -1.0"), "time.t_end"),
+    (mutate(ISSUE_EXAMPLE, "output = [0, 0.5, 1, 2, 4, 6]", "output = [0, 7]"), "time.output[1]"),
+    (mutate(ISSUE_EXAMPLE, "output = [0, 0.5, 1, 2, 4, 6]", "output = [1, 0.5]"), "increasing"),
+    (mutate(ISSUE_EXAMPLE, "output = [0, 0.5, 1, 2, 4, 6]", 'output = "all"'), "time.output"),
+    (mutate(ISSUE_EXAMPLE, "pressure_over_G = 0.0", "pressure_over_G = true"), "pressure_over_G"),
+    (mutate(ISSUE_EXAMPLE, "pressure_over_G = 0.0", "pressure_over_G = nan"), "pressure_over_G"),
+    (
+        mutate(ISSUE_EXAMPLE, "pressure_over_G = 0.0", "pressure_over_G = 1\npressure_over_Ph = 1"),
+        "at most one",
+    ),
+    (mutate(ISSUE_EXAMPLE, "[time]", "[tiem]"), "time"),
+    (mutate(SHELL_EXAMPLE, "n = 0.9", "n = 1.5"), "loading.shell.n"),
+    (mutate(SHELL_EXAMPLE, "Jc_over_J0 = 1.0", "Jc_over_J0 = 0.5"), "loading.shell.Jc_over_J0"),
+    (mutate(SHELL_EXAMPLE, 'B_over_A = "inf"', "B_over_A = 1.0"), "loading.shell.B_over_A"),
+    (mutate(SHELL_EXAMPLE, "burst_time = 10.0", "burst_time = 20.0"), "burst_time"),
+    (mutate(SHELL_EXAMPLE, "Gc_over_G = 250", "Gc_over_G = 250\nthickness = 2"), "thickness"),
+    ("model = [", "invalid TOML"),
+]
+
+
+@pytest.mark.parametrize(("text", "match"), BAD)
+def test_bad_scenarios_name_the_key(tmp_path, text, match):
+    with pytest.raises(ScenarioError) as exc:
+        load_scenario(write(tmp_path, text))
+    msg = str(exc.value)
+    assert match in msg
+    assert "\n" not in msg
+
+
+def test_unreadable_file(tmp_path):
+    with pytest.raises(ScenarioError, match="cannot read"):
+        load_scenario(tmp_path / "missing.toml")
+    (tmp_path / "bin.toml").write_bytes(b"\xff\xfe\x00")
+    with pytest.raises(ScenarioError):
+        load_scenario(tmp_path / "bin.toml")
+
+
+def test_parse_scenario_rejects_non_tables():
+    with pytest.raises(ScenarioError, match="material"):
+        parse_scenario({"model": "uniform", "material": 3, "time": {"t_end": 1, "output": [0]}})
+
+
+@pytest.mark.parametrize(("text", "match"), BAD[:6] + BAD[-2:])
+def test_cli_run_reports_bad_files_in_one_line(tmp_path, text, match):
+    path = write(tmp_path, text)
+    res = subprocess.run(
+        [sys.executable, "-m", "swellgrow.cli.main", "run", str(path)],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert res.returncode == 2
+    assert match in res.stderr
+    assert "Traceback" not in res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1
+
+
+def test_cli_run_json_and_out(tmp_path, capsys):
+    path = write(tmp_path, ISSUE_EXAMPLE)
+    assert main(["run", str(path), "--json", "--out", str(tmp_path / "res")]) == 0
+    out = json.loads(capsys.readouterr().out)
+    for key in (
+        "t",
+        "J_over_J0",
+        "Js_mean",
+        "Jg_mean",
+        "pressure",
+        "growth_rate_mean",
+        "parameters",
+        "stats",
+    ):
+        assert key in out
+    assert out["t"] == [0, 0.5, 1, 2, 4, 6]
+    assert out["parameters"]["eta"] == 0.95
+    csv_text = (tmp_path / "res" / "timeseries.csv").read_text()
+    assert "# scenario:" in csv_text and "P_b / G" in csv_text
+    rows = [r for r in csv_text.splitlines() if not r.startswith("#")]
+    assert rows[0].startswith("t,J_over_J0")
+    assert len(rows) == 1 + 6
+    summary = json.loads((tmp_path / "res" / "summary.json").read_text())
+    assert summary["complete"] is True
+
+
+def test_cli_run_table(tmp_path, capsys):
+    assert main(["run", str(write(tmp_path, SHELL_EXAMPLE))]) == 0
+    text = capsys.readouterr().out
+    assert "burst_time = 10" in text and "solver:" in text
