@@ -2,16 +2,23 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from swellgrow.errors import ParameterError
+from swellgrow.models.spherical import SphericalResult, solve_spherical
 from swellgrow.models.uniform import UniformResult, solve_uniform
 from swellgrow.scenario.schema import Scenario
 
 
-def solve(scenario: Scenario) -> UniformResult:
-    """Run ``scenario`` with the model it names (``"uniform"``; ``"spherical"`` to come)."""
+def solve(
+    scenario: Scenario, progress: Callable[[float], None] | None = None
+) -> UniformResult | SphericalResult:
+    """Run ``scenario`` with the model it names (``"uniform"`` or ``"spherical"``).
+
+    ``progress(t)`` is called after each accepted time step of the spherical model.
+    """
     if scenario.model == "uniform":
         return solve_uniform(scenario)
-    raise ParameterError(
-        f"model: {scenario.model!r} is not implemented yet in this version; "
-        'use model = "uniform" (infinitely fast diffusion)'
-    )
+    if scenario.model == "spherical":
+        return solve_spherical(scenario, progress=progress)
+    raise ParameterError(f"model: unknown model {scenario.model!r}")

@@ -122,6 +122,10 @@ def _add_reproduce(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("figure", choices=list(FIGURES), metavar="FIGURE", help="which figure")
     p.add_argument("--out", default="out", help="output folder (created if missing; default ./out)")
+    p.add_argument(
+        "--data",
+        help="CSV of your own measurements to overlay (figures that accept data, e.g. fig11)",
+    )
     p.set_defaults(func=_cmd_reproduce)
 
 
@@ -130,7 +134,8 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
 
     from swellgrow.figures import reproduce
 
-    for path in reproduce(args.figure, Path(args.out)):
+    kwargs = {} if args.data is None else {"data": Path(args.data)}
+    for path in reproduce(args.figure, Path(args.out), **kwargs):
         print(path)
     return 0
 
@@ -148,7 +153,7 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
         ),
         epilog=(
             "examples:\n"
-            "  swellgrow run examples/fig6_medium_Gc250.toml\n"
+            "  swellgrow run examples/fig6a_medium_Gc250.toml\n"
             "  swellgrow run scenario.toml --json > result.json\n"
             "  swellgrow run scenario.toml --out results/   (timeseries.csv, summary.json)\n"
             "exit status: 0 success, 2 bad scenario or arguments, 3 solver failure\n"

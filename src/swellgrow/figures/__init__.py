@@ -3,7 +3,8 @@
 The back end of ``swellgrow reproduce NAME --out DIR``.  :data:`FIGURES` maps a
 figure name to a :class:`Figure`, which knows a one-line description and a
 function writing the figure's files into a directory; :func:`reproduce` looks a
-figure up and runs it.  No physics lives here: the figure modules only call
+figure up and runs it.  A figure with ``accepts_data`` may overlay a user's data
+file (``--data`` on the command line).  No physics lives here: the figure modules only call
 :mod:`swellgrow.physics` and write files with :mod:`swellgrow.figures.output`.
 
 Adding a figure is one more entry in ``_REGISTERED`` below.
@@ -17,7 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from swellgrow.errors import ParameterError
-from swellgrow.figures import limits_figures
+from swellgrow.figures import limits_figures, uniform_figures
 
 __all__ = ["FIGURES", "Figure", "reproduce"]
 
@@ -35,11 +36,16 @@ class Figure:
     produce
         ``produce(out_dir)`` writes the figure's files (CSV per panel, then a PNG)
         into the existing or new directory ``out_dir`` and returns their paths.
+        With ``accepts_data``, it is called as ``produce(out_dir, data=path)``,
+        ``path`` a user's data file (:class:`pathlib.Path`) or ``None``.
+    accepts_data
+        Whether the figure can overlay a user's data file.
     """
 
     name: str
     description: str
-    produce: Callable[[Path], list[Path]]
+    produce: Callable[..., list[Path]]
+    accepts_data: bool = False
 
 
 _REGISTERED: tuple[Figure, ...] = (
@@ -58,6 +64,17 @@ _REGISTERED: tuple[Figure, ...] = (
         "uniform growth at G/mu* = 4e-5: phi_eq(P_b), homeostatic pressure, growth rate",
         limits_figures.fig5,
     ),
+    Figure(
+        "fig6",
+        "uniform growth against a stiffening confinement (n = 0.9): J/J0, J^s, J^g over time",
+        uniform_figures.fig6,
+    ),
+    Figure(
+        "fig11",
+        "biofilms in a neo-Hookean medium (Table 3): J^g over hours; phi and Gamma vs G_c/G",
+        uniform_figures.fig11,
+        accepts_data=True,
+    ),
 )
 
 
@@ -74,7 +91,12 @@ FIGURES: dict[str, Figure] = _registry(_REGISTERED)
 """Every reproducible figure, by name."""
 
 
-def reproduce(name: str, out_dir: str | os.PathLike[str]) -> list[Path]:
+def reproduce(
+    name: str,
+    out_dir: str | os.PathLike[str],
+    *,
+    data: str | os.PathLike[str] | None = None,
+) -> list[Path]:
     """Write the files of figure ``name`` into ``out_dir``.
 
     Parameters
@@ -83,6 +105,9 @@ def reproduce(name: str, out_dir: str | os.PathLike[str]) -> list[Path]:
         A key of :data:`FIGURES`, e.g. ``'fig3'``.
     out_dir
         Output directory; created (with parents) if missing.
+    data
+        A user's data file to overlay, for figures that accept one (``fig11``);
+        ``None`` for none.
 
     Returns
     -------
@@ -92,7 +117,8 @@ def reproduce(name: str, out_dir: str | os.PathLike[str]) -> list[Path]:
     Raises
     ------
     ParameterError
-        If ``name`` is not a known figure.
+        If ``name`` is not a known figure, if ``data`` is given for a figure that
+        does not take data, or if the data file is missing or invalid.
     SwellgrowError
         If matplotlib is missing (the CSV files are written nevertheless).
     """
@@ -101,6 +127,13 @@ def reproduce(name: str, out_dir: str | os.PathLike[str]) -> list[Path]:
     except (KeyError, TypeError):
         known = ", ".join(sorted(FIGURES))
         raise ParameterError(f"unknown figure {name!r}; known figures: {known}") from None
+    if data is not None and not figure.accepts_data:
+        takes = ", ".join(sorted(f.name for f in FIGURES.values() if f.accepts_data)) or "none"
+        raise ParameterError(
+            f"figure {name} does not take --data (figures that take data: {takes})"
+        )
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    if figure.accepts_data:
+        return figure.produce(out, data=None if data is None else Path(data))
     return figure.produce(out)

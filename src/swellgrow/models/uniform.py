@@ -32,6 +32,8 @@ from swellgrow.scenario.schema import Scenario
 
 #: Growth counts as arrested once ``Gamma_bar`` falls to this value.
 ARREST_RATE = 1e-6
+#: Default tolerances of the time integration of ``ln Jg``.
+RTOL, ATOL = 1e-10, 1e-12
 
 
 @dataclass
@@ -186,6 +188,8 @@ def solve_uniform(scn: Scenario) -> UniformResult:
     chi, g, k = par["chi"], par["G_over_mustar"], par["K_over_G"]
     dmu0, fstar = par["dmu0_bar"], par["f_star"]
     eq = _Equilibrium(chi, g, k)
+    rtol = scn.solver.rtol if scn.solver.rtol is not None else RTOL
+    atol = scn.solver.atol if scn.solver.atol is not None else ATOL
     shell = scn.loading.shell
     if scn.loading.pressure_over_Ph is not None:
         pressure = scn.loading.pressure_over_Ph * par["P_homeostatic"]
@@ -253,8 +257,8 @@ def solve_uniform(scn: Scenario) -> UniformResult:
                     t_start,
                     y,
                     t_b,
-                    rtol=scn.solver.rtol,
-                    atol=scn.solver.atol,
+                    rtol=rtol,
+                    atol=atol,
                     t_out=t_out,
                     events=tuple(events),
                 )

@@ -26,21 +26,27 @@ def _check_shell(B_over_A: float, n: float) -> None:
         raise ParameterError(f"the stiffening parameter n must be in [0, 1], got {n!r}")
 
 
+def _as_array(x: ArrayLike) -> NDArray:
+    x = np.asarray(x)
+    return x if np.iscomplexobj(x) else x.astype(float)
+
+
 def outer_stretch(lam_a: ArrayLike, B_over_A: float) -> NDArray:
     """Circumferential stretch of the outer surface (eq:lamb_confine).
 
     ``lambda_b = (1 + (lambda_a^3 - 1) (A/B)^3)^(1/3)``; 1 for a medium (``B/A = inf``).
     """
-    lam_a = np.asarray(lam_a, dtype=float)
+    lam_a = _as_array(lam_a)
     if math.isinf(B_over_A):
         return np.ones_like(lam_a)
-    return np.cbrt(1.0 + (lam_a**3 - 1.0) / B_over_A**3)
+    # a power rather than cbrt: the base is positive and the power accepts complex steps
+    return (1.0 + (lam_a**3 - 1.0) / B_over_A**3) ** (1.0 / 3.0)
 
 
 def shell_pressure(lam_a: ArrayLike, B_over_A: float, n: float) -> NDArray:
     """Pressure ``P_b / G_c`` on the body at inner stretch ``lambda_a`` (eq:Tb_shell)."""
     _check_shell(B_over_A, n)
-    la = np.asarray(lam_a, dtype=float)
+    la = _as_array(lam_a)
     lb = outer_stretch(la, B_over_A)
     neo = 4.0 / lb + lb**-4 - la**-4 - 4.0 / la
     stiff = -4.0 * lb + 2.0 * lb**-2 + 4.0 * la - 2.0 * la**-2
@@ -48,8 +54,12 @@ def shell_pressure(lam_a: ArrayLike, B_over_A: float, n: float) -> NDArray:
 
 
 def contact_stretch(J_over_Jc: ArrayLike) -> NDArray:
-    """Inner stretch ``lambda_a = max(J/J_c, 1)^(1/3)`` (eq:lama_confine)."""
-    return np.cbrt(np.maximum(np.asarray(J_over_Jc, dtype=float), 1.0))
+    """Inner stretch ``lambda_a = max(J/J_c, 1)^(1/3)`` (eq:lama_confine).
+
+    Complex-step safe: the branch is chosen on the real part.
+    """
+    x = _as_array(J_over_Jc)
+    return np.where(np.real(x) >= 1.0, x, 1.0 + 0.0 * x) ** (1.0 / 3.0)
 
 
 def confinement_pressure(

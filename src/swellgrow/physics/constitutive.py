@@ -160,9 +160,17 @@ def driving_stress(kin: Kinematics, mat: Material, P: ArrayLike | None = None) -
     with ``K = inf``.
     """
     fg = mat.dmu0_nis + fg_mix(kin, mat) + fg_mech(kin, mat)
-    if mat.alpha != 1.0:
-        fg = fg + (mat.alpha - 1.0) * (chemical_potential(kin, mat, P) - mat.mu0f)
-    return fg
+    if mat.alpha == 1.0:
+        return fg
+    # f_mix + (alpha - 1) mu_mix combines the two ln(1 - phi) into alpha ln(1 - phi): added
+    # separately they give inf - inf = nan in the dry state phi = 1, where f_g -> -inf
+    phi, a = kin.phi, mat.alpha
+    lg = np.log1p(-phi) if not np.iscomplexobj(phi) else np.log(1 - phi)
+    mix = mat.mu_star * (
+        1.0 + a * lg + mat.chi * (2.0 * phi - 1.0) + (a - 1.0) * phi * (1.0 + mat.chi * phi)
+    )
+    q = volumetric_stress(kin, mat, P)
+    return mat.dmu0_nis + mix + fg_mech(kin, mat) - (a - 1.0) * q * phi
 
 
 def growth_driving_stress_tensor(

@@ -18,6 +18,7 @@ from swellgrow.scenario.schema import (
     DiffusionSpec,
     LoadingSpec,
     MaterialSpec,
+    MeshSpec,
     Scenario,
     ShellSpec,
     SolverSpec,
@@ -88,6 +89,24 @@ class _Section:
         bad_high = high is not None and (value > high or (high_open and value == high))
         if bad_low or bad_high:
             raise ScenarioError(f"{self._key(key)}: {value!r} is out of range{_hint(allowed)}")
+        return value
+
+    def boolean(self, key: str, default: bool) -> bool:
+        if key not in self.table:
+            return default
+        value = self.raw(key)
+        if not isinstance(value, bool):
+            raise ScenarioError(f"{self._key(key)}: expected true or false, got {value!r}")
+        return value
+
+    def integer(self, key: str, default: int, low: int, high: int) -> int:
+        if key not in self.table:
+            return default
+        value = self.raw(key)
+        if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
+            raise ScenarioError(
+                f"{self._key(key)}: expected an integer from {low} to {high}, got {value!r}"
+            )
         return value
 
     def string(self, key: str, choices: tuple[str, ...], default: Any = ...) -> str:
@@ -181,15 +200,47 @@ def _loading(sec: _Section | None, t_end: float) -> LoadingSpec:
         shell = _shell(_Section("loading.shell", sec.raw("shell")), t_end)
     pg = sec.number("pressure_over_G", default=None, allowed="a finite number (P_b/G)")
     ph = sec.number("pressure_over_Ph", default=None, allowed="a finite number (P_b/P_h)")
-    given = [
-        name
-        for name, v in (("pressure_over_G", pg), ("pressure_over_Ph", ph), ("shell", shell))
-        if v is not None
-    ]
+    history = _history(sec.raw("pressure_history"), t_end) if sec.has("pressure_history") else None
+    candidates = (
+        ("pressure_over_G", pg),
+        ("pressure_over_Ph", ph),
+        ("shell", shell),
+        ("pressure_history", history),
+    )
+    given = [name for name, v in candidates if v is not None]
     if len(given) > 1:
         raise ScenarioError(f"loading: give at most one of {', '.join(given)}")
     sec.finish()
-    return LoadingSpec(pressure_over_G=pg, pressure_over_Ph=ph, shell=shell)
+    return LoadingSpec(
+        pressure_over_G=pg, pressure_over_Ph=ph, shell=shell, pressure_history=history
+    )
+
+
+def _history(raw: Any, t_end: float) -> tuple[tuple[float, float], ...]:
+    key = "loading.pressure_history"
+    if not isinstance(raw, list) or len(raw) < 1:
+        raise ScenarioError(f"{key}: expected a list of [t, P_b/G] pairs, got {raw!r}")
+    pairs = []
+    for i, item in enumerate(raw):
+        ok = (
+            isinstance(item, list)
+            and len(item) == 2
+            and all(
+                isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
+                for v in item
+            )
+        )
+        if not ok:
+            raise ScenarioError(
+                f"{key}[{i}]: expected [t, P_b/G] with finite numbers, got {item!r}"
+            )
+        pairs.append((float(item[0]), float(item[1])))
+    ts = [p[0] for p in pairs]
+    if ts[0] > 0 or ts[-1] < t_end or any(b <= a for a, b in zip(ts, ts[1:], strict=False)):
+        raise ScenarioError(
+            f"{key}: times must increase strictly and cover [0, t_end = {t_end:g}], got {ts!r}"
+        )
+    return tuple(pairs)
 
 
 def _time(sec: _Section) -> TimeSpec:
@@ -214,15 +265,31 @@ def _time(sec: _Section) -> TimeSpec:
     return TimeSpec(t_end=t_end, output=tuple(out))
 
 
+def _mesh(sec: _Section | None) -> MeshSpec:
+    if sec is None:
+        return MeshSpec()
+    spec = MeshSpec(
+        n_cells=sec.integer("n_cells", MeshSpec.n_cells, 4, 20000),
+        grading=sec.number(
+            "grading",
+            default=MeshSpec.grading,
+            low=1,
+            high=1e6,
+            allowed="1 <= grading <= 1e6 (size of the centre cell / surface cell)",
+        ),
+    )
+    sec.finish()
+    return spec
+
+
 def _solver(sec: _Section | None) -> SolverSpec:
     if sec is None:
         return SolverSpec()
     spec = SolverSpec(
-        rtol=sec.number(
-            "rtol", default=1e-10, low=1e-14, high=1e-3, allowed="1e-14 <= rtol <= 1e-3"
-        ),
-        atol=sec.number(
-            "atol", default=1e-12, low=1e-16, high=1e-3, allowed="1e-16 <= atol <= 1e-3"
+        rtol=sec.number("rtol", default=None, low=1e-14, high=1e-3, allowed="1e-14 to 1e-3"),
+        atol=sec.number("atol", default=None, low=1e-16, high=1e-3, allowed="1e-16 to 1e-3"),
+        fixed_step=sec.number(
+            "fixed_step", default=None, low=0, low_open=True, allowed="a step > 0 (units of tau_g)"
         ),
     )
     sec.finish()
@@ -249,13 +316,28 @@ def parse_scenario(data: Mapping[str, Any]) -> Scenario:
             low_open=True,
             allowed='tau_g/tau_d > 0, or "inf" (infinitely fast diffusion)',
         )
+        transient = dsec.boolean("transient", False)
+        mu0 = dsec.number(
+            "initial_mu_bar", default=0.0, high=0.0, allowed="(mu - mu_0^f)/mu* <= 0 (bath at 0)"
+        )
         dsec.finish()
-        diffusion = DiffusionSpec(tau_g_over_tau_d=ratio)
+        diffusion = DiffusionSpec(tau_g_over_tau_d=ratio, transient=transient, initial_mu_bar=mu0)
     loading = _loading(
         _Section("loading", top.raw("loading")) if top.has("loading") else None, time.t_end
     )
     solver = _solver(_Section("solver", top.raw("solver")) if top.has("solver") else None)
+    mesh = _mesh(_Section("mesh", top.raw("mesh")) if top.has("mesh") else None)
     top.finish()
+    if model == "uniform":
+        spherical_only = (
+            ("mesh", top.has("mesh")),
+            ("loading.pressure_history", loading.pressure_history is not None),
+            ("diffusion.transient", diffusion.transient),
+            ("solver.fixed_step", solver.fixed_step is not None),
+        )
+        for name, used in spherical_only:
+            if used:
+                raise ScenarioError(f"{name}: applies to the spherical model only")
     if model == "uniform" and not math.isinf(diffusion.tau_g_over_tau_d):
         raise ScenarioError(
             "diffusion.tau_g_over_tau_d: the uniform model is the limit of infinitely fast "
@@ -269,6 +351,7 @@ def parse_scenario(data: Mapping[str, Any]) -> Scenario:
         loading=loading,
         time=time,
         solver=solver,
+        mesh=mesh,
         source=dict(data),
     )
 

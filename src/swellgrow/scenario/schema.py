@@ -26,9 +26,25 @@ class MaterialSpec:
 
 @dataclass(frozen=True)
 class DiffusionSpec:
-    """``[diffusion]``: ``tau_g/tau_d``; ``inf`` is infinitely fast diffusion."""
+    """``[diffusion]``: ``tau_g/tau_d`` (``inf``: infinitely fast diffusion).
+
+    ``transient = true`` solves the full diffusion-consumption equation with its time
+    derivative (eq:reacdiff_dimlss) from the initial chemical potential
+    ``initial_mu_bar = (mu - mu_0^f)/mu*``; otherwise the equilibrated form
+    (eq:reacdiff_spherical) is used.
+    """
 
     tau_g_over_tau_d: float = math.inf
+    transient: bool = False
+    initial_mu_bar: float = 0.0
+
+
+@dataclass(frozen=True)
+class MeshSpec:
+    """``[mesh]`` (spherical model): cells and the size ratio centre/surface."""
+
+    n_cells: int = 100
+    grading: float = 30.0
 
 
 @dataclass(frozen=True)
@@ -49,10 +65,16 @@ class LoadingSpec:
     pressure_over_G: float | None = None
     pressure_over_Ph: float | None = None
     shell: ShellSpec | None = None
+    pressure_history: tuple[tuple[float, float], ...] | None = None
 
     @property
     def is_free(self) -> bool:
-        return self.shell is None and not self.pressure_over_G and not self.pressure_over_Ph
+        return (
+            self.shell is None
+            and not self.pressure_over_G
+            and not self.pressure_over_Ph
+            and self.pressure_history is None
+        )
 
 
 @dataclass(frozen=True)
@@ -65,10 +87,15 @@ class TimeSpec:
 
 @dataclass(frozen=True)
 class SolverSpec:
-    """``[solver]`` (optional): tolerances of the time integration."""
+    """``[solver]`` (optional): tolerances of the time integration (``None``: model default).
 
-    rtol: float = 1e-10
-    atol: float = 1e-12
+    ``fixed_step`` (spherical model) switches off the error control, for convergence
+    studies.
+    """
+
+    rtol: float | None = None
+    atol: float | None = None
+    fixed_step: float | None = None
 
 
 @dataclass(frozen=True)
@@ -81,6 +108,7 @@ class Scenario:
     loading: LoadingSpec
     time: TimeSpec
     solver: SolverSpec = field(default_factory=SolverSpec)
+    mesh: MeshSpec = field(default_factory=MeshSpec)
     source: dict[str, Any] = field(default_factory=dict, compare=False)
 
     def as_dict(self) -> dict[str, Any]:

@@ -1,0 +1,800 @@
+"""Figures 6 and 11 of the paper: uniform swelling-growth against a confinement.
+
+No physics lives here: the time series come from the uniform model
+(:func:`swellgrow.solve.solve` on scenarios built with
+:func:`swellgrow.scenario.parse_scenario`), the steady states from
+:mod:`swellgrow.physics.limits`; this module only chooses the parameter values,
+collects the results in :class:`~swellgrow.figures.output.Table` objects and
+describes the panels.
+
+* Fig. 6 (fig:us_shell, section 5.2.1): growth against a strain-stiffening
+  Mooney-Rivlin confinement (``n = 0.9``), infinitely fast diffusion, perfect
+  incompressibility.  (a1-a3) a confining medium (``B/A -> inf``) of several
+  stiffness ratios ``G_c/G``; (b1-b3) shells of several thicknesses ``B/A`` at
+  ``G_c/G = 250``.  Panels 1: ``J/J_0`` with the analytic homeostatic volumes
+  (where the shell pressure equals ``P_h``) as a row of markers; panels 2: the
+  swelling ratio ``J^s``; panels 3: the growth volume ratio ``J^g``.
+* Fig. 11 (fig:biofilms_model, section 5.6, Table 3): biofilms in a neo-Hookean
+  confining medium (``n = 0``, ``B/A -> inf``).  (a) ``J^g`` against time in hours
+  for several ``G_c/G``; (b) the steady solid fraction ``phi_eq(2.5 G_c/G)``
+  (cavitation-saturated pressure) and the growth rate ``Gamma`` in 1/h against
+  ``G_c/G``.  The experimental points of the paper are not distributed with
+  swellgrow; a user's own measurements can be overlaid with ``data=`` (the
+  ``--data`` option of ``swellgrow reproduce``), see :func:`read_fig11_data`.
+
+The parameter values are module-level data (:data:`FIG6_PARAMETERS`,
+:data:`FIG11_PARAMETERS`), each with a ``provenance`` entry saying which values
+the paper names and which are our choices.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from swellgrow import parameters as parameter_sets
+from swellgrow.errors import (
+    ConvergenceError,
+    GrowthInfeasibleError,
+    NoEquilibriumError,
+    ParameterError,
+)
+from swellgrow.figures.output import Column, FigureData, Layer, Panel, Table, write_figure
+from swellgrow.models.uniform import UniformResult
+from swellgrow.physics import dimensionless_groups
+from swellgrow.physics.confinement import cavitation_pressure
+from swellgrow.physics.limits import growth_rate, phi_eq
+from swellgrow.scenario import parse_scenario
+from swellgrow.solve import solve
+
+__all__ = [
+    "FIG6_PARAMETERS",
+    "FIG11_DATA_COLUMNS",
+    "FIG11_PARAMETERS",
+    "Fig11Data",
+    "biofilm_groups",
+    "build_fig6",
+    "build_fig11",
+    "fig6",
+    "fig11",
+    "read_fig11_data",
+]
+
+INF = math.inf
+SECONDS_PER_HOUR = 3600.0
+
+# ---------------------------------------------------------------------------
+# parameter values, with provenance
+# ---------------------------------------------------------------------------
+
+FIG6_PARAMETERS: dict[str, Any] = {
+    "provenance": (
+        "named by the paper (section 5.2.1 and the fig:us_shell caption): G/mu* = 4e-5, "
+        "chi = 0.55, eta = 0.95, n = 0.9, perfect incompressibility (K/G -> inf), infinitely "
+        "fast diffusion, a confining medium (B/A -> inf) in (a1-a3), G_c/G = 250 in (b1-b3), "
+        "and contact at t = 0 (lambda_a^3 = J/J_0, i.e. J_c/J_0 = 1). The G_c/G values of "
+        "(a), the B/A values of (b), the end time and the output times are our representative "
+        "choices."
+    ),
+    "chi": 0.55,
+    "G_over_mustar": 4e-5,
+    "K_over_G": INF,
+    "eta": 0.95,
+    "n": 0.9,
+    "Jc_over_J0": 1.0,
+    # (a1-a3): a confining medium of several stiffness ratios (0 = free growth)
+    "Gc_over_G_a": (0.0, 25.0, 100.0, 250.0, 1000.0),
+    # (b1-b3): shells of several thicknesses at one stiffness ratio (inf = medium)
+    "Gc_over_G_b": 250.0,
+    "B_over_A_b": (1.05, 1.1, 1.25, 1.5, INF),
+    "t_end": 6.0,
+    "n_out": 81,
+    # the constant homeostatic J/J0 is drawn as a row of this many markers
+    "n_homeostatic_marks": 25,
+}
+"""Fig. 6: material of section 5.2.1, the confinements of (a) and (b), time grid."""
+
+FIG11_PARAMETERS: dict[str, Any] = {
+    "provenance": (
+        "named by the paper (Table 3 table:biofilm and section 5.6): G = 1 kPa, T = 300 K, "
+        "tau_g = 2.17 h, chi = 0.59, Delta mu_0 = 105.88 MPa (eta = -10), omega_f = "
+        "1.66e-28 m^3, infinitely fast diffusion, perfect incompressibility, a neo-Hookean "
+        "(n = 0) confining medium (B/A -> inf) and the steady swelling at the cavitation "
+        "pressure P_b = 2.5 G_c. Converted to dimensionless groups with "
+        "swellgrow.physics.dimensionless_groups (parameter set 'biofilm'). Contact at t = 0 "
+        "(J_c/J_0 = 1), the G_c/G values and range, the 20 h end time and the output times "
+        "are our representative choices (the experiments span about two decades of G_c/G, up "
+        "to about 100)."
+    ),
+    "parameter_set": "biofilm",
+    "Jc_over_J0": 1.0,
+    "Gc_over_G_a": (0.1, 1.0, 10.0, 100.0, 1000.0),
+    "t_end_h": 20.0,
+    "n_out": 81,
+    "Gc_over_G_range_b": (0.1, 1000.0),
+    "n_b": 81,
+}
+"""Fig. 11: Table 3 parameter set, the ``G_c/G`` values of (a) and the range of (b)."""
+
+#: Column sets accepted in a ``--data`` file for Fig. 11, by panel.
+FIG11_DATA_COLUMNS: dict[str, tuple[str, ...]] = {
+    "a": ("time_h", "Jg"),
+    "b": ("Gc_over_G", "phi", "Gamma_per_h"),
+}
+
+_DATA_HELP = "time_h,Jg for panel (a), or Gc_over_G with phi and/or Gamma_per_h for panel (b)"
+
+# ---------------------------------------------------------------------------
+# columns
+# ---------------------------------------------------------------------------
+
+_GC = Column("Gc_over_G", "stiffness ratio G_c/G of confinement to body", symbol="G_c/G")
+_AB = Column(
+    "A_over_B",
+    "inner over outer radius A/B of the shell (0 = confining medium, B/A -> inf)",
+    symbol="A/B",
+)
+_TBAR = Column("t_bar", "time t/tau_g", unit="dimensionless (units of tau_g)", symbol=r"\bar{t}")
+_JJ0 = Column("J_over_J0", "volume ratio over its initial value J/J_0", symbol="J/J_0")
+_JS = Column("Js", "swelling ratio J^s = 1/phi", symbol="J^s")
+_JG = Column("Jg", "growth volume ratio J^g", symbol="J^g")
+_PHI = Column("phi", "solid volume fraction phi", symbol=r"\phi")
+_PB = Column(
+    "Pb_over_G",
+    "pressure P_b/G exerted by the confinement",
+    unit="dimensionless (units of G)",
+    symbol=r"\bar{P}_b",
+)
+_GAMMA = Column(
+    "Gamma_bar", "dimensionless volumetric growth rate Gamma_bar", symbol=r"\bar{\Gamma}"
+)
+_PH = Column(
+    "Ph_over_G", "homeostatic pressure P_h/G (eq:Th_sol)", unit="dimensionless (units of G)"
+)
+_JH = Column(
+    "J_over_J0_h",
+    "analytic homeostatic volume ratio J/J_0 at which the confinement pressure equals P_h",
+    symbol="J_h/J_0",
+)
+_TH = Column("time_h", "time t = t_bar tau_g", unit="h", symbol="t")
+_GAMMA_H = Column(
+    "Gamma_per_h", "volumetric growth rate Gamma = Gamma_bar/tau_g", unit="1/h", symbol=r"\Gamma"
+)
+
+_SOLVER_ERRORS = (ConvergenceError, GrowthInfeasibleError, NoEquilibriumError)
+_UNIFORM_EQUATIONS = (
+    "eq:uniformsol",
+    "eq:eqb_sol_incomp",
+    "eq:gammabar_dimlss",
+    "eq:exact_fg",
+    "eq:Tb_shell",
+    "eq:lamb_confine",
+)
+
+
+def _values(xs: Any) -> str:
+    return ", ".join(f"{float(x):g}" for x in xs)
+
+
+def _scenario_number(x: float) -> float | str:
+    """A number as a scenario file spells it (``"inf"`` for infinity)."""
+    return "inf" if x == INF else float(x)
+
+
+def _run(
+    material: Mapping[str, float],
+    shell: Mapping[str, float] | None,
+    t_out: np.ndarray,
+) -> UniformResult:
+    """One uniform simulation; ``shell = None`` is free growth."""
+    data: dict[str, Any] = {
+        "model": "uniform",
+        "material": {k: _scenario_number(v) for k, v in material.items()},
+        "time": {"t_end": float(t_out[-1]), "output": [float(t) for t in t_out]},
+    }
+    if shell is not None:
+        data["loading"] = {"shell": {k: _scenario_number(v) for k, v in shell.items()}}
+    return solve(parse_scenario(data))
+
+
+def _attempt_run(table: Table, what: str, *args: Any) -> UniformResult | None:
+    """:func:`_run`, or ``None`` (recorded in ``table``) if the model fails."""
+    try:
+        return _run(*args)
+    except _SOLVER_ERRORS as err:
+        table.skip(what, err)
+        return None
+
+
+# ---------------------------------------------------------------------------
+# Fig. 6
+# ---------------------------------------------------------------------------
+
+
+def _fig6_curves(
+    p: Mapping[str, Any], cases: list[tuple[float, float]], t_out: np.ndarray
+) -> dict[tuple[float, float], UniformResult | BaseException]:
+    """Results for each ``(G_c/G, B/A)``, each case run once."""
+    material = {k: float(p[k]) for k in ("chi", "G_over_mustar", "K_over_G", "eta")}
+    out: dict[tuple[float, float], UniformResult | BaseException] = {}
+    for gc, ba in cases:
+        if (gc, ba) in out:
+            continue
+        shell = None
+        if gc > 0:
+            shell = {"Gc_over_G": gc, "B_over_A": ba, "n": p["n"], "Jc_over_J0": p["Jc_over_J0"]}
+        try:
+            out[(gc, ba)] = _run(material, shell, t_out)
+        except _SOLVER_ERRORS as err:
+            out[(gc, ba)] = err
+    return out
+
+
+def _fig6_tables(
+    panel: str,
+    key_cols: tuple[Column, ...],
+    cases: list[tuple[tuple[float, ...], tuple[float, float]]],
+    results: Mapping[tuple[float, float], UniformResult | BaseException],
+    p: Mapping[str, Any],
+    t_out: np.ndarray,
+    parameters: tuple[str, ...],
+    title: str,
+) -> tuple[Table, Table]:
+    runs = Table(
+        stem=f"fig6{panel}",
+        figure="fig6",
+        panel=f"{panel}1-{panel}3",
+        title=title,
+        columns=(*key_cols, _TBAR, _JJ0, _JS, _JG, _PHI, _PB, _GAMMA),
+        parameters=parameters,
+        equations=_UNIFORM_EQUATIONS,
+        provenance=p["provenance"],
+        notes=[
+            "each curve is one run of the uniform model (swellgrow.solve.solve, adaptive "
+            "DOP853 integration of ln J^g with the swelling in equilibrium at every step)"
+        ],
+    )
+    marks = np.linspace(0.0, float(t_out[-1]), int(p["n_homeostatic_marks"]))
+    homeo = Table(
+        stem=f"fig6{panel}_homeostatic",
+        figure="fig6",
+        panel=f"{panel}1",
+        title="analytic homeostatic volume ratio J/J_0 against the confinement (dashed lines "
+        f"of panel ({panel}1)): the shell pressure of eq:Tb_shell equals the homeostatic "
+        "pressure P_h of eq:Th_sol at lambda_a^3 = J/J_0",
+        columns=(*key_cols, _PH, _TBAR, _JH),
+        parameters=parameters,
+        equations=("eq:Th_sol", "eq:Tb_shell", "eq:lamb_confine"),
+        provenance=p["provenance"],
+        notes=[
+            "the homeostatic value is constant in time; each is repeated at "
+            f"{marks.size} times from 0 to {marks[-1]:g} to draw it as a row of markers",
+            "computed in closed form by the uniform model (UniformResult.homeostatic)",
+        ],
+    )
+    for keys, case in cases:
+        what = ", ".join(f"{c.symbol} = {v:g}" for c, v in zip(key_cols, keys, strict=True))
+        res = results[case]
+        if isinstance(res, BaseException):
+            runs.skip(f"curve {what}", res)
+            homeo.skip(f"line {what}", "the simulation of this curve failed")
+            continue
+        for i in range(res.t.size):
+            runs.add_row(
+                *keys,
+                res.t[i],
+                res.J_over_J0[i],
+                res.Js_mean[i],
+                res.Jg_mean[i],
+                res.phi[i],
+                res.pressure[i],
+                res.growth_rate_mean[i],
+            )
+        jh = res.homeostatic.get("J_over_J0")
+        ph = res.homeostatic.get("P_homeostatic")
+        arrest = res.events.get("arrest_time")
+        runs.notes.append(
+            f"{what}: J/J_0(t = {res.t[-1]:g}) = {res.J_over_J0[-1]:.10g}, analytic "
+            f"homeostatic J/J_0 = {'none' if jh is None else f'{jh:.10g}'}, arrest time "
+            f"(Gamma_bar <= 1e-6) = {'not reached' if arrest is None else f'{arrest:.6g}'}"
+        )
+        if jh is None or ph is None or not math.isfinite(jh):
+            reason = (
+                "free growth has no homeostatic volume"
+                if case[0] == 0
+                else "the confinement pressure never reaches P_h"
+            )
+            homeo.skip(f"line {what}", reason)
+            continue
+        for t in marks:
+            homeo.add_row(*keys, ph, t, jh)
+    return runs, homeo
+
+
+def _fig6_panels(panel: str, runs: Table, homeo: Table, key: str, what: str) -> list[Panel]:
+    tbar = r"time $\bar{t} = t/\tau_g$"
+    return [
+        Panel(
+            tag=f"{panel}1",
+            title=what,
+            layers=(
+                Layer(runs, x="t_bar", y="J_over_J0", group_by=(key,)),
+                Layer(
+                    homeo,
+                    x="t_bar",
+                    y="J_over_J0_h",
+                    style="points",
+                    label="analytic homeostatic limit",
+                ),
+            ),
+            xlabel=tbar,
+            ylabel=r"volume ratio $J/J_0$",
+            yscale="log",
+        ),
+        Panel(
+            tag=f"{panel}2",
+            title=what,
+            layers=(Layer(runs, x="t_bar", y="Js", group_by=(key,)),),
+            xlabel=tbar,
+            ylabel=r"swelling ratio $J^s$",
+        ),
+        Panel(
+            tag=f"{panel}3",
+            title=what,
+            layers=(Layer(runs, x="t_bar", y="Jg", group_by=(key,)),),
+            xlabel=tbar,
+            ylabel=r"growth volume ratio $J^g$",
+            yscale="log",
+        ),
+    ]
+
+
+def build_fig6(params: Mapping[str, Any] = FIG6_PARAMETERS) -> FigureData:
+    """Compute Fig. 6 (uniform growth against a confining medium and shells).
+
+    Parameters
+    ----------
+    params
+        Parameter values, by default :data:`FIG6_PARAMETERS`.
+
+    Returns
+    -------
+    FigureData
+        Panels (a1)-(a3) and (b1)-(b3); tables ``fig6a``, ``fig6a_homeostatic``,
+        ``fig6b`` and ``fig6b_homeostatic``.
+    """
+    p = params
+    t_end = float(p["t_end"])
+    t_out = np.linspace(0.0, t_end, int(p["n_out"]))
+    gc_a = tuple(float(g) for g in p["Gc_over_G_a"])
+    gc_b = float(p["Gc_over_G_b"])
+    ba_b = tuple(float(b) for b in p["B_over_A_b"])
+    cases = [(gc, INF) for gc in gc_a] + [(gc_b, ba) for ba in ba_b]
+    results = _fig6_curves(p, cases, t_out)
+
+    base = (
+        f"chi = {p['chi']:g}, G/mu* = {p['G_over_mustar']:g}, eta = {p['eta']:g}",
+        "K/G -> inf (perfectly incompressible), tau_g/tau_d -> inf (infinitely fast diffusion)",
+        f"Mooney-Rivlin confinement, n = {p['n']:g}, contact at t = 0 (J_c/J_0 = "
+        f"{p['Jc_over_J0']:g})",
+        f"t/tau_g uniform from 0 to {t_end:g}, {t_out.size} output times per curve",
+    )
+    a_runs, a_homeo = _fig6_tables(
+        "a",
+        (_GC,),
+        [((gc,), (gc, INF)) for gc in gc_a],
+        results,
+        p,
+        t_out,
+        (*base, "B/A -> inf (confining medium)", f"G_c/G = {_values(gc_a)} (0 = free growth)"),
+        "uniform swelling-growth against a confining medium (B/A -> inf) of stiffness "
+        "ratio G_c/G: J/J_0 (a1), J^s (a2) and J^g (a3) against t/tau_g",
+    )
+    b_runs, b_homeo = _fig6_tables(
+        "b",
+        (_AB, _GC),
+        [((0.0 if ba == INF else 1.0 / ba, gc_b), (gc_b, ba)) for ba in ba_b],
+        results,
+        p,
+        t_out,
+        (
+            *base,
+            f"G_c/G = {gc_b:g}",
+            f"B/A = {_values(ba_b)} (column A_over_B = A/B; A/B = 0 is the medium B/A -> inf)",
+        ),
+        f"uniform swelling-growth against shells of thickness ratio B/A at G_c/G = {gc_b:g}: "
+        "J/J_0 (b1), J^s (b2) and J^g (b3) against t/tau_g",
+    )
+    panels = [
+        *_fig6_panels("a", a_runs, a_homeo, "Gc_over_G", r"medium, $B/A \to \infty$"),
+        *_fig6_panels("b", b_runs, b_homeo, "A_over_B", rf"shells, $G_c/G = {gc_b:g}$"),
+    ]
+    return FigureData(
+        name="fig6",
+        title=rf"Uniform growth against confinement, $n = {p['n']:g}$, $\chi = {p['chi']:g}$, "
+        rf"$\eta = {p['eta']:g}$",
+        panels=tuple(panels),
+        ncols=3,
+    )
+
+
+# ---------------------------------------------------------------------------
+# Fig. 11: user data
+# ---------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Fig11Data:
+    """A user's measurements read from a ``--data`` CSV file.
+
+    Attributes
+    ----------
+    path
+        The file read.
+    panel
+        ``'a'`` (columns ``time_h``, ``Jg``) or ``'b'`` (``Gc_over_G`` with
+        ``phi`` and/or ``Gamma_per_h``).
+    points
+        For each measured quantity (``'Jg'``, ``'phi'``, ``'Gamma_per_h'``) the
+        ``(x, y)`` arrays of its points, empty cells left out.
+    """
+
+    path: Path
+    panel: str
+    points: dict[str, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
+
+
+def _data_error(path: Path, problem: str) -> ParameterError:
+    return ParameterError(f"--data {path}: {problem}")
+
+
+def _check_value(path: Path, line: int, name: str, value: float) -> None:
+    if not math.isfinite(value):
+        raise _data_error(path, f"line {line}: non-finite value {value!r} in column {name}")
+    if name in ("Jg", "Gc_over_G") and not value > 0:
+        raise _data_error(path, f"line {line}: {name} must be > 0 (log axis), got {value!r}")
+    if name == "phi" and not 0 < value <= 1:
+        raise _data_error(path, f"line {line}: phi must be in (0, 1], got {value!r}")
+
+
+def read_fig11_data(path: str | Path) -> Fig11Data:
+    """Read a user's data file for Fig. 11.
+
+    The file is CSV: lines starting with ``#`` and blank lines are ignored, the
+    first other line names the columns, each further line is one point.  Accepted
+    columns are ``time_h,Jg`` (panel a: growth volume ratio against time in hours)
+    or ``Gc_over_G`` with ``phi`` and/or ``Gamma_per_h`` (panel b: steady solid
+    fraction and growth rate in 1/h against the stiffness ratio), in any order.
+    When both ``phi`` and ``Gamma_per_h`` are given, a cell of either may be left
+    empty.
+
+    Raises
+    ------
+    ParameterError
+        One line naming the file and the problem: a missing or unreadable file,
+        no header or no data rows, unknown, duplicate or missing columns, a row of
+        the wrong length, a non-numeric or non-finite value, or a value outside
+        its range (``Jg > 0``, ``Gc_over_G > 0``, ``0 < phi <= 1``).
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8-sig")
+    except FileNotFoundError:
+        raise _data_error(path, "file not found") from None
+    except IsADirectoryError:
+        raise _data_error(path, "is a directory, not a CSV file") from None
+    except UnicodeDecodeError:
+        raise _data_error(path, "not a UTF-8 text file") from None
+    except OSError as exc:
+        raise _data_error(path, f"cannot read the file ({exc.strerror})") from None
+
+    lines = [
+        (i, line.strip())
+        for i, line in enumerate(text.splitlines(), start=1)
+        if line.strip() and not line.lstrip().startswith("#")
+    ]
+    if not lines:
+        raise _data_error(path, f"no column header line (expected columns {_DATA_HELP})")
+    header_line, header = lines[0]
+    names = [c.strip().strip('"').strip() for c in header.split(",")]
+    if len(set(names)) != len(names):
+        dup = sorted({n for n in names if names.count(n) > 1})
+        raise _data_error(path, f"duplicate column(s) {', '.join(map(repr, dup))}")
+    known = {n for cols in FIG11_DATA_COLUMNS.values() for n in cols}
+    unknown = [n for n in names if n not in known]
+    if unknown:
+        raise _data_error(
+            path,
+            f"unknown column(s) {', '.join(map(repr, unknown))} on line {header_line} "
+            f"(accepted: {_DATA_HELP})",
+        )
+    if "time_h" in names or "Jg" in names:
+        panel, x_name = "a", "time_h"
+        required = {"time_h", "Jg"}
+        y_names = ["Jg"]
+    else:
+        panel, x_name = "b", "Gc_over_G"
+        required = {"Gc_over_G"}
+        y_names = [n for n in ("phi", "Gamma_per_h") if n in names]
+        if not y_names:
+            raise _data_error(path, "column Gc_over_G needs phi and/or Gamma_per_h")
+    mixed = set(names) - set(FIG11_DATA_COLUMNS[panel])
+    if mixed:
+        raise _data_error(
+            path,
+            f"column(s) {', '.join(map(repr, sorted(mixed)))} cannot be combined with "
+            f"{x_name} (accepted: {_DATA_HELP})",
+        )
+    missing = sorted(required - set(names))
+    if missing:
+        raise _data_error(path, f"missing column(s) {', '.join(missing)} (accepted: {_DATA_HELP})")
+
+    if len(lines) < 2:
+        raise _data_error(path, "no data rows after the column header")
+    may_be_empty = set(y_names) if len(y_names) > 1 else set()
+    xs: dict[str, list[float]] = {n: [] for n in y_names}
+    ys: dict[str, list[float]] = {n: [] for n in y_names}
+    for line_no, line in lines[1:]:
+        cells = [c.strip().strip('"').strip() for c in line.split(",")]
+        if len(cells) != len(names):
+            raise _data_error(
+                path, f"line {line_no}: {len(cells)} values, expected {len(names)} ({header})"
+            )
+        row: dict[str, float | None] = {}
+        for name, cell in zip(names, cells, strict=True):
+            if cell == "" and name in may_be_empty:
+                row[name] = None
+                continue
+            try:
+                value = float(cell)
+            except ValueError:
+                raise _data_error(
+                    path, f"line {line_no}: non-numeric value {cell!r} in column {name}"
+                ) from None
+            _check_value(path, line_no, name, value)
+            row[name] = value
+        if all(row[n] is None for n in y_names):
+            raise _data_error(path, f"line {line_no}: no value in {' or '.join(y_names)}")
+        x_value = row[x_name]
+        for n in y_names:
+            y = row[n]
+            if y is not None and x_value is not None:
+                xs[n].append(x_value)
+                ys[n].append(y)
+    points = {n: (np.array(xs[n], dtype=float), np.array(ys[n], dtype=float)) for n in y_names}
+    return Fig11Data(path=path, panel=panel, points=points)
+
+
+def _data_table(data: Fig11Data, stem: str, panel: str, x: Column, y: Column) -> Table:
+    x_vals, y_vals = data.points[y.name]
+    table = Table(
+        stem=stem,
+        figure="fig11",
+        panel=panel,
+        title=f"data points supplied by the user in {data.path} (not computed by swellgrow and "
+        "not the experimental data of the paper)",
+        columns=(x, y),
+        parameters=(f"user data file: {data.path}",),
+        provenance=f"user-supplied measurements read from {data.path} with "
+        "'swellgrow reproduce fig11 --data'; swellgrow copies them as given",
+        notes=[f"{x_vals.size} points of {y.name} from column {x.name} of {data.path.name}"],
+    )
+    for xv, yv in zip(x_vals, y_vals, strict=True):
+        table.add_row(xv, yv)
+    return table
+
+
+# ---------------------------------------------------------------------------
+# Fig. 11
+# ---------------------------------------------------------------------------
+
+
+def biofilm_groups(name: str = "biofilm") -> tuple[Any, Any]:
+    """The stored biofilm parameter set (Table 3) and its dimensionless groups.
+
+    Returns
+    -------
+    tuple
+        ``(parameter_set, groups)`` with ``groups`` from
+        :func:`swellgrow.physics.dimensionless_groups` (``K = inf``: incompressible).
+    """
+    ps = parameter_sets.load(name)
+    groups = dimensionless_groups(
+        G=ps["G"],
+        K=INF,
+        temperature=ps["temperature"],
+        omega_f=ps["omega_f"],
+        chi=ps["chi"],
+        dmu0=ps["dmu0"],
+        tau_g=ps["tau_g"],
+    )
+    return ps, groups
+
+
+def build_fig11(
+    params: Mapping[str, Any] = FIG11_PARAMETERS, data: Fig11Data | None = None
+) -> FigureData:
+    """Compute Fig. 11 (biofilm growth against a neo-Hookean confining medium).
+
+    Parameters
+    ----------
+    params
+        Parameter values, by default :data:`FIG11_PARAMETERS`.
+    data
+        A user's measurements (:func:`read_fig11_data`) drawn as points on the
+        panel they belong to, or ``None``.
+
+    Returns
+    -------
+    FigureData
+        Panels (a) and (b); tables ``fig11a`` and ``fig11b``, plus ``fig11a_data``
+        or ``fig11b_data_phi`` / ``fig11b_data_Gamma`` with user data.
+    """
+    p = params
+    ps, grp = biofilm_groups(p["parameter_set"])
+    tau_h = float(grp.tau_g) / SECONDS_PER_HOUR
+    n, ba = float(ps["n"]), float(ps["B_over_A"])
+    chi, g, dmu0 = grp.chi, grp.G_over_mustar, grp.dmu0_bar
+    material = {"chi": chi, "G_over_mustar": g, "K_over_G": INF, "dmu0_bar": dmu0}
+    base = (
+        f"parameter set {ps.name!r} ({ps.source}): G = {ps['G']:g} Pa, T = "
+        f"{ps['temperature']:g} K, tau_g = {ps['tau_g']:g} s = {tau_h:.6g} h, chi = {chi:g}, "
+        f"Delta mu_0 = {ps['dmu0']:g} Pa, omega_f = {ps['omega_f']:g} m^3",
+        f"dimensionless: mu* = k_B T/omega_f = {grp.mu_star:.10g} Pa, G/mu* = {g:.10g}, "
+        f"Delta mu_0/mu* = {dmu0:.10g}, eta = {grp.eta:.6g}",
+        "K/G -> inf (perfectly incompressible), tau_g/tau_d -> inf (infinitely fast diffusion)",
+        f"neo-Hookean confining medium: n = {n:g}, B/A = {ba:g}",
+    )
+    if data is None:
+        data_note = (
+            "no measured points: the experimental data of the paper (Zhang et al. 2021) are not "
+            "distributed with swellgrow; overlay your own with 'swellgrow reproduce fig11 --data "
+            "FILE.csv'"
+        )
+    else:
+        data_note = (
+            f"the points on panel ({data.panel}) are the user's data from {data.path}, not the "
+            "paper's experimental data"
+        )
+
+    # (a) growth volume ratio against time in hours
+    t_end_h = float(p["t_end_h"])
+    hours = np.linspace(0.0, t_end_h, int(p["n_out"]))
+    t_out = hours / tau_h
+    gcs = tuple(float(x) for x in p["Gc_over_G_a"])
+    a = Table(
+        stem="fig11a",
+        figure="fig11",
+        panel="a",
+        title="growth volume ratio J^g against time in hours for biofilms in a neo-Hookean "
+        "confining medium of stiffness ratio G_c/G, uniform model",
+        columns=(_GC, _TH, _TBAR, _JG, _JS, _PHI, _PB, _GAMMA_H),
+        parameters=(
+            *base,
+            f"contact at t = 0 (J_c/J_0 = {p['Jc_over_J0']:g})",
+            f"G_c/G = {_values(gcs)}",
+            f"time uniform from 0 to {t_end_h:g} h, {hours.size} output times per curve",
+        ),
+        equations=_UNIFORM_EQUATIONS,
+        provenance=p["provenance"],
+        notes=[
+            "each curve is one run of the uniform model (swellgrow.solve.solve); "
+            "time_h = t_bar tau_g, Gamma_per_h = Gamma_bar/tau_g",
+            data_note,
+        ],
+    )
+    for gc in gcs:
+        shell = {"Gc_over_G": gc, "B_over_A": ba, "n": n, "Jc_over_J0": float(p["Jc_over_J0"])}
+        res = _attempt_run(a, f"curve G_c/G = {gc:g}", material, shell, t_out)
+        if res is None:
+            continue
+        for i in range(res.t.size):
+            a.add_row(
+                gc,
+                res.t[i] * tau_h,
+                res.t[i],
+                res.Jg_mean[i],
+                res.Js_mean[i],
+                res.phi[i],
+                res.pressure[i],
+                res.growth_rate_mean[i] / tau_h,
+            )
+
+    # (b) steady solid fraction and growth rate at the cavitation pressure
+    lo, hi = p["Gc_over_G_range_b"]
+    pcav = cavitation_pressure()
+    b = Table(
+        stem="fig11b",
+        figure="fig11",
+        panel="b",
+        title="steady solid volume fraction phi and growth rate Gamma against the stiffness "
+        f"ratio G_c/G, at the cavitation pressure P_b = {pcav:g} G_c of the neo-Hookean medium",
+        columns=(_GC, _PB, _PHI, _GAMMA, _GAMMA_H),
+        parameters=(
+            *base,
+            f"P_b/G = {pcav:g} G_c/G (swellgrow.physics.confinement.cavitation_pressure)",
+            f"G_c/G geometric from {lo:g} to {hi:g}, {int(p['n_b'])} points",
+        ),
+        equations=("eq:eqb_sol_incomp", "eq:gammabar_dimlss", "eq:exact_fg", "eq:Tb_shell"),
+        provenance=p["provenance"],
+        notes=[
+            "phi = phi_eq(P_b/G) and Gamma_bar = growth_rate(P_b/G) of "
+            "swellgrow.physics.limits; Gamma_per_h = Gamma_bar/tau_g",
+            data_note,
+        ],
+    )
+    for gc in np.geomspace(float(lo), float(hi), int(p["n_b"])):
+        gc = float(gc)
+        pb = pcav * gc
+        try:
+            phi = phi_eq(pb, chi, g)
+            gam = growth_rate(pb, chi, dmu0, g)
+        except (GrowthInfeasibleError, NoEquilibriumError) as err:
+            b.skip(f"G_c/G = {gc:g}", err)
+            continue
+        b.add_row(gc, pb, phi, gam, gam / tau_h)
+
+    a_layers = [Layer(a, x="time_h", y="Jg", group_by=("Gc_over_G",))]
+    b_layers = [
+        Layer(b, x="Gc_over_G", y="phi", label=r"solid fraction $\phi$"),
+        Layer(b, x="Gc_over_G", y="Gamma_per_h", label=r"growth rate $\Gamma$ [1/h]"),
+    ]
+    if data is not None:
+        label = f"user data ({data.path.name})"
+        if data.panel == "a":
+            table = _data_table(data, "fig11a_data", "a", _TH, _JG)
+            a_layers.append(Layer(table, x="time_h", y="Jg", style="points", label=label))
+        else:
+            for y, stem in (("phi", "fig11b_data_phi"), ("Gamma_per_h", "fig11b_data_Gamma")):
+                if y in data.points:
+                    col = _PHI if y == "phi" else _GAMMA_H
+                    table = _data_table(data, stem, "b", _GC, col)
+                    b_layers.append(
+                        Layer(table, x="Gc_over_G", y=y, style="points", label=f"{label}: {y}")
+                    )
+    return FigureData(
+        name="fig11",
+        title=r"Biofilm swelling-growth in a neo-Hookean medium (Table 3, $\eta \approx -10$)",
+        panels=(
+            Panel(
+                tag="a",
+                layers=tuple(a_layers),
+                xlabel=r"time $t$ [h]",
+                ylabel=r"growth volume ratio $J^g$",
+                yscale="log",
+                xlim=(0.0, t_end_h),
+            ),
+            Panel(
+                tag="b",
+                layers=tuple(b_layers),
+                xlabel=r"stiffness ratio $G_c/G$",
+                ylabel=r"$\phi$,  $\Gamma$ [1/h]",
+                xscale="log",
+            ),
+        ),
+    )
+
+
+# ---------------------------------------------------------------------------
+# writers used by the registry
+# ---------------------------------------------------------------------------
+
+
+def fig6(out_dir: Path) -> list[Path]:
+    """Write Fig. 6 (CSV files, then PNG) into ``out_dir``; see :func:`build_fig6`."""
+    return write_figure(build_fig6(), out_dir)
+
+
+def fig11(out_dir: Path, data: Path | None = None) -> list[Path]:
+    """Write Fig. 11 (CSV files, then PNG) into ``out_dir``; see :func:`build_fig11`.
+
+    ``data`` is a user's CSV file (:func:`read_fig11_data`); it is read and
+    checked before anything is computed or written.
+    """
+    user = None if data is None else read_fig11_data(data)
+    return write_figure(build_fig11(data=user), out_dir)

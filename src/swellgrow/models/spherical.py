@@ -1,0 +1,345 @@
+"""Spherically symmetric swelling-growth with diffusion-consumption (section 5.3).
+
+The body is a sphere of dry reference radius ``R0`` (the length scale, so
+``0 <= R <= 1``) in a bath at the reference chemical potential, under a uniform
+pressure on its surface: free, constant, a history, a fraction of the homeostatic
+pressure ``P_h`` of the fast-diffusion incompressible limit (section 5.4.2) or a
+confining Mooney-Rivlin shell with contact and burst (eq:Tb_shell,
+eq:lama_confine).  Time is in units of ``tau_g``.
+
+The discretisation is :mod:`swellgrow.numerics.spherical_fv` (finite volumes on a
+mesh graded towards the surface, mixed form for near incompressibility) and the
+time integration :class:`swellgrow.numerics.bdf.BDF2` (implicit, adaptive,
+error-controlled, exact Jacobians).  The equilibrated diffusion-consumption
+equation (eq:reacdiff_spherical) is the default; ``transient = true`` keeps the
+time derivative of eq:reacdiff_dimlss.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from swellgrow.errors import ConvergenceError, GrowthInfeasibleError, ParameterError
+from swellgrow.numerics import spherical_fv as fv
+from swellgrow.numerics.bdf import BDF2, BDFOptions
+from swellgrow.numerics.mesh import RadialMesh
+from swellgrow.physics import confinement
+from swellgrow.physics import limits as L
+from swellgrow.physics.mixing import mu_mix_bar
+from swellgrow.scenario.schema import Scenario
+
+#: Default tolerances of the spherical model (relative error per step on ``ln lambda^g``).
+RTOL, ATOL = 1e-6, 1e-9
+
+PROFILE_FIELDS = ("Jg", "Js", "Je", "T_r", "T_theta", "anisotropy", "mu", "Gamma", "r")
+
+
+@dataclass
+class SphericalResult:
+    """Time series (volume averages, eq:spatialaverage) and profiles at the output times.
+
+    ``t`` in units of ``tau_g``; ``J_bar``, ``Js_mean``, ``Jg_mean`` the volume
+    averages of ``J``, ``Js``, ``Jg`` over the dry reference sphere, ``J_over_J0`` is
+    ``J_bar/J_bar0``; ``pressure`` is ``P_b/G``; ``growth_rate_mean`` the growth rate
+    of the total grown volume ``d ln Jg_bar / dt``.  ``profiles[name]`` has shape
+    ``(n_times, n_cells)`` at the cell centres ``R`` (fields: ``Jg, Js, Je, T_r,
+    T_theta`` (over G), ``anisotropy = lr^g/lt^g - 1``, ``mu`` (over mu*), ``Gamma``,
+    ``r``).  ``mass_balance`` is the relative mismatch between surface influx and
+    total consumption at each output time (equilibrated diffusion).
+    """
+
+    t: np.ndarray
+    J_bar: np.ndarray
+    J_over_J0: np.ndarray
+    Js_mean: np.ndarray
+    Jg_mean: np.ndarray
+    pressure: np.ndarray
+    growth_rate_mean: np.ndarray
+    mass_balance: np.ndarray
+    R: np.ndarray
+    profiles: dict[str, np.ndarray]
+    parameters: dict[str, Any]
+    stats: dict[str, Any]
+    events: dict[str, float | None] = field(default_factory=dict)
+    complete: bool = True
+    message: str = ""
+    last_state: np.ndarray | None = None
+
+    SERIES = (
+        "J_bar",
+        "J_over_J0",
+        "Js_mean",
+        "Jg_mean",
+        "pressure",
+        "growth_rate_mean",
+        "mass_balance",
+    )
+
+    def to_dict(self, profiles: bool = True) -> dict[str, Any]:
+        out: dict[str, Any] = {"model": "spherical", "t": self.t.tolist()}
+        for key in self.SERIES:
+            out[key] = getattr(self, key).tolist()
+        if profiles:
+            out["R"] = self.R.tolist()
+            out["profiles"] = {k: v.tolist() for k, v in self.profiles.items()}
+        out.update(
+            parameters=self.parameters,
+            stats=self.stats,
+            events=self.events,
+            complete=self.complete,
+            message=self.message,
+        )
+        return out
+
+
+class _Pressure:
+    """``P_b/G`` as a function of time and ``Jbar`` (complex-safe in ``Jbar``)."""
+
+    def __init__(self, kind: str, value: float = 0.0, history=None, shell=None, Jc: float = 1.0):
+        self.kind, self.value, self.history, self.shell, self.Jc = kind, value, history, shell, Jc
+        self.burst = False
+
+    def __call__(self, t: float, jbar):
+        if self.kind == "constant":
+            return self.value + 0.0 * jbar
+        if self.kind == "history":
+            ts, ps = self.history
+            return float(np.interp(t, ts, ps)) + 0.0 * jbar
+        if self.burst:
+            return 0.0 * jbar
+        s = self.shell
+        return s.Gc_over_G * confinement.shell_pressure(
+            confinement.contact_stretch(jbar / self.Jc), s.B_over_A, s.n
+        )
+
+
+def _parameters(scn: Scenario) -> tuple[fv.SphericalParameters, dict[str, Any]]:
+    m = scn.material
+    g, k, chi = m.G_over_mustar, m.K_over_G, m.chi
+    dmu0, eta = L.conversion_energy(chi, g, eta=m.eta, dmu0_bar=m.dmu0_bar)
+    if eta >= 1:
+        raise GrowthInfeasibleError(f"material: eta = {eta:.6g} >= 1, growth is never feasible")
+    if math.isinf(dmu0):
+        raise ParameterError("material: the spherical model needs a finite conversion energy")
+    fstar = L.f_star(chi, dmu0, g)
+    if not fstar > 0:
+        raise GrowthInfeasibleError(
+            f"material: free growth is arrested (f_g(phi_f) = {fstar:.3g} <= 0): the growth "
+            "law normalised by f_g(phi_f) is undefined"
+        )
+    ratio = scn.diffusion.tau_g_over_tau_d
+    eps = 0.0 if math.isinf(ratio) else 1.0 / ratio
+    if scn.diffusion.transient and eps == 0.0:
+        raise ParameterError("diffusion.transient: needs a finite tau_g_over_tau_d")
+    p = fv.SphericalParameters(
+        chi=chi,
+        g=g,
+        k=k,
+        dmu0=dmu0,
+        f_star=fstar,
+        eps=eps,
+        alpha=m.alpha,
+        mobility=m.mobility,
+        transient=scn.diffusion.transient,
+    )
+    derived = dict(
+        chi=chi,
+        G_over_mustar=g,
+        K_over_G=k,
+        dmu0_bar=dmu0,
+        eta=eta,
+        f_star=fstar,
+        tau_g_over_tau_d=ratio,
+        alpha=m.alpha,
+        mobility=m.mobility,
+        transient=scn.diffusion.transient,
+        phi_free=L.phi_free(chi, g),
+        P_homeostatic=L.p_homeostatic(chi, dmu0, g),
+        n_cells=scn.mesh.n_cells,
+        grading=scn.mesh.grading,
+    )
+    return p, derived
+
+
+def _consistent_state(
+    model: fv.SphericalFV,
+    bdf: BDF2,
+    x_guess: np.ndarray,
+    t: float,
+    fixed: np.ndarray,
+    depth: int = 0,
+) -> np.ndarray:
+    """Solve the algebraic equations at time ``t`` with the growth state ``fixed`` held.
+
+    If Newton fails from ``x_guess``, the consumption is switched on gradually
+    (continuation in ``tau_d/tau_g`` from the uniform fast-diffusion state).
+    """
+    ia, ib = slice(fv.A, None, fv.NVAR), slice(fv.B, None, fv.NVAR)
+
+    def fun(x):
+        out = model.residual(t, x, np.zeros_like(x))
+        out[..., ia] = x[..., ia] - fixed[ia]
+        out[..., ib] = x[..., ib] - fixed[ib]
+        return out
+
+    bdf.invalidate()
+    try:
+        return bdf.solve_newton(fun, x_guess, 1.0, t)
+    except ConvergenceError:
+        eps = model.p.eps
+        if depth >= 12 or eps == 0.0:
+            raise
+    model.p = dataclasses.replace(model.p, eps=0.5 * eps)
+    try:
+        x_half = _consistent_state(model, bdf, x_guess, t, fixed, depth + 1)
+    finally:
+        model.p = dataclasses.replace(model.p, eps=eps)
+    bdf.invalidate()
+    return bdf.solve_newton(fun, x_half, 1.0, t)
+
+
+def solve_spherical(
+    scn: Scenario, progress: Callable[[float], None] | None = None
+) -> SphericalResult:
+    """Run a ``model = "spherical"`` scenario.
+
+    Raises
+    ------
+    ConvergenceError
+        With ``time``, ``residual`` and ``partial`` (the result up to the last good
+        output time, ``complete = False``, its ``last_state`` the last converged state).
+    """
+    if scn.model != "spherical":
+        raise ParameterError(f"model: solve_spherical needs model = 'spherical', got {scn.model!r}")
+    p, derived = _parameters(scn)
+    mesh = RadialMesh.graded(scn.mesh.n_cells, scn.mesh.grading)
+    ld = scn.loading
+    if ld.shell is not None:
+        pressure = _Pressure("shell", shell=ld.shell)
+    elif ld.pressure_history is not None:
+        ts, ps = zip(*ld.pressure_history, strict=True)
+        pressure = _Pressure("history", history=(np.array(ts), np.array(ps)))
+    else:
+        value = (
+            ld.pressure_over_Ph * derived["P_homeostatic"]
+            if ld.pressure_over_Ph is not None
+            else (ld.pressure_over_G or 0.0)
+        )
+        pressure = _Pressure("constant", value=value)
+    model = fv.SphericalFV(p, mesh, pressure)
+    opt = BDFOptions(
+        rtol=scn.solver.rtol or RTOL, atol=scn.solver.atol or ATOL, fixed_step=scn.solver.fixed_step
+    )
+    bdf = BDF2(model.residual, model.n, model.differential, fv.LOWER, fv.UPPER, opt, batched=True)
+
+    # consistent initial state: Fg = I, diffusion equilibrated (or at the initial mu)
+    p0 = float(np.real(pressure(0.0, 1.0))) if pressure.kind != "shell" else 0.0
+    phi0 = L.phi_eq(p0, p.chi, p.g)
+    guess = model.uniform_state(1.0 / phi0, float(mu_mix_bar(phi0, p.chi)) / (p.g * phi0))
+    zero = np.zeros(model.n)
+    try:
+        if p.transient:
+            model.mu_init = scn.diffusion.initial_mu_bar
+            model.initialising = True
+        x0 = _consistent_state(model, bdf, guess, 0.0, zero)
+    except ConvergenceError as exc:
+        raise ConvergenceError(
+            f"spherical model: no consistent initial state ({exc})", time=0.0, residual=exc.residual
+        ) from exc
+    finally:
+        model.initialising = False
+    J0 = float(model.fields(0.0, x0)["J_bar"])
+    if ld.shell is not None:
+        pressure.Jc = ld.shell.Jc_over_J0 * J0
+    derived["J0"] = J0
+
+    t_out = np.asarray(scn.time.output, dtype=float)
+    rows: list[tuple[float, dict[str, np.ndarray], float]] = []
+    last = {"x": x0}
+
+    def record(t: float, x: np.ndarray) -> None:
+        f = model.fields(t, x)
+        if p.transient or p.eps == 0:
+            mb = math.nan
+        else:
+            influx, used = model.surface_influx(x), model.consumption(x)
+            mb = abs(influx - used) / max(abs(used), 1e-300)
+        rows.append((t, f, mb))
+        last["x"] = x
+
+    def on_restart(t: float, x: np.ndarray) -> np.ndarray:
+        pressure.burst = True
+        return _consistent_state(model, bdf, x, t, x)
+
+    restarts = ()
+    burst = ld.shell.burst_time if ld.shell is not None else None
+    if burst is not None and 0 < burst < scn.time.t_end:
+        restarts = (burst,)
+    events = {"burst_time": burst}
+    try:
+        bdf.integrate(
+            0.0,
+            x0,
+            scn.time.t_end,
+            t_out,
+            restarts=restarts,
+            on_restart=on_restart,
+            record=record,
+            progress=progress,
+        )
+    except ConvergenceError as exc:
+        msg = (
+            f"spherical model failed at t = {exc.time:.6g} tau_g: {exc}. Hints: a finer mesh "
+            "([mesh] n_cells), tighter or looser [solver] rtol, or parameters outside the "
+            "validated range"
+        )
+        partial = _assemble(
+            rows, mesh, derived, bdf, events, complete=False, message=msg, last_state=last["x"]
+        )
+        raise ConvergenceError(msg, time=exc.time, residual=exc.residual, partial=partial) from exc
+    return _assemble(
+        rows, mesh, derived, bdf, events, complete=True, message="", last_state=last["x"]
+    )
+
+
+def _assemble(rows, mesh, derived, bdf, events, *, complete, message, last_state):
+    t = np.array([r[0] for r in rows])
+    f = [r[1] for r in rows]
+
+    def series(key):
+        return np.array([float(np.real(fi[key])) for fi in f])
+
+    jbar = series("J_bar")
+    jg_bar = series("Jg_bar")
+    growth = np.array(
+        [float(np.sum(3 * mesh.volume * fi["Jg"] * fi["Gamma"]) / fi["Jg_bar"]) for fi in f]
+    )
+    profiles = {
+        k: np.array([np.real(fi[k]) for fi in f]).reshape(len(f), mesh.n_cells)
+        for k in PROFILE_FIELDS
+    }
+    stats = dict(bdf.stats.as_dict(), n_cells=mesh.n_cells, unknowns=fv.NVAR * mesh.n_cells)
+    return SphericalResult(
+        t=t,
+        J_bar=jbar,
+        J_over_J0=jbar / derived["J0"],
+        Js_mean=series("Js_bar"),
+        Jg_mean=jg_bar,
+        pressure=series("pressure"),
+        growth_rate_mean=growth,
+        mass_balance=np.array([r[2] for r in rows]),
+        R=mesh.centre,
+        profiles=profiles,
+        parameters=derived,
+        stats=stats,
+        events=events,
+        complete=complete,
+        message=message,
+        last_state=last_state,
+    )

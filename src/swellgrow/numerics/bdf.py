@@ -1,0 +1,332 @@
+"""Variable-step BDF2 for implicit index-1 DAEs ``F(t, x, x') = 0`` with banded Jacobians.
+
+Each step solves ``F(t_{n+1}, x, D(x)) = 0`` for ``x = x_{n+1}``, where ``D`` is the
+variable-step BDF2 difference quotient (BDF1 on the first step after a (re)start),
+by a globalised Newton method with an exact Jacobian from
+:func:`swellgrow.numerics.jacobian.banded_jacobian`, factorised once by LAPACK's
+banded LU and reused while Newton contracts well.
+
+The local error of the differential components is estimated from the distance
+between the corrector and an extrapolating predictor (Milne's device,
+``2/11 |x - x_pred|`` for BDF2) and the step is controlled to ``rtol``/``atol``.
+Steps land exactly on requested output times and on restart times, where the
+history is reset (e.g. when a confining shell bursts).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.linalg import lapack
+
+from swellgrow.errors import ConvergenceError
+from swellgrow.numerics.jacobian import banded_jacobian
+
+
+@dataclass
+class BDFStats:
+    """Solver statistics reported with every result."""
+
+    steps: int = 0
+    rejected_steps: int = 0
+    newton_iterations: int = 0
+    newton_failures: int = 0
+    jacobians: int = 0
+    residual_evaluations: int = 0
+
+    def as_dict(self) -> dict[str, int]:
+        return dict(self.__dict__)
+
+
+@dataclass
+class BDFOptions:
+    """Tolerances and limits of :class:`BDF2` (times in the model's units)."""
+
+    rtol: float = 1e-6
+    atol: float = 1e-8
+    h0: float = 1e-5
+    h_max: float = math.inf
+    fixed_step: float | None = None
+    max_newton: int = 20
+    max_steps: int = 200_000
+
+
+@dataclass
+class _History:
+    t: list[float] = field(default_factory=list)
+    x: list[np.ndarray] = field(default_factory=list)
+
+    def push(self, t: float, x: np.ndarray) -> None:
+        self.t.append(t)
+        self.x.append(x)
+        if len(self.t) > 3:
+            self.t.pop(0)
+            self.x.pop(0)
+
+
+class BDF2:
+    """Integrator for ``F(t, x, xdot) = 0``; ``differential`` marks components with ``xdot``.
+
+    ``lower``/``upper`` bound the band of the Jacobian ``dF/dx``; ``batched`` says
+    that ``residual`` accepts states with a leading batch axis (faster Jacobians).
+    """
+
+    def __init__(
+        self,
+        residual: Callable[[float, np.ndarray, np.ndarray], np.ndarray],
+        n: int,
+        differential: np.ndarray,
+        lower: int,
+        upper: int,
+        options: BDFOptions,
+        *,
+        batched: bool = False,
+    ) -> None:
+        self.F = residual
+        self.batched = batched
+        self.n = n
+        self.diff = differential
+        self.lower, self.upper = lower, upper
+        self.opt = options
+        self.stats = BDFStats()
+        self._lu: np.ndarray | None = None
+        self._c0 = 1.0
+
+    def invalidate(self) -> None:
+        """Forget the Jacobian (after a change of the equations)."""
+        self._lu = None
+
+    # ------------------------------------------------------------------ norms
+    def _weights(self, x: np.ndarray) -> np.ndarray:
+        return 1.0 / (self.opt.atol + self.opt.rtol * np.abs(x))
+
+    @staticmethod
+    def _norm(v: np.ndarray, w: np.ndarray) -> float:
+        return float(np.sqrt(np.mean((v * w) ** 2)))
+
+    def scaled_residual(self, res: np.ndarray) -> float:
+        """RMS of the residual with rows equilibrated by the current Jacobian."""
+        return float(np.sqrt(np.mean((res * self._rows) ** 2)))
+
+    # ------------------------------------------------------------------ Newton
+    def solve_newton(
+        self, fun: Callable[[np.ndarray], np.ndarray], x0: np.ndarray, c0: float, t: float
+    ) -> np.ndarray:
+        """Globalised Newton for ``fun(x) = 0`` from ``x0`` (``c0``: coefficient of ``xdot``).
+
+        Damping follows the natural monotonicity test (Deuflhard): a step ``lam dx``
+        is accepted when the next simplified Newton correction, in the
+        error-weighted norm, shrinks by ``1 - lam/4``.  That test does not depend on
+        how the equations are scaled (stresses, fluxes and constraints differ by
+        orders of magnitude here), unlike a residual norm.  The Jacobian is reused
+        while ``c0`` stays within 30% of its own and corrections contract by 0.25 or
+        better.  Converged when the weighted correction is below 1e-3, a thousandth
+        of the error tolerance.
+        """
+        x = x0.copy()
+        fresh = False
+        if self._lu is None or not 0.5 <= c0 / self._c0 <= 2.0:
+            self._refresh(fun, x, c0)
+            fresh = True
+        res = fun(x)
+        self.stats.residual_evaluations += 1
+        if not np.all(np.isfinite(res)):
+            raise ConvergenceError("residual not finite at the predicted state", time=t)
+        dx = self._solve(res)
+        for _ in range(self.opt.max_newton):
+            w = self._weights(x)
+            ndx = self._norm(dx, w)
+            if ndx < 1e-3:
+                return x + dx
+            lam, accepted, theta, dx_bar, x_try, r_try = 1.0, False, 1.0, dx, x, res
+            while lam >= 1e-4:
+                x_try = x + lam * dx
+                r_try = fun(x_try)
+                self.stats.residual_evaluations += 1
+                if np.all(np.isfinite(r_try)):
+                    dx_bar = self._solve(r_try)
+                    theta = self._norm(dx_bar, w) / ndx
+                    if theta < 1.0 - 0.25 * lam:
+                        accepted = True
+                        break
+                lam *= 0.5
+            self.stats.newton_iterations += 1
+            if not accepted:
+                if not fresh:  # a stale Jacobian: rebuild it here and try again
+                    self._refresh(fun, x, c0)
+                    fresh = True
+                    dx = self._solve(res)
+                    continue
+                self.stats.newton_failures += 1
+                nres = self.scaled_residual(res)
+                raise ConvergenceError(
+                    f"Newton's method stalled (weighted correction {ndx:.3e}, "
+                    f"scaled residual {nres:.3e})",
+                    time=t,
+                    residual=nres,
+                )
+            x, res = x_try, r_try
+            if lam == 1.0 and theta < 0.5:
+                dx, fresh = dx_bar, False  # simplified Newton: keep the Jacobian
+            else:
+                self._refresh(fun, x, c0)
+                fresh = True
+                dx = self._solve(res)
+        self.stats.newton_failures += 1
+        nres = self.scaled_residual(res)
+        raise ConvergenceError(
+            f"Newton's method did not converge in {self.opt.max_newton} iterations "
+            f"(scaled residual {nres:.3e})",
+            time=t,
+            residual=nres,
+        )
+
+    def _solve(self, res: np.ndarray) -> np.ndarray:
+        """Newton correction ``-J^-1 res`` with the stored factorisation."""
+        rhs = (-res * self._rows)[:, None]
+        sol, info = lapack.dgbtrs(self._lu, self.lower, self.upper, rhs, self._piv)
+        if info != 0:  # pragma: no cover - LAPACK argument error
+            raise ConvergenceError(f"banded solve failed (info = {info})")
+        return sol[:, 0]
+
+    def _refresh(self, fun: Callable[[np.ndarray], np.ndarray], x: np.ndarray, c0: float) -> None:
+        ab = banded_jacobian(fun, x, self.lower, self.upper, batched=self.batched)
+        self.stats.jacobians += 1
+        self.stats.residual_evaluations += 1 if self.batched else self.lower + self.upper + 1
+        n, kl, ku = self.n, self.lower, self.upper
+        # equilibrate rows (largest entry 1): better pivots
+        rows_of = np.arange(n)[None, :] + np.arange(ab.shape[0])[:, None] - ku
+        valid = (rows_of >= 0) & (rows_of < n)
+        rowmax = np.zeros(n)
+        np.maximum.at(rowmax, rows_of[valid], np.abs(ab[valid]))
+        rowmax[rowmax == 0] = 1.0
+        self._rows = 1.0 / rowmax
+        work = np.zeros((2 * kl + ku + 1, n))
+        scaled = np.where(valid, ab * self._rows[np.clip(rows_of, 0, n - 1)], 0.0)
+        work[kl:, :] = scaled
+        lu, piv, info = lapack.dgbtrf(work, kl, ku)
+        if info > 0:
+            raise ConvergenceError(f"singular Jacobian (zero pivot in column {info - 1})")
+        self._lu, self._piv, self._c0 = lu, piv, c0
+
+    # ------------------------------------------------------------------ stepping
+    @staticmethod
+    def _coefficients(hist: _History, t_new: float) -> tuple[float, np.ndarray]:
+        """``D(x) = c0 x + rest`` for BDF1 (one past point) or variable-step BDF2."""
+        h = t_new - hist.t[-1]
+        if len(hist.t) == 1:
+            return 1.0 / h, -hist.x[-1] / h
+        w = h / (hist.t[-1] - hist.t[-2])
+        c0 = (1.0 + 2.0 * w) / ((1.0 + w) * h)
+        c1 = -(1.0 + w) / h
+        c2 = w * w / ((1.0 + w) * h)
+        return c0, c1 * hist.x[-1] + c2 * hist.x[-2]
+
+    @staticmethod
+    def _predict(hist: _History, t_new: float) -> np.ndarray:
+        ts, xs = hist.t, hist.x
+        if len(ts) == 1:
+            return xs[-1].copy()
+        if len(ts) == 2:
+            w = (t_new - ts[-1]) / (ts[-1] - ts[-2])
+            return xs[-1] + w * (xs[-1] - xs[-2])
+        t0, t1, t2 = ts  # quadratic extrapolation through the last three points
+        l0 = (t_new - t1) * (t_new - t2) / ((t0 - t1) * (t0 - t2))
+        l1 = (t_new - t0) * (t_new - t2) / ((t1 - t0) * (t1 - t2))
+        l2 = (t_new - t0) * (t_new - t1) / ((t2 - t0) * (t2 - t1))
+        return l0 * xs[0] + l1 * xs[1] + l2 * xs[2]
+
+    def step(self, hist: _History, t_new: float) -> np.ndarray:
+        """Solve one BDF step to ``t_new``; returns ``x_{n+1}``."""
+        c0, rest = self._coefficients(hist, t_new)
+        diff = self.diff
+
+        def fun(x):
+            xdot = np.zeros_like(x)
+            xdot[..., diff] = c0 * x[..., diff] + rest[diff]
+            return self.F(t_new, x, xdot)
+
+        return self.solve_newton(fun, self._predict(hist, t_new), c0, t_new)
+
+    def _error(self, hist: _History, x_new: np.ndarray, t_new: float) -> float:
+        x_pred = self._predict(hist, t_new)
+        const = 2.0 / 11.0 if len(hist.t) >= 3 else 0.5
+        w = self._weights(x_new)[self.diff]
+        return self._norm(const * (x_new - x_pred)[self.diff], w)
+
+    def integrate(
+        self,
+        t0: float,
+        x0: np.ndarray,
+        t_end: float,
+        t_out: np.ndarray,
+        *,
+        record: Callable[[float, np.ndarray], None],
+        restarts: tuple[float, ...] = (),
+        on_restart: Callable[[float, np.ndarray], np.ndarray] | None = None,
+        progress: Callable[[float], None] | None = None,
+    ) -> np.ndarray:
+        """Integrate from a consistent ``x0`` to ``t_end``, calling ``record`` at ``t_out``.
+
+        At each time in ``restarts`` the history is reset and ``on_restart(t, x)``
+        returns the consistent state to continue from.  Raises
+        :class:`ConvergenceError` with the time of failure.
+        """
+        opt = self.opt
+        outputs = {float(t) for t in t_out}
+        restart_set = {float(t) for t in restarts if t0 < t < t_end}
+        marks = sorted({t for t in outputs if t0 < t <= t_end} | {t_end} | restart_set)
+        hist = _History()
+        hist.push(t0, x0.copy())
+        if t0 in outputs:
+            record(t0, x0)
+        h = opt.fixed_step or opt.h0
+        t, x = t0, x0
+        while marks:
+            target = marks[0]
+            h = min(h, opt.h_max)
+            t_new = t + h
+            if t_new + 0.1 * h >= target:
+                t_new = target
+            if self.stats.steps >= opt.max_steps:
+                raise ConvergenceError(f"more than {opt.max_steps} steps", time=t)
+            try:
+                x_new = self.step(hist, t_new)
+            except ConvergenceError as exc:
+                if opt.fixed_step is not None or (t_new - t) < 1e-12 * max(1.0, abs(t)):
+                    raise ConvergenceError(str(exc), time=t_new, residual=exc.residual) from exc
+                self.stats.rejected_steps += 1
+                h = 0.25 * (t_new - t)
+                self.invalidate()
+                continue
+            factor = 2.0
+            if opt.fixed_step is None and len(hist.t) >= 2:
+                err = self._error(hist, x_new, t_new)
+                if err > 1.0:
+                    self.stats.rejected_steps += 1
+                    h = (t_new - t) * max(0.2, 0.9 * err ** (-1.0 / 3.0))
+                    continue
+                factor = min(2.0, max(0.5, 0.9 * err ** (-1.0 / 3.0))) if err > 0 else 2.0
+            self.stats.steps += 1
+            h_taken = t_new - t
+            t, x = t_new, x_new
+            hist.push(t, x.copy())
+            if progress is not None:
+                progress(t)
+            if opt.fixed_step is None:
+                h = h_taken * factor
+            if t == target:
+                marks.pop(0)
+                if t in outputs:
+                    record(t, x)
+                if t in restart_set:
+                    if on_restart is not None:
+                        x = on_restart(t, x)
+                    hist = _History()
+                    hist.push(t, x.copy())
+                    h = opt.fixed_step or max(opt.h0, 1e-3 * h_taken)
+                    self.invalidate()
+        return x

@@ -1,0 +1,63 @@
+"""Exact Jacobians of banded residuals by complex-step differentiation with colouring.
+
+For a residual ``F`` whose row ``i`` depends only on unknowns ``i - lower .. i + upper``,
+columns that are ``lower + upper + 1`` apart never share a row, so one complex
+evaluation ``F(x + i h sum_{j in colour} e_j)`` yields all of their columns at once.
+The complex step ``Im F(x + i h e_j) / h`` with ``h = 1e-30`` has no subtractive
+cancellation: the derivative is exact to round-off however badly scaled ``F`` is
+(``K/G = 1e8`` included), unlike finite differences.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+STEP = 1e-30
+
+
+def banded_jacobian(
+    fun: Callable[[np.ndarray], np.ndarray],
+    x: np.ndarray,
+    lower: int,
+    upper: int,
+    *,
+    batched: bool = False,
+) -> np.ndarray:
+    """Jacobian of ``fun`` at ``x`` in LAPACK band storage ``ab[upper + i - j, j]``.
+
+    ``fun`` must accept complex input and be analytic in it (no ``abs``, no
+    comparisons on the imaginary part).  With ``batched = True`` it must also map an
+    array of states of shape ``(m, n)`` to residuals of shape ``(m, n)``; all colours
+    are then evaluated in one call, which matters when ``fun`` is dominated by
+    per-call overhead rather than arithmetic.
+    """
+    n = x.size
+    width = lower + upper + 1
+    rows = np.arange(n)
+    colours = np.arange(width)
+    perturb = (rows[None, :] % width) == colours[:, None]  # (width, n) one column per colour
+    xc = x[None, :] + 1j * STEP * perturb
+    if batched:
+        dF = np.imag(fun(xc)) / STEP
+    else:
+        dF = np.stack([np.imag(fun(xc[c])) / STEP for c in colours])
+    ab = np.zeros((lower + upper + 1, n))
+    for colour in colours:
+        # row i belongs to the unique column j of this colour with i - lower <= j <= i + upper:
+        # the smallest j >= i - lower with j = colour (mod width)
+        j = colour - width * np.floor_divide(colour + lower - rows, width)
+        ok = (j >= 0) & (j < n) & (j <= rows + upper)
+        ab[upper + rows[ok] - j[ok], j[ok]] = dF[colour, ok]
+    return ab
+
+
+def dense_from_banded(ab: np.ndarray, lower: int, upper: int) -> np.ndarray:
+    """Expand band storage to a dense matrix (for tests and diagnostics)."""
+    n = ab.shape[1]
+    A = np.zeros((n, n))
+    for j in range(n):
+        for i in range(max(0, j - upper), min(n, j + lower + 1)):
+            A[i, j] = ab[upper + i - j, j]
+    return A

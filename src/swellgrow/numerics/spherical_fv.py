@@ -1,0 +1,224 @@
+"""Finite-volume discretisation of the spherically symmetric problem (section 5.3).
+
+Unknowns, per cell ``e`` of a :class:`~swellgrow.numerics.mesh.RadialMesh`, in the
+order ``[a_e, b_e, s_e, q_e, r_{e+1}]``: the growth stretches ``a = ln lr^g``,
+``b = ln lt^g``, the swelling ``s = ln Js``, the volumetric stress ``q = K ln(Je)/G``
+(mixed form, well conditioned for any ``K/G`` up to ``inf``) and the current radius
+of the cell's outer node (``r_0 = 0``).  This interleaving keeps the Jacobian banded.
+
+* Kinematics per cell: ``lr = (r_{e+1} - r_e)/h``, ``J = (r_{e+1}^3 - r_e^3)/(R_{e+1}^3 - R_e^3)``
+  (the exact cell volume ratio, so ``Jbar = r_N^3`` and mass is accounted for
+  exactly) and ``lt = sqrt(J / lr)``; stresses are constant per cell.
+* Mechanical equilibrium (eq:spher_eqb) in virtual-work form: node residuals
+  ``sum_cells V (S_R d lr/d r_j + 2 S_T d lt/d r_j) + P_b r_N^2 [j = N]``.  A
+  uniform hydrostatic state is reproduced exactly (patch test).
+* Volume constraint per cell (eq:Fdecomp with ``Je = exp(q/k)``).
+* Diffusion-consumption per cell (eq:reacdiff_spherical, or the transient
+  eq:reacdiff_dimlss): two-point fluxes ``M (mu_{e+1} - mu_e)/dR`` through faces of
+  area ``R^2`` with ``M = h(Js) lt^2/lr`` (eq:reacdiff_dimlss), ``mu = 0`` on the
+  surface (eq:mu_bc) and no flux at the centre, so the discrete consumption equals
+  the surface influx exactly (global mass balance).
+* Growth (eq:gammabar_dimlss, eq:growthlawspher) as ODEs for ``a`` and ``b``.
+
+The residual is written as ``F(t, x, xdot) = 0`` and is complex-step safe.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from swellgrow.numerics.mesh import RadialMesh
+from swellgrow.physics import spherical as sph
+
+NVAR = 5
+A, B, S, Q, R = range(NVAR)
+LOWER, UPPER = 9, 6  # band of the Jacobian for this ordering (see module docstring)
+
+
+@dataclass(frozen=True)
+class SphericalParameters:
+    """Dimensionless parameters of the spherical problem (section 5.3)."""
+
+    chi: float
+    g: float  # G / mu*
+    k: float  # K / G, inf allowed
+    dmu0: float  # Delta mu_0 / mu*
+    f_star: float
+    eps: float  # tau_d / tau_g; 0 is infinitely fast diffusion
+    alpha: float = 1.0
+    mobility: str = "one"
+    transient: bool = False
+
+
+class SphericalFV:
+    """Residual and derived fields of the discretised spherical problem.
+
+    ``pressure(t, Jbar)`` gives ``P_b/G`` for the current time and body volume ratio
+    ``Jbar = r_N^3``; it must be complex-safe (used inside the Jacobian).
+    """
+
+    def __init__(
+        self,
+        p: SphericalParameters,
+        mesh: RadialMesh,
+        pressure: Callable[[float, complex | float], complex | float],
+    ) -> None:
+        self.p = p
+        self.mesh = mesh
+        self.pressure = pressure
+        self.n = NVAR * mesh.n_cells
+        R_nodes = mesh.nodes
+        self._h = mesh.h
+        self._V = mesh.volume
+        self._dR3 = np.diff(R_nodes**3)
+        self._Rn = R_nodes
+        c = mesh.centre
+        self._dRc = np.diff(c)  # interior face spacings
+        self._face_factor = R_nodes[1:-1] ** 2 / self._dRc
+        self._dRs = 1.0 - c[-1]  # last centre to surface
+        mask = np.zeros(self.n, dtype=bool)
+        mask[A::NVAR] = True
+        mask[B::NVAR] = True
+        if p.transient:
+            mask[S::NVAR] = True
+        self.differential = mask
+        # equation scaling: rows of comparable size help pivoting and the norms
+        self.mu_init = 0.0
+        self.initialising = False
+
+    # -------------------------------------------------------------- unpacking
+    # Every array may carry leading batch axes: the Jacobian evaluates all colours of
+    # the complex step in one call (see numerics.jacobian.banded_jacobian).
+    def split(self, x):
+        a, b, s, q = x[..., A::NVAR], x[..., B::NVAR], x[..., S::NVAR], x[..., Q::NVAR]
+        rr = x[..., R::NVAR]
+        r = np.concatenate([np.zeros(rr.shape[:-1] + (1,), dtype=x.dtype), rr], axis=-1)
+        return a, b, s, q, r
+
+    def kinematics(self, r):
+        dr = r[..., 1:] - r[..., :-1]
+        r3 = r**3
+        dr3 = r3[..., 1:] - r3[..., :-1]
+        lr = dr / self._h
+        J = dr3 / self._dR3
+        lt = np.sqrt(J / lr)
+        return lr, lt, J, dr, dr3
+
+    # -------------------------------------------------------------- residual
+    def residual(self, t: float, x: np.ndarray, xdot: np.ndarray) -> np.ndarray:
+        p = self.p
+        a, b, s, q, r = self.split(x)
+        lr, lt, J, dr, dr3 = self.kinematics(r)
+        lrg, ltg = np.exp(a), np.exp(b)
+        out = np.empty(np.broadcast_shapes(x.shape, xdot.shape), dtype=np.result_type(x, xdot))
+
+        # growth laws (eq:gammabar_dimlss, eq:growthlawspher)
+        fg = sph.driving_stress(
+            lr, lt, lrg, ltg, s, q, chi=p.chi, g=p.g, k=p.k, dmu0=p.dmu0, alpha=p.alpha
+        )
+        gam = sph.growth_rate(fg, p.f_star)
+        dev_r, dev_t = sph.growth_directionality(lr, lt, lrg, ltg, g=p.g, f_star=p.f_star)
+        out[..., A::NVAR] = xdot[..., A::NVAR] - (gam / 3.0 + dev_r)
+        out[..., B::NVAR] = xdot[..., B::NVAR] - (gam / 3.0 + dev_t)
+
+        # volume constraint
+        out[..., S::NVAR] = sph.volume_constraint(lr, lt, lrg, ltg, s, q, p.k)
+
+        # diffusion-consumption, conservative two-point fluxes through faces of area R^2
+        mu = sph.chemical_potential(s, q, p.chi, p.g)
+        if self.initialising and p.transient:
+            out[..., Q::NVAR] = mu - self.mu_init
+        else:
+            hjs = sph.mobility_factor(s, p.mobility)
+            lt_face = r[..., 1:-1] / self._Rn[1:-1]
+            lr_face = 0.5 * (lr[..., :-1] + lr[..., 1:])
+            m_face = 0.5 * (hjs[..., :-1] + hjs[..., 1:]) * lt_face**2 / lr_face
+            flux = m_face * (mu[..., 1:] - mu[..., :-1]) * self._face_factor
+            m_surf = hjs[..., -1] * r[..., -1] ** 2 / lr[..., -1]
+            flux_surf = -m_surf * mu[..., -1] / self._dRs
+            influx = np.empty_like(mu)
+            influx[..., :-1] = flux
+            influx[..., -1] = flux_surf
+            influx[..., 1:] -= flux
+            jg = lrg * ltg * ltg
+            if p.transient:
+                js = np.exp(s)
+                lnjg_dot = xdot[..., A::NVAR] + 2.0 * xdot[..., B::NVAR]
+                rate = jg * js * (lnjg_dot + xdot[..., S::NVAR]) + (p.alpha - 1.0) * jg * lnjg_dot
+            else:
+                rate = (np.exp(s) - 1.0 + p.alpha) * jg * gam
+            out[..., Q::NVAR] = p.eps * rate * self._V - influx
+
+        # mechanical equilibrium in virtual-work form, cell-constant stresses:
+        # d lr/d r = +-1/h; d lt/d r_j = lt/2 (d ln J/d r_j - d ln lr/d r_j)
+        _, _, SR, ST = sph.stresses(lr, lt, lrg, ltg, q)
+        tw = lt * ST
+        w_out = self._V * (SR / self._h + tw * (3.0 * r[..., 1:] ** 2 / dr3 - 1.0 / dr))
+        w_in = self._V * (-SR / self._h + tw * (-3.0 * r[..., :-1] ** 2 / dr3 + 1.0 / dr))
+        mech = w_out
+        mech[..., :-1] += w_in[..., 1:]
+        mech[..., -1] += self.pressure(t, r[..., -1] ** 3) * r[..., -1] ** 2
+        out[..., R::NVAR] = mech
+        return out
+
+    # -------------------------------------------------------------- fields
+    def fields(self, t: float, x: np.ndarray) -> dict[str, np.ndarray]:
+        """Cell fields and volume averages (eq:spatialaverage) of a state ``x``."""
+        p = self.p
+        a, b, s, q, r = self.split(x)
+        lr, lt, J, _, _ = self.kinematics(r)
+        lrg, ltg = np.exp(a), np.exp(b)
+        tr, tt, _, _ = sph.stresses(lr, lt, lrg, ltg, q)
+        fg = sph.driving_stress(
+            lr, lt, lrg, ltg, s, q, chi=p.chi, g=p.g, k=p.k, dmu0=p.dmu0, alpha=p.alpha
+        )
+        jg, js = lrg * ltg * ltg, np.exp(s)
+        w = 3.0 * self._V
+        return dict(
+            R=self.mesh.centre,
+            r=0.5 * (r[1:] + r[:-1]),
+            Jg=jg,
+            Js=js,
+            J=J,
+            Je=J / (jg * js),
+            T_r=tr,
+            T_theta=tt,
+            anisotropy=lrg / ltg - 1.0,
+            mu=sph.chemical_potential(s, q, p.chi, p.g),
+            Gamma=sph.growth_rate(fg, p.f_star),
+            q=q,
+            J_bar=np.array(r[-1] ** 3),
+            Js_bar=np.array(np.sum(w * js)),
+            Jg_bar=np.array(np.sum(w * jg)),
+            pressure=np.array(self.pressure(t, r[-1] ** 3)),
+        )
+
+    def surface_influx(self, x: np.ndarray) -> float:
+        """Diffusive volume influx through the surface per unit solid angle (``R^2 M dmu/dR``)."""
+        p = self.p
+        a, b, s, q, r = self.split(x)
+        lr = self.kinematics(r)[0]
+        mu = sph.chemical_potential(s, q, p.chi, p.g)
+        hjs = sph.mobility_factor(s, p.mobility)
+        return float(hjs[-1] * r[-1] ** 2 / lr[-1] * (0.0 - mu[-1]) / self._dRs)
+
+    def consumption(self, x: np.ndarray) -> float:
+        """Total consumption ``sum eps (Js - 1 + alpha) Jg Gamma V`` (equilibrated form)."""
+        f = self.fields(0.0, x)
+        return float(
+            np.sum(self.p.eps * (f["Js"] - 1.0 + self.p.alpha) * f["Jg"] * f["Gamma"] * self._V)
+        )
+
+    # -------------------------------------------------------------- initial guess
+    def uniform_state(self, js: float, q: float) -> np.ndarray:
+        """A uniform state with ``Fg = I``, swelling ``js`` and volumetric stress ``q``."""
+        x = np.zeros(self.n)
+        je = 1.0 if math.isinf(self.p.k) else math.exp(q / self.p.k)
+        x[S::NVAR] = math.log(js)
+        x[Q::NVAR] = q
+        x[R::NVAR] = (js * je) ** (1.0 / 3.0) * self.mesh.nodes[1:]
+        return x
