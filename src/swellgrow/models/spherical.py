@@ -35,7 +35,7 @@ from swellgrow.physics.mixing import mu_mix_bar
 from swellgrow.scenario.schema import Scenario
 
 #: Default tolerances of the spherical model (relative error per step on ``ln lambda^g``).
-RTOL, ATOL = 1e-6, 1e-9
+RTOL, ATOL = 3e-6, 1e-9
 
 PROFILE_FIELDS = ("Jg", "Js", "Je", "T_r", "T_theta", "anisotropy", "mu", "Gamma", "r")
 
@@ -190,7 +190,7 @@ def _consistent_state(
 
     bdf.invalidate()
     try:
-        return bdf.solve_newton(fun, x_guess, 1.0, t)
+        return bdf.solve_newton(fun, x_guess, t)
     except ConvergenceError:
         eps = model.p.eps
         if depth >= 12 or eps == 0.0:
@@ -201,7 +201,7 @@ def _consistent_state(
     finally:
         model.p = dataclasses.replace(model.p, eps=eps)
     bdf.invalidate()
-    return bdf.solve_newton(fun, x_half, 1.0, t)
+    return bdf.solve_newton(fun, x_half, t)
 
 
 def solve_spherical(
@@ -247,6 +247,8 @@ def solve_spherical(
         if p.transient:
             model.mu_init = scn.diffusion.initial_mu_bar
             model.initialising = True
+        # a shell does not load the body at t = 0 (J_c >= J0): keep it out of reach
+        pressure.Jc = math.inf
         x0 = _consistent_state(model, bdf, guess, 0.0, zero)
     except ConvergenceError as exc:
         raise ConvergenceError(

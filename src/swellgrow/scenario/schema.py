@@ -43,8 +43,10 @@ class DiffusionSpec:
 class MeshSpec:
     """``[mesh]`` (spherical model): cells and the size ratio centre/surface."""
 
-    n_cells: int = 100
-    grading: float = 30.0
+    # defaults: J_bar/J_bar0 of the tumor free-growth case within 0.1% at t = 20 tau_g
+    # (benchmarks/); grading concentrates cells in the late-time growing rim
+    n_cells: int = 120
+    grading: float = 1000.0
 
 
 @dataclass(frozen=True)

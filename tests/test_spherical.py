@@ -1,0 +1,220 @@
+"""Spherically symmetric swelling-growth with diffusion-consumption (section 5.3-5.5)."""
+
+from __future__ import annotations
+
+import copy
+import math
+
+import numpy as np
+import pytest
+
+from swellgrow.errors import ConvergenceError
+from swellgrow.physics import limits as L
+from swellgrow.scenario import parse_scenario
+from swellgrow.solve import solve
+
+MATERIAL = {"chi": 0.55, "G_over_mustar": 4e-5, "K_over_G": 1e6, "eta": 0.9}
+
+
+def run(
+    material=None,
+    ratio=1000.0,
+    t_end=3.0,
+    output=None,
+    mesh=None,
+    solver=None,
+    loading=None,
+    diffusion=None,
+):
+    d = {
+        "model": "spherical",
+        "material": dict(material or MATERIAL),
+        "diffusion": {"tau_g_over_tau_d": ratio if math.isfinite(ratio) else "inf"},
+        "time": {"t_end": t_end, "output": output or [0.0, 1.0, 2.0, t_end]},
+        "mesh": mesh or {"n_cells": 40, "grading": 30.0},
+    }
+    if diffusion:
+        d["diffusion"].update(diffusion)
+    if solver:
+        d["solver"] = solver
+    if loading:
+        d["loading"] = copy.deepcopy(loading)
+    return solve(parse_scenario(d))
+
+
+INCOMPRESSIBLE = dict(MATERIAL, K_over_G="inf")
+
+
+def test_infinitely_fast_diffusion_recovers_uniform_free_growth():
+    res = run(material=INCOMPRESSIBLE, ratio=math.inf)
+    assert res.J_over_J0 == pytest.approx(np.exp(res.t), rel=1e-9)
+    js_f = 1 / L.phi_free(0.55, 4e-5)
+    assert res.profiles["Js"] == pytest.approx(js_f, rel=1e-12)
+    assert np.max(np.abs(res.profiles["anisotropy"])) < 1e-12  # hydrostatic: isotropic growth
+    assert np.max(np.abs(res.profiles["T_r"])) < 1e-9
+
+
+def test_infinitely_fast_diffusion_recovers_the_uniform_pressure_response():
+    # Newton stops at 1e-2 of the tolerance: ask for 1e-9 to check to ~1e-9
+    res = run(
+        material=INCOMPRESSIBLE,
+        ratio=math.inf,
+        loading={"pressure_over_Ph": 0.5},
+        solver={"rtol": 1e-9},
+    )
+    ph = res.parameters["P_homeostatic"]
+    rate = L.growth_rate(0.5 * ph, 0.55, res.parameters["dmu0_bar"], 4e-5)
+    assert res.J_over_J0 == pytest.approx(np.exp(rate * res.t), rel=1e-8)
+    assert res.profiles["T_r"][-1] == pytest.approx(-0.5 * ph, rel=1e-9)
+    assert res.profiles["Js"][-1] == pytest.approx(1 / L.phi_eq(0.5 * ph, 0.55, 4e-5), rel=1e-8)
+
+
+def test_slow_consumption_approaches_the_uniform_limit_at_first_order():
+    gaps = [
+        abs(run(material=INCOMPRESSIBLE, ratio=r).J_over_J0[-1] / math.exp(3.0) - 1)
+        for r in (1e5, 1e6, 1e7)
+    ]
+    orders = [math.log10(a / b) for a, b in zip(gaps, gaps[1:], strict=False)]
+    assert orders == pytest.approx([1.0, 1.0], abs=0.1)
+
+
+def test_global_mass_balance_and_critical_swelling_floor():
+    res = run(t_end=8.0, output=[0.0, 2.0, 5.0, 8.0])
+    # surface influx equals the total consumption (conservative finite volumes)
+    assert np.all(res.mass_balance < 1e-8)
+    dmu0 = res.parameters["dmu0_bar"]
+    js_c = 1 / L.phi_crit(0.55, dmu0, 4e-5, 1e6)
+    # the swelling never falls below its critical value: there the consumption stops
+    assert res.profiles["Js"].min() >= js_c * (1 - 1e-6)
+    assert res.profiles["Gamma"].min() >= 0
+    # the core swelling drops towards it with time, and growth moves to the rim
+    core = res.profiles["Js"][:, 0]
+    assert np.all(np.diff(core) < 0)
+    gam = res.profiles["Gamma"][-1]
+    assert gam[0] < 0.5 * gam[-1]
+
+
+def test_qualitative_statements_of_section_5_4():
+    res = run(t_end=5.0, output=[0.0, 5.0])
+    tr, tt = res.profiles["T_r"][-1], res.profiles["T_theta"][-1]
+    aniso = res.profiles["anisotropy"][-1]
+    assert tr[0] > 0  # radial stress tensile in the core
+    assert abs(tr[-1]) < 0.05 * tr[0]  # and (nearly) free at the surface
+    assert tt[-1] < 0  # hoop stress compressive near the surface
+    assert tt[0] > 0  # and tensile inside
+    assert np.max(np.abs(aniso)) < 1e-2  # growth nearly isotropic (small G/mu*)
+    assert np.argmax(np.abs(aniso)) >= len(aniso) - 3  # largest near the surface
+    assert aniso[-1] > 0  # radial growth stretch exceeds the hoop one there
+    je = res.profiles["Je"][-1]
+    assert np.max(np.abs(je - 1)) < 1e-4  # nearly incompressible, K/G = 1e6
+
+
+def test_mesh_convergence_is_second_order():
+    ref = run(
+        mesh={"n_cells": 320, "grading": 30.0}, solver={"rtol": 1e-9}, t_end=2.0, output=[0.0, 2.0]
+    ).J_over_J0[-1]
+    errs = [
+        abs(
+            run(
+                mesh={"n_cells": n, "grading": 30.0},
+                solver={"rtol": 1e-9},
+                t_end=2.0,
+                output=[0.0, 2.0],
+            ).J_over_J0[-1]
+            - ref
+        )
+        for n in (20, 40, 80)
+    ]
+    orders = [math.log2(a / b) for a, b in zip(errs, errs[1:], strict=False)]
+    assert min(orders) > 1.7, orders
+
+
+def test_time_convergence_is_second_order():
+    ref = run(solver={"fixed_step": 0.005}, t_end=2.0, output=[0.0, 2.0]).J_over_J0[-1]
+    errs = [
+        abs(run(solver={"fixed_step": h}, t_end=2.0, output=[0.0, 2.0]).J_over_J0[-1] - ref)
+        for h in (0.08, 0.04, 0.02)
+    ]
+    orders = [math.log2(a / b) for a, b in zip(errs, errs[1:], strict=False)]
+    assert orders == pytest.approx([2.0, 2.0], abs=0.3), orders
+
+
+def test_adaptive_steps_follow_the_tolerance():
+    tight = run(solver={"rtol": 1e-8}, t_end=4.0, output=[0.0, 4.0])
+    loose = run(solver={"rtol": 1e-5}, t_end=4.0, output=[0.0, 4.0])
+    assert loose.stats["steps"] < tight.stats["steps"]
+    assert loose.J_over_J0[-1] == pytest.approx(tight.J_over_J0[-1], rel=1e-3)
+    for key in ("steps", "rejected_steps", "newton_iterations", "jacobians"):
+        assert key in tight.stats
+
+
+def test_perfectly_incompressible_and_very_stiff_bulk_agree():
+    inf = run(material=INCOMPRESSIBLE).J_over_J0
+    stiff = run(material=dict(MATERIAL, K_over_G=1e8)).J_over_J0
+    assert stiff == pytest.approx(inf, rel=1e-6)
+
+
+def test_confinement_with_contact_and_burst():
+    shell = {
+        "shell": {
+            "Gc_over_G": 250.0,
+            "B_over_A": 1.12,
+            "n": 0.9,
+            "Jc_over_J0": 1.5,
+            "burst_time": 2.0,
+        }
+    }
+    res = run(loading=shell, t_end=3.0, output=[0.0, 0.3, 1.0, 1.99, 2.0, 2.5, 3.0])
+    free = run(t_end=3.0, output=[0.0, 0.3, 1.0, 1.99, 2.0, 2.5, 3.0])
+    assert res.pressure[0] == 0 and res.pressure[3] > 0
+    assert res.pressure[-1] == 0  # the shell is gone
+    assert res.J_over_J0[1] == pytest.approx(free.J_over_J0[1], rel=1e-6)  # before contact
+    assert res.J_over_J0[3] < free.J_over_J0[3]
+    # after the burst the volume grows faster again
+    rate_before = math.log(res.J_over_J0[3] / res.J_over_J0[2]) / 0.99
+    rate_after = math.log(res.J_over_J0[6] / res.J_over_J0[5]) / 0.5
+    assert rate_after > rate_before
+
+
+def test_transient_diffusion_approaches_the_equilibrated_solution():
+    # Beyond the paper: with the time derivative kept, the swelling relaxes on a time
+    # tau_d * dJs/dmu, long because mu* is large (dJs/dmu ~ 1e3 near Js_c), so at
+    # tau_g/tau_d = 1000 the two differ by percents; they converge as the ratio grows.
+    gaps = []
+    for ratio in (1e3, 1e4, 1e5):
+        tr = run(ratio=ratio, t_end=2.0, output=[0.0, 1.0, 2.0], diffusion={"transient": True})
+        eq = run(ratio=ratio, t_end=2.0, output=[0.0, 1.0, 2.0])
+        assert tr.complete and np.all(np.isfinite(tr.J_bar))
+        gaps.append(abs(tr.J_bar[-1] / eq.J_bar[-1] - 1))
+    assert gaps[0] > gaps[1] > gaps[2]
+    assert gaps[-1] < 0.1 * gaps[0]
+
+
+def test_mobility_laws_and_non_isochoric_conversion_run():
+    base = run(t_end=2.0, output=[0.0, 2.0]).J_over_J0[-1]
+    for law in ("js_minus_1", "js_minus_1_over_js"):
+        other = run(material=dict(MATERIAL, mobility=law), t_end=2.0, output=[0.0, 2.0])
+        assert other.complete and other.J_over_J0[-1] != pytest.approx(base, rel=1e-9)
+    alpha = run(material=dict(MATERIAL, alpha=1.2), t_end=2.0, output=[0.0, 2.0])
+    assert alpha.complete and np.all(np.isfinite(alpha.J_over_J0))
+
+
+def test_solver_failure_keeps_partial_results(monkeypatch):
+    from swellgrow.numerics import spherical_fv
+
+    original = spherical_fv.SphericalFV.residual
+
+    def broken(self, t, x, xdot):
+        out = original(self, t, x, xdot)
+        return out * np.nan if t > 1.5 else out
+
+    monkeypatch.setattr(spherical_fv.SphericalFV, "residual", broken)
+    with pytest.raises(ConvergenceError) as exc:
+        run(t_end=3.0, output=[0.0, 0.5, 1.0, 3.0])
+    err = exc.value
+    assert err.time is not None and err.time > 1.5
+    part = err.partial
+    assert part is not None and not part.complete
+    assert list(part.t) == [0.0, 0.5, 1.0]
+    assert part.last_state is not None
+    assert "finer mesh" in str(err)
