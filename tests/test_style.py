@@ -16,7 +16,7 @@ def test_ruff_clean():
     if ruff is None:
         pytest.skip("ruff is not installed (it is part of the [test] extra)")
     res = subprocess.run(
-        [ruff, "check", "src", "tests", "benchmarks"],
+        [ruff, "check", "src", "tests", "benchmarks", "tools"],
         cwd=ROOT,
         capture_output=True,
         text=True,

@@ -146,7 +146,9 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
         help="run one scenario file (TOML)",
         description=(
             "Run the simulation a scenario file describes and print a summary. The scenario "
-            "names the model ('uniform': infinitely fast diffusion), the material "
+            "names the model ('uniform': infinitely fast diffusion; 'spherical': a sphere "
+            "with diffusion-consumption, [diffusion] tau_g_over_tau_d and optional [mesh]), "
+            "the material "
             "(chi, G_over_mustar, K_over_G, eta or dmu0_bar), the loading (free, a constant "
             "pressure_over_G or pressure_over_Ph, or a confining [loading.shell]) and the "
             "output times in units of tau_g. See examples/ for annotated scenario files."
@@ -163,7 +165,11 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("scenario", help="scenario TOML file")
     p.add_argument("--out", help="folder for the result files (created if missing)")
-    p.add_argument("--json", action="store_true", help="print the full result as one JSON object")
+    p.add_argument(
+        "--json",
+        action="store_true",
+        help="print the full result as one JSON object (spherical: with the profiles)",
+    )
     p.set_defaults(func=_cmd_run)
 
 
@@ -192,7 +198,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
     par = d["parameters"]
     print(
         f"{d['model']} model: chi = {par['chi']:g}, G/mu* = {par['G_over_mustar']:g}, "
-        f"eta = {par['eta']:.6g}, P_h/G = {par['P_homeostatic']:.6g}, J0 = {par['J0']:.6g}"
+        f"K/G = {par['K_over_G']:g}, eta = {par['eta']:.6g}, P_h/G = {par['P_homeostatic']:.6g}"
+        + (f", tau_g/tau_d = {par['tau_g_over_tau_d']:g}" if "tau_g_over_tau_d" in par else "")
+        + f", J0 = {par['J0']:.6g}"
     )
     print(f"  {'t/tau_g':>10} {'J/J0':>14} {'Js':>12} {'Jg':>14} {'P_b/G':>12} {'Gamma':>12}")
     for i, t in enumerate(d["t"]):
@@ -200,10 +208,10 @@ def _cmd_run(args: argparse.Namespace) -> int:
             f"  {t:>10.5g} {d['J_over_J0'][i]:>14.8g} {d['Js_mean'][i]:>12.7g} "
             f"{d['Jg_mean'][i]:>14.8g} {d['pressure'][i]:>12.6g} {d['growth_rate_mean'][i]:>12.6g}"
         )
-    ev = {k: v for k, v in d["events"].items() if v is not None}
+    ev = {k: v for k, v in d.get("events", {}).items() if v is not None}
     if ev:
         print("  events: " + ", ".join(f"{k} = {v:.6g}" for k, v in ev.items()))
-    hj = d["homeostatic"].get("J_over_J0")
+    hj = d.get("homeostatic", {}).get("J_over_J0")
     if hj is not None:
         print(f"  homeostatic limit against the shell: J/J0 = {hj:.10g}")
     st = d["stats"]

@@ -1,4 +1,10 @@
-"""Result files: a CSV of the time series with a self-describing header, and a JSON summary."""
+"""Result files: CSVs with self-describing headers and a JSON summary (no physics here).
+
+* ``timeseries.csv``: the time series of either model;
+* ``profiles.csv`` (spherical model): the fields at the cell centres at every
+  output time, in long format;
+* ``summary.json``: the whole result with the scenario and the package version.
+"""
 
 from __future__ import annotations
 
@@ -10,49 +16,102 @@ from typing import Any
 from swellgrow import __version__
 from swellgrow.io.jsonout import dumps
 
-#: Column descriptions of the uniform time series (all dimensionless).
-UNIFORM_COLUMNS: dict[str, str] = {
-    "t": "time / tau_g",
-    "J_over_J0": "body volume / initial volume",
-    "Js_mean": "swelling ratio Js",
-    "Jg_mean": "growth volume ratio Jg",
-    "Je": "elastic volume ratio Je",
-    "phi": "solid volume fraction 1/Js",
-    "pressure": "applied pressure P_b / G",
-    "growth_rate_mean": "growth rate Gamma_bar = tau_g dlnJg/dt",
+#: Column descriptions of the time series, per model (all dimensionless).
+TIMESERIES_COLUMNS: dict[str, dict[str, str]] = {
+    "uniform": {
+        "t": "time / tau_g",
+        "J_over_J0": "body volume / initial volume",
+        "Js_mean": "swelling ratio Js",
+        "Jg_mean": "growth volume ratio Jg",
+        "Je": "elastic volume ratio Je",
+        "phi": "solid volume fraction 1/Js",
+        "pressure": "applied pressure P_b / G",
+        "growth_rate_mean": "growth rate Gamma_bar = tau_g dlnJg/dt",
+    },
+    "spherical": {
+        "t": "time / tau_g",
+        "J_bar": "volume averaged J = body volume / dry reference volume (eq:spatialaverage)",
+        "J_over_J0": "J_bar / J_bar(t = 0)",
+        "Js_mean": "volume averaged swelling ratio Js over the dry reference sphere",
+        "Jg_mean": "volume averaged growth volume ratio Jg",
+        "pressure": "applied pressure P_b / G",
+        "growth_rate_mean": "growth rate of the total grown volume, tau_g dln(Jg_bar)/dt",
+        "mass_balance": "|surface influx - consumption| / consumption (nan if not defined)",
+    },
 }
+
+#: Column descriptions of the spherical profiles.
+PROFILE_COLUMNS: dict[str, str] = {
+    "t": "time / tau_g",
+    "R": "dry reference radius / R0 (cell centre)",
+    "r": "current radius / R0",
+    "Jg": "growth volume ratio",
+    "Js": "swelling ratio",
+    "Je": "elastic volume ratio",
+    "T_r": "radial Cauchy stress / G",
+    "T_theta": "hoop Cauchy stress / G",
+    "anisotropy": "lambda_r^g / lambda_theta^g - 1",
+    "mu": "(mu - mu_0^f) / mu*",
+    "Gamma": "growth rate Gamma_bar",
+}
+
+
+def _fmt(v: float) -> str:
+    v = float(v)
+    return repr(v) if math.isfinite(v) else ("inf" if v > 0 else "-inf" if v < 0 else "nan")
+
+
+def _header(fh, d: dict[str, Any], what: str, columns: dict[str, str], source: dict) -> None:
+    fh.write(f"# swellgrow {__version__} - {d['model']} model {what}\n")
+    for col, text in columns.items():
+        fh.write(f"# {col}: {text} (dimensionless)\n")
+    fh.write(f"# scenario: {dumps(source)}\n")
+    fh.write(f"# derived parameters: {dumps(d['parameters'])}\n")
+    fh.write(f"# events: {dumps(d.get('events', {}))}\n")
+    if "homeostatic" in d:
+        fh.write(f"# homeostatic: {dumps(d['homeostatic'])}\n")
+    fh.write(f"# solver statistics: {dumps(d['stats'])}\n")
+    if not d["complete"]:
+        fh.write(f"# INCOMPLETE: {d['message']}\n")
 
 
 def write_timeseries_csv(path: Path, result: Any, scenario_source: dict[str, Any]) -> Path:
     """Write the time series of ``result`` with a '# ' header of units, parameters and stats."""
     d = result.to_dict()
+    columns = TIMESERIES_COLUMNS[d["model"]]
     with path.open("w", newline="", encoding="utf-8") as fh:
-        fh.write(f"# swellgrow {__version__} - {d['model']} model time series\n")
-        for col, text in UNIFORM_COLUMNS.items():
-            fh.write(f"# {col}: {text} (dimensionless)\n")
-        fh.write(f"# scenario: {dumps(scenario_source)}\n")
-        fh.write(f"# derived parameters: {dumps(d['parameters'])}\n")
-        fh.write(f"# events: {dumps(d['events'])}\n")
-        fh.write(f"# homeostatic: {dumps(d['homeostatic'])}\n")
-        fh.write(f"# solver statistics: {dumps(d['stats'])}\n")
-        if not d["complete"]:
-            fh.write(f"# INCOMPLETE: {d['message']}\n")
+        _header(fh, d, "time series", columns, scenario_source)
         writer = csv.writer(fh)
-        writer.writerow(list(UNIFORM_COLUMNS))
+        writer.writerow(list(columns))
         for i in range(len(d["t"])):
-            writer.writerow([_fmt(d[c][i]) for c in UNIFORM_COLUMNS])
+            writer.writerow([_fmt(d[c][i]) for c in columns])
     return path
 
 
-def _fmt(v: float) -> str:
-    return repr(float(v)) if math.isfinite(v) else ("inf" if v > 0 else "-inf" if v < 0 else "nan")
+def write_profiles_csv(path: Path, result: Any, scenario_source: dict[str, Any]) -> Path:
+    """Write the spherical profiles in long format: one row per output time and cell."""
+    d = result.to_dict()
+    with path.open("w", newline="", encoding="utf-8") as fh:
+        _header(fh, d, "profiles", PROFILE_COLUMNS, scenario_source)
+        writer = csv.writer(fh)
+        writer.writerow(list(PROFILE_COLUMNS))
+        fields = [c for c in PROFILE_COLUMNS if c not in ("t", "R")]
+        for i, t in enumerate(d["t"]):
+            for j, R in enumerate(d["R"]):
+                row = [_fmt(t), _fmt(R)] + [_fmt(d["profiles"][f][i][j]) for f in fields]
+                writer.writerow(row)
+    return path
 
 
 def write_results(out_dir: Path, result: Any, scenario_source: dict[str, Any]) -> list[Path]:
-    """Write ``timeseries.csv`` and ``summary.json`` into ``out_dir`` (created if needed)."""
+    """Write the result files into ``out_dir`` (created if needed); returns their paths."""
     out_dir.mkdir(parents=True, exist_ok=True)
-    csv_path = write_timeseries_csv(out_dir / "timeseries.csv", result, scenario_source)
-    summary = dict(result.to_dict(), scenario=scenario_source, version=__version__)
+    paths = [write_timeseries_csv(out_dir / "timeseries.csv", result, scenario_source)]
+    d = result.to_dict()
+    if d["model"] == "spherical":
+        paths.append(write_profiles_csv(out_dir / "profiles.csv", result, scenario_source))
+    summary = dict(d, scenario=scenario_source, version=__version__)
     json_path = out_dir / "summary.json"
     json_path.write_text(dumps(summary, indent=1) + "\n", encoding="utf-8")
-    return [csv_path, json_path]
+    paths.append(json_path)
+    return paths

@@ -167,7 +167,7 @@ def _parameters(scn: Scenario) -> tuple[fv.SphericalParameters, dict[str, Any]]:
     return p, derived
 
 
-def _consistent_state(
+def consistent_state(
     model: fv.SphericalFV,
     bdf: BDF2,
     x_guess: np.ndarray,
@@ -197,7 +197,7 @@ def _consistent_state(
             raise
     model.p = dataclasses.replace(model.p, eps=0.5 * eps)
     try:
-        x_half = _consistent_state(model, bdf, x_guess, t, fixed, depth + 1)
+        x_half = consistent_state(model, bdf, x_guess, t, fixed, depth + 1)
     finally:
         model.p = dataclasses.replace(model.p, eps=eps)
     bdf.invalidate()
@@ -249,7 +249,7 @@ def solve_spherical(
             model.initialising = True
         # a shell does not load the body at t = 0 (J_c >= J0): keep it out of reach
         pressure.Jc = math.inf
-        x0 = _consistent_state(model, bdf, guess, 0.0, zero)
+        x0 = consistent_state(model, bdf, guess, 0.0, zero)
     except ConvergenceError as exc:
         raise ConvergenceError(
             f"spherical model: no consistent initial state ({exc})", time=0.0, residual=exc.residual
@@ -277,7 +277,7 @@ def solve_spherical(
 
     def on_restart(t: float, x: np.ndarray) -> np.ndarray:
         pressure.burst = True
-        return _consistent_state(model, bdf, x, t, x)
+        return consistent_state(model, bdf, x, t, x)
 
     restarts = ()
     burst = ld.shell.burst_time if ld.shell is not None else None
