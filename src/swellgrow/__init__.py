@@ -21,6 +21,7 @@ from swellgrow.errors import (
     GrowthInfeasibleError,
     NoEquilibriumError,
     ParameterError,
+    RunInterrupted,
     SwellgrowError,
 )
 
@@ -31,6 +32,7 @@ __all__ = [
     "GrowthInfeasibleError",
     "NoEquilibriumError",
     "ParameterError",
+    "RunInterrupted",
     "SwellgrowError",
     "__version__",
 ]

@@ -59,3 +59,12 @@ class ConvergenceError(SwellgrowError):
         self.time = time
         self.residual = residual
         self.partial = partial
+
+
+class RunInterrupted(SwellgrowError):
+    """A run was stopped (Ctrl-C or SIGTERM); ``partial`` holds what was computed."""
+
+    def __init__(self, message: str, *, time: float | None = None, partial: Any = None) -> None:
+        super().__init__(message)
+        self.time = time
+        self.partial = partial

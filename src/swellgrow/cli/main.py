@@ -1,7 +1,7 @@
 """Entry point of the ``swellgrow`` command.
 
 Exit status: 0 on success, 2 for bad input (a one-line message naming what is
-wrong, never a traceback), 3 when a numerical solver fails.
+wrong, never a traceback), 3 when a numerical solver fails, 130 when interrupted.
 """
 
 from __future__ import annotations
@@ -16,6 +16,7 @@ from swellgrow.errors import ConvergenceError, SwellgrowError
 
 EXIT_USAGE = 2
 EXIT_SOLVER = 3
+EXIT_INTERRUPTED = 130
 
 _LIMIT_ROWS = [
     ("dmu0_crit", "critical conversion energy Delta mu_0^c / mu* (eq:exact_uniform)"),
@@ -105,6 +106,30 @@ def _cmd_limits(args: argparse.Namespace) -> int:
     return 0
 
 
+def _warn(text: str) -> None:
+    print(f"swellgrow: {text}", file=sys.stderr)
+
+
+def _add_plot(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "plot",
+        help="redraw the standard plots of a result folder written by 'run --out'",
+        description="Redraw timeseries.png (and profiles.png) from DIR/summary.json.",
+    )
+    p.add_argument("folder", help="a folder written by 'swellgrow run --out'")
+    p.set_defaults(func=_cmd_plot)
+
+
+def _cmd_plot(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from swellgrow.io.plots import plot_directory
+
+    for path in plot_directory(Path(args.folder)):
+        print(path)
+    return 0
+
+
 def _add_reproduce(sub: argparse._SubParsersAction) -> None:
     from swellgrow.figures import FIGURES
 
@@ -148,53 +173,119 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
             "Run the simulation a scenario file describes and print a summary. The scenario "
             "names the model ('uniform': infinitely fast diffusion; 'spherical': a sphere "
             "with diffusion-consumption, [diffusion] tau_g_over_tau_d and optional [mesh]), "
-            "the material "
-            "(chi, G_over_mustar, K_over_G, eta or dmu0_bar), the loading (free, a constant "
-            "pressure_over_G or pressure_over_Ph, or a confining [loading.shell]) and the "
-            "output times in units of tau_g. See examples/ for annotated scenario files."
+            "the material (chi, G_over_mustar, K_over_G, eta or dmu0_bar - or physical "
+            "quantities with units: G = '1 kPa', ...), the loading (free, a constant "
+            "pressure_over_G or pressure_over_Ph, a pressure_history, or a confining "
+            "[loading.shell]) and the output times (units of tau_g, or with units). "
+            "See examples/ for annotated scenario files."
         ),
         epilog=(
             "examples:\n"
             "  swellgrow run examples/fig6a_medium_Gc250.toml\n"
             "  swellgrow run scenario.toml --json > result.json\n"
-            "  swellgrow run scenario.toml --out results/   (timeseries.csv, summary.json)\n"
-            "exit status: 0 success, 2 bad scenario or arguments, 3 solver failure\n"
-            "(partial results are still written to --out)."
+            "  swellgrow run scenario.toml --out results/   (CSV, JSON, NetCDF, PNG)\n"
+            "  swellgrow run long.toml --out results/ --checkpoint-every 2\n"
+            "  swellgrow run --resume results/\n"
+            "exit status: 0 success, 2 bad scenario or arguments, 3 solver failure,\n"
+            "130 interrupted (partial results, marked incomplete, are still written to --out)."
         ),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("scenario", help="scenario TOML file")
+    p.add_argument("scenario", nargs="?", help="scenario TOML file (omit with --resume)")
     p.add_argument("--out", help="folder for the result files (created if missing)")
     p.add_argument(
         "--json",
         action="store_true",
         help="print the full result as one JSON object (spherical: with the profiles)",
     )
+    p.add_argument(
+        "--checkpoint-every",
+        type=_float,
+        metavar="T",
+        help="spherical model: save a checkpoint to --out every T (the scenario's time unit)",
+    )
+    p.add_argument("--resume", metavar="DIR", help="continue the run checkpointed in DIR")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar on a terminal")
     p.set_defaults(func=_cmd_run)
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
+    import signal
     from pathlib import Path
 
+    from swellgrow.cli.progress import ProgressLine
+    from swellgrow.errors import ParameterError, RunInterrupted
+    from swellgrow.io.checkpoint import read_checkpoint, write_checkpoint
     from swellgrow.io.jsonout import dumps
+    from swellgrow.io.present import result_dict
     from swellgrow.io.results import write_results
-    from swellgrow.scenario import load_scenario
+    from swellgrow.scenario import load_scenario, parse_scenario
     from swellgrow.solve import solve
 
-    scenario = load_scenario(args.scenario)
+    options: dict = {}
+    if args.resume:
+        if args.scenario or args.checkpoint_every is not None:
+            raise ParameterError("--resume DIR takes no scenario file and no --checkpoint-every")
+        state, source, every = read_checkpoint(Path(args.resume))
+        scenario = parse_scenario(source)
+        args.out = args.out or args.resume
+        options.update(resume=state)
+        every_bar = every
+    else:
+        if not args.scenario:
+            raise ParameterError("run: give a scenario file (or --resume DIR)")
+        scenario = load_scenario(args.scenario)
+        every_bar = None
+        if args.checkpoint_every is not None:
+            if not args.out:
+                raise ParameterError("--checkpoint-every needs --out DIR for the checkpoint file")
+            if not args.checkpoint_every > 0:
+                raise ParameterError("--checkpoint-every: must be positive")
+            scale = 1.0
+            if scenario.units is not None:
+                scale = scenario.units.seconds_per_unit() / scenario.units.tau_g_seconds
+            every_bar = args.checkpoint_every * scale
+    if every_bar is not None:
+        out_dir = Path(args.out)
+
+        def on_checkpoint(snapshot: dict) -> None:
+            write_checkpoint(out_dir, snapshot["state"], scenario.source, every_bar)
+            write_results(out_dir, snapshot["partial"], scenario, extras=False)
+
+        options.update(checkpoint_every=every_bar, on_checkpoint=on_checkpoint)
+    unit, scale = "tau_g", 1.0
+    if scenario.units is not None:
+        unit = scenario.units.time_unit
+        scale = scenario.units.tau_g_seconds / scenario.units.seconds_per_unit()
+    progress = None
+    if not args.json and not args.no_progress and scenario.model == "spherical":
+        progress = ProgressLine(scenario.time.t_end, unit, scale)
+
+    def on_term(signum, frame):  # SIGTERM: stop like Ctrl-C, keeping partial results
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGTERM, on_term)
     try:
-        result = solve(scenario)
-    except ConvergenceError as exc:
+        result = solve(scenario, progress=progress, **options)
+    except (ConvergenceError, RunInterrupted) as exc:
         if args.out and exc.partial is not None:
-            write_results(Path(args.out), exc.partial, scenario.source)
+            write_results(Path(args.out), exc.partial, scenario, warn=_warn)
+            _warn(f"partial results (marked incomplete) written to {args.out}")
+        if isinstance(exc, RunInterrupted):
+            _warn(str(exc))
+            return EXIT_INTERRUPTED
         raise
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+        if progress is not None:
+            progress.close()
     if args.out:
-        for path in write_results(Path(args.out), result, scenario.source):
-            print(f"wrote {path}", file=sys.stderr)
+        for path in write_results(Path(args.out), result, scenario, warn=_warn):
+            _warn(f"wrote {path}")
+    d = result_dict(result, scenario)
     if args.json:
-        print(dumps(result.to_dict()))
+        print(dumps(d))
         return 0
-    d = result.to_dict()
     par = d["parameters"]
     print(
         f"{d['model']} model: chi = {par['chi']:g}, G/mu* = {par['G_over_mustar']:g}, "
@@ -202,7 +293,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
         + (f", tau_g/tau_d = {par['tau_g_over_tau_d']:g}" if "tau_g_over_tau_d" in par else "")
         + f", J0 = {par['J0']:.6g}"
     )
-    print(f"  {'t/tau_g':>10} {'J/J0':>14} {'Js':>12} {'Jg':>14} {'P_b/G':>12} {'Gamma':>12}")
+    tlabel = "t/tau_g" if d["t_unit"] == "tau_g" else f"t [{d['t_unit']}]"
+    print(f"  {tlabel:>10} {'J/J0':>14} {'Js':>12} {'Jg':>14} {'P_b/G':>12} {'Gamma':>12}")
     for i, t in enumerate(d["t"]):
         print(
             f"  {t:>10.5g} {d['J_over_J0'][i]:>14.8g} {d['Js_mean'][i]:>12.7g} "
@@ -210,7 +302,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         )
     ev = {k: v for k, v in d.get("events", {}).items() if v is not None}
     if ev:
-        print("  events: " + ", ".join(f"{k} = {v:.6g}" for k, v in ev.items()))
+        print("  events (tau_g): " + ", ".join(f"{k} = {v:.6g}" for k, v in ev.items()))
     hj = d.get("homeostatic", {}).get("J_over_J0")
     if hj is not None:
         print(f"  homeostatic limit against the shell: J/J0 = {hj:.10g}")
@@ -232,8 +324,13 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     _add_limits(sub)
     _add_run(sub)
+    _add_plot(sub)
     _add_reproduce(sub)
     return parser
+
+
+def _one_line(exc: BaseException) -> str:
+    return " ".join(str(exc).splitlines())
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -243,10 +340,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return args.func(args)
     except ConvergenceError as exc:
-        print(f"swellgrow: solver failed: {exc}", file=sys.stderr)
+        print(f"swellgrow: solver failed: {_one_line(exc)}", file=sys.stderr)
         return EXIT_SOLVER
     except SwellgrowError as exc:
-        print(f"swellgrow: error: {exc}", file=sys.stderr)
+        print(f"swellgrow: error: {_one_line(exc)}", file=sys.stderr)
         return EXIT_USAGE
     except KeyboardInterrupt:
         print("swellgrow: interrupted", file=sys.stderr)

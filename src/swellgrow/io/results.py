@@ -15,6 +15,7 @@ from typing import Any
 
 from swellgrow import __version__
 from swellgrow.io.jsonout import dumps
+from swellgrow.io.present import result_dict
 
 #: Column descriptions of the time series, per model (all dimensionless).
 TIMESERIES_COLUMNS: dict[str, dict[str, str]] = {
@@ -64,7 +65,9 @@ def _fmt(v: float) -> str:
 def _header(fh, d: dict[str, Any], what: str, columns: dict[str, str], source: dict) -> None:
     fh.write(f"# swellgrow {__version__} - {d['model']} model {what}\n")
     for col, text in columns.items():
-        fh.write(f"# {col}: {text} (dimensionless)\n")
+        unit = d["t_unit"] if col == "t" else "dimensionless"
+        text = text if col != "t" or unit == "tau_g" else f"time in {unit}"
+        fh.write(f"# {col}: {text} ({unit})\n")
     fh.write(f"# scenario: {dumps(source)}\n")
     fh.write(f"# derived parameters: {dumps(d['parameters'])}\n")
     fh.write(f"# events: {dumps(d.get('events', {}))}\n")
@@ -75,12 +78,12 @@ def _header(fh, d: dict[str, Any], what: str, columns: dict[str, str], source: d
         fh.write(f"# INCOMPLETE: {d['message']}\n")
 
 
-def write_timeseries_csv(path: Path, result: Any, scenario_source: dict[str, Any]) -> Path:
+def write_timeseries_csv(path: Path, result: Any, scenario: Any) -> Path:
     """Write the time series of ``result`` with a '# ' header of units, parameters and stats."""
-    d = result.to_dict()
+    d = result_dict(result, scenario)
     columns = TIMESERIES_COLUMNS[d["model"]]
     with path.open("w", newline="", encoding="utf-8") as fh:
-        _header(fh, d, "time series", columns, scenario_source)
+        _header(fh, d, "time series", columns, scenario.source)
         writer = csv.writer(fh)
         writer.writerow(list(columns))
         for i in range(len(d["t"])):
@@ -88,11 +91,11 @@ def write_timeseries_csv(path: Path, result: Any, scenario_source: dict[str, Any
     return path
 
 
-def write_profiles_csv(path: Path, result: Any, scenario_source: dict[str, Any]) -> Path:
+def write_profiles_csv(path: Path, result: Any, scenario: Any) -> Path:
     """Write the spherical profiles in long format: one row per output time and cell."""
-    d = result.to_dict()
+    d = result_dict(result, scenario)
     with path.open("w", newline="", encoding="utf-8") as fh:
-        _header(fh, d, "profiles", PROFILE_COLUMNS, scenario_source)
+        _header(fh, d, "profiles", PROFILE_COLUMNS, scenario.source)
         writer = csv.writer(fh)
         writer.writerow(list(PROFILE_COLUMNS))
         fields = [c for c in PROFILE_COLUMNS if c not in ("t", "R")]
@@ -103,15 +106,38 @@ def write_profiles_csv(path: Path, result: Any, scenario_source: dict[str, Any])
     return path
 
 
-def write_results(out_dir: Path, result: Any, scenario_source: dict[str, Any]) -> list[Path]:
-    """Write the result files into ``out_dir`` (created if needed); returns their paths."""
+def write_results(
+    out_dir: Path, result: Any, scenario: Any, *, warn=None, extras: bool = True
+) -> list[Path]:
+    """Write the result files into ``out_dir`` (created if needed); returns their paths.
+
+    CSV and JSON first, so that nothing is lost; then, with ``extras``, NetCDF (``io``
+    extra) and the PNG plots (``plot`` extra).  A missing extra skips its files with a
+    message to ``warn`` (a callable taking a string) instead of failing.
+    """
+    from swellgrow.errors import SwellgrowError
+    from swellgrow.io.netcdf import write_netcdf
+    from swellgrow.io.plots import plot_summary
+
     out_dir.mkdir(parents=True, exist_ok=True)
-    paths = [write_timeseries_csv(out_dir / "timeseries.csv", result, scenario_source)]
-    d = result.to_dict()
+    paths = [write_timeseries_csv(out_dir / "timeseries.csv", result, scenario)]
+    d = result_dict(result, scenario)
     if d["model"] == "spherical":
-        paths.append(write_profiles_csv(out_dir / "profiles.csv", result, scenario_source))
-    summary = dict(d, scenario=scenario_source, version=__version__)
+        paths.append(write_profiles_csv(out_dir / "profiles.csv", result, scenario))
+    summary = dict(d, scenario=scenario.source, version=__version__)
     json_path = out_dir / "summary.json"
     json_path.write_text(dumps(summary, indent=1) + "\n", encoding="utf-8")
     paths.append(json_path)
+    if not extras:
+        return paths
+    for make in (
+        lambda: [write_netcdf(out_dir / "results.nc", result, scenario)],
+        lambda: plot_summary(summary, out_dir),
+    ):
+        try:
+            paths += make()
+        except SwellgrowError as exc:
+            if warn is None:
+                raise
+            warn(f"skipped: {exc}")
     return paths

@@ -25,7 +25,12 @@ from typing import Any
 
 import numpy as np
 
-from swellgrow.errors import ConvergenceError, GrowthInfeasibleError, ParameterError
+from swellgrow.errors import (
+    ConvergenceError,
+    GrowthInfeasibleError,
+    ParameterError,
+    RunInterrupted,
+)
 from swellgrow.numerics import spherical_fv as fv
 from swellgrow.numerics.bdf import BDF2, BDFOptions
 from swellgrow.numerics.mesh import RadialMesh
@@ -205,15 +210,28 @@ def consistent_state(
 
 
 def solve_spherical(
-    scn: Scenario, progress: Callable[[float], None] | None = None
+    scn: Scenario,
+    progress: Callable[[float], None] | None = None,
+    *,
+    checkpoint_every: float | None = None,
+    on_checkpoint: Callable[[dict[str, Any]], None] | None = None,
+    resume: dict[str, Any] | None = None,
 ) -> SphericalResult:
     """Run a ``model = "spherical"`` scenario.
+
+    ``checkpoint_every`` (units of ``tau_g``) makes the integrator stop at those
+    times and hand ``on_checkpoint`` a snapshot (plain arrays and numbers); passing a
+    snapshot as ``resume`` continues the run and gives the same result as a run that
+    was never stopped (with the same checkpoint times).
 
     Raises
     ------
     ConvergenceError
         With ``time``, ``residual`` and ``partial`` (the result up to the last good
         output time, ``complete = False``, its ``last_state`` the last converged state).
+    RunInterrupted
+        On ``KeyboardInterrupt`` (Ctrl-C, or SIGTERM turned into one by the CLI), with
+        the partial result.
     """
     if scn.model != "spherical":
         raise ParameterError(f"model: solve_spherical needs model = 'spherical', got {scn.model!r}")
@@ -237,33 +255,10 @@ def solve_spherical(
         rtol=scn.solver.rtol or RTOL, atol=scn.solver.atol or ATOL, fixed_step=scn.solver.fixed_step
     )
     bdf = BDF2(model.residual, model.n, model.differential, fv.LOWER, fv.UPPER, opt, batched=True)
-
-    # consistent initial state: Fg = I, diffusion equilibrated (or at the initial mu)
-    p0 = float(np.real(pressure(0.0, 1.0))) if pressure.kind != "shell" else 0.0
-    phi0 = L.phi_eq(p0, p.chi, p.g)
-    guess = model.uniform_state(1.0 / phi0, float(mu_mix_bar(phi0, p.chi)) / (p.g * phi0))
-    zero = np.zeros(model.n)
-    try:
-        if p.transient:
-            model.mu_init = scn.diffusion.initial_mu_bar
-            model.initialising = True
-        # a shell does not load the body at t = 0 (J_c >= J0): keep it out of reach
-        pressure.Jc = math.inf
-        x0 = consistent_state(model, bdf, guess, 0.0, zero)
-    except ConvergenceError as exc:
-        raise ConvergenceError(
-            f"spherical model: no consistent initial state ({exc})", time=0.0, residual=exc.residual
-        ) from exc
-    finally:
-        model.initialising = False
-    J0 = float(model.fields(0.0, x0)["J_bar"])
-    if ld.shell is not None:
-        pressure.Jc = ld.shell.Jc_over_J0 * J0
-    derived["J0"] = J0
-
     t_out = np.asarray(scn.time.output, dtype=float)
     rows: list[tuple[float, dict[str, np.ndarray], float]] = []
-    last = {"x": x0}
+    saved: list[tuple[float, np.ndarray]] = []
+    last = {"x": None}
 
     def record(t: float, x: np.ndarray) -> None:
         f = model.fields(t, x)
@@ -273,17 +268,59 @@ def solve_spherical(
             influx, used = model.surface_influx(x), model.consumption(x)
             mb = abs(influx - used) / max(abs(used), 1e-300)
         rows.append((t, f, mb))
+        saved.append((t, x.copy()))
         last["x"] = x
+
+    if resume is None:
+        x0 = _initial_state(model, bdf, scn, pressure, p)
+        J0 = float(model.fields(0.0, x0)["J_bar"])
+    else:
+        x0 = np.array(resume["hist_x"][-1], dtype=float)
+        J0 = float(resume["J0"])
+        pressure.burst = bool(resume["burst"])
+        for t, x in zip(resume["out_t"], resume["out_x"], strict=True):
+            record(float(t), np.array(x, dtype=float))
+    if ld.shell is not None:
+        pressure.Jc = ld.shell.Jc_over_J0 * J0
+    derived["J0"] = J0
 
     def on_restart(t: float, x: np.ndarray) -> np.ndarray:
         pressure.burst = True
         return consistent_state(model, bdf, x, t, x)
 
-    restarts = ()
+    restarts: tuple[float, ...] = ()
     burst = ld.shell.burst_time if ld.shell is not None else None
     if burst is not None and 0 < burst < scn.time.t_end:
         restarts = (burst,)
     events = {"burst_time": burst}
+    checkpoints: tuple[float, ...] = ()
+    if checkpoint_every is not None:
+        if not checkpoint_every > 0:
+            raise ParameterError(f"checkpoint_every must be positive, got {checkpoint_every!r}")
+        checkpoints = tuple(np.arange(checkpoint_every, scn.time.t_end, checkpoint_every))
+
+    def checkpoint(state: dict[str, Any]) -> None:
+        if on_checkpoint is None:
+            return
+        state = dict(
+            state,
+            J0=J0,
+            burst=pressure.burst,
+            out_t=[t for t, _ in saved],
+            out_x=np.array([x for _, x in saved]),
+        )
+        partial = _assemble(
+            rows,
+            mesh,
+            derived,
+            bdf,
+            events,
+            complete=False,
+            message=f"checkpoint at t = {state['hist_t'][-1]:.6g} tau_g",
+            last_state=state["hist_x"][-1],
+        )
+        on_checkpoint(dict(state=state, partial=partial))
+
     try:
         bdf.integrate(
             0.0,
@@ -294,6 +331,9 @@ def solve_spherical(
             on_restart=on_restart,
             record=record,
             progress=progress,
+            checkpoints=checkpoints,
+            on_checkpoint=checkpoint,
+            resume=resume,
         )
     except ConvergenceError as exc:
         msg = (
@@ -305,9 +345,38 @@ def solve_spherical(
             rows, mesh, derived, bdf, events, complete=False, message=msg, last_state=last["x"]
         )
         raise ConvergenceError(msg, time=exc.time, residual=exc.residual, partial=partial) from exc
+    except KeyboardInterrupt:
+        t_last = rows[-1][0] if rows else 0.0
+        msg = f"interrupted after the output at t = {t_last:.6g} tau_g"
+        partial = _assemble(
+            rows, mesh, derived, bdf, events, complete=False, message=msg, last_state=last["x"]
+        )
+        raise RunInterrupted(msg, time=t_last, partial=partial) from None
     return _assemble(
         rows, mesh, derived, bdf, events, complete=True, message="", last_state=last["x"]
     )
+
+
+def _initial_state(model, bdf, scn, pressure, p) -> np.ndarray:
+    """Consistent state at t = 0: Fg = I, diffusion equilibrated (or at the initial mu)."""
+    p0 = float(np.real(pressure(0.0, 1.0))) if pressure.kind != "shell" else 0.0
+    phi0 = L.phi_eq(p0, p.chi, p.g)
+    guess = model.uniform_state(1.0 / phi0, float(mu_mix_bar(phi0, p.chi)) / (p.g * phi0))
+    try:
+        if p.transient:
+            model.mu_init = scn.diffusion.initial_mu_bar
+            model.initialising = True
+        # a shell does not load the body at t = 0 (J_c >= J0): keep it out of reach
+        pressure.Jc = math.inf
+        return consistent_state(model, bdf, guess, 0.0, np.zeros(model.n))
+    except ConvergenceError as exc:
+        raise ConvergenceError(
+            f"spherical model: no consistent initial state ({exc})",
+            time=0.0,
+            residual=exc.residual,
+        ) from exc
+    finally:
+        model.initialising = False
 
 
 def _assemble(rows, mesh, derived, bdf, events, *, complete, message, last_state):

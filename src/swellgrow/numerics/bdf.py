@@ -310,23 +310,37 @@ class BDF2:
         restarts: tuple[float, ...] = (),
         on_restart: Callable[[float, np.ndarray], np.ndarray] | None = None,
         progress: Callable[[float], None] | None = None,
+        checkpoints: tuple[float, ...] = (),
+        on_checkpoint: Callable[[dict], None] | None = None,
+        resume: dict | None = None,
     ) -> np.ndarray:
         """Integrate from a consistent ``x0`` to ``t_end``, calling ``record`` at ``t_out``.
 
         At each time in ``restarts`` the history is reset and ``on_restart(t, x)``
-        returns the consistent state to continue from.  Raises
+        returns the consistent state to continue from.  At each time in
+        ``checkpoints`` the integrator lands exactly, forgets its Jacobian and passes
+        its complete state to ``on_checkpoint``; giving that state back as ``resume``
+        continues the run exactly as if it had not stopped.  Raises
         :class:`ConvergenceError` with the time of failure.
         """
         opt = self.opt
         outputs = {float(t) for t in t_out}
         restart_set = {float(t) for t in restarts if t0 < t < t_end}
-        marks = sorted({t for t in outputs if t0 < t <= t_end} | {t_end} | restart_set)
+        check_set = {float(t) for t in checkpoints if t0 < t < t_end}
         hist = _History()
-        hist.push(t0, x0.copy())
-        if t0 in outputs:
-            record(t0, x0)
-        h = opt.fixed_step or opt.h0
-        t, x = t0, x0
+        if resume is None:
+            hist.push(t0, x0.copy())
+            if t0 in outputs:
+                record(t0, x0)
+            h = opt.fixed_step or opt.h0
+            t, x = t0, x0
+        else:
+            for ti, xi in zip(resume["hist_t"], resume["hist_x"], strict=True):
+                hist.push(float(ti), np.array(xi, dtype=float))
+            t, x, h = hist.t[-1], hist.x[-1].copy(), float(resume["h"])
+            self.stats = BDFStats(**{k: int(v) for k, v in resume["stats"].items()})
+            self.invalidate()
+        marks = sorted({m for m in outputs | restart_set | check_set | {t_end} if t < m <= t_end})
         while marks:
             target = marks[0]
             h = min(h, opt.h_max)
@@ -360,15 +374,27 @@ class BDF2:
                 progress(t)
             if opt.fixed_step is None:
                 h = h_taken * factor
-            if t == target:
-                marks.pop(0)
-                if t in outputs:
-                    record(t, x)
-                if t in restart_set:
-                    if on_restart is not None:
-                        x = on_restart(t, x)
-                    hist = _History()
-                    hist.push(t, x.copy())
-                    h = opt.fixed_step or max(opt.h0, 1e-3 * h_taken)
-                    self.invalidate()
+            if t != target:
+                continue
+            marks.pop(0)
+            if t in outputs:
+                record(t, x)
+            if t in restart_set:
+                if on_restart is not None:
+                    x = on_restart(t, x)
+                hist = _History()
+                hist.push(t, x.copy())
+                h = opt.fixed_step or max(opt.h0, 1e-3 * h_taken)
+                self.invalidate()
+            if t in check_set:
+                self.invalidate()  # the resumed run starts without one: so do we
+                if on_checkpoint is not None:
+                    on_checkpoint(
+                        dict(
+                            hist_t=list(hist.t),
+                            hist_x=np.array(hist.x),
+                            h=h,
+                            stats=self.stats.as_dict(),
+                        )
+                    )
         return x

@@ -55,9 +55,14 @@ def _is_real(x: object) -> bool:
     return isinstance(x, Real) and not isinstance(x, bool)
 
 
+CHI_RANGE = (-10.0, 10.0)  # physical values lie in 0..1.5; beyond this nothing is validated
+
+
 def _check_chi(chi: float) -> None:
-    if not _is_real(chi) or not math.isfinite(chi):
-        raise ParameterError(f"chi must be a finite number, got {chi!r}")
+    if not _is_real(chi) or not math.isfinite(chi) or not CHI_RANGE[0] <= chi <= CHI_RANGE[1]:
+        raise ParameterError(
+            f"chi must be a number from {CHI_RANGE[0]:g} to {CHI_RANGE[1]:g}, got {chi!r}"
+        )
 
 
 def _check_g(g: float, *, allow_zero: bool) -> None:
@@ -177,7 +182,8 @@ def largest_root_logit(h, s_top: float, s_start: float = _S_MIN) -> float | None
         s_hi = 2.0 * s_hi + 10.0
     else:  # pragma: no cover - h is not decreasing to -inf: a programming error
         raise RuntimeError("no upper bracket found")
-    n = int((s_hi - s_start) * _GRID_PER_UNIT_S) + 2
+    # at most ~20000 points: beyond that the grid coarsens (extreme pressures only)
+    n = min(int((s_hi - s_start) * _GRID_PER_UNIT_S) + 2, 20000)
     grid = np.linspace(s_start, s_hi, n)
     vals = h(grid)
     crossing = np.nonzero((vals[:-1] >= 0) & (vals[1:] < 0))[0]

@@ -6,7 +6,9 @@ the key (``section.key``), the offending value and what is allowed.
 
 from __future__ import annotations
 
+import dataclasses
 import math
+import re
 import tomllib
 from collections.abc import Mapping
 from pathlib import Path
@@ -24,8 +26,10 @@ from swellgrow.scenario.schema import (
     SolverSpec,
     TimeSpec,
 )
+from swellgrow.scenario.units import UnitsError, is_physical, to_dimensionless  # noqa: E402
 
 MODELS = ("uniform", "spherical")
+_PLAIN_KEY = re.compile(r"[A-Za-z0-9_]+")
 
 
 class ScenarioError(ParameterError):
@@ -43,7 +47,8 @@ class _Section:
         self.used: set[str] = set()
 
     def _key(self, key: str) -> str:
-        return f"{self.name}.{key}" if self.name else key
+        shown = key if _PLAIN_KEY.fullmatch(str(key)) else repr(key)
+        return f"{self.name}.{shown}" if self.name else shown
 
     def has(self, key: str) -> bool:
         return key in self.table
@@ -297,7 +302,25 @@ def _solver(sec: _Section | None) -> SolverSpec:
 
 
 def parse_scenario(data: Mapping[str, Any]) -> Scenario:
-    """Validate a scenario given as a mapping (the parsed TOML)."""
+    """Validate a scenario given as a mapping (the parsed TOML).
+
+    A physical scenario (``[material] G = "1 kPa"`` ...) is first converted to its
+    dimensionless form (:mod:`swellgrow.scenario.units`); the result keeps the
+    conversion in ``Scenario.units``.
+    """
+    if not isinstance(data, Mapping):
+        raise ScenarioError(f"a scenario must be a table of keys, got {type(data).__name__}")
+    if is_physical(dict(data)):
+        try:
+            dimensionless, info = to_dimensionless(dict(data))
+        except UnitsError as exc:
+            raise ScenarioError(str(exc)) from None
+        scn = _parse_dimensionless(dimensionless)
+        return dataclasses.replace(scn, units=info, source=dict(data))
+    return _parse_dimensionless(data)
+
+
+def _parse_dimensionless(data: Mapping[str, Any]) -> Scenario:
     top = _Section("", data)
     model = top.string("model", MODELS)
     time = _time(_Section("time", top.raw("time"))) if top.has("time") else None

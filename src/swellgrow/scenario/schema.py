@@ -112,8 +112,10 @@ class Scenario:
     solver: SolverSpec = field(default_factory=SolverSpec)
     mesh: MeshSpec = field(default_factory=MeshSpec)
     source: dict[str, Any] = field(default_factory=dict, compare=False)
+    units: Any = None  # swellgrow.scenario.units.UnitsInfo for physical scenarios
 
     def as_dict(self) -> dict[str, Any]:
         d = asdict(self)
         d.pop("source")
+        d.pop("units")
         return d

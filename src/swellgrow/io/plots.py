@@ -1,0 +1,109 @@
+"""Standard plots of a run, drawn from its summary (``summary.json``); matplotlib is lazy.
+
+``timeseries.png``: volume ratio, mean swelling and growth ratios, pressure and growth
+rate against time.  ``profiles.png`` (spherical): the fields against the dry
+reference radius at every output time.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+from swellgrow.errors import ParameterError, SwellgrowError
+
+INSTALL_HINT = 'pip install "swellgrow[plot]"'
+
+
+def _figure(nrows: int, ncols: int, size: tuple[float, float]):
+    try:
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
+    except ImportError:
+        raise SwellgrowError(f"plots need matplotlib: {INSTALL_HINT}") from None
+    fig = Figure(figsize=size)
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(nrows, ncols, squeeze=False)
+    return fig, axes
+
+
+def _floats(values):
+    """Numbers of a summary list (strict JSON spells non-finite values as strings)."""
+    if isinstance(values, list):
+        return [_floats(v) for v in values]
+    return float(values)
+
+
+def plot_summary(summary: dict[str, Any], out_dir: Path) -> list[Path]:
+    """Draw the standard plots of a run summary into ``out_dir``; returns the PNG paths."""
+    summary = dict(summary)
+    for key in ("t", "J_over_J0", "Js_mean", "Jg_mean", "pressure", "growth_rate_mean", "R"):
+        if key in summary:
+            summary[key] = _floats(summary[key])
+    if "profiles" in summary:
+        summary["profiles"] = {k: _floats(v) for k, v in summary["profiles"].items()}
+    t = summary["t"]
+    tl = "t / tau_g" if summary.get("t_unit", "tau_g") == "tau_g" else f"t [{summary['t_unit']}]"
+    fig, ax = _figure(2, 3, (14, 7.5))
+    panels = [
+        ("J_over_J0", "J / J0 (volume ratio)", "log"),
+        ("Js_mean", "mean swelling ratio Js", "linear"),
+        ("Jg_mean", "mean growth ratio Jg", "log"),
+        ("pressure", "applied pressure P_b / G", "linear"),
+        ("growth_rate_mean", "growth rate Gamma_bar", "linear"),
+    ]
+    for a, (key, label, scale) in zip(ax.flat, panels, strict=False):
+        a.plot(t, summary[key], marker="o", ms=3)
+        a.set_xlabel(tl)
+        a.set_ylabel(label)
+        if scale == "log" and min(summary[key]) > 0:
+            a.set_yscale("log")
+        a.grid(alpha=0.3)
+    ax.flat[-1].axis("off")
+    title = f"swellgrow {summary['model']} model"
+    if not summary.get("complete", True):
+        title += " - INCOMPLETE: " + summary.get("message", "")[:80]
+    fig.suptitle(title)
+    fig.tight_layout()
+    paths = [out_dir / "timeseries.png"]
+    fig.savefig(paths[0], dpi=110)
+    if summary["model"] == "spherical" and "profiles" in summary:
+        R = summary["R"]
+        fields = [
+            ("Jg", "Jg"),
+            ("Js", "Js"),
+            ("T_r", "T_r / G"),
+            ("T_theta", "T_theta / G"),
+            ("mu", "(mu - mu0)/mu*"),
+            ("Gamma", "Gamma_bar"),
+        ]
+        fig, ax = _figure(2, 3, (14, 7.5))
+        for a, (key, label) in zip(ax.flat, fields, strict=True):
+            for i, ti in enumerate(t):
+                a.plot(R, summary["profiles"][key][i], label=f"{ti:g}")
+            a.set_xlabel("R / R0 (dry reference)")
+            a.set_ylabel(label)
+            a.grid(alpha=0.3)
+        ax.flat[0].legend(title=tl, fontsize=7)
+        if min(min(row) for row in summary["profiles"]["Jg"]) > 0:
+            ax.flat[0].set_yscale("log")
+        fig.suptitle(title + " - profiles")
+        fig.tight_layout()
+        paths.append(out_dir / "profiles.png")
+        fig.savefig(paths[-1], dpi=110)
+    return paths
+
+
+def plot_directory(out_dir: Path) -> list[Path]:
+    """Redraw the plots of a result folder from its ``summary.json``."""
+    path = Path(out_dir) / "summary.json"
+    try:
+        summary = json.loads(path.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise ParameterError(f"{path}: cannot read the run summary ({exc.strerror})") from None
+    except json.JSONDecodeError as exc:
+        raise ParameterError(f"{path}: not a swellgrow summary ({exc.msg})") from None
+    if not isinstance(summary, dict) or "model" not in summary or "t" not in summary:
+        raise ParameterError(f"{path}: not a swellgrow run summary")
+    return plot_summary(summary, Path(out_dir))

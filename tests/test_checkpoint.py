@@ -1,0 +1,174 @@
+"""Long runs: checkpoints, resume, interruption and partial results."""
+
+from __future__ import annotations
+
+import json
+import textwrap
+
+import numpy as np
+import pytest
+
+from swellgrow.cli import main as cli
+from swellgrow.io import checkpoint as ck
+
+SCENARIO = textwrap.dedent("""
+    model = "spherical"
+    [material]
+    chi = 0.6
+    G_over_mustar = 4e-5
+    K_over_G = 1e6
+    eta = 0.972
+    [diffusion]
+    tau_g_over_tau_d = 1000
+    [mesh]
+    n_cells = 30
+    [loading.shell]
+    Gc_over_G = 250
+    B_over_A = 1.12
+    n = 0.9
+    Jc_over_J0 = 1.135
+    burst_time = 5.0
+    [time]
+    t_end = 8.0
+    output = [0, 2, 4, 6, 8]
+""")
+
+
+@pytest.fixture
+def scenario_file(tmp_path):
+    path = tmp_path / "s.toml"
+    path.write_text(SCENARIO)
+    return path
+
+
+def summary(folder):
+    return json.loads((folder / "summary.json").read_text())
+
+
+def test_resume_after_a_kill_gives_the_uninterrupted_result(
+    tmp_path, scenario_file, monkeypatch, capsys
+):
+    full = tmp_path / "full"
+    assert (
+        cli.main(
+            [
+                "run",
+                str(scenario_file),
+                "--out",
+                str(full),
+                "--checkpoint-every",
+                "1.5",
+                "--no-progress",
+            ]
+        )
+        == 0
+    )
+    # the same run, killed right after its third checkpoint (t = 4.5, before the burst at
+    # 5); the CLI turns SIGTERM into KeyboardInterrupt, as Ctrl-C is
+    calls = {"n": 0}
+    real = ck.write_checkpoint
+
+    def write_then_die(*args, **kwargs):
+        path = real(*args, **kwargs)
+        calls["n"] += 1
+        if calls["n"] == 3:
+            raise KeyboardInterrupt
+        return path
+
+    monkeypatch.setattr(ck, "write_checkpoint", write_then_die)
+    killed = tmp_path / "killed"
+    code = cli.main(
+        [
+            "run",
+            str(scenario_file),
+            "--out",
+            str(killed),
+            "--checkpoint-every",
+            "1.5",
+            "--no-progress",
+        ]
+    )
+    assert code == 130
+    part = summary(killed)
+    assert part["complete"] is False
+    assert part["t"] == [0, 2, 4]
+    monkeypatch.setattr(ck, "write_checkpoint", real)
+    assert cli.main(["run", "--resume", str(killed), "--no-progress"]) == 0
+    done, ref = summary(killed), summary(full)
+    assert done["complete"] is True
+    assert done["t"] == ref["t"]
+    np.testing.assert_allclose(done["J_over_J0"], ref["J_over_J0"], rtol=1e-12)
+    np.testing.assert_allclose(done["Js_mean"], ref["Js_mean"], rtol=1e-12)
+    assert done["stats"]["steps"] == ref["stats"]["steps"]
+    capsys.readouterr()
+
+
+def test_checkpointing_does_not_change_the_answer_beyond_tolerance(tmp_path, scenario_file):
+    plain, chk = tmp_path / "plain", tmp_path / "chk"
+    assert cli.main(["run", str(scenario_file), "--out", str(plain), "--no-progress"]) == 0
+    assert (
+        cli.main(
+            [
+                "run",
+                str(scenario_file),
+                "--out",
+                str(chk),
+                "--checkpoint-every",
+                "2.5",
+                "--no-progress",
+            ]
+        )
+        == 0
+    )
+    np.testing.assert_allclose(summary(chk)["J_over_J0"], summary(plain)["J_over_J0"], rtol=1e-4)
+
+
+def test_resume_errors(tmp_path, scenario_file, capsys):
+    assert cli.main(["run", "--resume", str(tmp_path / "nothing")]) == 2
+    assert "no checkpoint" in capsys.readouterr().err
+    assert cli.main(["run", str(scenario_file), "--checkpoint-every", "1"]) == 2
+    assert "--out" in capsys.readouterr().err
+    (tmp_path / "bad").mkdir()
+    (tmp_path / "bad" / "checkpoint.npz").write_text("not a checkpoint")
+    assert cli.main(["run", "--resume", str(tmp_path / "bad")]) == 2
+    assert "not a readable" in capsys.readouterr().err
+
+
+def test_uniform_model_refuses_checkpoints(tmp_path, capsys):
+    path = tmp_path / "u.toml"
+    path.write_text(
+        textwrap.dedent("""
+        model = "uniform"
+        [material]
+        chi = 0.55
+        G_over_mustar = 4e-5
+        K_over_G = "inf"
+        eta = 0.95
+        [time]
+        t_end = 1.0
+        output = [0, 1]
+    """)
+    )
+    assert (
+        cli.main(["run", str(path), "--out", str(tmp_path / "o"), "--checkpoint-every", "0.5"]) == 2
+    )
+    assert "uniform" in capsys.readouterr().err
+
+
+def test_progress_line_only_on_a_terminal():
+    import io
+
+    from swellgrow.cli.progress import ProgressLine
+
+    class Tty(io.StringIO):
+        def isatty(self):
+            return True
+
+    quiet, tty = io.StringIO(), Tty()
+    for stream in (quiet, tty):
+        p = ProgressLine(10.0, "day", stream=stream, interval=0.0)
+        for t in (1.0, 5.0, 10.0):
+            p(t)
+        p.close()
+    assert quiet.getvalue() == ""
+    assert "10 / 10 day" in tty.getvalue() and "3 steps" in tty.getvalue()

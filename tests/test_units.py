@@ -1,0 +1,167 @@
+"""Physical units in scenario files (pint), against the dimensionless form."""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+import tomllib
+
+import numpy as np
+import pytest
+
+from swellgrow.cli.main import main
+from swellgrow.physics import dimensionless_groups
+from swellgrow.scenario import ScenarioError, parse_scenario
+from swellgrow.solve import solve
+
+ISSUE_EXAMPLE = """
+model = "spherical"
+[material]
+G = "1 kPa"
+K = "1 GPa"
+chi = 0.6
+dmu0 = "-10.15 MPa"
+temperature = "300 K"
+omega_f = "1.66e-28 m^3"
+[geometry]
+R0 = "56.33 um"
+[diffusion]
+D = "3.6e-7 cm^2/s"
+[growth]
+tau_g = "1.0317 day"
+[time]
+t_end = "20 day"
+output = ["0 day", "5 day", "10 day", "20 day"]
+"""
+DAY = 86400.0
+
+
+def physical(**changes):
+    data = tomllib.loads(ISSUE_EXAMPLE)
+    for path, value in changes.items():
+        *tables, key = path.split("__")
+        t = data
+        for name in tables:
+            t = t.setdefault(name, {})
+        if value is None:
+            t.pop(key)
+        else:
+            t[key] = value
+    return data
+
+
+def test_physical_and_dimensionless_scenarios_agree_to_round_off():
+    data = physical(mesh__n_cells=40)
+    phys = solve(parse_scenario(data))
+    # the same problem, non-dimensionalised by hand with the SI values of Table 2
+    gr = dimensionless_groups(
+        G=1e3,
+        K=1e9,
+        temperature=300.0,
+        omega_f=1.66e-28,
+        chi=0.6,
+        dmu0=-10.15e6,
+        D=3.6e-11,
+        R0=56.33e-6,
+        tau_g=1.0317 * DAY,
+    )
+    tau = 1.0317 * DAY
+    dimless = {
+        "model": "spherical",
+        "material": {
+            "chi": 0.6,
+            "G_over_mustar": gr.G_over_mustar,
+            "K_over_G": gr.K_over_G,
+            "dmu0_bar": gr.dmu0_bar,
+        },
+        "diffusion": {"tau_g_over_tau_d": gr.tau_g_over_tau_d},
+        "time": {"t_end": 20 * DAY / tau, "output": [d * DAY / tau for d in (0, 5, 10, 20)]},
+        "mesh": {"n_cells": 40},
+    }
+    ref = solve(parse_scenario(dimless))
+    assert phys.t == pytest.approx(ref.t, rel=1e-15, abs=0)
+    assert phys.J_over_J0 == pytest.approx(ref.J_over_J0, rel=1e-13)
+
+
+def test_cli_reports_days_and_the_derived_groups(tmp_path, capsys):
+    data = physical(mesh__n_cells=30, time__output=["0 day", "5 day", "20 day"])
+    lines = [f'model = "{data.pop("model")}"']
+    for table, content in data.items():
+        lines.append(f"[{table}]")
+        lines += [f"{k} = {json.dumps(v)}" for k, v in content.items()]
+    path = tmp_path / "tumor.toml"
+    path.write_text("\n".join(lines) + "\n")
+    assert main(["run", str(path), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["t_unit"] == "day"
+    assert out["t"] == pytest.approx([0.0, 5.0, 20.0], rel=1e-14)
+    assert out["G_over_mustar"] == pytest.approx(4e-5, rel=3e-3)
+    assert out["K_over_G"] == pytest.approx(1e6)
+    assert out["eta"] == pytest.approx(0.972, abs=3e-3)
+    assert out["tau_g_over_tau_d"] == pytest.approx(1000, rel=0.02)
+    assert out["J0"] > 1
+
+
+@pytest.mark.parametrize(
+    ("changes", "match"),
+    [
+        ({"material__G": "1 kPaa"}, "material.G: unknown unit"),
+        ({"material__G": "1 m"}, "expected a pressure"),
+        ({"material__G": 1000.0}, "material.G: expected a pressure with its unit"),
+        ({"material__temperature": "300 kPa"}, "expected a temperature"),
+        ({"diffusion__D": "3.6e-7 cm^2"}, "expected a diffusivity"),
+        ({"geometry__R0": None}, "geometry.R0: missing"),
+        ({"growth__tau_g": None}, "growth.tau_g: missing"),
+        ({"time__t_end": 20.0}, "time.t_end"),
+        ({"time__t_end": "20 kg"}, "expected a time"),
+        ({"time__output": ["0 day", "30 day"]}, "time.output[1]"),
+        ({"material__eta": 0.5}, "exactly one of dmu0"),
+        ({"material__G_over_mustar": 4e-5}, "do not mix"),
+        ({"material__colour": "red"}, "material.colour: unknown key"),
+        ({"material__chi": 20.0}, "material.chi"),
+        ({"material__dmu0": "-20 MPa"}, "eta"),
+        ({"growth__tau_g": "-1 day"}, "tau_g"),
+        ({"material__G": "abc def"}, "material.G"),
+    ],
+)
+def test_unit_mistakes_are_named(changes, match):
+    with pytest.raises(ScenarioError) as exc:
+        parse_scenario(physical(**changes))
+    assert match in str(exc.value)
+    assert "\n" not in str(exc.value)
+
+
+def test_uniform_physical_scenario_with_shell_and_hours():
+    data = {
+        "model": "uniform",
+        "material": {
+            "G": "1 kPa",
+            "chi": 0.59,
+            "eta": -10.0,
+            "temperature": "300 K",
+            "omega_f": "1.66e-28 m^3",
+        },
+        "growth": {"tau_g": "2.17 h"},
+        "loading": {"shell": {"Gc": "100 kPa", "B_over_A": "inf", "n": 0.0}},
+        "time": {"t_end": "20 h", "output": ["0 h", "10 h", "20 h"]},
+    }
+    scn = parse_scenario(data)
+    assert scn.units.time_unit == "hour"
+    assert scn.loading.shell.Gc_over_G == pytest.approx(100.0, rel=1e-14)
+    res = solve(scn)
+    assert res.t[-1] == pytest.approx(20 / 2.17, rel=1e-14)
+    assert np.all(np.isfinite(res.J_over_J0))
+
+
+def test_infinite_bulk_modulus_and_pressure_in_units():
+    data = physical(
+        material__K="inf",
+        loading__pressure="0.5 kPa",
+        mesh__n_cells=20,
+        time__t_end="2 day",
+        time__output=["0 day", "2 day"],
+    )
+    scn = parse_scenario(copy.deepcopy(data))
+    assert scn.material.K_over_G == math.inf
+    assert scn.loading.pressure_over_G == pytest.approx(0.5, rel=1e-14)
