@@ -7,7 +7,7 @@
 What is measured (wall-clock seconds on this machine; it is shared and noisy, so the
 baseline runs in the same process and ratios are reported):
 
-1. tumor free growth (case A, Table 2 groups as quoted in section 5.5: chi = 0.6,
+1. tumor free growth (case A, Table 2 groups as quoted in section 5.6: chi = 0.6,
    G/mu* = 4e-5, K/G = 1e6, eta = 0.972, tau_g/tau_d = 1000) to t = 20 tau_g with
    the default settings, and its error against a reference computed here with 800
    cells and rtol = 1e-8;

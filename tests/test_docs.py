@@ -29,3 +29,30 @@ def test_cited_labels_exist_in_the_paper():
     assert cited, "no labels found"
     missing = sorted(cited - paper_labels)
     assert not missing, f"labels cited in code but absent from the paper: {missing}"
+
+
+def test_api_docs_build_offline(tmp_path):
+    pytest.importorskip("sphinx")
+    res = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "sphinx",
+            "-b",
+            "html",
+            "-q",
+            "-E",
+            str(ROOT / "docs"),
+            str(tmp_path / "html"),
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=300,
+    )
+    assert res.returncode == 0, res.stderr
+    api = (tmp_path / "html" / "api.html").read_text()
+    for name in ("fast_diffusion_limits", "solve_spherical", "cauchy_stress", "BDF2"):
+        assert name in api, name
+    # autodoc could import every module (an import failure is a warning, not an error)
+    assert "autodoc: failed to import" not in res.stderr, res.stderr

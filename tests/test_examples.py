@@ -62,7 +62,7 @@ def test_uniform_example_runs(path: Path, capsys) -> None:
     scenario = load_scenario(path)
     out = run_json(capsys, path)
     assert out["model"] == "uniform" and out["complete"] is True
-    assert out["t"] == pytest.approx(list(scenario.time.output), abs=0)
+    assert out.get("t_over_tau_g", out["t"]) == pytest.approx(list(scenario.time.output), abs=0)
     for key in ("J_over_J0", "Js_mean", "Jg_mean", "phi", "pressure", "growth_rate_mean"):
         values = np.array(out[key], dtype=float)
         assert values.size == len(out["t"]) and np.all(np.isfinite(values)), key
@@ -132,3 +132,121 @@ def test_biofilm_example_is_table_3(capsys) -> None:
     assert min(out["growth_rate_mean"]) > 0.99
     steady = phi_eq(2.5 * gc, groups.chi, groups.G_over_mustar)
     assert out["phi"][-1] <= steady and out["phi"][-1] == pytest.approx(steady, rel=0.02)
+
+
+# ---------------------------------------------------------------------------
+# spherical examples (Figs. 7, 8, 10 and the tumor cases of Fig. 1b)
+# ---------------------------------------------------------------------------
+
+SPHERICAL = [p for p in FILES if _model(p) == "spherical"]
+SPHERICAL_EXAMPLES = {
+    "fig7_free_eta0.9_tau1000.toml",
+    "fig8_profiles_eta0.9.toml",
+    "fig10_pressure_half_Ph.toml",
+    "tumor_case_A.toml",
+    "tumor_case_B.toml",
+    "tumor_case_C.toml",
+    "tumor_case_D.toml",
+}
+
+
+def _solve_coarse(path: Path, n_cells: int = 40, grading: float = 300.0):
+    """Solve a spherical example on a coarser mesh (the file's [mesh] overridden)."""
+    from swellgrow.scenario import parse_scenario
+    from swellgrow.solve import solve
+
+    raw = tomllib.loads(path.read_text(encoding="utf-8"))
+    raw["mesh"] = {"n_cells": n_cells, "grading": grading}
+    return solve(parse_scenario(raw))
+
+
+def test_spherical_examples_exist() -> None:
+    assert SPHERICAL_EXAMPLES <= {p.name for p in SPHERICAL}
+
+
+@pytest.mark.parametrize("path", SPHERICAL, ids=lambda p: p.name)
+def test_spherical_example_runs(path: Path, capsys) -> None:
+    scenario = load_scenario(path)
+    out = run_json(capsys, path)
+    assert out["model"] == "spherical" and out["complete"] is True
+    assert out.get("t_over_tau_g", out["t"]) == pytest.approx(list(scenario.time.output), abs=0)
+    n_t = len(out["t"])
+    for key in ("J_bar", "J_over_J0", "Js_mean", "Jg_mean", "pressure", "growth_rate_mean"):
+        values = np.array(out[key], dtype=float)
+        assert values.size == n_t and np.all(np.isfinite(values)), key
+    assert out["J_over_J0"][0] == pytest.approx(1.0, rel=1e-12)
+    assert np.all(np.diff(out["Jg_mean"]) >= 0)
+    n_r = len(out["R"])
+    for name in ("Jg", "Js", "T_r", "T_theta"):
+        profile = np.array(out["profiles"][name], dtype=float)
+        assert profile.shape == (n_t, n_r) and np.all(np.isfinite(profile)), name
+
+
+def test_tumor_examples_are_tables_2_and_4() -> None:
+    from swellgrow.figures.spherical_figures import tumor_groups
+
+    ps, groups = tumor_groups()
+    tau_day = groups.tau_g / 86400.0
+    for case in "ABCD":
+        raw = tomllib.loads((EXAMPLES / f"tumor_case_{case}.toml").read_text(encoding="utf-8"))
+        mat = raw["material"]
+        assert mat["chi"] == groups.chi == 0.6
+        assert mat["G_over_mustar"] == pytest.approx(groups.G_over_mustar, rel=1e-15)
+        assert mat["K_over_G"] == pytest.approx(groups.K_over_G, rel=1e-15)
+        assert mat["dmu0_bar"] == pytest.approx(groups.dmu0_bar, rel=1e-15)
+        tau = raw["diffusion"]["tau_g_over_tau_d"]
+        assert tau == pytest.approx(groups.tau_g_over_tau_d, rel=1e-15)
+        assert raw["time"]["t_end"] * tau_day == pytest.approx(20.0, rel=1e-9)
+        days = np.array(raw["time"]["output"]) * tau_day
+        np.testing.assert_allclose(days, np.arange(41) * 0.5, atol=1e-8)
+        cfg = ps.cases[case]
+        if case == "A":
+            assert "loading" not in raw
+            continue
+        shell = raw["loading"]["shell"]
+        assert shell["Gc_over_G"] == ps["Gc"] / ps["G"] == 250.0
+        assert shell["n"] == ps["n"] == 0.9
+        assert shell["B_over_A"] == cfg["B_over_A"]
+        assert shell["Jc_over_J0"] == cfg["Jc_over_J0"]
+        if case == "D":
+            assert shell["burst_time"] * groups.tau_g == pytest.approx(cfg["burst_time"], rel=1e-14)
+            assert shell["burst_time"] * tau_day == pytest.approx(10.35, rel=1e-12)
+        else:
+            assert "burst_time" not in shell
+
+
+def test_tumor_examples_behave_as_the_paper_describes() -> None:
+    res = {c: _solve_coarse(EXAMPLES / f"tumor_case_{c}.toml") for c in "ABCD"}
+    a, b, c, d = (res[x].J_over_J0 for x in "ABCD")
+    assert np.all(c[1:] < a[1:]) and np.all(b <= a * (1 + 1e-9))
+    before = a < 40.0  # free growth of case B until contact with its capsule
+    np.testing.assert_allclose(b[before], a[before], rtol=1e-6)
+    assert b[-1] < 0.5 * a[-1] and c[-1] < 2.0
+    t = res["D"].t
+    burst = res["D"].events["burst_time"]
+    rate = res["D"].growth_rate_mean
+    assert rate[t > burst][:3].min() > 10 * rate[(t < burst) & (t > burst - 2)].max()
+
+
+def test_fig8_example_profiles_stay_above_the_critical_swelling() -> None:
+    from swellgrow.physics.limits import conversion_energy, phi_crit
+
+    path = EXAMPLES / "fig8_profiles_eta0.9.toml"
+    res = _solve_coarse(path)
+    raw = tomllib.loads(path.read_text(encoding="utf-8"))
+    assert len(raw["time"]["output"]) >= 5
+    dmu0, _ = conversion_energy(0.55, 4e-5, eta=0.9)
+    js_c = 1.0 / phi_crit(0.55, dmu0, 4e-5, 1e6)
+    assert np.all(res.profiles["Js"] >= js_c * (1 - 1e-6))
+    assert res.profiles["T_r"][-1, 0] > 0 and res.profiles["T_theta"][-1, -1] < 0
+
+
+def test_fig10_example_pressure_is_half_the_homeostatic() -> None:
+    res = _solve_coarse(EXAMPLES / "fig10_pressure_half_Ph.toml")
+    par = res.parameters
+    pb = 0.5 * par["P_homeostatic"]
+    np.testing.assert_allclose(res.pressure, pb, rtol=1e-12)
+    js_eq = 1.0 / phi_eq(pb, par["chi"], par["G_over_mustar"])
+    assert res.profiles["Js"][0, -1] == pytest.approx(js_eq, rel=5e-3)
+    rate = growth_rate(pb, par["chi"], par["dmu0_bar"], par["G_over_mustar"], par["K_over_G"])
+    assert np.all(res.J_over_J0[1:] < np.exp(rate * res.t[1:]))

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from swellgrow.errors import ParameterError
-from swellgrow.figures import limits_figures, uniform_figures
+from swellgrow.figures import limits_figures, spherical_figures, uniform_figures
 
 __all__ = ["FIGURES", "Figure", "reproduce"]
 
@@ -70,10 +70,35 @@ _REGISTERED: tuple[Figure, ...] = (
         uniform_figures.fig6,
     ),
     Figure(
+        "fig7",
+        "free growth with diffusion-consumption, eta = 0 and 0.9: J/J0, J^s, J^g over time",
+        spherical_figures.fig7,
+    ),
+    Figure(
+        "fig8",
+        "profiles of free growth (eta = 0.9, tau_g/tau_d = 1000): J^g, J^s, stresses, J^e",
+        spherical_figures.fig8,
+    ),
+    Figure(
+        "fig9",
+        "swelling profiles for eta = 0.9, tau_g/tau_d = 100: free and at P_b = P_h/2",
+        spherical_figures.fig9,
+    ),
+    Figure(
+        "fig10",
+        "growth under constant pressure P_b/P_h with diffusion-consumption: J/J0 over time",
+        spherical_figures.fig10,
+    ),
+    Figure(
         "fig11",
         "biofilms in a neo-Hookean medium (Table 3): J^g over hours; phi and Gamma vs G_c/G",
         uniform_figures.fig11,
         accepts_data=True,
+    ),
+    Figure(
+        "tumor",
+        "tumor spheroids in capsules, cases A-D (Fig. 1b, Tables 2 and 4): volume ratio over days",
+        spherical_figures.tumor,
     ),
 )
 

@@ -14,7 +14,7 @@ describes the panels.
   ``G_c/G = 250``.  Panels 1: ``J/J_0`` with the analytic homeostatic volumes
   (where the shell pressure equals ``P_h``) as a row of markers; panels 2: the
   swelling ratio ``J^s``; panels 3: the growth volume ratio ``J^g``.
-* Fig. 11 (fig:biofilms_model, section 5.6, Table 3): biofilms in a neo-Hookean
+* Fig. 11 (fig:biofilms_model, section 5.7, Table 3): biofilms in a neo-Hookean
   confining medium (``n = 0``, ``B/A -> inf``).  (a) ``J^g`` against time in hours
   for several ``G_c/G``; (b) the steady solid fraction ``phi_eq(2.5 G_c/G)``
   (cavitation-saturated pressure) and the growth rate ``Gamma`` in 1/h against
@@ -101,7 +101,7 @@ FIG6_PARAMETERS: dict[str, Any] = {
 
 FIG11_PARAMETERS: dict[str, Any] = {
     "provenance": (
-        "named by the paper (Table 3 table:biofilm and section 5.6): G = 1 kPa, T = 300 K, "
+        "named by the paper (Table 3 table:biofilm and section 5.7): G = 1 kPa, T = 300 K, "
         "tau_g = 2.17 h, chi = 0.59, Delta mu_0 = 105.88 MPa (eta = -10), omega_f = "
         "1.66e-28 m^3, infinitely fast diffusion, perfect incompressibility, a neo-Hookean "
         "(n = 0) confining medium (B/A -> inf) and the steady swelling at the cavitation "

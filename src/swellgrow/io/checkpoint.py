@@ -38,6 +38,7 @@ def write_checkpoint(
         h=float(state["h"]),
         J0=float(state["J0"]),
         burst=bool(state["burst"]),
+        contact_time=float("nan") if state.get("contact_time") is None else state["contact_time"],
         stats=dumps(state["stats"]),
         scenario=dumps(scenario_source),
         checkpoint_every=float(checkpoint_every),
@@ -59,6 +60,7 @@ def read_checkpoint(out_dir: Path) -> tuple[dict[str, Any], dict[str, Any], floa
                 "h": float(z["h"]),
                 "J0": float(z["J0"]),
                 "burst": bool(z["burst"]),
+                "contact_time": None if np.isnan(z["contact_time"]) else float(z["contact_time"]),
                 "stats": json.loads(str(z["stats"])),
             }
             scenario = json.loads(str(z["scenario"]))

@@ -3,7 +3,7 @@
 The body is a sphere of dry reference radius ``R0`` (the length scale, so
 ``0 <= R <= 1``) in a bath at the reference chemical potential, under a uniform
 pressure on its surface: free, constant, a history, a fraction of the homeostatic
-pressure ``P_h`` of the fast-diffusion incompressible limit (section 5.4.2) or a
+pressure ``P_h`` of the fast-diffusion incompressible limit (section 5.5) or a
 confining Mooney-Rivlin shell with contact and burst (eq:Tb_shell,
 eq:lama_confine).  Time is in units of ``tau_g``.
 
@@ -260,13 +260,19 @@ def solve_spherical(
     saved: list[tuple[float, np.ndarray]] = []
     last = {"x": None}
 
+    scale = {"flux": None}
+
     def record(t: float, x: np.ndarray) -> None:
         f = model.fields(t, x)
         if p.transient or p.eps == 0:
             mb = math.nan
         else:
+            # mismatch relative to the first recorded consumption: a fixed scale, since
+            # both sides vanish once growth is arrested
             influx, used = model.surface_influx(x), model.consumption(x)
-            mb = abs(influx - used) / max(abs(used), 1e-300)
+            if scale["flux"] is None:
+                scale["flux"] = max(abs(used), abs(influx), 1e-300)
+            mb = abs(influx - used) / scale["flux"]
         rows.append((t, f, mb))
         saved.append((t, x.copy()))
         last["x"] = x
@@ -278,6 +284,7 @@ def solve_spherical(
         x0 = np.array(resume["hist_x"][-1], dtype=float)
         J0 = float(resume["J0"])
         pressure.burst = bool(resume["burst"])
+        contact_resumed = resume.get("contact_time")
         for t, x in zip(resume["out_t"], resume["out_x"], strict=True):
             record(float(t), np.array(x, dtype=float))
     if ld.shell is not None:
@@ -292,7 +299,26 @@ def solve_spherical(
     burst = ld.shell.burst_time if ld.shell is not None else None
     if burst is not None and 0 < burst < scn.time.t_end:
         restarts = (burst,)
-    events = {"burst_time": burst}
+    events: dict[str, float | None] = {"burst_time": burst, "contact_time": None}
+    prev = {"t": 0.0, "J": J0}
+
+    def on_step(t: float, x: np.ndarray) -> None:
+        # contact with the shell (eq:lama_confine): located by linear interpolation of
+        # Jbar between accepted steps; the integrator's error control handles the kink
+        if ld.shell is None or events["contact_time"] is not None:
+            return
+        jbar = float(x[fv.R - fv.NVAR] ** 3)
+        if jbar >= pressure.Jc and not pressure.burst:
+            j0, t0 = prev["J"], prev["t"]
+            frac = (pressure.Jc - j0) / (jbar - j0) if jbar > j0 else 1.0
+            events["contact_time"] = t0 + min(max(frac, 0.0), 1.0) * (t - t0)
+        prev.update(t=t, J=jbar)
+
+    if ld.shell is not None and ld.shell.Jc_over_J0 == 1.0:
+        events["contact_time"] = 0.0
+    if resume is not None:
+        events["contact_time"] = contact_resumed
+        prev.update(t=float(resume["hist_t"][-1]), J=float(x0[fv.R - fv.NVAR] ** 3))
     checkpoints: tuple[float, ...] = ()
     if checkpoint_every is not None:
         if not checkpoint_every > 0:
@@ -304,6 +330,7 @@ def solve_spherical(
             return
         state = dict(
             state,
+            contact_time=events["contact_time"],
             J0=J0,
             burst=pressure.burst,
             out_t=[t for t, _ in saved],
@@ -331,6 +358,7 @@ def solve_spherical(
             on_restart=on_restart,
             record=record,
             progress=progress,
+            on_step=on_step,
             checkpoints=checkpoints,
             on_checkpoint=checkpoint,
             resume=resume,

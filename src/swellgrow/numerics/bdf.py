@@ -310,6 +310,7 @@ class BDF2:
         restarts: tuple[float, ...] = (),
         on_restart: Callable[[float, np.ndarray], np.ndarray] | None = None,
         progress: Callable[[float], None] | None = None,
+        on_step: Callable[[float, np.ndarray], None] | None = None,
         checkpoints: tuple[float, ...] = (),
         on_checkpoint: Callable[[dict], None] | None = None,
         resume: dict | None = None,
@@ -317,7 +318,8 @@ class BDF2:
         """Integrate from a consistent ``x0`` to ``t_end``, calling ``record`` at ``t_out``.
 
         At each time in ``restarts`` the history is reset and ``on_restart(t, x)``
-        returns the consistent state to continue from.  At each time in
+        returns the consistent state to continue from.  ``on_step(t, x)`` sees every
+        accepted step, ``progress(t)`` its time.  At each time in
         ``checkpoints`` the integrator lands exactly, forgets its Jacobian and passes
         its complete state to ``on_checkpoint``; giving that state back as ``resume``
         continues the run exactly as if it had not stopped.  Raises
@@ -372,6 +374,8 @@ class BDF2:
             hist.push(t, x.copy())
             if progress is not None:
                 progress(t)
+            if on_step is not None:
+                on_step(t, x)
             if opt.fixed_step is None:
                 h = h_taken * factor
             if t != target:
