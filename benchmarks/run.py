@@ -101,25 +101,17 @@ def paper_baseline(t_end: float, n_cells: int = 200, dt: float = 1e-3) -> float:
     j0 = float(model.fields(0.0, x)["J_bar"])
     growth = model.differential  # the a and b components (equilibrated diffusion)
 
+    def _equilibrate(state, t):
+        guess = x.copy()
+        guess[growth] = state[growth]
+        return S.consistent_state(model, solver, guess, t, state, reuse_jacobian=True)
+
     def rates(t, state):
         """Growth rates at a growth state, after re-equilibrating the other fields."""
         nonlocal x
         x = _equilibrate(state, t)
         res = model.residual(t, x, np.zeros_like(x))  # growth rows hold -(rate)
         return -res[growth]
-
-    def _equilibrate(state, t):
-        ia, ib = slice(fv.A, None, fv.NVAR), slice(fv.B, None, fv.NVAR)
-
-        def fun(v):
-            out = model.residual(t, v, np.zeros_like(v))
-            out[..., ia] = v[..., ia] - state[ia]
-            out[..., ib] = v[..., ib] - state[ib]
-            return out
-
-        guess = x.copy()
-        guess[growth] = state[growth]
-        return solver.solve_newton(fun, guess, t)
 
     t = 0.0
     steps = int(round(t_end / dt))

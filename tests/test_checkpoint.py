@@ -172,3 +172,35 @@ def test_progress_line_only_on_a_terminal():
         p.close()
     assert quiet.getvalue() == ""
     assert "10 / 10 day" in tty.getvalue() and "3 steps" in tty.getvalue()
+
+
+def test_missing_netcdf_backend_is_a_warning_not_a_crash(tmp_path, monkeypatch, capsys):
+    import builtins
+
+    real_import = builtins.__import__
+
+    def no_h5py(name, *args, **kwargs):
+        if name == "h5py":
+            raise ImportError("No module named 'h5py'")
+        return real_import(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", no_h5py)
+    path = tmp_path / "u.toml"
+    path.write_text(
+        textwrap.dedent("""
+        model = "uniform"
+        [material]
+        chi = 0.55
+        G_over_mustar = 4e-5
+        K_over_G = "inf"
+        eta = 0.95
+        [time]
+        t_end = 1.0
+        output = [0, 1]
+    """)
+    )
+    assert cli.main(["run", str(path), "--out", str(tmp_path / "o")]) == 0
+    err = capsys.readouterr().err
+    assert "skipped" in err and "swellgrow[io]" in err
+    assert (tmp_path / "o" / "summary.json").exists()
+    assert not (tmp_path / "o" / "results.nc").exists()

@@ -218,3 +218,46 @@ def test_solver_failure_keeps_partial_results(monkeypatch):
     assert list(part.t) == [0.0, 0.5, 1.0]
     assert part.last_state is not None
     assert "finer mesh" in str(err)
+
+
+def test_pressure_history_is_followed():
+    history = [[0.0, 0.0], [1.0, 50.0], [3.0, 50.0]]
+    res = run(
+        material=INCOMPRESSIBLE,
+        ratio=math.inf,
+        loading={"pressure_history": history},
+        output=[0.0, 0.5, 1.0, 2.0, 3.0],
+    )
+    assert res.pressure == pytest.approx([0.0, 25.0, 50.0, 50.0, 50.0], abs=1e-12)
+    # fast diffusion: the surface traction is the applied pressure at every output time
+    assert res.profiles["T_r"][:, -1] == pytest.approx(-res.pressure, abs=1e-6)
+    steady = L.growth_rate(50.0, 0.55, res.parameters["dmu0_bar"], 4e-5)
+    assert res.growth_rate_mean[-1] == pytest.approx(steady, rel=1e-6)
+
+
+def test_cli_exit_status_3_keeps_partial_results(tmp_path, monkeypatch, capsys):
+    from swellgrow.cli.main import main
+    from swellgrow.numerics import spherical_fv
+
+    original = spherical_fv.SphericalFV.residual
+
+    def broken(self, t, x, xdot):
+        out = original(self, t, x, xdot)
+        return out * np.nan if t > 1.5 else out
+
+    monkeypatch.setattr(spherical_fv.SphericalFV, "residual", broken)
+    path = tmp_path / "s.toml"
+    path.write_text(
+        'model = "spherical"\n[material]\nchi = 0.55\nG_over_mustar = 4e-5\nK_over_G = 1e6\n'
+        "eta = 0.9\n[diffusion]\ntau_g_over_tau_d = 1000\n[mesh]\nn_cells = 20\n"
+        "[time]\nt_end = 3.0\noutput = [0, 1, 3]\n"
+    )
+    code = main(["run", str(path), "--out", str(tmp_path / "out"), "--no-progress"])
+    err = capsys.readouterr().err
+    assert code == 3
+    assert "solver failed" in err and "t = " in err and "finer mesh" in err
+    import json
+
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert summary["complete"] is False and summary["t"] == [0, 1]
+    assert "INCOMPLETE" in (tmp_path / "out" / "timeseries.csv").read_text()

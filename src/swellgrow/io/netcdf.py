@@ -28,8 +28,9 @@ def _xarray():
         raise SwellgrowError(f"NetCDF output needs xarray and h5netcdf: {INSTALL_HINT}") from None
     try:
         import h5netcdf  # noqa: F401
+        import h5py  # noqa: F401
     except ImportError:
-        raise SwellgrowError(f"NetCDF output needs h5netcdf: {INSTALL_HINT}") from None
+        raise SwellgrowError(f"NetCDF output needs h5netcdf and h5py: {INSTALL_HINT}") from None
     return xr
 
 
@@ -70,5 +71,9 @@ def to_dataset(result: Any, scenario: Any):
 
 def write_netcdf(path: Path, result: Any, scenario: Any) -> Path:
     """Write the run to ``path`` (NetCDF4 via h5netcdf)."""
-    to_dataset(result, scenario).to_netcdf(path, engine="h5netcdf")
+    ds = to_dataset(result, scenario)
+    try:
+        ds.to_netcdf(path, engine="h5netcdf")
+    except ImportError as exc:  # a backend piece missing after all: say which
+        raise SwellgrowError(f"NetCDF output failed ({exc}): {INSTALL_HINT}") from None
     return path

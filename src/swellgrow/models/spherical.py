@@ -27,10 +27,10 @@ import numpy as np
 
 from swellgrow.errors import (
     ConvergenceError,
-    GrowthInfeasibleError,
     ParameterError,
     RunInterrupted,
 )
+from swellgrow.models.material_groups import growth_groups
 from swellgrow.numerics import spherical_fv as fv
 from swellgrow.numerics.bdf import BDF2, BDFOptions
 from swellgrow.numerics.mesh import RadialMesh
@@ -127,17 +127,10 @@ class _Pressure:
 def _parameters(scn: Scenario) -> tuple[fv.SphericalParameters, dict[str, Any]]:
     m = scn.material
     g, k, chi = m.G_over_mustar, m.K_over_G, m.chi
-    dmu0, eta = L.conversion_energy(chi, g, eta=m.eta, dmu0_bar=m.dmu0_bar)
-    if eta >= 1:
-        raise GrowthInfeasibleError(f"material: eta = {eta:.6g} >= 1, growth is never feasible")
+    groups = growth_groups(m)
+    dmu0, eta, fstar = groups["dmu0_bar"], groups["eta"], groups["f_star"]
     if math.isinf(dmu0):
         raise ParameterError("material: the spherical model needs a finite conversion energy")
-    fstar = L.f_star(chi, dmu0, g)
-    if not fstar > 0:
-        raise GrowthInfeasibleError(
-            f"material: free growth is arrested (f_g(phi_f) = {fstar:.3g} <= 0): the growth "
-            "law normalised by f_g(phi_f) is undefined"
-        )
     ratio = scn.diffusion.tau_g_over_tau_d
     eps = 0.0 if math.isinf(ratio) else 1.0 / ratio
     if scn.diffusion.transient and eps == 0.0:
@@ -179,11 +172,15 @@ def consistent_state(
     t: float,
     fixed: np.ndarray,
     depth: int = 0,
+    *,
+    reuse_jacobian: bool = False,
 ) -> np.ndarray:
     """Solve the algebraic equations at time ``t`` with the growth state ``fixed`` held.
 
     If Newton fails from ``x_guess``, the consumption is switched on gradually
     (continuation in ``tau_d/tau_g`` from the uniform fast-diffusion state).
+    ``reuse_jacobian`` keeps the solver's last factorisation as a start (for many
+    nearby solves, as in the benchmark of the paper's explicit scheme).
     """
     ia, ib = slice(fv.A, None, fv.NVAR), slice(fv.B, None, fv.NVAR)
 
@@ -193,7 +190,8 @@ def consistent_state(
         out[..., ib] = x[..., ib] - fixed[ib]
         return out
 
-    bdf.invalidate()
+    if not reuse_jacobian:
+        bdf.invalidate()
     try:
         return bdf.solve_newton(fun, x_guess, t)
     except ConvergenceError:

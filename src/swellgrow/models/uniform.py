@@ -24,7 +24,8 @@ from typing import Any
 import numpy as np
 from scipy.optimize import brentq
 
-from swellgrow.errors import ConvergenceError, GrowthInfeasibleError, ParameterError
+from swellgrow.errors import ConvergenceError, ParameterError
+from swellgrow.models.material_groups import growth_groups
 from swellgrow.numerics import ode
 from swellgrow.physics import confinement
 from swellgrow.physics import limits as L
@@ -146,26 +147,10 @@ def _derived(scn: Scenario) -> dict[str, float]:
         raise ParameterError(
             "material.alpha: the uniform model implements isochoric conversion (alpha = 1) only"
         )
-    g, k, chi = m.G_over_mustar, m.K_over_G, m.chi
-    dmu0, eta = L.conversion_energy(chi, g, eta=m.eta, dmu0_bar=m.dmu0_bar)
-    if eta >= 1:
-        raise GrowthInfeasibleError(
-            f"material: eta = {eta:.6g} >= 1, growth is never feasible for chi = {chi:g}"
-        )
-    fstar = L.f_star(chi, dmu0, g)
-    if not fstar > 0:
-        raise GrowthInfeasibleError(
-            f"material: free growth is arrested for chi = {chi:g}, eta = {eta:.6g} (f_g(phi_f) "
-            f"= {fstar:.3g} <= 0, P_h <= 0), so the growth law normalised by f_g(phi_f) "
-            "is undefined"
-        )
+    par = growth_groups(m)
+    chi, g, k, dmu0 = par["chi"], par["G_over_mustar"], par["K_over_G"], par["dmu0_bar"]
     return dict(
-        chi=chi,
-        G_over_mustar=g,
-        K_over_G=k,
-        dmu0_bar=dmu0,
-        eta=eta,
-        f_star=fstar,
+        par,
         phi_free=L.phi_free(chi, g, k),
         phi_crit=L.phi_crit(chi, dmu0, g, k),
         P_homeostatic=L.p_homeostatic(chi, dmu0, g, k),
