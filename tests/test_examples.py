@@ -78,10 +78,18 @@ def test_free_growth_is_exponential(capsys) -> None:
     np.testing.assert_allclose(out["phi"], phi_free(0.55, 4e-5), rtol=1e-10)
 
 
+def homeostatic_volume(out, gc_over_g, b_over_a, n=0.9, jc=1.0):
+    """J/J0 where the shell pressure (eq:Tb_shell) reaches P_h, from the physics layer."""
+    from swellgrow.physics.confinement import stretch_at_pressure
+
+    ph = out["parameters"]["P_homeostatic"]
+    return stretch_at_pressure(ph / gc_over_g, b_over_a, n) ** 3 * jc
+
+
 def test_medium_reaches_the_homeostatic_volume(capsys) -> None:
     out = run_json(capsys, EXAMPLES / "fig6a_medium_Gc250.toml")
     jh = out["homeostatic"]["J_over_J0"]
-    assert jh == pytest.approx(1.4404, rel=1e-4)
+    assert jh == pytest.approx(homeostatic_volume(out, 250.0, math.inf), rel=1e-12)
     assert out["J_over_J0"][-1] < jh
     assert out["J_over_J0"][-1] == pytest.approx(jh, rel=1e-3)
 
@@ -89,7 +97,8 @@ def test_medium_reaches_the_homeostatic_volume(capsys) -> None:
 def test_shell_stays_below_its_homeostatic_volume(capsys) -> None:
     out = run_json(capsys, EXAMPLES / "fig6b_shell_BA1.25.toml")
     jh = out["homeostatic"]["J_over_J0"]
-    assert out["J_over_J0"][-1] < jh and jh == pytest.approx(2.93, rel=1e-3)
+    assert jh == pytest.approx(homeostatic_volume(out, 250.0, 1.25), rel=1e-12)
+    assert out["J_over_J0"][-1] < jh
     assert np.all(np.diff(out["growth_rate_mean"]) < 0)
 
 

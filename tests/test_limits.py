@@ -301,8 +301,11 @@ def test_limits_are_finite_and_consistent_over_the_physical_range(chi, eta, logg
     assert 0 < res.phi_crit <= 1
     assert (res.P_homeostatic > 0) == (res.phi_free < res.phi_crit)
     assert (res.f_star > 0) == (res.phi_free < res.phi_crit)
-    if res.phi_crit < 1:
-        assert res.phi_crit > 1 / res.Js_max - 1e-12 or res.Js_max == math.inf
+    if res.phi_crit < 1 - 1e-6:
+        # the defining property: f_g = 0 at phi_c and negative just above it
+        assert abs(float(L.fg_bar_inf(res.phi_crit, chi, res.dmu0, g))) < 1e-9
+        above = min(1 - 1e-9, res.phi_crit * (1 + 1e-6) + 1e-9)
+        assert float(L.fg_bar_inf(above, chi, res.dmu0, g)) < 0
 
 
 @pytest.mark.parametrize(
@@ -321,3 +324,27 @@ def test_limits_are_finite_and_consistent_over_the_physical_range(chi, eta, logg
 def test_bad_arguments_name_the_parameter(kwargs, match):
     with pytest.raises(ParameterError, match=match):
         L.fast_diffusion_limits(**kwargs)
+
+
+@settings(max_examples=80, deadline=None)
+@given(chi=st.floats(0.0, 1.2), eta=st.floats(-20.0, 0.99), logk=st.floats(1.0, 6.0))
+def test_compressible_limits_are_feasible_when_free_growth_is(chi, eta, logk):
+    k, g = 10.0**logk, 4e-5
+    dmu0, _ = L.conversion_energy(chi, g, eta=eta)
+    pf = L.phi_free(chi, g, k)
+    fg_free = float(L.fg_bar_uniform(pf, chi, dmu0, g, k))
+    if fg_free > 0:  # free growth proceeds, so a critical fraction above phi_f must exist
+        pc = L.phi_crit(chi, dmu0, g, k)
+        assert pc > pf
+        assert float(L.fg_bar_uniform(pc, chi, dmu0, g, k)) == pytest.approx(0.0, abs=1e-10)
+        assert L.p_homeostatic(chi, dmu0, g, k) > 0
+
+
+def test_out_of_range_fractions_are_refused():
+    for bad in (0.0, -0.1, 1.2, math.nan):
+        with pytest.raises(ParameterError, match="phi"):
+            L.fg_bar_zero(bad, 0.6, 0.0)
+    with pytest.raises(ParameterError, match="incompressible"):
+        L.fg_bar_uniform(0.5, 0.6, 0.0, 0.0, 10.0)
+    with pytest.raises(ParameterError, match="K/G"):
+        L.phi_eq(0.0, 0.6, 4e-5, 1.0)

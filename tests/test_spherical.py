@@ -261,3 +261,66 @@ def test_cli_exit_status_3_keeps_partial_results(tmp_path, monkeypatch, capsys):
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
     assert summary["complete"] is False and summary["t"] == [0, 1]
     assert "INCOMPLETE" in (tmp_path / "out" / "timeseries.csv").read_text()
+
+
+def test_transient_swelling_is_continuous_across_a_burst():
+    shell = {
+        "shell": {
+            "Gc_over_G": 250.0,
+            "B_over_A": 1.12,
+            "n": 0.9,
+            "Jc_over_J0": 1.0,
+            "burst_time": 1.0,
+        }
+    }
+    res = run(
+        ratio=10.0,
+        diffusion={"transient": True},
+        loading=shell,
+        t_end=1.2,
+        output=[0.0, 0.999, 1.0, 1.001, 1.2],
+        mesh={"n_cells": 20, "grading": 30.0},
+    )
+    js = res.Js_mean
+    # the pressure drops at once, the swelling only by diffusion: no jump at t = 1
+    assert res.pressure[1] > 0 and res.pressure[2] == 0
+    assert abs(js[2] - js[1]) < 0.01 * abs(js[4] - js[1])
+    assert abs(js[3] - js[2]) < 0.01 * abs(js[4] - js[1])
+
+
+def test_burst_at_time_zero_means_no_shell():
+    shell = {
+        "shell": {
+            "Gc_over_G": 250.0,
+            "B_over_A": 1.12,
+            "n": 0.9,
+            "Jc_over_J0": 1.0,
+            "burst_time": 0.0,
+        }
+    }
+    burst = run(loading=shell, t_end=1.0, output=[0.0, 1.0])
+    free = run(t_end=1.0, output=[0.0, 1.0])
+    assert np.all(burst.pressure == 0)
+    assert burst.J_over_J0 == pytest.approx(free.J_over_J0, rel=1e-12)
+
+
+def test_mobility_laws_order_the_growth_and_conserve_mass():
+    finals = {}
+    for law in ("js_minus_1_over_js", "one", "js_minus_1"):
+        res = run(material=dict(MATERIAL, mobility=law), t_end=2.0, output=[0.0, 1.0, 2.0])
+        assert np.all(res.mass_balance < 1e-8)
+        finals[law] = res.J_over_J0[-1]
+    # h = (Js-1)/Js < 1 < Js - 1 for the swelling here (Js ~ 4-7): slower to faster supply
+    assert finals["js_minus_1_over_js"] < finals["one"] < finals["js_minus_1"]
+
+
+def test_non_isochoric_conversion():
+    for alpha in (0.8, 1.2):
+        res = run(material=dict(MATERIAL, alpha=alpha), t_end=2.0, output=[0.0, 2.0])
+        assert np.all(res.mass_balance < 1e-8)
+    # with mu = mu_0^f everywhere (fast diffusion) alpha drops out of f_g (appendix A)
+    iso = run(material=INCOMPRESSIBLE, ratio=math.inf, t_end=2.0, output=[0.0, 2.0])
+    nis = run(
+        material=dict(INCOMPRESSIBLE, alpha=1.2), ratio=math.inf, t_end=2.0, output=[0.0, 2.0]
+    )
+    assert nis.J_over_J0 == pytest.approx(iso.J_over_J0, rel=1e-10)

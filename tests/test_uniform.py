@@ -168,3 +168,18 @@ def test_compressible_uniform_tends_to_incompressible():
 def test_infeasible_material_is_refused():
     with pytest.raises(GrowthInfeasibleError, match="free growth is arrested"):
         solve(scenario(material=dict(chi=0.9, G_over_mustar=4e-5, K_over_G="inf", eta=0.95)))
+
+
+def test_contact_from_the_start_is_reported():
+    res = solve(scenario(loading=shell(Jc=1.0)))
+    assert res.events["contact_time"] == 0.0
+
+
+def test_compressible_uniform_growth_is_feasible_for_soft_bulk():
+    # the feasibility check uses the compressible driving stress (review finding)
+    for k in (10.0, 30.0):
+        res = solve(
+            scenario(material=dict(FIG6_MATERIAL, K_over_G=k), t_end=1.0, output=[0.0, 1.0])
+        )
+        assert res.growth_rate_mean[0] > 0.5
+        assert res.parameters["P_homeostatic_definition"].startswith("uniform body")

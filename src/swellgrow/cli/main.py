@@ -71,7 +71,10 @@ def _add_limits(sub: argparse._SubParsersAction) -> None:
     energy.add_argument("--dmu0", type=_float, help="conversion energy Delta mu_0 / mu*")
     p.add_argument("--g", type=_float, required=True, metavar="G_OVER_MUSTAR", help="G / mu*")
     p.add_argument(
-        "--pb", type=_float, help="applied pressure P_b / G (adds phi_eq, Js_eq, growth_rate)"
+        "--pb",
+        type=_float,
+        help="applied pressure P_b / G (adds phi_eq, Js_eq, growth_rate); a negative value "
+        "in exponent form needs '=': --pb=-1e3",
     )
     p.add_argument(
         "--k-over-g",
@@ -186,6 +189,17 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
             "  swellgrow run scenario.toml --out results/   (CSV, JSON, NetCDF, PNG)\n"
             "  swellgrow run long.toml --out results/ --checkpoint-every 2\n"
             "  swellgrow run --resume results/\n"
+            "scenario keys (dimensionless form; see swellgrow.scenario.units for physical):\n"
+            "  model = 'uniform' | 'spherical'\n"
+            "  [material] chi, G_over_mustar, K_over_G (or 'inf'), eta | dmu0_bar,\n"
+            "             alpha (Omega_f/Omega_m, default 1), mobility ('one' | 'js_minus_1'\n"
+            "             | 'js_minus_1_over_js')\n"
+            "  [diffusion] tau_g_over_tau_d (or 'inf'), transient (bool), initial_mu_bar\n"
+            "  [loading] pressure_over_G | pressure_over_Ph | pressure_history = [[t, P/G]..]\n"
+            "  [loading.shell] Gc_over_G, B_over_A (or 'inf'), n, Jc_over_J0, burst_time\n"
+            "  [time] t_end, output = [...]   (units of tau_g)\n"
+            "  [mesh] n_cells, grading        (spherical)\n"
+            "  [solver] rtol, atol, fixed_step\n"
             "exit status: 0 success, 2 bad scenario or arguments, 3 solver failure,\n"
             "130 interrupted (partial results, marked incomplete, are still written to --out)."
         ),
@@ -351,6 +365,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BrokenPipeError:  # output piped into e.g. `head`: not an error of ours
         sys.stderr.close()
         return 0
+    except OSError as exc:  # e.g. an --out folder that cannot be created or written
+        where = f" ({exc.filename})" if exc.filename else ""
+        print(f"swellgrow: error: {exc.strerror or exc}{where}", file=sys.stderr)
+        return EXIT_USAGE
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -104,6 +104,7 @@ def plot_directory(out_dir: Path) -> list[Path]:
         raise ParameterError(f"{path}: cannot read the run summary ({exc.strerror})") from None
     except json.JSONDecodeError as exc:
         raise ParameterError(f"{path}: not a swellgrow summary ({exc.msg})") from None
-    if not isinstance(summary, dict) or "model" not in summary or "t" not in summary:
-        raise ParameterError(f"{path}: not a swellgrow run summary")
+    needed = ("model", "t", "J_over_J0", "Js_mean", "Jg_mean", "pressure", "growth_rate_mean")
+    if not isinstance(summary, dict) or any(k not in summary for k in needed):
+        raise ParameterError(f"{path}: not a swellgrow run summary (needs {', '.join(needed)})")
     return plot_summary(summary, Path(out_dir))

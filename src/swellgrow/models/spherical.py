@@ -159,6 +159,7 @@ def _parameters(scn: Scenario) -> tuple[fv.SphericalParameters, dict[str, Any]]:
         transient=scn.diffusion.transient,
         phi_free=L.phi_free(chi, g),
         P_homeostatic=L.p_homeostatic(chi, dmu0, g),
+        P_homeostatic_definition="fast-diffusion limit, perfectly incompressible (sec. 5.5)",
         n_cells=scn.mesh.n_cells,
         grading=scn.mesh.grading,
     )
@@ -174,6 +175,7 @@ def consistent_state(
     depth: int = 0,
     *,
     reuse_jacobian: bool = False,
+    hold_swelling: bool = False,
 ) -> np.ndarray:
     """Solve the algebraic equations at time ``t`` with the growth state ``fixed`` held.
 
@@ -181,13 +183,18 @@ def consistent_state(
     (continuation in ``tau_d/tau_g`` from the uniform fast-diffusion state).
     ``reuse_jacobian`` keeps the solver's last factorisation as a start (for many
     nearby solves, as in the benchmark of the paper's explicit scheme).
+    ``hold_swelling`` also keeps ``ln Js`` (a differential state of the transient
+    diffusion equation, continuous in time) and solves mechanics alone.
     """
     ia, ib = slice(fv.A, None, fv.NVAR), slice(fv.B, None, fv.NVAR)
+    i_s, i_q = slice(fv.S, None, fv.NVAR), slice(fv.Q, None, fv.NVAR)
 
     def fun(x):
         out = model.residual(t, x, np.zeros_like(x))
         out[..., ia] = x[..., ia] - fixed[ia]
         out[..., ib] = x[..., ib] - fixed[ib]
+        if hold_swelling:
+            out[..., i_q] = x[..., i_s] - fixed[i_s]
         return out
 
     if not reuse_jacobian:
@@ -200,7 +207,9 @@ def consistent_state(
             raise
     model.p = dataclasses.replace(model.p, eps=0.5 * eps)
     try:
-        x_half = consistent_state(model, bdf, x_guess, t, fixed, depth + 1)
+        x_half = consistent_state(
+            model, bdf, x_guess, t, fixed, depth + 1, hold_swelling=hold_swelling
+        )
     finally:
         model.p = dataclasses.replace(model.p, eps=eps)
     bdf.invalidate()
@@ -275,6 +284,9 @@ def solve_spherical(
         saved.append((t, x.copy()))
         last["x"] = x
 
+    burst = ld.shell.burst_time if ld.shell is not None else None
+    if burst is not None and burst <= 0:
+        pressure.burst = True  # the shell is gone before anything happens
     if resume is None:
         x0 = _initial_state(model, bdf, scn, pressure, p)
         J0 = float(model.fields(0.0, x0)["J_bar"])
@@ -290,11 +302,12 @@ def solve_spherical(
     derived["J0"] = J0
 
     def on_restart(t: float, x: np.ndarray) -> np.ndarray:
+        # the shell bursts: mechanics re-equilibrates at once; so does the swelling
+        # unless the diffusion is transient (then Js is continuous in time)
         pressure.burst = True
-        return consistent_state(model, bdf, x, t, x)
+        return consistent_state(model, bdf, x, t, x, hold_swelling=p.transient)
 
     restarts: tuple[float, ...] = ()
-    burst = ld.shell.burst_time if ld.shell is not None else None
     if burst is not None and 0 < burst < scn.time.t_end:
         restarts = (burst,)
     events: dict[str, float | None] = {"burst_time": burst, "contact_time": None}

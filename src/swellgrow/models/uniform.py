@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 from scipy.optimize import brentq
 
-from swellgrow.errors import ConvergenceError, ParameterError
+from swellgrow.errors import ConvergenceError, ParameterError, RunInterrupted
 from swellgrow.models.material_groups import growth_groups
 from swellgrow.numerics import ode
 from swellgrow.physics import confinement
@@ -154,6 +154,7 @@ def _derived(scn: Scenario) -> dict[str, float]:
         phi_free=L.phi_free(chi, g, k),
         phi_crit=L.phi_crit(chi, dmu0, g, k),
         P_homeostatic=L.p_homeostatic(chi, dmu0, g, k),
+        P_homeostatic_definition="uniform body with this K/G (eq:Th_sol)",
     )
 
 
@@ -207,11 +208,34 @@ def solve_uniform(scn: Scenario) -> UniformResult:
 
     if gamma(s0) <= ARREST_RATE:  # e.g. a constant pressure above P_h: no growth at all
         events_at["arrest_time"] = 0.0
+    if (
+        shell is not None
+        and shell.Gc_over_G > 0
+        and loaded.Jc <= J0
+        and (burst is None or burst > 0)
+    ):
+        events_at["contact_time"] = 0.0  # the shell touches the body from the start
 
     def partial(msg: str) -> UniformResult:
         stats["equilibrium_solves"] = eq.solves
         return _assemble(rows, par, events_at, stats, shell, complete=False, message=msg)
 
+    try:
+        _integrate_phases(
+            phases, t_out, rtol, atol, rows, events_at, stats, eq, gamma, s_at, J0, partial
+        )
+    except KeyboardInterrupt:
+        done = max(rows) if rows else 0.0
+        msg = f"interrupted after the output at t = {done:.6g} tau_g"
+        raise RunInterrupted(msg, time=done, partial=partial(msg)) from None
+    stats["equilibrium_solves"] = eq.solves
+    return _assemble(rows, par, events_at, stats, shell, complete=True, message="")
+
+
+def _integrate_phases(
+    phases, t_out, rtol, atol, rows, events_at, stats, eq, gamma, s_at, J0, partial
+) -> None:
+    """Integrate ``ln Jg`` through the loading phases, splitting at contact."""
     y = np.zeros(1)  # ln Jg(0) = 0: Fg = I at t = 0
     for t_a, t_b, ld in phases:
         t_start = t_a
@@ -261,8 +285,6 @@ def solve_uniform(scn: Scenario) -> UniformResult:
             if seg.event_time is None:
                 break
             t_start = seg.event_time
-    stats["equilibrium_solves"] = eq.solves
-    return _assemble(rows, par, events_at, stats, shell, complete=True, message="")
 
 
 def _assemble(rows, par, events, stats, shell, *, complete: bool, message: str) -> UniformResult:

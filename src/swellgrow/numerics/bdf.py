@@ -138,7 +138,7 @@ class BDF2:
         how the equations are scaled (stresses, fluxes and constraints differ by
         orders of magnitude here), unlike a residual norm.  The Jacobian is reused
         while corrections contract by 0.5 or better.  Converged when the weighted
-        correction is below 1e-3, a thousandth of the error tolerance.
+        correction is below 1e-2, a hundredth of the error tolerance.
         """
         if jacobian is None:
 
@@ -381,15 +381,15 @@ class BDF2:
             if t != target:
                 continue
             marks.pop(0)
-            if t in outputs:
-                record(t, x)
-            if t in restart_set:
+            if t in restart_set:  # first: an output at a restart reports the state after it
                 if on_restart is not None:
                     x = on_restart(t, x)
                 hist = _History()
                 hist.push(t, x.copy())
                 h = opt.fixed_step or max(opt.h0, 1e-3 * h_taken)
                 self.invalidate()
+            if t in outputs:
+                record(t, x)
             if t in check_set:
                 self.invalidate()  # the resumed run starts without one: so do we
                 if on_checkpoint is not None:

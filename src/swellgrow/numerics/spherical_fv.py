@@ -86,7 +86,6 @@ class SphericalFV:
         if p.transient:
             mask[S::NVAR] = True
         self.differential = mask
-        # equation scaling: rows of comparable size help pivoting and the norms
         self.mu_init = 0.0
         self.initialising = False
 

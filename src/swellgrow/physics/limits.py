@@ -72,10 +72,20 @@ def _check_g(g: float, *, allow_zero: bool) -> None:
         raise ParameterError(f"G/mu* must be a finite number {allowed}, got {g!r}")
 
 
+K_MIN = 10.0  # validated range; softer bulk lets Je = exp(mu_mix/(g k phi)) overflow
+
+
 def _check_k(k: float) -> None:
     ok = _is_real(k) and not math.isnan(k)
-    if not ok or k <= 0:
-        raise ParameterError(f"K/G must be positive (or inf), got {k!r}")
+    if not ok or k < K_MIN:
+        raise ParameterError(f"K/G must be at least {K_MIN:g} (or inf), got {k!r}")
+
+
+def _check_phi(phi) -> np.ndarray:
+    phi = np.asarray(phi, dtype=float)
+    if not np.all((phi > 0) & (phi <= 1)):
+        raise ParameterError("the solid volume fraction phi must lie in (0, 1]")
+    return phi
 
 
 def _check_pb(pb: float) -> None:
@@ -168,12 +178,15 @@ def pressure_logit(x: LogitState, chi: float, g: float, k: float) -> np.ndarray:
     return -(mech + _mu_mix(x, chi) / g) * np.exp(-ln_je)
 
 
-def largest_root_logit(h, s_top: float, s_start: float = _S_MIN) -> float | None:
+def largest_root_logit(
+    h, s_top: float, s_start: float = _S_MIN, *, first: bool = False
+) -> float | None:
     """Largest ``s > s_start`` at which ``h`` crosses from >= 0 to < 0, or ``None``.
 
     ``h`` must tend to ``-inf`` as ``s -> +inf``; ``s_top`` is a first guess of a
     point beyond the root.  Starting at a known maximum ``s_start`` with
     ``h(s_start) > 0`` guarantees a crossing even when the root is nearly double.
+    ``first = True`` returns the smallest such crossing above ``s_start`` instead.
     """
     s_hi = max(s_top, 1.0)
     for _ in range(60):
@@ -189,7 +202,7 @@ def largest_root_logit(h, s_top: float, s_start: float = _S_MIN) -> float | None
     crossing = np.nonzero((vals[:-1] >= 0) & (vals[1:] < 0))[0]
     if crossing.size == 0:
         return None
-    i = crossing[-1]
+    i = crossing[0] if first else crossing[-1]
     if vals[i] == 0:
         return float(grid[i])
 
@@ -211,7 +224,9 @@ def fg_bar_zero(phi, chi: float, dmu0_bar: float):
     """
     _check_chi(chi)
     _check_dmu0(dmu0_bar)
-    return dmu0_bar + fg_mix_bar(phi, chi)
+    phi = _check_phi(phi)
+    with np.errstate(divide="ignore"):
+        return dmu0_bar + fg_mix_bar(phi, chi)
 
 
 def js_max(chi: float) -> float:
@@ -253,8 +268,11 @@ def fg_bar_uniform(phi, chi: float, dmu0_bar: float, g: float, k: float = INF):
     _check_chi(chi)
     _check_g(g, allow_zero=True)
     _check_k(k)
-    phi = np.asarray(phi, dtype=float)
-    s = np.log(phi) - np.log1p(-phi)
+    if g == 0 and not math.isinf(k):
+        raise ParameterError("the G/mu* -> 0 limit is incompressible; use k = inf")
+    phi = _check_phi(phi)
+    with np.errstate(divide="ignore"):
+        s = np.log(phi) - np.log1p(-phi)
     return fg_uniform_logit(LogitState.at(s), chi, dmu0_bar, g, k)
 
 
@@ -319,8 +337,14 @@ def conversion_energy(
     return float(dmu0_bar), (-INF if dmu0_bar == INF else dmu0_bar / crit)
 
 
-def _infeasible(chi: float, g: float, dmu0_bar: float) -> GrowthInfeasibleError:
+def _infeasible(chi: float, g: float, dmu0_bar: float, k: float = INF) -> GrowthInfeasibleError:
     crit = dmu0_crit(chi, g)
+    if not math.isinf(k):
+        return GrowthInfeasibleError(
+            f"growth is never feasible: f_g < 0 for every swelling of a uniform body with "
+            f"K/G = {k:g} (chi = {chi:g}, G/mu* = {g:g}, Delta mu_0/mu* = {dmu0_bar:.6g}, "
+            f"eta = {dmu0_bar / crit:.6g} by the incompressible critical energy)"
+        )
     return GrowthInfeasibleError(
         f"growth is never feasible: Delta mu_0/mu* = {dmu0_bar:.6g} is at or below the critical "
         f"conversion energy {crit:.6g} (eta = {dmu0_bar / crit:.6g} >= 1) for chi = {chi:g}, "
@@ -329,23 +353,46 @@ def _infeasible(chi: float, g: float, dmu0_bar: float) -> GrowthInfeasibleError:
 
 
 def phi_crit_logit(chi: float, dmu0_bar: float, g: float, k: float) -> float:
+    """Logit of :func:`phi_crit`.
+
+    For ``g > 0`` and a growing free state, the root met first along the equilibrium
+    path as the pressure rises from zero: the first root above ``phi_f``.  For the
+    incompressible body that is the largest root of eq:exact_uniform (``f_g``
+    decreases above its maximum), the paper's definition; for a compressible one it
+    avoids roots far from any equilibrium, where the elastic term makes ``f_g``
+    oscillate.  When free growth is arrested the largest root above the maximum of
+    ``f_g`` is used, as in the paper (then ``P_h <= 0``).
+    """
     if dmu0_bar == INF:
         return INF
 
     def h(s):
         x = LogitState.at(s)
-        return dmu0_bar + _fg_mix(x, chi) if g == 0 else fg_uniform_logit(x, chi, dmu0_bar, g, k)
+        with np.errstate(over="ignore", invalid="ignore"):
+            val = dmu0_bar + _fg_mix(x, chi) if g == 0 else fg_uniform_logit(x, chi, dmu0_bar, g, k)
+        return np.where(np.isnan(val), -np.inf, val)
 
-    # start at the maximum of f_g: the growth-stopping root lies above it (Fig 3)
-    if g == 0:
+    if g == 0:  # the G/mu* -> 0 limit: start at the maximum of f_mix (Fig 3)
         s_max = _logit(1.0 / js_max(chi)) if chi > 0.5 else _S_MIN
-    else:
-        s_max = _argmax_fg_inf_s(chi, g)
-    if not h(np.array([s_max]))[0] > 0:
-        raise _infeasible(chi, g, dmu0_bar)
-    s = largest_root_logit(h, abs(dmu0_bar) + abs(chi) + 10.0, s_start=s_max)
-    if s is None:  # pragma: no cover - excluded by the check above
-        raise _infeasible(chi, g, dmu0_bar)
+        if not h(np.array([s_max]))[0] > 0:
+            raise _infeasible(chi, g, dmu0_bar, k)
+        s = largest_root_logit(h, abs(dmu0_bar) + abs(chi) + 10.0, s_start=s_max)
+        if s is None:  # pragma: no cover - excluded by the check above
+            raise _infeasible(chi, g, dmu0_bar, k)
+        return s
+    top = abs(dmu0_bar) + abs(chi) + 10.0
+    s_f = phi_eq_logit(0.0, chi, g, k)
+    if h(np.array([s_f]))[0] > 0:  # the free state grows: the first root above it
+        s = largest_root_logit(h, top, s_start=s_f, first=True)
+    else:  # free growth arrested (P_h <= 0): the largest root above the maximum of f_g
+        if math.isinf(k):
+            s_max = _argmax_fg_inf_s(chi, g)
+        else:
+            grid = np.linspace(_S_MIN, 40.0, int((40.0 - _S_MIN) * _GRID_PER_UNIT_S) + 2)
+            s_max = float(grid[int(np.argmax(h(grid)))])
+        s = largest_root_logit(h, top, s_start=s_max) if h(np.array([s_max]))[0] > 0 else None
+    if s is None:
+        raise _infeasible(chi, g, dmu0_bar, k)
     return s
 
 
@@ -400,8 +447,9 @@ def elastic_volume_ratio_eq(phi, chi: float, g: float, k: float) -> np.ndarray:
     _check_chi(chi)
     _check_g(g, allow_zero=False)
     _check_k(k)
-    phi = np.asarray(phi, dtype=float)
-    return np.exp(ln_je_logit(LogitState.at(np.log(phi) - np.log1p(-phi)), chi, g, k))
+    phi = _check_phi(phi)
+    with np.errstate(divide="ignore"):
+        return np.exp(ln_je_logit(LogitState.at(np.log(phi) - np.log1p(-phi)), chi, g, k))
 
 
 def pressure_eq(phi, chi: float, g: float, k: float = INF):
@@ -409,8 +457,9 @@ def pressure_eq(phi, chi: float, g: float, k: float = INF):
     _check_chi(chi)
     _check_g(g, allow_zero=False)
     _check_k(k)
-    phi = np.asarray(phi, dtype=float)
-    return pressure_logit(LogitState.at(np.log(phi) - np.log1p(-phi)), chi, g, k)
+    phi = _check_phi(phi)
+    with np.errstate(divide="ignore"):
+        return pressure_logit(LogitState.at(np.log(phi) - np.log1p(-phi)), chi, g, k)
 
 
 def phi_free(chi: float, g: float, k: float = INF) -> float:

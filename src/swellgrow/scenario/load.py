@@ -81,7 +81,8 @@ class _Section:
         if isinstance(value, str):
             raise ScenarioError(
                 f"{self._key(key)}: expected a number, got the string {value!r}"
-                f"{_hint(allowed)} (physical units are not supported in scenario files yet)"
+                f"{_hint(allowed)} (for physical quantities use the physical keys, e.g. "
+                f"material.G = '1 kPa', loading.pressure = '2 kPa': see swellgrow.scenario.units)"
             )
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise ScenarioError(
@@ -149,9 +150,8 @@ def _material(sec: _Section) -> MaterialSpec:
     k = sec.number(
         "K_over_G",
         allow_inf=True,
-        low=0,
-        low_open=True,
-        allowed='K/G > 0, or "inf" for perfect incompressibility',
+        low=10.0,
+        allowed='K/G >= 10 (validated range), or "inf" for perfect incompressibility',
     )
     has_eta, has_dmu0 = sec.has("eta"), sec.has("dmu0_bar")
     if has_eta == has_dmu0:
