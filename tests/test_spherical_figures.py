@@ -7,7 +7,6 @@ output times, shorter end times) and parse the CSV files back independently of
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
