@@ -49,5 +49,7 @@ def test_spherical_laws_match_the_tensor_laws(lr, lt, lrg, ltg, js, chi, logk, a
     dev_r, dev_t = sph.growth_directionality(lr, lt, lrg, ltg, g=g, f_star=fstar)
     Lg = C.growth_rate_tensor(kin, mat, k_g=1.0 / fstar)
     gamma = float(sph.growth_rate(fg, fstar))
-    assert gamma / 3 + dev_r == pytest.approx(Lg[0, 0], rel=1e-9, abs=1e-12)
-    assert gamma / 3 + dev_t == pytest.approx(Lg[1, 1], rel=1e-9, abs=1e-12)
+    # dev(Mes) of the tensor law cancels the volumetric term g q: round-off ~ eps |g q|/f*
+    tol = 1e-12 + 20 * np.finfo(float).eps * (1 + abs(g * q)) / fstar
+    assert gamma / 3 + dev_r == pytest.approx(Lg[0, 0], rel=1e-9, abs=tol)
+    assert gamma / 3 + dev_t == pytest.approx(Lg[1, 1], rel=1e-9, abs=tol)

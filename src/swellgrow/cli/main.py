@@ -12,6 +12,7 @@ import sys
 from collections.abc import Sequence
 
 from swellgrow import __version__
+from swellgrow.cli.analysis_commands import add_fit_parser, add_sweep_parser
 from swellgrow.errors import ConvergenceError, SwellgrowError
 
 EXIT_USAGE = 2
@@ -340,6 +341,8 @@ def build_parser() -> argparse.ArgumentParser:
     _add_run(sub)
     _add_plot(sub)
     _add_reproduce(sub)
+    add_fit_parser(sub)
+    add_sweep_parser(sub)
     return parser
 
 

@@ -1,0 +1,302 @@
+"""Global sensitivity: Sobol indices of scalar outputs of a sweep (SALib).
+
+Design.  Sensitivity analysis is a sweep with ``method = "sobol_sensitivity"``:
+the points are the Saltelli design of SALib (``SALib.sample.sobol``, scrambled and
+seeded; ``N (D + 2)`` points for ``D`` parameters, ``N (2 D + 2)`` with second-order
+indices; ``N = sweep.points``, a power of 2), run by the same executors as any
+sweep and stored in the same Dataset.  :func:`add_sobol_indices` then computes,
+for each scalar output of ``[sensitivity] outputs``, the first-order and total
+indices ``S1`` and ``ST`` with bootstrap confidence half-widths
+(``SALib.analyze.sobol``) and adds them to the Dataset (dimensions ``output`` and
+``parameter``).  :func:`plot_indices` draws them as grouped bars.
+
+Scalar outputs (:func:`parse_output_spec`):
+
+``SERIES@TIME``
+    a time series (``J_over_J0``, ``Js_mean``, ``Jg_mean``, ``pressure``,
+    ``growth_rate_mean``) at ``TIME`` (units of ``tau_g``; added to the output
+    times), e.g. ``J_over_J0@2.5`` -- the volume at a time;
+``SERIES@end``
+    its value at ``t_end``, e.g. ``J_over_J0@end`` -- the final (confined) volume;
+``arrest_time``
+    the time at which the growth rate of the uniform model falls below its arrest
+    threshold; points that have not arrested by ``t_end`` count as ``t_end``
+    (censored; their number is stored in the attributes).
+
+A parameter with ``log = true`` is sampled uniformly in ``log10``, so its indices
+refer to ``log10`` of the parameter.  If a point failed, the indices of the
+outputs it affects cannot be computed: they are ``NaN`` and the attribute
+``sobol_notes`` says why (nothing is imputed).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from swellgrow.analysis.config import SWEEP_SERIES, SweepConfig
+
+SENSITIVITY_INSTALL = 'pip install "swellgrow[analysis]"'
+
+
+class OutputSpec(NamedTuple):
+    """A scalar output: ``kind`` ``"series"`` (``series`` at ``time``) or ``"arrest_time"``."""
+
+    spec: str
+    kind: str
+    series: str | None
+    time: float | None
+
+
+def parse_output_spec(spec: str, *, model: str, t_end: float) -> OutputSpec:
+    """Parse ``SERIES@TIME``, ``SERIES@end`` or ``arrest_time`` (``ValueError`` if invalid)."""
+    if spec == "arrest_time":
+        if model != "uniform":
+            raise ValueError("arrest_time is recorded by the uniform model only")
+        return OutputSpec(spec, "arrest_time", None, None)
+    if "@" not in spec:
+        raise ValueError(
+            f"{spec!r}: expected SERIES@TIME, SERIES@end or arrest_time "
+            f"(SERIES one of {', '.join(SWEEP_SERIES)})"
+        )
+    series, _, when = spec.partition("@")
+    if series not in SWEEP_SERIES:
+        raise ValueError(f"{spec!r}: {series!r} is not one of {', '.join(SWEEP_SERIES)}")
+    if when == "end":
+        return OutputSpec(spec, "series", series, float(t_end))
+    try:
+        t = float(when)
+    except ValueError:
+        raise ValueError(f"{spec!r}: {when!r} is not a time (a number or 'end')") from None
+    if not 0 <= t <= t_end:
+        raise ValueError(f"{spec!r}: time {t:g} is outside [0, t_end = {t_end:g}]")
+    return OutputSpec(spec, "series", series, t)
+
+
+def _salib(module: str):
+    import importlib
+
+    try:
+        return importlib.import_module(module)
+    except ImportError as exc:
+        from swellgrow.errors import SwellgrowError
+
+        raise SwellgrowError(f"Sobol sensitivity needs SALib: {SENSITIVITY_INSTALL}") from exc
+
+
+def sobol_problem(config: SweepConfig) -> dict[str, Any]:
+    """The SALib problem: names and bounds (``log10`` bounds for ``log`` parameters)."""
+    bounds = []
+    for p in config.parameters:
+        if p.log:
+            bounds.append([math.log10(p.lower), math.log10(p.upper)])
+        else:
+            bounds.append([p.lower, p.upper])
+    return {
+        "num_vars": len(config.parameters),
+        "names": [p.name for p in config.parameters],
+        "bounds": bounds,
+    }
+
+
+def saltelli_points(config: SweepConfig) -> np.ndarray:
+    """The Saltelli design of the sweep, in natural units (``N (D + 2)`` or ``N (2D + 2)`` rows)."""
+    sample = _salib("SALib.sample.sobol")
+    assert config.sensitivity is not None and config.points is not None
+    z = sample.sample(
+        sobol_problem(config),
+        config.points,
+        calc_second_order=config.sensitivity.second_order,
+        scramble=True,
+        seed=config.seed,
+    )
+    out = np.array(z, dtype=float)
+    for j, p in enumerate(config.parameters):
+        if p.log:
+            out[:, j] = 10.0 ** out[:, j]
+    return out
+
+
+def scalar_output(ds, spec: OutputSpec) -> tuple[np.ndarray, int]:
+    """Values of a scalar output at every point (``NaN`` for failed points) and the
+    number of censored points (``arrest_time`` only)."""
+    ok = np.array([str(s) == "ok" for s in ds["status"].values])
+    if spec.kind == "arrest_time":
+        t_end = float(ds["time"].values[-1])
+        y = np.array(ds["arrest_time"].values, dtype=float)
+        censored = ok & ~np.isfinite(y)
+        y = np.where(censored, t_end, y)
+        y = np.where(ok, y, np.nan)
+        return y, int(censored.sum())
+    y = np.array(ds[spec.series].sel(time=spec.time).values, dtype=float)
+    return np.where(ok, y, np.nan), 0
+
+
+def sobol_indices(ds, config: SweepConfig) -> dict[str, Any]:
+    """Sobol indices of every configured output: a dict of arrays and notes."""
+    analyze = _salib("SALib.analyze.sobol")
+    sens = config.sensitivity
+    assert sens is not None
+    problem = sobol_problem(config)
+    t_end = float(config.base["time"]["t_end"])
+    d = problem["num_vars"]
+    n_out = len(sens.outputs)
+    res = {key: np.full((n_out, d), np.nan) for key in ("S1", "S1_conf", "ST", "ST_conf")}
+    if sens.second_order:
+        res["S2"] = np.full((n_out, d, d), np.nan)
+        res["S2_conf"] = np.full((n_out, d, d), np.nan)
+    notes = []
+    for i, text in enumerate(sens.outputs):
+        spec = parse_output_spec(text, model=config.model, t_end=t_end)
+        y, censored = scalar_output(ds, spec)
+        if censored:
+            notes.append(f"{text}: {censored} points did not arrest by t_end (counted as t_end)")
+        bad = int((~np.isfinite(y)).sum())
+        if bad:
+            notes.append(f"{text}: not computed, {bad} points have no value (failed points)")
+            continue
+        if np.ptp(y) == 0:
+            notes.append(f"{text}: constant over the sample, indices undefined")
+            continue
+        si = analyze.analyze(
+            problem,
+            y,
+            calc_second_order=sens.second_order,
+            num_resamples=sens.resamples,
+            conf_level=sens.confidence,
+            print_to_console=False,
+            seed=config.seed,
+        )
+        for key in ("S1", "S1_conf", "ST", "ST_conf"):
+            res[key][i] = np.asarray(si[key], dtype=float)
+        if sens.second_order:
+            res["S2"][i] = np.asarray(si["S2"], dtype=float)
+            res["S2_conf"][i] = np.asarray(si["S2_conf"], dtype=float)
+    return dict(outputs=list(sens.outputs), parameters=problem["names"], notes=notes, **res)
+
+
+def add_sobol_indices(ds, config: SweepConfig):
+    """The sweep Dataset with the Sobol indices as variables over (output, parameter)."""
+    idx = sobol_indices(ds, config)
+    sens = config.sensitivity
+    assert sens is not None
+    out = ds.assign_coords(output=idx["outputs"], parameter=idx["parameters"])
+    descr = {
+        "S1": "first-order Sobol index",
+        "S1_conf": f"{sens.confidence:.0%} bootstrap half-width of S1",
+        "ST": "total Sobol index",
+        "ST_conf": f"{sens.confidence:.0%} bootstrap half-width of ST",
+    }
+    for key, text in descr.items():
+        out[key] = (("output", "parameter"), idx[key], {"description": text})
+    if sens.second_order:
+        out = out.assign_coords(parameter_2=idx["parameters"])
+        out["S2"] = (
+            ("output", "parameter", "parameter_2"),
+            idx["S2"],
+            {"description": "second-order Sobol index"},
+        )
+        out["S2_conf"] = (
+            ("output", "parameter", "parameter_2"),
+            idx["S2_conf"],
+            {"description": f"{sens.confidence:.0%} half-width of S2"},
+        )
+    out.attrs["sobol_base_samples"] = int(config.points or 0)
+    out.attrs["sobol_second_order"] = int(sens.second_order)
+    out.attrs["sobol_notes"] = "; ".join(idx["notes"]) or "none"
+    return out
+
+
+def format_indices(ds) -> str:
+    """A text table of S1 and ST (with their confidence half-widths) per output."""
+    names = [str(p) for p in ds["parameter"].values]
+    lines = ["Sobol indices (S1 first order, ST total; +- bootstrap half-width):"]
+    for i, out in enumerate(ds["output"].values):
+        lines.append(f"  {out}")
+        for j, name in enumerate(names):
+            s1, c1 = float(ds["S1"].values[i, j]), float(ds["S1_conf"].values[i, j])
+            st, ct = float(ds["ST"].values[i, j]), float(ds["ST_conf"].values[i, j])
+            lines.append(
+                f"    {name:<20} S1 = {s1:7.3f} +- {c1:5.3f}   ST = {st:7.3f} +- {ct:5.3f}"
+            )
+    notes = ds.attrs.get("sobol_notes", "none")
+    if notes != "none":
+        lines.append(f"  notes: {notes}")
+    return "\n".join(lines)
+
+
+def write_indices_csv(ds, path: str | Path) -> Path:
+    """Write the indices as a long CSV table (output, parameter, S1, S1_conf, ST, ST_conf)."""
+    import csv
+
+    path = Path(path)
+    with path.open("w", newline="", encoding="utf-8") as fh:
+        fh.write("# Sobol indices (SALib); conf = bootstrap confidence half-width\n")
+        w = csv.writer(fh)
+        w.writerow(["output", "parameter", "S1", "S1_conf", "ST", "ST_conf"])
+        for i, out in enumerate(ds["output"].values):
+            for j, par in enumerate(ds["parameter"].values):
+                w.writerow(
+                    [str(out), str(par)]
+                    + [repr(float(ds[k].values[i, j])) for k in ("S1", "S1_conf", "ST", "ST_conf")]
+                )
+    return path
+
+
+def plot_indices(ds, path: str | Path) -> Path:
+    """Grouped bar plot of S1 and ST with their confidence half-widths (matplotlib)."""
+    from swellgrow.errors import SwellgrowError
+
+    try:
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
+    except ImportError as err:
+        raise SwellgrowError(
+            'the sensitivity plot needs matplotlib: pip install "swellgrow[plot]"'
+        ) from err
+    outputs = [str(o) for o in ds["output"].values]
+    names = [str(p) for p in ds["parameter"].values]
+    n = len(outputs)
+    panel = max(3.5, 0.8 * len(names) + 1.2)
+    fig = Figure(figsize=(panel * min(n, 3), 3.4 * math.ceil(n / 3)))
+    FigureCanvasAgg(fig)
+    x = np.arange(len(names))
+    for i, out in enumerate(outputs):
+        ax = fig.add_subplot(math.ceil(n / 3), min(n, 3), i + 1)
+        ax.bar(
+            x - 0.2,
+            ds["S1"].values[i],
+            0.4,
+            yerr=ds["S1_conf"].values[i],
+            capsize=2,
+            label="S1 (first order)",
+            color="C0",
+        )
+        ax.bar(
+            x + 0.2,
+            ds["ST"].values[i],
+            0.4,
+            yerr=ds["ST_conf"].values[i],
+            capsize=2,
+            label="ST (total)",
+            color="C1",
+        )
+        ax.set_xticks(x)
+        ax.set_xticklabels(names, rotation=30, ha="right", fontsize=8)
+        ax.set_ylim(min(0.0, float(np.nanmin(ds["S1"].values[i], initial=0.0)) - 0.05), 1.1)
+        ax.axhline(0.0, color="0.5", lw=0.8)
+        ax.set_title(out, fontsize=9)
+        if i == 0:
+            ax.legend(fontsize=8)
+    fig.suptitle(
+        f"Sobol indices, N = {ds.attrs.get('sobol_base_samples')} base samples, "
+        f"{ds.sizes['point']} model runs",
+        fontsize=9,
+    )
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    return path
