@@ -14,6 +14,8 @@ PAPER = ROOT.parent / "shared" / "paper" / "swelling-growth-theory.tex"
 
 
 def test_theory_to_code_page_is_up_to_date():
+    if not PAPER.exists():
+        pytest.skip("the paper is not next to this checkout (the page lists its labels)")
     res = subprocess.run(
         [sys.executable, str(ROOT / "tools" / "theory_to_code.py"), "--check"], check=False
     )

@@ -397,7 +397,10 @@ def solve_spherical(
 
 
 def _initial_state(model, bdf, scn, pressure, p) -> np.ndarray:
-    """Consistent state at t = 0: Fg = I, diffusion equilibrated (or at the initial mu)."""
+    """Consistent state at t = 0: Fg = I, diffusion equilibrated (or at the initial mu).
+
+    The initial conditions eq:initialconds with ``F^g_0 = I``.
+    """
     p0 = float(np.real(pressure(0.0, 1.0))) if pressure.kind != "shell" else 0.0
     phi0 = L.phi_eq(p0, p.chi, p.g)
     guess = model.uniform_state(1.0 / phi0, float(mu_mix_bar(phi0, p.chi)) / (p.g * phi0))

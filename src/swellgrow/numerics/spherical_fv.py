@@ -9,14 +9,16 @@ of the cell's outer node (``r_0 = 0``).  This interleaving keeps the Jacobian ba
 * Kinematics per cell: ``lr = (r_{e+1} - r_e)/h``, ``J = (r_{e+1}^3 - r_e^3)/(R_{e+1}^3 - R_e^3)``
   (the exact cell volume ratio, so ``Jbar = r_N^3`` and mass is accounted for
   exactly) and ``lt = sqrt(J / lr)``; stresses are constant per cell.
-* Mechanical equilibrium (eq:spher_eqb) in virtual-work form: node residuals
+* Mechanical equilibrium (eq:spher_eqb, eq:linmombal) in virtual-work form with the
+  traction condition (eq:traction_Bc, eq:mu_bc): node residuals
   ``sum_cells V (S_R d lr/d r_j + 2 S_T d lt/d r_j) + P_b r_N^2 [j = N]``.  A
   uniform hydrostatic state is reproduced exactly (patch test).
 * Volume constraint per cell (eq:Fdecomp with ``Je = exp(q/k)``).
-* Diffusion-consumption per cell (eq:reacdiff_spherical, or the transient
-  eq:reacdiff_dimlss): two-point fluxes ``M (mu_{e+1} - mu_e)/dR`` through faces of
+* Diffusion-consumption per cell (eq:reacdiff_spherical, i.e. eq:reac_diff_eqbtd; or
+  the transient eq:reacdiff_dimlss, the mass balance eq:summ_massbal with the
+  non-isochoric eq:massbalanceJsJg, isochoric eq:massbalanceJsJg_isocho): two-point fluxes ``M (mu_{e+1} - mu_e)/dR`` through faces of
   area ``R^2`` with ``M = h(Js) lt^2/lr`` (eq:reacdiff_dimlss), ``mu = 0`` on the
-  surface (eq:mu_bc) and no flux at the centre, so the discrete consumption equals
+  surface (eq:mu_bc, eq:mu_Bc) and no flux at the centre, so the discrete consumption equals
   the surface influx exactly (global mass balance).
 * Growth (eq:gammabar_dimlss, eq:growthlawspher) as ODEs for ``a`` and ``b``.
 

@@ -107,7 +107,10 @@ def piola_stress(kin: Kinematics, mat: Material, P: ArrayLike | None = None) -> 
 
 
 def mandel_stress(kin: Kinematics, mat: Material, P: ArrayLike | None = None) -> NDArray:
-    """Mandel stress ``Mes = G (Ces - I) + q I`` (eq:cauchy_stress_spec, eq:stressdefs)."""
+    """Mandel stress ``Mes = G (Ces - I) + q I`` (eq:cauchy_stress_spec, eq:stressdefs).
+
+    The specialisation of ``Mes = 2 Ce d psi_g/d Ce`` (eq:energetic_constit).
+    """
     q = volumetric_stress(kin, mat, P)
     return mat.G * (kin.Ces - IDENTITY) + scalar_times_identity(q)
 
@@ -134,7 +137,7 @@ def chemical_potential(kin: Kinematics, mat: Material, P: ArrayLike | None = Non
 
 
 def fg_mix(kin: Kinematics, mat: Material) -> NDArray:
-    """Mixing part of the volumetric driving stress (eq:fgmixspec)."""
+    """Mixing part of the volumetric driving stress (eq:fgmixspec, eq:fgbreakup)."""
     return mat.mu_star * fg_mix_bar(kin.phi, mat.chi)
 
 
@@ -142,7 +145,8 @@ def fg_mech(kin: Kinematics, mat: Material) -> NDArray:
     """Mechanical part of the volumetric driving stress (eq:fgmechspec, eq:app_fgmechspec).
 
     ``G (ln Jes - (tr Ces - 3)/6) - K/2 (ln Je)^2``; ``G (ln Js - (tr Ces - 3)/6)``
-    for ``K = inf``.  It does not depend on ``P``.
+    for ``K = inf``.  It does not depend on ``P``.  From eq:fgbreakup with
+    eq:dpsigmechdJs.
     """
     tr_ces = trace(kin.Ces)
     if mat.incompressible:
@@ -179,7 +183,8 @@ def growth_driving_stress_tensor(
     """Growth driving stress tensor ``T^g`` conjugate to ``L^g`` (eq:Tg, eq:app_Tg2).
 
     ``T^g = Mes + (Delta mu_0^nis + (Js + alpha - 1)(mu - mu_0^f) - psi_g) I``,
-    using ``mu - mu_0^f = d psi_g/d Js - Je tr(T)/3`` (eq:Constit_energetic).
+    using ``mu - mu_0^f = d psi_g/d Js - Je tr(T)/3`` (eq:Constit_energetic); the
+    form of eq:Fg1 before substituting ``mu``.
     """
     mu_rel = chemical_potential(kin, mat, P) - mat.mu0f
     scalar = mat.dmu0_nis + (kin.Js + mat.alpha - 1.0) * mu_rel - psi_g(kin, mat)
@@ -192,7 +197,10 @@ def growth_driving_stress_tensor(
 
 
 def volumetric_growth_rate(fg: ArrayLike, k_g: float) -> NDArray:
-    """Irreversible piecewise-linear growth law ``Gamma = k_g max(f_g, 0)`` (eq:volgrowthlaw)."""
+    """Irreversible piecewise-linear growth law ``Gamma = k_g max(f_g, 0)`` (eq:volgrowthlaw).
+
+    An admissible law in the sense of eq:vol_ev: ``Gamma f_g >= 0``.
+    """
     if not k_g >= 0:
         raise ParameterError(f"the growth constant k_g must be non-negative, got {k_g!r}")
     return k_g * np.maximum(np.asarray(fg), 0.0)
@@ -209,6 +217,7 @@ def growth_rate_tensor(
 
     The volumetric part follows eq:volgrowthlaw, the directionality eq:spec_gr_direc,
     ``dev(L^g) = k_dev/3 dev(Mes)``; the paper uses ``k_dev = k_g`` (the default).
+    Admissible in the sense of eq:direc_ev and eq:split_grlaw2 (so eq:gr_ineq holds).
     """
     k_dev = k_g if k_dev is None else k_dev
     if not k_dev >= 0:
@@ -242,6 +251,8 @@ def mobility_swelling_factor(Js: ArrayLike, law: str = "one") -> NDArray:
 
 def mobility_tensor(kin: Kinematics, m_star: float, law: str = "one") -> NDArray:
     """Referential mobility ``M_mob = h(Js) m* J C^-1`` with ``C = F^T F`` (eq:mobilityspec).
+
+    The pull-back of the Eulerian law eq:diffusionlaw2 into eq:diffusionlaw.
 
     ``m* = D / mu*``; pass ``m_star = 1`` for the dimensionless mobility of
     eq:reacdiff_dimlss.

@@ -24,7 +24,8 @@ def stresses(lr, lt, lrg, ltg, q):
     """Dimensionless Cauchy and Piola stresses ``(T_r, T_t, S_R, S_T)``.
 
     ``T_i = ((l_i^es)^2 - 1 + q) / Jes`` with ``l_i^es = l_i / l_i^g`` and
-    ``Jes = J / Jg`` (section 5.3); ``S_R = lt^2 T_r``, ``S_T = lr lt T_t``.
+    ``Jes = J / Jg`` (section 5.3, eq:stress_spec_dimless); ``S_R = lt^2 T_r``,
+    ``S_T = lr lt T_t`` (eq:Piola_dimless).
     """
     lres, ltes = lr / lrg, lt / ltg
     jes = lres * ltes * ltes
@@ -73,7 +74,8 @@ def growth_rate(fg, f_star: float):
 def growth_directionality(lr, lt, lrg, ltg, *, g: float, f_star: float):
     """Deviatoric growth rates ``(d ln lrg/dt, d ln ltg/dt) - Gamma/3`` (eq:growthlawspher).
 
-    ``-2 c (ltes^2 - lres^2)`` and ``c (ltes^2 - lres^2)`` with ``c = g / (9 f*)``.
+    ``-2 c (ltes^2 - lres^2)`` and ``c (ltes^2 - lres^2)`` with ``c = g / (9 f*)``:
+    eq:devLg_dimlss in the spherical basis.
     """
     lres, ltes = lr / lrg, lt / ltg
     d = (g / (9.0 * f_star)) * (ltes * ltes - lres * lres)
