@@ -16,9 +16,10 @@ of the cell's outer node (``r_0 = 0``).  This interleaving keeps the Jacobian ba
 * Volume constraint per cell (eq:Fdecomp with ``Je = exp(q/k)``).
 * Diffusion-consumption per cell (eq:reacdiff_spherical, i.e. eq:reac_diff_eqbtd; or
   the transient eq:reacdiff_dimlss, the mass balance eq:summ_massbal with the
-  non-isochoric eq:massbalanceJsJg, isochoric eq:massbalanceJsJg_isocho): two-point fluxes ``M (mu_{e+1} - mu_e)/dR`` through faces of
-  area ``R^2`` with ``M = h(Js) lt^2/lr`` (eq:reacdiff_dimlss), ``mu = 0`` on the
-  surface (eq:mu_bc, eq:mu_Bc) and no flux at the centre, so the discrete consumption equals
+  non-isochoric eq:massbalanceJsJg, isochoric eq:massbalanceJsJg_isocho): two-point
+  fluxes ``M (mu_{e+1} - mu_e)/dR`` through faces of area ``R^2`` with
+  ``M = h(Js) lt^2/lr`` (eq:reacdiff_dimlss), ``mu = 0`` on the surface (eq:mu_bc,
+  eq:mu_Bc) and no flux at the centre, so the discrete consumption equals
   the surface influx exactly (global mass balance).
 * Growth (eq:gammabar_dimlss, eq:growthlawspher) as ODEs for ``a`` and ``b``.
 
