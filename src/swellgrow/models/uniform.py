@@ -2,8 +2,8 @@
 
 With ``tau_g/tau_d -> inf`` (eq:app_reac_diff_eqbtd) and a uniform pressure on the
 boundary all fields are uniform (eq:uniformsol).  The swelling is always in
-diffusion equilibrium with the current pressure (eq:eqb_sol_incomp, or the compressible pair of equations above
-it), and the growth volume ratio obeys ``d ln Jg / dt = Gamma_bar`` with
+diffusion equilibrium with the current pressure (eq:eqb_sol_incomp, or the
+compressible pair of equations above it), and the growth volume ratio obeys ``d ln Jg / dt = Gamma_bar`` with
 ``Gamma_bar = max(f_g, 0) / f_g^*`` (eq:gammabar_dimlss, eq:exact_fg).  The
 pressure is constant or exerted by a confining shell through eq:Tb_shell,
 eq:lamb_confine and the contact condition eq:lama_confine; the shell may burst.
