@@ -1,12 +1,13 @@
 """Uniform swelling-growth with infinitely fast diffusion (sections 5.2, 5.2.1).
 
-With ``tau_g/tau_d -> inf`` (eq:app_reac_diff_eqbtd) and a uniform pressure on the
-boundary all fields are uniform (eq:uniformsol).  The swelling is always in
+With ``tau_g/tau_d -> inf`` (eq:app_reac_diff_eqbtd) and a uniform pressure on
+the boundary all fields are uniform (eq:uniformsol).  The swelling is always in
 diffusion equilibrium with the current pressure (eq:eqb_sol_incomp, or the
-compressible pair of equations above it), and the growth volume ratio obeys ``d ln Jg / dt = Gamma_bar`` with
-``Gamma_bar = max(f_g, 0) / f_g^*`` (eq:gammabar_dimlss, eq:exact_fg).  The
-pressure is constant or exerted by a confining shell through eq:Tb_shell,
-eq:lamb_confine and the contact condition eq:lama_confine; the shell may burst.
+compressible pair of equations above it), and the growth volume ratio obeys
+``d ln Jg / dt = Gamma_bar`` with ``Gamma_bar = max(f_g, 0) / f_g^*``
+(eq:gammabar_dimlss, eq:exact_fg).  The pressure is constant or exerted by a
+confining shell through eq:Tb_shell, eq:lamb_confine and the contact condition
+eq:lama_confine; the shell may burst.
 
 The one state variable ``ln Jg`` is integrated with an adaptive, error-controlled
 Runge-Kutta method (DOP853).  At each evaluation the equilibrium swelling is found
