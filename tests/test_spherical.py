@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from swellgrow.errors import ConvergenceError
+from swellgrow.models.spherical import RTOL
 from swellgrow.physics import limits as L
 from swellgrow.scenario import parse_scenario
 from swellgrow.solve import solve
@@ -43,6 +44,9 @@ def run(
 
 
 INCOMPRESSIBLE = dict(MATERIAL, K_over_G="inf")
+# The finite volumes conserve mass exactly; what is left is the algebraic residual,
+# which Newton drives to 1e-2 of the time-step tolerance (numerics.bdf).
+MASS_BALANCE_TOL = 1e-2 * RTOL
 
 
 def test_infinitely_fast_diffusion_recovers_uniform_free_growth():
@@ -81,7 +85,7 @@ def test_slow_consumption_approaches_the_uniform_limit_at_first_order():
 def test_global_mass_balance_and_critical_swelling_floor():
     res = run(t_end=8.0, output=[0.0, 2.0, 5.0, 8.0])
     # surface influx equals the total consumption (conservative finite volumes)
-    assert np.all(res.mass_balance < 1e-8)
+    assert np.all(res.mass_balance < MASS_BALANCE_TOL)
     dmu0 = res.parameters["dmu0_bar"]
     js_c = 1 / L.phi_crit(0.55, dmu0, 4e-5, 1e6)
     # the swelling never falls below its critical value: there the consumption stops
@@ -308,7 +312,7 @@ def test_mobility_laws_order_the_growth_and_conserve_mass():
     finals = {}
     for law in ("js_minus_1_over_js", "one", "js_minus_1"):
         res = run(material=dict(MATERIAL, mobility=law), t_end=2.0, output=[0.0, 1.0, 2.0])
-        assert np.all(res.mass_balance < 1e-8)
+        assert np.all(res.mass_balance < MASS_BALANCE_TOL)
         finals[law] = res.J_over_J0[-1]
     # h = (Js-1)/Js < 1 < Js - 1 for the swelling here (Js ~ 4-7): slower to faster supply
     assert finals["js_minus_1_over_js"] < finals["one"] < finals["js_minus_1"]
@@ -317,10 +321,17 @@ def test_mobility_laws_order_the_growth_and_conserve_mass():
 def test_non_isochoric_conversion():
     for alpha in (0.8, 1.2):
         res = run(material=dict(MATERIAL, alpha=alpha), t_end=2.0, output=[0.0, 2.0])
-        assert np.all(res.mass_balance < 1e-8)
+        assert np.all(res.mass_balance < MASS_BALANCE_TOL)
     # with mu = mu_0^f everywhere (fast diffusion) alpha drops out of f_g (appendix A)
     iso = run(material=INCOMPRESSIBLE, ratio=math.inf, t_end=2.0, output=[0.0, 2.0])
     nis = run(
         material=dict(INCOMPRESSIBLE, alpha=1.2), ratio=math.inf, t_end=2.0, output=[0.0, 2.0]
     )
     assert nis.J_over_J0 == pytest.approx(iso.J_over_J0, rel=1e-10)
+
+
+def test_mass_balance_tightens_with_the_solver_tolerance():
+    loose = run(t_end=2.0, output=[0.0, 1.0, 2.0], solver={"rtol": 1e-5})
+    tight = run(t_end=2.0, output=[0.0, 1.0, 2.0], solver={"rtol": 1e-9})
+    assert np.max(tight.mass_balance) < 1e-9
+    assert np.max(tight.mass_balance) < np.max(loose.mass_balance)

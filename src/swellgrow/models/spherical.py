@@ -261,7 +261,17 @@ def solve_spherical(
     opt = BDFOptions(
         rtol=scn.solver.rtol or RTOL, atol=scn.solver.atol or ATOL, fixed_step=scn.solver.fixed_step
     )
-    bdf = BDF2(model.residual, model.n, model.differential, fv.LOWER, fv.UPPER, opt, batched=True)
+    # equilibrated diffusion: xdot enters the growth rows only, with coefficient one
+    bdf = BDF2(
+        model.residual,
+        model.n,
+        model.differential,
+        fv.LOWER,
+        fv.UPPER,
+        opt,
+        batched=True,
+        constant_mass=not p.transient,
+    )
     t_out = np.asarray(scn.time.output, dtype=float)
     rows: list[tuple[float, dict[str, np.ndarray], float]] = []
     saved: list[tuple[float, np.ndarray]] = []

@@ -25,6 +25,10 @@ from scipy.linalg import lapack
 from swellgrow.errors import ConvergenceError
 from swellgrow.numerics.jacobian import banded_jacobian
 
+#: Refactorise ``dF/dx + c0 dF/dxdot`` when ``c0`` (~1/h) moved by more than this;
+#: a smaller mismatch only slows the simplified Newton iteration slightly.
+C0_REFACTOR = 0.2
+
 
 @dataclass
 class BDFStats:
@@ -75,7 +79,9 @@ class BDF2:
     ``xdot`` (either may be complex: the Jacobian is taken by complex steps).
 
     ``lower``/``upper`` bound the band of the Jacobian ``dF/dx``; ``batched`` says
-    that ``residual`` accepts states with a leading batch axis (faster Jacobians).
+    that ``residual`` accepts states with a leading batch axis (faster Jacobians);
+    ``constant_mass`` that ``dF/dxdot`` does not depend on the state (then it is
+    differentiated once).
     """
 
     def __init__(
@@ -88,9 +94,12 @@ class BDF2:
         options: BDFOptions,
         *,
         batched: bool = False,
+        constant_mass: bool = False,
     ) -> None:
         self.F = residual
         self.batched = batched
+        self.constant_mass = constant_mass
+        self._jd_const: np.ndarray | None = None
         self.n = n
         self.diff = differential
         self.lower, self.upper = lower, upper
@@ -99,6 +108,8 @@ class BDF2:
         self._lu: np.ndarray | None = None
         self._parts: tuple[np.ndarray, np.ndarray] | None = None
         self._c0 = 1.0
+        self._band_rows: np.ndarray | None = None
+        self._band_valid: np.ndarray | None = None
 
     def invalidate(self) -> None:
         """Forget the Jacobian (after a change of the equations)."""
@@ -111,11 +122,12 @@ class BDF2:
 
     @staticmethod
     def _norm(v: np.ndarray, w: np.ndarray) -> float:
-        return float(np.sqrt(np.mean((v * w) ** 2)))
+        vw = v * w
+        return math.sqrt(float(np.dot(vw, vw)) / vw.size)
 
     def scaled_residual(self, res: np.ndarray) -> float:
         """RMS of the residual with rows equilibrated by the current Jacobian."""
-        return float(np.sqrt(np.mean((res * self._rows) ** 2)))
+        return self._norm(res, self._rows)
 
     # ------------------------------------------------------------------ Newton
     @np.errstate(invalid="ignore", divide="ignore", over="ignore")
@@ -219,15 +231,27 @@ class BDF2:
         """Equilibrate the rows of a banded Jacobian and LU-factorise it."""
         self.stats.factorisations += 1
         n, kl, ku = self.n, self.lower, self.upper
-        rows_of = np.arange(n)[None, :] + np.arange(ab.shape[0])[:, None] - ku
-        valid = (rows_of >= 0) & (rows_of < n)
+        if self._band_rows is None:
+            rows_of = np.arange(n)[None, :] + np.arange(ab.shape[0])[:, None] - ku
+            self._band_valid = (rows_of >= 0) & (rows_of < n)
+            self._band_rows = np.clip(rows_of, 0, n - 1)
+        valid, rows_of = self._band_valid, self._band_rows
+        # the largest entry of each row: band diagonal d holds row j + d - ku in column j
+        absab = np.abs(ab)
         rowmax = np.zeros(n)
-        np.maximum.at(rowmax, rows_of[valid], np.abs(ab[valid]))
+        for d in range(ab.shape[0]):
+            shift = d - ku
+            lo, hi = max(0, -shift), min(n, n - shift)
+            np.maximum(
+                rowmax[lo + shift : hi + shift],
+                absab[d, lo:hi],
+                out=rowmax[lo + shift : hi + shift],
+            )
         rowmax[rowmax == 0] = 1.0
         self._rows = 1.0 / rowmax
         work = np.zeros((2 * kl + ku + 1, n))
-        work[kl:, :] = np.where(valid, ab * self._rows[np.clip(rows_of, 0, n - 1)], 0.0)
-        lu, piv, info = lapack.dgbtrf(work, kl, ku)
+        work[kl:, :] = np.where(valid, ab * self._rows[rows_of], 0.0)
+        lu, piv, info = lapack.dgbtrf(work, kl, ku, overwrite_ab=1)
         if info > 0:
             raise ConvergenceError(f"singular Jacobian (zero pivot in column {info - 1})")
         self._lu, self._piv = lu, piv
@@ -280,17 +304,25 @@ class BDF2:
             xd = xdot_of(x)
             kw = dict(batched=self.batched)
             jx = banded_jacobian(lambda v: self.F(t_new, v, xd), x, self.lower, self.upper, **kw)
-            jd = banded_jacobian(lambda v: self.F(t_new, x, v), xd, self.lower, self.upper, **kw)
+            jd = self._jd_const
+            if jd is None:
+                jd = banded_jacobian(
+                    lambda v: self.F(t_new, x, v), xd, self.lower, self.upper, **kw
+                )
+                self.stats.residual_evaluations += 1 if self.batched else jx.shape[0]
+                if self.constant_mass:
+                    self._jd_const = jd
             self._parts = (jx, jd)
+            self._c0 = c0
             self.stats.jacobians += 1
-            self.stats.residual_evaluations += 2 if self.batched else 2 * jx.shape[0]
+            self.stats.residual_evaluations += 1 if self.batched else jx.shape[0]
             return jx + c0 * jd
 
         if self._parts is None:
             self._lu = None  # whatever is factorised belongs to another function
-        elif c0 != self._c0 or self._lu is None:
+        elif self._lu is None or abs(c0 / self._c0 - 1.0) > C0_REFACTOR:
             self._factor(self._parts[0] + c0 * self._parts[1])
-        self._c0 = c0
+            self._c0 = c0
         return self.solve_newton(fun, self._predict(hist, t_new), t_new, jacobian)
 
     def _error(self, hist: _History, x_new: np.ndarray, t_new: float) -> float:

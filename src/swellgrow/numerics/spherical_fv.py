@@ -119,19 +119,29 @@ class SphericalFV:
         out = np.empty(np.broadcast_shapes(x.shape, xdot.shape), dtype=np.result_type(x, xdot))
 
         # growth laws (eq:gammabar_dimlss, eq:growthlawspher)
-        fg = sph.driving_stress(
-            lr, lt, lrg, ltg, s, q, chi=p.chi, g=p.g, k=p.k, dmu0=p.dmu0, alpha=p.alpha
+        laws = sph.cell_laws(
+            lr,
+            lt,
+            lrg,
+            ltg,
+            s,
+            q,
+            chi=p.chi,
+            g=p.g,
+            k=p.k,
+            dmu0=p.dmu0,
+            f_star=p.f_star,
+            alpha=p.alpha,
         )
-        gam = sph.growth_rate(fg, p.f_star)
-        dev_r, dev_t = sph.growth_directionality(lr, lt, lrg, ltg, g=p.g, f_star=p.f_star)
-        out[..., A::NVAR] = xdot[..., A::NVAR] - (gam / 3.0 + dev_r)
-        out[..., B::NVAR] = xdot[..., B::NVAR] - (gam / 3.0 + dev_t)
+        gam = laws.gamma
+        out[..., A::NVAR] = xdot[..., A::NVAR] - (gam / 3.0 + laws.dev_r)
+        out[..., B::NVAR] = xdot[..., B::NVAR] - (gam / 3.0 + laws.dev_t)
 
         # volume constraint
         out[..., S::NVAR] = sph.volume_constraint(lr, lt, lrg, ltg, s, q, p.k)
 
         # diffusion-consumption, conservative two-point fluxes through faces of area R^2
-        mu = sph.chemical_potential(s, q, p.chi, p.g)
+        mu = laws.mu
         if self.initialising and p.transient:
             out[..., Q::NVAR] = mu - self.mu_init
         else:
@@ -157,7 +167,7 @@ class SphericalFV:
 
         # mechanical equilibrium in virtual-work form, cell-constant stresses:
         # d lr/d r = +-1/h; d lt/d r_j = lt/2 (d ln J/d r_j - d ln lr/d r_j)
-        _, _, SR, ST = sph.stresses(lr, lt, lrg, ltg, q)
+        SR, ST = laws.S_R, laws.S_T
         tw = lt * ST
         w_out = self._V * (SR / self._h + tw * (3.0 * r[..., 1:] ** 2 / dr3 - 1.0 / dr))
         w_in = self._V * (-SR / self._h + tw * (-3.0 * r[..., :-1] ** 2 / dr3 + 1.0 / dr))
