@@ -29,6 +29,14 @@ def tumor_groups(**overrides):
     return dimensionless_groups(**kw)
 
 
+def test_groups_from_parameter_set_values_match_the_explicit_call():
+    from swellgrow.physics.groups import groups_from_values
+
+    assert groups_from_values(load("tumor").values()) == tumor_groups()
+    bio = groups_from_values(load("biofilm").values())
+    assert bio.K_over_G == math.inf and bio.tau_d is None
+
+
 def test_parameter_sets_are_stored_with_sources():
     assert {"tumor", "biofilm"} <= set(available())
     for name in available():

@@ -46,7 +46,7 @@ from swellgrow import parameters as parameter_sets
 from swellgrow.errors import ConvergenceError, GrowthInfeasibleError, NoEquilibriumError
 from swellgrow.figures.output import Column, FigureData, Layer, Panel, Table, write_figure
 from swellgrow.models.spherical import ATOL, RTOL, SphericalResult
-from swellgrow.physics import dimensionless_groups
+from swellgrow.physics.groups import groups_from_values
 from swellgrow.physics.limits import (
     conversion_energy,
     growth_rate,
@@ -977,18 +977,7 @@ def tumor_groups(name: str = "tumor") -> tuple[Any, Any]:
         (``tau_d = R0^2/D``).
     """
     ps = parameter_sets.load(name)
-    groups = dimensionless_groups(
-        G=ps["G"],
-        K=ps["K"],
-        temperature=ps["temperature"],
-        omega_f=ps["omega_f"],
-        chi=ps["chi"],
-        dmu0=ps["dmu0"],
-        D=ps["D"],
-        R0=ps["R0"],
-        tau_g=ps["tau_g"],
-    )
-    return ps, groups
+    return ps, groups_from_values(ps.values())
 
 
 def tumor_scenario(

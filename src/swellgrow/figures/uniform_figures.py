@@ -46,8 +46,8 @@ from swellgrow.errors import (
 )
 from swellgrow.figures.output import Column, FigureData, Layer, Panel, Table, write_figure
 from swellgrow.models.uniform import UniformResult
-from swellgrow.physics import dimensionless_groups
 from swellgrow.physics.confinement import cavitation_pressure
+from swellgrow.physics.groups import groups_from_values
 from swellgrow.physics.limits import growth_rate, phi_eq
 from swellgrow.scenario import parse_scenario
 from swellgrow.solve import solve
@@ -604,16 +604,7 @@ def biofilm_groups(name: str = "biofilm") -> tuple[Any, Any]:
         :func:`swellgrow.physics.dimensionless_groups` (``K = inf``: incompressible).
     """
     ps = parameter_sets.load(name)
-    groups = dimensionless_groups(
-        G=ps["G"],
-        K=INF,
-        temperature=ps["temperature"],
-        omega_f=ps["omega_f"],
-        chi=ps["chi"],
-        dmu0=ps["dmu0"],
-        tau_g=ps["tau_g"],
-    )
-    return ps, groups
+    return ps, groups_from_values(ps.values(), K=INF)
 
 
 def build_fig11(

@@ -15,6 +15,7 @@ cubic metres per molecule, m^2/s, metres and seconds.  The groups are
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 
 from swellgrow.errors import ParameterError
@@ -125,3 +126,20 @@ def dimensionless_groups(
         tau_g_over_tau_d=ratio,
         k_g=k_g,
     )
+
+
+#: Keys of a parameter set (SI values) that :func:`dimensionless_groups` takes.
+GROUP_INPUTS = ("G", "K", "temperature", "omega_f", "chi", "dmu0", "eta", "D", "R0", "tau_g", "k_g")
+
+
+def groups_from_values(values: Mapping[str, float], **overrides: float) -> DimensionlessGroups:
+    """:func:`dimensionless_groups` of a mapping of SI values, e.g. ``ParameterSet.values()``.
+
+    Only the keys of :data:`GROUP_INPUTS` are used; ``overrides`` replace or add
+    values (``K=math.inf`` for a perfectly incompressible body).  A missing ``K``
+    means ``inf``.
+    """
+    kw = {k: float(v) for k, v in values.items() if k in GROUP_INPUTS}
+    kw.update(overrides)
+    kw.setdefault("K", math.inf)
+    return dimensionless_groups(**kw)
