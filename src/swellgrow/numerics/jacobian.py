@@ -10,6 +10,7 @@ cancellation: the derivative is exact to round-off however badly scaled ``F`` is
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 
 import numpy as np
@@ -34,23 +35,39 @@ def banded_jacobian(
     per-call overhead rather than arithmetic.
     """
     n = x.size
-    width = lower + upper + 1
-    rows = np.arange(n)
-    colours = np.arange(width)
-    perturb = (rows[None, :] % width) == colours[:, None]  # (width, n) one column per colour
+    perturb, src, dst = _colouring(n, lower, upper)
     xc = x[None, :] + 1j * STEP * perturb
     if batched:
         dF = np.imag(fun(xc)) / STEP
     else:
-        dF = np.stack([np.imag(fun(xc[c])) / STEP for c in colours])
+        dF = np.stack([np.imag(fun(xc[c])) / STEP for c in range(perturb.shape[0])])
     ab = np.zeros((lower + upper + 1, n))
+    ab.flat[dst] = dF.flat[src]
+    return ab
+
+
+@functools.lru_cache(maxsize=16)
+def _colouring(n: int, lower: int, upper: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Colour masks ``(width, n)`` and the flat scatter ``ab.flat[dst] = dF.flat[src]``.
+
+    Row ``i`` of colour ``c`` belongs to the unique column ``j = c (mod width)`` with
+    ``i - lower <= j <= i + upper``.  The arrays are read-only: they are shared.
+    """
+    width = lower + upper + 1
+    rows = np.arange(n)
+    colours = np.arange(width)
+    perturb = (rows[None, :] % width) == colours[:, None]
+    src, dst = [], []
     for colour in colours:
-        # row i belongs to the unique column j of this colour with i - lower <= j <= i + upper:
         # the smallest j >= i - lower with j = colour (mod width)
         j = colour - width * np.floor_divide(colour + lower - rows, width)
         ok = (j >= 0) & (j < n) & (j <= rows + upper)
-        ab[upper + rows[ok] - j[ok], j[ok]] = dF[colour, ok]
-    return ab
+        src.append(colour * n + rows[ok])
+        dst.append((upper + rows[ok] - j[ok]) * n + j[ok])
+    out = (perturb, np.concatenate(src), np.concatenate(dst))
+    for a in out:
+        a.setflags(write=False)
+    return out
 
 
 def dense_from_banded(ab: np.ndarray, lower: int, upper: int) -> np.ndarray:
