@@ -10,7 +10,9 @@ baseline runs in the same process and ratios are reported):
 1. tumor free growth (case A, Table 2 groups as quoted in section 5.6: chi = 0.6,
    G/mu* = 4e-5, K/G = 1e6, eta = 0.972, tau_g/tau_d = 1000) to t = 20 tau_g with
    the default settings, and its error against a reference computed here with 800
-   cells and rtol = 1e-8;
+   cells and rtol = atol = 1e-9, split into its time part (the default mesh at the
+   reference tolerance) and its space part; the previous default (BDF2, 120 cells,
+   rtol = 3e-6, atol = 1e-9) as a baseline in the same run;
 2. the four tumor cases A-D together (Table 4 confinements, burst of D at 10.35 d);
 3. the paper's algorithm as baseline: uniform mesh of 200 cells, the equilibrium
    re-solved (monolithic Newton here, where the paper staggered two solvers) at
@@ -24,7 +26,6 @@ from __future__ import annotations
 import argparse
 import copy
 import json
-import math
 import sys
 import time
 
@@ -32,7 +33,7 @@ import numpy as np
 
 from swellgrow.models import spherical as S
 from swellgrow.numerics import spherical_fv as fv
-from swellgrow.numerics.bdf import BDF2, BDFOptions
+from swellgrow.numerics.bdf import BDF, BDFOptions
 from swellgrow.numerics.mesh import RadialMesh
 from swellgrow.scenario import parse_scenario
 from swellgrow.solve import solve
@@ -71,13 +72,21 @@ def scenario(t_end=20.0, loading=None, mesh=None, solver=None, diffusion=None):
     return parse_scenario(d)
 
 
-def timed(fn, repeat=1):
-    best, out = math.inf, None
+def timed(fn, repeat=1, stat=min):
+    times, out = [], None
     for _ in range(repeat):
         t0 = time.perf_counter()
         out = fn()
-        best = min(best, time.perf_counter() - t0)
-    return best, out
+        times.append(time.perf_counter() - t0)
+    return float(stat(times)), out
+
+
+REFERENCE_MESH = {"n_cells": 800, "grading": 1000.0}
+TIGHT = {"rtol": 1e-9, "atol": 1e-9}
+#: The defaults before the variable-order BDF (for the ratio in the same run).
+PREVIOUS_DEFAULT = dict(
+    mesh={"n_cells": 120, "grading": 1000.0}, solver={"order": 2, "rtol": 3e-6, "atol": 1e-9}
+)
 
 
 def paper_baseline(t_end: float, n_cells: int = 200, dt: float = 1e-3) -> float:
@@ -86,7 +95,7 @@ def paper_baseline(t_end: float, n_cells: int = 200, dt: float = 1e-3) -> float:
     scn = scenario(t_end=t_end)
     p, _ = S._parameters(scn)
     model = fv.SphericalFV(p, RadialMesh.uniform(n_cells), S._Pressure("constant"))
-    solver = BDF2(
+    solver = BDF(
         model.residual,
         model.n,
         model.differential,
@@ -148,27 +157,43 @@ def main(argv=None) -> int:
             print(f"{name:<46} {value:>22}  {note}", flush=True)
 
     # 1. reference and default run for case A
-    t_ref, ref = timed(
-        lambda: solve(scenario(mesh={"n_cells": 800, "grading": 3000.0}, solver={"rtol": 1e-8}))
-    )
+    t_ref, ref = timed(lambda: solve(scenario(mesh=REFERENCE_MESH, solver=TIGHT)))
     j_ref = float(ref.J_over_J0[-1])
-    t_def, res = timed(lambda: solve(scenario()), repeat=3)
+    t_def, res = timed(lambda: solve(scenario()), repeat=5, stat=np.median)
+    best = timed(lambda: solve(scenario()), repeat=3)[0]
     j_def = float(res.J_over_J0[-1])
-    err = abs(j_def / j_ref - 1)
+    err = j_def / j_ref - 1
+    j_time = float(solve(scenario(solver=TIGHT)).J_over_J0[-1])  # default mesh, tight
+    t_prev, prev = timed(lambda: solve(scenario(**PREVIOUS_DEFAULT)), repeat=5, stat=np.median)
+    err_prev = float(prev.J_over_J0[-1]) / j_ref - 1
     out["case_A"] = dict(
         seconds=t_def,
+        best_seconds=best,
         J_over_J0=j_def,
         reference=j_ref,
-        rel_error=err,
+        rel_error=abs(err),
+        time_error=j_def / j_time - 1,
+        space_error=j_time / j_ref - 1,
         reference_seconds=t_ref,
         stats=res.stats,
+        previous_default=dict(seconds=t_prev, rel_error=abs(err_prev), stats=prev.stats),
     )
     row("case A to t=20: J/J0 (default)", f"{j_def:.6g}", f"reference {j_ref:.6g} ({t_ref:.1f} s)")
-    row("case A: relative error", f"{err:.2e}", "target < 1e-3")
     row(
-        "case A: time [s] (best of 3)",
+        "case A: relative error",
+        f"{err:.2e}",
+        f"target |.| < 1e-3; time part {j_def / j_time - 1:.2e}, space {j_time / j_ref - 1:.2e}",
+    )
+    row(
+        "case A: time [s] (median of 5)",
         f"{t_def:.3f}",
-        f"target < 0.3 s; {res.stats['steps']} steps, {res.stats['jacobians']} Jacobians",
+        f"target < 0.3 s; best of 3 {best:.3f}; {res.stats['steps']} steps, "
+        f"{res.stats['jacobians']} Jacobians",
+    )
+    row(
+        "  previous default (BDF2, 120 cells)",
+        f"{t_prev:.3f}",
+        f"error {err_prev:.2e}; ratio previous/default {t_prev / t_def:.2f}",
     )
 
     # 2. all four tumor cases
@@ -183,11 +208,7 @@ def main(argv=None) -> int:
     t_base_end = 2.0 if args.quick else 20.0
     t_base, j_base = timed(lambda: paper_baseline(t_base_end))
     if t_base_end != 20.0:
-        sub_ref = solve(
-            scenario(
-                t_end=t_base_end, mesh={"n_cells": 800, "grading": 3000.0}, solver={"rtol": 1e-8}
-            )
-        ).J_over_J0[-1]
+        sub_ref = solve(scenario(t_end=t_base_end, mesh=REFERENCE_MESH, solver=TIGHT)).J_over_J0[-1]
         t_ours, ours = timed(lambda: solve(scenario(t_end=t_base_end)), repeat=3)
         ours_j = float(ours.J_over_J0[-1])
     else:
@@ -212,7 +233,7 @@ def main(argv=None) -> int:
 
     # 4. scaling
     scaling = {}
-    for n in (60, 120, 240, 480):
+    for n in (50, 100, 200, 400):
         tn, rn = timed(lambda n=n: solve(scenario(mesh={"n_cells": n, "grading": 1000.0})))
         e = abs(rn.J_over_J0[-1] / j_ref - 1)
         scaling[f"N={n}"] = dict(seconds=tn, rel_error=e, steps=rn.stats["steps"])

@@ -27,6 +27,7 @@ import numpy as np
 
 from swellgrow.analysis.config import parse_sweep_config
 from swellgrow.analysis.sweep import run_sweep
+from swellgrow.scenario.schema import MeshSpec
 
 
 def config(points: int, cells: int | None, t_end: float, rtol: float | None, seed: int):
@@ -69,7 +70,7 @@ def main(argv: list[str]) -> int:
     ap.add_argument(
         "--modes", default="serial,processes", help="comma list of serial, processes, dask"
     )
-    ap.add_argument("--cells", type=int, help="mesh cells (default: the model's, 120)")
+    ap.add_argument("--cells", type=int, help="mesh cells (default: the model's)")
     ap.add_argument("--t-end", type=float, default=20.0, help="end time / tau_g (default 20)")
     ap.add_argument("--rtol", type=float, help="solver tolerance (default: the model's)")
     ap.add_argument("--seed", type=int, default=0)
@@ -114,7 +115,7 @@ def main(argv: list[str]) -> int:
     if args.json:
         print(json.dumps({"cpu_count": os.cpu_count(), "rows": rows}))
         return 0
-    cells = args.cells or 120
+    cells = args.cells or MeshSpec.n_cells
     print(
         f"sweep of the spherical tumor model: {args.points} points (Latin hypercube over eta "
         f"and tau_g/tau_d), {cells} cells, t_end = {args.t_end:g} tau_g, {os.cpu_count()} CPUs"

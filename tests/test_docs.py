@@ -54,7 +54,7 @@ def test_api_docs_build_offline(tmp_path):
     )
     assert res.returncode == 0, res.stderr
     api = (tmp_path / "html" / "api.html").read_text()
-    for name in ("fast_diffusion_limits", "solve_spherical", "cauchy_stress", "BDF2"):
+    for name in ("fast_diffusion_limits", "solve_spherical", "cauchy_stress", "BDFOptions"):
         assert name in api, name
     # autodoc could import every module (an import failure is a warning, not an error)
     assert "autodoc: failed to import" not in res.stderr, res.stderr

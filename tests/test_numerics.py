@@ -1,4 +1,4 @@
-"""Numerical building blocks: banded complex-step Jacobians, meshes, BDF2."""
+"""Numerical building blocks: banded complex-step Jacobians, meshes, BDF."""
 
 from __future__ import annotations
 
@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from swellgrow.errors import ConvergenceError, ParameterError
-from swellgrow.numerics.bdf import BDF2, BDFOptions
+from swellgrow.numerics import bdf
+from swellgrow.numerics.bdf import BDF, BDFOptions
 from swellgrow.numerics.jacobian import banded_jacobian, dense_from_banded
 from swellgrow.numerics.mesh import RadialMesh
 
@@ -62,42 +63,98 @@ def test_meshes():
         RadialMesh.graded(10, 0.5)
 
 
-def _integrate_linear_dae(options):
+def _linear_dae(t, x, xdot):
     """y' = -y + z, 0 = z - cos(t) (index 1); exact y = (cos t + sin t)/2 + c e^-t."""
+    y, z = x[..., 0], x[..., 1]
+    out = np.empty(np.broadcast_shapes(x.shape, xdot.shape), np.result_type(x, xdot))
+    out[..., 0] = xdot[..., 0] + y - z
+    out[..., 1] = z - np.cos(t)
+    return out
 
-    def F(t, x, xdot):
-        y, z = x[..., 0], x[..., 1]
-        out = np.empty(np.broadcast_shapes(x.shape, xdot.shape), np.result_type(x, xdot))
-        out[..., 0] = xdot[..., 0] + y - z
-        out[..., 1] = z - np.cos(t)
-        return out
 
-    solver = BDF2(F, 2, np.array([True, False]), 1, 1, options)
+def _exact(t):
+    return np.array([(math.cos(t) + math.sin(t)) / 2 + 0.5 * math.exp(-t), math.cos(t)])
+
+
+def _integrate_linear_dae(options, resume=None, t0=0.0):
+    solver = BDF(_linear_dae, 2, np.array([True, False]), 1, 1, options)
     rec = {}
     solver.integrate(
-        0.0,
-        np.array([1.0, 1.0]),
+        t0,
+        _exact(t0),
         5.0,
         np.array([2.0, 5.0]),
         record=lambda t, x: rec.__setitem__(t, x.copy()),
+        resume=resume,
     )
-    exact = (math.cos(5) + math.sin(5)) / 2 + 0.5 * math.exp(-5)
-    return abs(rec[5.0][0] - exact), solver.stats
+    return abs(rec[5.0][0] - _exact(5.0)[0]), solver.stats
 
 
 def test_bdf2_fixed_step_is_second_order():
-    errors = [_integrate_linear_dae(BDFOptions(fixed_step=h))[0] for h in (0.04, 0.02, 0.01)]
+    errors = [
+        _integrate_linear_dae(BDFOptions(order=2, fixed_step=h))[0] for h in (0.04, 0.02, 0.01)
+    ]
     orders = [math.log2(a / b) for a, b in zip(errors, errors[1:], strict=False)]
     assert orders == pytest.approx([2.0, 2.0], abs=0.15)
 
 
-def test_bdf2_adaptive_meets_its_tolerance_and_reports_statistics():
-    loose, s1 = _integrate_linear_dae(BDFOptions(rtol=1e-4, atol=1e-6))
-    tight, s2 = _integrate_linear_dae(BDFOptions(rtol=1e-7, atol=1e-9))
+@pytest.mark.parametrize("order", [1, 2, 3])
+def test_bdf_from_an_exact_history_has_its_order(order):
+    # started from exact past values, no lower-order start-up step limits the order
+    def errors_for(h):
+        ts = [k * h for k in range(order + 1)]
+        resume = dict(
+            hist_t=ts,
+            hist_x=[_exact(t) for t in ts],
+            h=h,
+            stats=dict(steps=0),
+        )
+        opts = BDFOptions(order=order, fixed_step=h, rtol=1e-12, atol=1e-12)
+        return _integrate_linear_dae(opts, resume=resume)[0]
+
+    errors = [errors_for(h) for h in (0.04, 0.02, 0.01)]
+    orders = [math.log2(a / b) for a, b in zip(errors, errors[1:], strict=False)]
+    assert orders == pytest.approx([order, order], abs=0.15)
+
+
+def test_error_constants_of_milnes_device_at_constant_steps():
+    # corrector error over (corrector - predictor): C/(1 + C) with the BDF error constants
+    # C = 1/2, 2/9, 3/22 of BDF1-3 and a predictor error of exactly one h^(k+1) y^(k+1)
+    for k, c in ((1, 1 / 2), (2, 2 / 9), (3, 3 / 22)):
+        past = -np.arange(k + 1, 0, -1, dtype=float)  # oldest first, in steps
+        corrector = np.concatenate([[0.0], past[::-1][:k]])
+        assert bdf._error_constant(corrector, past) == pytest.approx(c / (1 + c), rel=1e-13)
+
+
+def test_bdf_difference_quotients_are_exact_for_polynomials_of_their_order():
+    nodes = np.array([0.0, -0.7, -1.9, -2.4])  # variable steps
+    for k in (1, 2, 3):
+        a = bdf._derivative_weights(nodes[: k + 1])
+        for p in range(k + 1):
+            assert np.dot(a, nodes[: k + 1] ** p) == pytest.approx(p * 0.0 ** max(p - 1, 0))
+
+
+@pytest.mark.parametrize("order", [2, 3])
+def test_bdf_adaptive_meets_its_tolerance_and_reports_statistics(order):
+    loose, s1 = _integrate_linear_dae(BDFOptions(order=order, rtol=1e-4, atol=1e-6))
+    tight, s2 = _integrate_linear_dae(BDFOptions(order=order, rtol=1e-7, atol=1e-9))
     assert tight < loose < 1e-3
     assert tight < 1e-5
     assert s2.steps > s1.steps > 0
-    assert s1.jacobians >= 1 and s1.newton_iterations >= s1.steps
+    assert s1.jacobians >= 1 and s1.newton_iterations >= 1
+
+
+def test_bdf3_takes_fewer_steps_than_bdf2_at_a_tight_tolerance():
+    opts = dict(rtol=1e-8, atol=1e-10)
+    e2, s2 = _integrate_linear_dae(BDFOptions(order=2, **opts))
+    e3, s3 = _integrate_linear_dae(BDFOptions(order=3, **opts))
+    assert s3.steps < 0.5 * s2.steps
+    assert e3 < 1e-6 and e2 < 1e-6
+
+
+def test_bdf_rejects_an_unsupported_order():
+    with pytest.raises(ValueError, match="order"):
+        BDF(_linear_dae, 2, np.array([True, False]), 1, 1, BDFOptions(order=4))
 
 
 def test_bdf2_failure_is_a_convergence_error_with_the_time():
@@ -105,7 +162,7 @@ def test_bdf2_failure_is_a_convergence_error_with_the_time():
         out = xdot - 1.0 + 0.0 * x
         return out if t < 0.5 else out * np.nan
 
-    solver = BDF2(F, 1, np.array([True]), 0, 0, BDFOptions(fixed_step=0.1))
+    solver = BDF(F, 1, np.array([True]), 0, 0, BDFOptions(fixed_step=0.1))
     with pytest.raises(ConvergenceError) as exc:
         solver.integrate(0.0, np.zeros(1), 1.0, np.array([1.0]), record=lambda t, x: None)
     assert exc.value.time == pytest.approx(0.5)

@@ -104,6 +104,7 @@ BAD = [
     (mutate(SHELL_EXAMPLE, "burst_time = 10.0", "burst_time = 20.0"), "burst_time"),
     (mutate(SHELL_EXAMPLE, "Gc_over_G = 250", "Gc_over_G = 250\nthickness = 2"), "thickness"),
     ("model = [", "invalid TOML"),
+    (mutate(ISSUE_EXAMPLE, "[time]", "[solver]\norder = 3\n\n[time]"), "solver.order: applies"),
 ]
 
 
@@ -114,6 +115,21 @@ def test_bad_scenarios_name_the_key(tmp_path, text, match):
     msg = str(exc.value)
     assert match in msg
     assert "\n" not in msg
+
+
+@pytest.mark.parametrize("order", [0, 4, 2.0, True])
+def test_spherical_solver_order_is_an_integer_from_one_to_three(order):
+    d = {
+        "model": "spherical",
+        "material": {"chi": 0.55, "G_over_mustar": 4e-5, "K_over_G": 1e6, "eta": 0.9},
+        "diffusion": {"tau_g_over_tau_d": 1000.0},
+        "time": {"t_end": 1.0, "output": [0.0, 1.0]},
+        "solver": {"order": order},
+    }
+    with pytest.raises(ScenarioError, match="solver.order: expected an integer from 1 to 3"):
+        parse_scenario(d)
+    d["solver"]["order"] = 2
+    assert parse_scenario(d).solver.order == 2
 
 
 def test_unreadable_file(tmp_path):

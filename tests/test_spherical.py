@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from swellgrow.errors import ConvergenceError
-from swellgrow.models.spherical import RTOL
+from swellgrow.models.spherical import ATOL, solve_spherical
 from swellgrow.physics import limits as L
 from swellgrow.scenario import parse_scenario
 from swellgrow.solve import solve
@@ -17,7 +17,7 @@ from swellgrow.solve import solve
 MATERIAL = {"chi": 0.55, "G_over_mustar": 4e-5, "K_over_G": 1e6, "eta": 0.9}
 
 
-def run(
+def _scenario(
     material=None,
     ratio=1000.0,
     t_end=3.0,
@@ -40,17 +40,24 @@ def run(
         d["solver"] = solver
     if loading:
         d["loading"] = copy.deepcopy(loading)
-    return solve(parse_scenario(d))
+    return parse_scenario(d)
+
+
+def run(*args, **kwargs):
+    return solve(_scenario(*args, **kwargs))
 
 
 INCOMPRESSIBLE = dict(MATERIAL, K_over_G="inf")
 # The finite volumes conserve mass exactly; what is left is the algebraic residual,
-# which Newton drives to 1e-2 of the time-step tolerance (numerics.bdf).
-MASS_BALANCE_TOL = 1e-2 * RTOL
+# which Newton drives to 1e-2 of the time-step tolerance in an RMS norm (numerics.bdf):
+# single rows, and so the global balance, can be off by more; it stays below the tolerance.
+MASS_BALANCE_TOL = ATOL
 
 
 def test_infinitely_fast_diffusion_recovers_uniform_free_growth():
-    res = run(material=INCOMPRESSIBLE, ratio=math.inf)
+    # ln lambda^g = t/3 is linear in t, which BDF integrates exactly: what is left is the
+    # Newton tolerance, 1e-2 of the error tolerance
+    res = run(material=INCOMPRESSIBLE, ratio=math.inf, solver={"rtol": 1e-9, "atol": 1e-9})
     assert res.J_over_J0 == pytest.approx(np.exp(res.t), rel=1e-9)
     js_f = 1 / L.phi_free(0.55, 4e-5)
     assert res.profiles["Js"] == pytest.approx(js_f, rel=1e-12)
@@ -64,7 +71,7 @@ def test_infinitely_fast_diffusion_recovers_the_uniform_pressure_response():
         material=INCOMPRESSIBLE,
         ratio=math.inf,
         loading={"pressure_over_Ph": 0.5},
-        solver={"rtol": 1e-9},
+        solver={"rtol": 1e-9, "atol": 1e-9},
     )
     ph = res.parameters["P_homeostatic"]
     rate = L.growth_rate(0.5 * ph, 0.55, res.parameters["dmu0_bar"], 4e-5)
@@ -115,13 +122,16 @@ def test_qualitative_statements_of_section_5_4():
 
 def test_mesh_convergence_is_second_order():
     ref = run(
-        mesh={"n_cells": 320, "grading": 30.0}, solver={"rtol": 1e-9}, t_end=2.0, output=[0.0, 2.0]
+        mesh={"n_cells": 320, "grading": 30.0},
+        solver={"rtol": 1e-9, "atol": 1e-9},
+        t_end=2.0,
+        output=[0.0, 2.0],
     ).J_over_J0[-1]
     errs = [
         abs(
             run(
                 mesh={"n_cells": n, "grading": 30.0},
-                solver={"rtol": 1e-9},
+                solver={"rtol": 1e-9, "atol": 1e-9},
                 t_end=2.0,
                 output=[0.0, 2.0],
             ).J_over_J0[-1]
@@ -133,19 +143,31 @@ def test_mesh_convergence_is_second_order():
     assert min(orders) > 1.7, orders
 
 
-def test_time_convergence_is_second_order():
-    ref = run(solver={"fixed_step": 0.005}, t_end=2.0, output=[0.0, 2.0]).J_over_J0[-1]
-    errs = [
-        abs(run(solver={"fixed_step": h}, t_end=2.0, output=[0.0, 2.0]).J_over_J0[-1] - ref)
-        for h in (0.08, 0.04, 0.02)
-    ]
+@pytest.mark.parametrize("order", [2, 3])
+def test_time_convergence_has_the_order_of_the_bdf_formula(order):
+    # A fixed-step run starts at BDF1, whose one step caps the global order at 2; so the
+    # fixed-step runs continue from an accurate history (a checkpoint of a tight run).
+    snap = {}
+    solve_spherical(
+        _scenario(t_end=2.0, output=[0.0, 2.0], solver={"rtol": 1e-10, "atol": 1e-10}),
+        checkpoint_every=0.5,
+        on_checkpoint=lambda s: snap.setdefault("state", s["state"]),
+    )
+
+    def fixed(h):
+        solver = {"fixed_step": h, "order": order, "rtol": 1e-10, "atol": 1e-10}
+        scn = _scenario(t_end=2.0, output=[0.0, 2.0], solver=solver)
+        return solve_spherical(scn, resume=copy.deepcopy(snap["state"])).J_over_J0[-1]
+
+    ref = fixed(0.005)
+    errs = [abs(fixed(h) - ref) for h in (0.1, 0.05, 0.025)]
     orders = [math.log2(a / b) for a, b in zip(errs, errs[1:], strict=False)]
-    assert orders == pytest.approx([2.0, 2.0], abs=0.3), orders
+    assert orders == pytest.approx([order, order], abs=0.25), orders
 
 
 def test_adaptive_steps_follow_the_tolerance():
-    tight = run(solver={"rtol": 1e-8}, t_end=4.0, output=[0.0, 4.0])
-    loose = run(solver={"rtol": 1e-5}, t_end=4.0, output=[0.0, 4.0])
+    tight = run(solver={"rtol": 1e-8, "atol": 1e-8}, t_end=4.0, output=[0.0, 4.0])
+    loose = run(solver={"rtol": 1e-5, "atol": 1e-5}, t_end=4.0, output=[0.0, 4.0])
     assert loose.stats["steps"] < tight.stats["steps"]
     assert loose.J_over_J0[-1] == pytest.approx(tight.J_over_J0[-1], rel=1e-3)
     for key in ("steps", "rejected_steps", "newton_iterations", "jacobians"):
@@ -331,7 +353,7 @@ def test_non_isochoric_conversion():
 
 
 def test_mass_balance_tightens_with_the_solver_tolerance():
-    loose = run(t_end=2.0, output=[0.0, 1.0, 2.0], solver={"rtol": 1e-5})
-    tight = run(t_end=2.0, output=[0.0, 1.0, 2.0], solver={"rtol": 1e-9})
+    loose = run(t_end=2.0, output=[0.0, 1.0, 2.0], solver={"rtol": 1e-5, "atol": 1e-5})
+    tight = run(t_end=2.0, output=[0.0, 1.0, 2.0], solver={"rtol": 1e-9, "atol": 1e-9})
     assert np.max(tight.mass_balance) < 1e-9
     assert np.max(tight.mass_balance) < np.max(loose.mass_balance)

@@ -11,7 +11,7 @@ Layers (imports only go downwards):
 ``swellgrow.parameters``
     parameter sets of the paper, as data with provenance;
 ``swellgrow.numerics``
-    meshes, the finite-volume discretisation, BDF2, exact (complex-step) Jacobians;
+    meshes, the finite-volume discretisation, variable-order BDF, exact (complex-step) Jacobians;
 ``swellgrow.models``
     boundary value problems (uniform growth, ...) that take a model and parameters;
 ``swellgrow.scenario``, ``swellgrow.io``, ``swellgrow.figures``, ``swellgrow.cli``

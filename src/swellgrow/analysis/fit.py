@@ -11,7 +11,7 @@ with :func:`scipy.optimize.least_squares` (``method = "trf"``, bounds, ``x_scale
 Accuracy of the derivatives.  The parameter Jacobian is computed by finite
 differences of whole solves, so the solver error must be far below the change a
 step causes: the solver tolerance is tightened during a fit (spherical model:
-``rtol = 1e-6`` instead of its default ``3e-6``; uniform model: its default
+``rtol = atol = 1e-6`` instead of its default ``atol = 1e-5``; uniform model: its default
 ``1e-10``) and the relative step is ``diff_step = 100 x rtol`` (clipped to
 ``[1e-6, 1e-3]``), i.e. two orders of magnitude above the solver's relative
 error.  Forward differences drive the iterations; the Jacobian at the optimum,
@@ -56,7 +56,7 @@ from swellgrow.analysis.config import (
 from swellgrow.analysis.data import TIME_UNITS
 from swellgrow.errors import ConvergenceError, SwellgrowError
 
-#: Solver tolerance of the spherical model during a fit (its default is 3e-6).
+#: Solver tolerance of the spherical model during a fit (rtol and atol; default atol 1e-5).
 SPHERICAL_FIT_RTOL = 1e-6
 #: Relative singular value below which a direction counts as numerically null.
 NULL_RCOND = 1e-7
@@ -94,7 +94,8 @@ class FitProblem:
         self.names = [p.name for p in self.free]
         self.log = log
         opts = config.options
-        base_rtol = (config.base.get("solver") or {}).get("rtol")
+        self.base_solver = dict(config.base.get("solver") or {})
+        base_rtol = self.base_solver.get("rtol")
         if opts.rtol is not None:
             self.rtol: float | None = opts.rtol
         elif base_rtol is not None:
@@ -199,8 +200,11 @@ class FitProblem:
             t_end = max(t_end, float(burst))
         scn["time"] = {"t_end": t_end, "output": [float(v) for v in grid]}
         if self.rtol is not None:
-            scn.setdefault("solver", {})
-            scn["solver"] = {**scn["solver"], "rtol": self.rtol}
+            solver = {**scn.get("solver", {}), "rtol": self.rtol}
+            if self.config.model == "spherical" and "atol" not in self.base_solver:
+                # its differential unknowns are logarithms: atol is their relative error
+                solver["atol"] = self.rtol
+            scn["solver"] = solver
         return scn
 
     def _sigma(self, spec) -> np.ndarray:

@@ -200,7 +200,7 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
             "  [loading.shell] Gc_over_G, B_over_A (or 'inf'), n, Jc_over_J0, burst_time\n"
             "  [time] t_end, output = [...]   (units of tau_g)\n"
             "  [mesh] n_cells, grading        (spherical)\n"
-            "  [solver] rtol, atol, fixed_step\n"
+            "  [solver] rtol, atol, fixed_step, order (1-3; spherical)\n"
             "exit status: 0 success, 2 bad scenario or arguments, 3 solver failure,\n"
             "130 interrupted (partial results, marked incomplete, are still written to --out)."
         ),

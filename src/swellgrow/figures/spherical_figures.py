@@ -45,7 +45,7 @@ import numpy as np
 from swellgrow import parameters as parameter_sets
 from swellgrow.errors import ConvergenceError, GrowthInfeasibleError, NoEquilibriumError
 from swellgrow.figures.output import Column, FigureData, Layer, Panel, Table, write_figure
-from swellgrow.models.spherical import ATOL, RTOL, SphericalResult
+from swellgrow.models.spherical import ATOL, ORDER, RTOL, SphericalResult
 from swellgrow.physics.groups import groups_from_values
 from swellgrow.physics.limits import (
     conversion_energy,
@@ -299,7 +299,8 @@ def _base(p: Mapping[str, Any]) -> tuple[str, ...]:
 def _numerics(p: Mapping[str, Any]) -> str:
     return (
         f"spherical model: {int(p['n_cells'])} finite-volume cells, size ratio centre/surface "
-        f"{float(p['grading']):g}, BDF2 with rtol = {RTOL:g}, atol = {ATOL:g}, equilibrated "
+        f"{float(p['grading']):g}, BDF of order <= {ORDER} with rtol = {RTOL:g}, atol = {ATOL:g}, "
+        "equilibrated "
         "diffusion-consumption (eq:reacdiff_spherical)"
     )
 

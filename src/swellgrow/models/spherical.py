@@ -9,7 +9,7 @@ eq:lama_confine).  Time is in units of ``tau_g``.
 
 The discretisation is :mod:`swellgrow.numerics.spherical_fv` (finite volumes on a
 mesh graded towards the surface, mixed form for near incompressibility) and the
-time integration :class:`swellgrow.numerics.bdf.BDF2` (implicit, adaptive,
+time integration :class:`swellgrow.numerics.bdf.BDF` (implicit, adaptive,
 error-controlled, exact Jacobians).  The equilibrated diffusion-consumption
 equation (eq:reacdiff_spherical) is the default; ``transient = true`` keeps the
 time derivative of eq:reacdiff_dimlss.
@@ -32,15 +32,19 @@ from swellgrow.errors import (
 )
 from swellgrow.models.material_groups import growth_groups
 from swellgrow.numerics import spherical_fv as fv
-from swellgrow.numerics.bdf import BDF2, BDFOptions
+from swellgrow.numerics.bdf import BDF, BDFOptions
 from swellgrow.numerics.mesh import RadialMesh
 from swellgrow.physics import confinement
 from swellgrow.physics import limits as L
 from swellgrow.physics.mixing import mu_mix_bar
 from swellgrow.scenario.schema import Scenario
 
-#: Default tolerances of the spherical model (relative error per step on ``ln lambda^g``).
-RTOL, ATOL = 3e-6, 1e-9
+#: Default local error tolerances of the spherical model.  The differential unknowns
+#: are logarithms (``ln lambda^g``, and ``ln Js`` for transient diffusion), whose
+#: absolute error is the relative error of the stretches: ``ATOL`` is the main control.
+RTOL, ATOL = 1e-6, 1e-5
+#: Highest BDF order (variable order 1 -> 3 after each start; see numerics.bdf).
+ORDER = 3
 
 PROFILE_FIELDS = ("Jg", "Js", "Je", "T_r", "T_theta", "anisotropy", "mu", "Gamma", "r")
 
@@ -168,7 +172,7 @@ def _parameters(scn: Scenario) -> tuple[fv.SphericalParameters, dict[str, Any]]:
 
 def consistent_state(
     model: fv.SphericalFV,
-    bdf: BDF2,
+    bdf: BDF,
     x_guess: np.ndarray,
     t: float,
     fixed: np.ndarray,
@@ -259,10 +263,13 @@ def solve_spherical(
         pressure = _Pressure("constant", value=value)
     model = fv.SphericalFV(p, mesh, pressure)
     opt = BDFOptions(
-        rtol=scn.solver.rtol or RTOL, atol=scn.solver.atol or ATOL, fixed_step=scn.solver.fixed_step
+        order=scn.solver.order or ORDER,
+        rtol=scn.solver.rtol or RTOL,
+        atol=scn.solver.atol or ATOL,
+        fixed_step=scn.solver.fixed_step,
     )
     # equilibrated diffusion: xdot enters the growth rows only, with coefficient one
-    bdf = BDF2(
+    bdf = BDF(
         model.residual,
         model.n,
         model.differential,

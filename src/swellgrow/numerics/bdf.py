@@ -1,16 +1,20 @@
-"""Variable-step BDF2 for implicit index-1 DAEs ``F(t, x, x') = 0`` with banded Jacobians.
+"""Variable-step BDF of order 1-3 for implicit index-1 DAEs ``F(t, x, x') = 0``.
 
 Each step solves ``F(t_{n+1}, x, D(x)) = 0`` for ``x = x_{n+1}``, where ``D`` is the
-variable-step BDF2 difference quotient (BDF1 on the first step after a (re)start),
-by a globalised Newton method with an exact Jacobian from
-:func:`swellgrow.numerics.jacobian.banded_jacobian`, factorised once by LAPACK's
-banded LU and reused while Newton contracts well.
+variable-step, variable-coefficient BDF difference quotient of order ``k`` (the
+derivative at ``t_{n+1}`` of the polynomial through ``x_{n+1}`` and the last ``k``
+accepted points), by a globalised Newton method with an exact banded Jacobian from
+:func:`swellgrow.numerics.jacobian.banded_jacobian`, factorised by LAPACK's banded
+LU and reused while Newton contracts well.
 
 The local error of the differential components is estimated from the distance
-between the corrector and an extrapolating predictor (Milne's device,
-``2/11 |x - x_pred|`` for BDF2) and the step is controlled to ``rtol``/``atol``.
-Steps land exactly on requested output times and on restart times, where the
-history is reset (e.g. when a confining shell bursts).
+between the corrector and the polynomial extrapolated through the last ``k + 1``
+points (Milne's device); its constant is computed for the actual step ratios
+(``2/11`` for BDF2 at constant steps) and the step is controlled to
+``rtol``/``atol``.  The order starts at one after every (re)start and rises to
+``BDFOptions.order`` as history accumulates.  Steps land exactly on requested
+output times and on restart times, where the history is reset (e.g. when a
+confining shell bursts).
 """
 
 from __future__ import annotations
@@ -28,6 +32,16 @@ from swellgrow.numerics.jacobian import banded_jacobian
 #: Refactorise ``dF/dx + c0 dF/dxdot`` when ``c0`` (~1/h) moved by more than this;
 #: a smaller mismatch only slows the simplified Newton iteration slightly.
 C0_REFACTOR = 0.2
+
+#: Largest step-size ratio per order.  BDF1 is a one-step method; variable-step BDF2
+#: is zero-stable for ratios below 1 + sqrt(2) (Grigorieff 1983) and BDF3 when the
+#: ratios stay below 2.553 (Li & Liao 2022, "Stability of variable-step BDF2 and BDF3
+#: methods"); 2 keeps both inside their bounds.
+MAX_RATIO = {1: 2.0, 2: 2.0, 3: 2.0}
+
+#: Newton stops when the distance to the solution, estimated from the last correction
+#: and the observed contraction rate, is below this fraction of the error tolerance.
+NEWTON_TOL = 1e-2
 
 
 @dataclass
@@ -48,8 +62,15 @@ class BDFStats:
 
 @dataclass
 class BDFOptions:
-    """Tolerances and limits of :class:`BDF2` (times in the model's units)."""
+    """Tolerances and limits of :class:`BDF` (times in the model's units).
 
+    ``order`` is the highest BDF order used (1, 2 or 3).  With ``fixed_step`` the
+    first ``order - 1`` steps run at lower order, so the global error of a
+    fixed-step run is of order ``min(order, 2)`` unless started from an exact
+    history (``resume``).
+    """
+
+    order: int = 2
     rtol: float = 1e-6
     atol: float = 1e-8
     h0: float = 1e-5
@@ -61,18 +82,61 @@ class BDFOptions:
 
 @dataclass
 class _History:
+    """The last ``size`` accepted points, oldest first."""
+
+    size: int = 3
     t: list[float] = field(default_factory=list)
     x: list[np.ndarray] = field(default_factory=list)
 
     def push(self, t: float, x: np.ndarray) -> None:
         self.t.append(t)
         self.x.append(x)
-        if len(self.t) > 3:
+        if len(self.t) > self.size:
             self.t.pop(0)
             self.x.pop(0)
 
+    def order(self, max_order: int) -> int:
+        """The order of the next step: as high as the history allows (BDF1 at a start)."""
+        return max(1, min(max_order, len(self.t) - 1))
 
-class BDF2:
+
+def _lagrange(nodes: np.ndarray, t: float) -> np.ndarray:
+    """Weights ``w`` with ``p(t) = sum w_j p(nodes_j)`` for the interpolating polynomial."""
+    w = np.ones(nodes.size)
+    for j in range(nodes.size):
+        for m in range(nodes.size):
+            if m != j:
+                w[j] *= (t - nodes[m]) / (nodes[j] - nodes[m])
+    return w
+
+
+def _derivative_weights(nodes: np.ndarray) -> np.ndarray:
+    """Weights ``a`` with ``p'(nodes_0) = sum a_j p(nodes_j)`` (the BDF difference quotient)."""
+    t0 = nodes[0]
+    a = np.empty(nodes.size)
+    a[0] = sum(1.0 / (t0 - tm) for tm in nodes[1:])
+    for j in range(1, nodes.size):
+        others = [tm for m, tm in enumerate(nodes) if m not in (0, j)]
+        a[j] = math.prod((t0 - tm) / (nodes[j] - tm) for tm in others) / (nodes[j] - t0)
+    return a
+
+
+def _error_constant(corrector: np.ndarray, predictor: np.ndarray) -> float:
+    """``C`` with local error ~ ``C |x - x_pred|`` for the actual (scaled) step ratios.
+
+    On ``y = (t - t_new)^(k+1)`` (the leading error term) the corrector's error is
+    ``e_c = -sum_{j>=1} a_j y_j / a_0`` and the predictor's ``e_p = sum w_i y_i``; the
+    local error is ``e_c`` and the corrector-predictor distance ``e_c - e_p``.
+    Nodes are in units of the step, ``corrector[0] = 0`` being the new time.
+    """
+    k = corrector.size - 1
+    a = _derivative_weights(corrector)
+    e_c = -float(np.dot(a[1:], corrector[1:] ** (k + 1))) / a[0]
+    e_p = float(np.dot(_lagrange(predictor, 0.0), predictor ** (k + 1)))
+    return abs(e_c / (e_c - e_p))
+
+
+class BDF:
     """Integrator for ``F(t, x, xdot) = 0``; ``differential`` marks components with ``xdot``.
 
     ``F`` must return an array of the broadcast shape and the result type of ``x`` and
@@ -110,6 +174,8 @@ class BDF2:
         self._c0 = 1.0
         self._band_rows: np.ndarray | None = None
         self._band_valid: np.ndarray | None = None
+        if options.order not in MAX_RATIO:
+            raise ValueError(f"BDF order must be 1, 2 or 3, got {options.order!r}")
 
     def invalidate(self) -> None:
         """Forget the Jacobian (after a change of the equations)."""
@@ -150,7 +216,9 @@ class BDF2:
         how the equations are scaled (stresses, fluxes and constraints differ by
         orders of magnitude here), unlike a residual norm.  The Jacobian is reused
         while corrections contract by 0.5 or better.  Converged when the weighted
-        correction is below 1e-2, a hundredth of the error tolerance.
+        correction, or the distance to the solution estimated from it and the
+        contraction rate (``theta / (1 - theta) |dx|``), is below ``NEWTON_TOL`` (a
+        hundredth of the error tolerance).
         """
         if jacobian is None:
 
@@ -162,7 +230,7 @@ class BDF2:
                 return banded_jacobian(fun, x, self.lower, self.upper, batched=self.batched)
 
         x = x0.copy()
-        fresh = False
+        fresh = False  # the factorised Jacobian is the one at the current iterate
         if self._lu is None:
             self._factor(jacobian(x))
             fresh = True
@@ -171,10 +239,11 @@ class BDF2:
         if not np.all(np.isfinite(res)):
             raise ConvergenceError("residual not finite at the predicted state", time=t)
         dx = self._solve(res)
+        safety = 1.0  # theta/(1 - theta) of the last full simplified-Newton step, at most 1
         for _ in range(self.opt.max_newton):
             w = self._weights(x)
             ndx = self._norm(dx, w)
-            if ndx < 1e-2:
+            if ndx * safety < NEWTON_TOL:
                 return x + dx
             lam, accepted, theta, dx_bar, x_try, r_try = 1.0, False, 1.0, dx, x, res
             while lam >= 1e-4:
@@ -205,8 +274,10 @@ class BDF2:
                 )
             x, res = x_try, r_try
             if lam == 1.0 and theta < 0.5:
+                safety = theta / (1.0 - theta)
                 dx, fresh = dx_bar, False  # simplified Newton: keep the Jacobian
             else:
+                safety = 1.0
                 self._factor(jacobian(x))
                 fresh = True
                 dx = self._solve(res)
@@ -257,31 +328,28 @@ class BDF2:
         self._lu, self._piv = lu, piv
 
     # ------------------------------------------------------------------ stepping
-    @staticmethod
-    def _coefficients(hist: _History, t_new: float) -> tuple[float, np.ndarray]:
-        """``D(x) = c0 x + rest`` for BDF1 (one past point) or variable-step BDF2."""
+    def _coefficients(self, hist: _History, t_new: float) -> tuple[float, np.ndarray]:
+        """``D(x) = c0 x + rest``: the BDF difference quotient of the next step's order."""
+        k = hist.order(self.opt.order)
         h = t_new - hist.t[-1]
-        if len(hist.t) == 1:
-            return 1.0 / h, -hist.x[-1] / h
-        w = h / (hist.t[-1] - hist.t[-2])
-        c0 = (1.0 + 2.0 * w) / ((1.0 + w) * h)
-        c1 = -(1.0 + w) / h
-        c2 = w * w / ((1.0 + w) * h)
-        return c0, c1 * hist.x[-1] + c2 * hist.x[-2]
+        nodes = np.array([t_new, *hist.t[-1 : -k - 1 : -1]])
+        a = _derivative_weights((nodes - t_new) / h) / h
+        rest = a[1] * hist.x[-1]
+        for j in range(2, k + 1):
+            rest = rest + a[j] * hist.x[-j]
+        return float(a[0]), rest
 
-    @staticmethod
-    def _predict(hist: _History, t_new: float) -> np.ndarray:
-        ts, xs = hist.t, hist.x
-        if len(ts) == 1:
-            return xs[-1].copy()
-        if len(ts) == 2:
-            w = (t_new - ts[-1]) / (ts[-1] - ts[-2])
-            return xs[-1] + w * (xs[-1] - xs[-2])
-        t0, t1, t2 = ts  # quadratic extrapolation through the last three points
-        l0 = (t_new - t1) * (t_new - t2) / ((t0 - t1) * (t0 - t2))
-        l1 = (t_new - t0) * (t_new - t2) / ((t1 - t0) * (t1 - t2))
-        l2 = (t_new - t0) * (t_new - t1) / ((t2 - t0) * (t2 - t1))
-        return l0 * xs[0] + l1 * xs[1] + l2 * xs[2]
+    def _predict(self, hist: _History, t_new: float) -> np.ndarray:
+        """Extrapolation through the last ``k + 1`` points (``k`` the next step's order)."""
+        m = min(len(hist.t), hist.order(self.opt.order) + 1)
+        if m == 1:
+            return hist.x[-1].copy()
+        h = t_new - hist.t[-1]
+        w = _lagrange((np.array(hist.t[-m:]) - t_new) / h, 0.0)
+        pred = w[0] * hist.x[-m]
+        for i in range(1, m):
+            pred = pred + w[i] * hist.x[-m + i]
+        return pred
 
     def step(self, hist: _History, t_new: float) -> np.ndarray:
         """Solve one BDF step to ``t_new``; returns ``x_{n+1}``.
@@ -326,10 +394,13 @@ class BDF2:
         return self.solve_newton(fun, self._predict(hist, t_new), t_new, jacobian)
 
     def _error(self, hist: _History, x_new: np.ndarray, t_new: float) -> float:
-        x_pred = self._predict(hist, t_new)
-        const = 2.0 / 11.0 if len(hist.t) >= 3 else 0.5
+        """Weighted local error of the step just solved (needs ``k + 1`` past points)."""
+        k = hist.order(self.opt.order)
+        h = t_new - hist.t[-1]
+        past = (np.array(hist.t[-k - 1 :]) - t_new) / h
+        const = _error_constant(np.concatenate([[0.0], past[::-1][:k]]), past)
         w = self._weights(x_new)[self.diff]
-        return self._norm(const * (x_new - x_pred)[self.diff], w)
+        return self._norm(const * (x_new - self._predict(hist, t_new))[self.diff], w)
 
     def integrate(
         self,
@@ -361,7 +432,8 @@ class BDF2:
         outputs = {float(t) for t in t_out}
         restart_set = {float(t) for t in restarts if t0 < t < t_end}
         check_set = {float(t) for t in checkpoints if t0 < t < t_end}
-        hist = _History()
+        size = opt.order + 1
+        hist = _History(size)
         if resume is None:
             hist.push(t0, x0.copy())
             if t0 in outputs:
@@ -371,7 +443,7 @@ class BDF2:
         else:
             for ti, xi in zip(resume["hist_t"], resume["hist_x"], strict=True):
                 hist.push(float(ti), np.array(xi, dtype=float))
-            t, x, h = hist.t[-1], hist.x[-1].copy(), float(resume["h"])
+            t, x, h = hist.t[-1], hist.x[-1].copy(), opt.fixed_step or float(resume["h"])
             self.stats = BDFStats(**{k: int(v) for k, v in resume["stats"].items()})
             self.invalidate()
         marks = sorted({m for m in outputs | restart_set | check_set | {t_end} if t < m <= t_end})
@@ -392,14 +464,16 @@ class BDF2:
                 h = 0.25 * (t_new - t)
                 self.invalidate()
                 continue
-            factor = 2.0
+            k = hist.order(opt.order)
+            factor = MAX_RATIO[k]
             if opt.fixed_step is None and len(hist.t) >= 2:
                 err = self._error(hist, x_new, t_new)
                 if err > 1.0:
                     self.stats.rejected_steps += 1
-                    h = (t_new - t) * max(0.2, 0.9 * err ** (-1.0 / 3.0))
+                    h = (t_new - t) * max(0.2, 0.9 * err ** (-1.0 / (k + 1)))
                     continue
-                factor = min(2.0, max(0.5, 0.9 * err ** (-1.0 / 3.0))) if err > 0 else 2.0
+                if err > 0:
+                    factor = min(factor, max(0.5, 0.9 * err ** (-1.0 / (k + 1))))
             self.stats.steps += 1
             h_taken = t_new - t
             t, x = t_new, x_new
@@ -416,7 +490,7 @@ class BDF2:
             if t in restart_set:  # first: an output at a restart reports the state after it
                 if on_restart is not None:
                     x = on_restart(t, x)
-                hist = _History()
+                hist = _History(size)
                 hist.push(t, x.copy())
                 h = opt.fixed_step or max(opt.h0, 1e-3 * h_taken)
                 self.invalidate()

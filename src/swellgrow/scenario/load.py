@@ -105,7 +105,7 @@ class _Section:
             raise ScenarioError(f"{self._key(key)}: expected true or false, got {value!r}")
         return value
 
-    def integer(self, key: str, default: int, low: int, high: int) -> int:
+    def integer(self, key: str, default: int | None, low: int, high: int) -> int | None:
         if key not in self.table:
             return default
         value = self.raw(key)
@@ -296,6 +296,7 @@ def _solver(sec: _Section | None) -> SolverSpec:
         fixed_step=sec.number(
             "fixed_step", default=None, low=0, low_open=True, allowed="a step > 0 (units of tau_g)"
         ),
+        order=sec.integer("order", default=None, low=1, high=3),
     )
     sec.finish()
     return spec
@@ -357,6 +358,7 @@ def _parse_dimensionless(data: Mapping[str, Any]) -> Scenario:
             ("loading.pressure_history", loading.pressure_history is not None),
             ("diffusion.transient", diffusion.transient),
             ("solver.fixed_step", solver.fixed_step is not None),
+            ("solver.order", solver.order is not None),
         )
         for name, used in spherical_only:
             if used:

@@ -45,7 +45,7 @@ class MeshSpec:
 
     # defaults: J_bar/J_bar0 of the tumor free-growth case within 0.1% at t = 20 tau_g
     # (benchmarks/); grading concentrates cells in the late-time growing rim
-    n_cells: int = 120
+    n_cells: int = 200
     grading: float = 1000.0
 
 
@@ -92,12 +92,13 @@ class SolverSpec:
     """``[solver]`` (optional): tolerances of the time integration (``None``: model default).
 
     ``fixed_step`` (spherical model) switches off the error control, for convergence
-    studies.
+    studies; ``order`` (spherical model) is the highest BDF order, 1 to 3.
     """
 
     rtol: float | None = None
     atol: float | None = None
     fixed_step: float | None = None
+    order: int | None = None
 
 
 @dataclass(frozen=True)
