@@ -357,3 +357,30 @@ def test_mass_balance_tightens_with_the_solver_tolerance():
     tight = run(t_end=2.0, output=[0.0, 1.0, 2.0], solver={"rtol": 1e-9, "atol": 1e-9})
     assert np.max(tight.mass_balance) < 1e-9
     assert np.max(tight.mass_balance) < np.max(loose.mass_balance)
+
+
+def test_a_tolerance_below_round_off_fails_with_an_explanation():
+    with pytest.raises(ConvergenceError, match="round-off"):
+        run(solver={"rtol": 1e-13, "atol": 1e-13}, t_end=0.1, output=[0.0, 0.1])
+
+
+def test_default_settings_meet_the_tumor_accuracy_target_without_cancellation():
+    # issue 4: tumor case A (section 5.6) to t = 20 tau_g within 0.1% of the converged
+    # J/J0 at the default mesh and tolerances; the time and space parts each stay well
+    # below it, so the target does not rest on their cancelling
+    def case_a(**kw):
+        d = {
+            "model": "spherical",
+            "material": {"chi": 0.6, "G_over_mustar": 4e-5, "K_over_G": 1e6, "eta": 0.972},
+            "diffusion": {"tau_g_over_tau_d": 1000.0},
+            "time": {"t_end": 20.0, "output": [0.0, 20.0]},
+            **kw,
+        }
+        return solve(parse_scenario(d)).J_over_J0[-1]
+
+    tight = {"rtol": 1e-9, "atol": 1e-9}
+    ref = case_a(mesh={"n_cells": 800, "grading": 1000.0}, solver=tight)
+    default, default_mesh_tight = case_a(), case_a(solver=tight)
+    assert abs(default / ref - 1) < 1e-3
+    assert abs(default / default_mesh_tight - 1) < 5e-4  # time error
+    assert abs(default_mesh_tight / ref - 1) < 5e-4  # space error

@@ -43,6 +43,10 @@ MAX_RATIO = {1: 2.0, 2: 2.0, 3: 2.0}
 #: and the observed contraction rate, is below this fraction of the error tolerance.
 NEWTON_TOL = 1e-2
 
+#: A row-equilibrated residual this small is round-off: failing there means the
+#: tolerances are tighter than double precision allows for the problem's conditioning.
+ROUNDOFF_RESIDUAL = 1e-10
+
 
 @dataclass
 class BDFStats:
@@ -283,9 +287,12 @@ class BDF:
                 dx = self._solve(res)
         self.stats.newton_failures += 1
         nres = self.scaled_residual(res)
+        hint = ""
+        if nres < ROUNDOFF_RESIDUAL:
+            hint = "; the residual is at round-off level: rtol/atol ask for more than it allows"
         raise ConvergenceError(
             f"Newton's method did not converge in {self.opt.max_newton} iterations "
-            f"(scaled residual {nres:.3e})",
+            f"(scaled residual {nres:.3e}){hint}",
             time=t,
             residual=nres,
         )
