@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from swellgrow.errors import GrowthInfeasibleError
+from swellgrow.models import uniform as U
 from swellgrow.physics import confinement
 from swellgrow.physics import limits as L
 from swellgrow.scenario import parse_scenario
@@ -183,3 +184,17 @@ def test_compressible_uniform_growth_is_feasible_for_soft_bulk():
         )
         assert res.growth_rate_mean[0] > 0.5
         assert res.parameters["P_homeostatic_definition"].startswith("uniform body")
+
+
+def test_equilibrium_solves_take_few_residuals_and_match_brents_method(monkeypatch):
+    # successive swelling solves start from the last root's slope (secant steps); they
+    # must agree with bracketing + Brent alone and need far fewer residual evaluations
+    scn = scenario(loading=shell())
+    fast = solve(scn)
+    per_solve = fast.stats["equilibrium_residuals"] / fast.stats["equilibrium_solves"]
+    assert per_solve < 6  # bracketing + Brent alone takes about 11
+    monkeypatch.setattr(U._Equilibrium, "_secant", lambda self, h, s0, h0: None)
+    brent = solve(scn)
+    assert brent.stats["equilibrium_residuals"] / brent.stats["equilibrium_solves"] > 8
+    assert fast.J_over_J0 == pytest.approx(brent.J_over_J0, rel=1e-10)
+    assert fast.Js_mean == pytest.approx(brent.Js_mean, rel=1e-10)

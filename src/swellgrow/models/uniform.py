@@ -48,7 +48,9 @@ class UniformResult:
     fraction, ``pressure`` ``P_b/G`` and ``growth_rate_mean`` ``Gamma_bar``.
     ``events`` holds contact, burst and arrest times (``None`` if they did not
     happen), ``homeostatic`` the analytic limits, ``parameters`` the derived
-    groups and ``stats`` the solver statistics.
+    groups and ``stats`` the solver statistics (ODE ``steps`` and
+    ``rhs_evaluations``, ``equilibrium_solves`` of the swelling and the
+    ``equilibrium_residuals`` they evaluated, integration ``segments``).
     """
 
     t: np.ndarray
@@ -98,12 +100,20 @@ class _Loading:
         return confinement.confinement_pressure(J / self.Jc, s.Gc_over_G, s.B_over_A, s.n)
 
 
+#: Convergence of the swelling root in logit ``s``, as for Brent's method.
+XTOL, RTOL_ROOT = 1e-15, 4 * np.finfo(float).eps
+SECANT_STEPS = 8
+SECANT_XTOL = 1e-14  # relative, in 1 + |s|: near the noise floor of the residual
+
+
 class _Equilibrium:
     """Equilibrium swelling (logit ``s``) at a growth state ``ln Jg`` under a loading."""
 
     def __init__(self, chi: float, g: float, k: float) -> None:
         self.chi, self.g, self.k = chi, g, k
         self.solves = 0
+        self.residual_evaluations = 0
+        self._slope: float | None = None  # d residual / d s at the last root found
 
     def volume(self, s: np.ndarray, ln_jg: float) -> np.ndarray:
         x = L.LogitState.at(s)
@@ -119,16 +129,21 @@ class _Equilibrium:
         self.solves += 1
 
         def h(s: float) -> float:
+            self.residual_evaluations += 1
             return float(self.residual(np.array([s]), ln_jg, loading)[0])
 
         if guess is None or not math.isfinite(guess):
             s = L.largest_root_logit(lambda s: self.residual(s, ln_jg, loading), 40.0)
             if s is None:
                 raise ConvergenceError(f"no swelling equilibrium at ln Jg = {ln_jg:.6g}")
+            self._remember_slope(h, s)
             return s
         h0 = h(guess)
         if h0 == 0.0:
             return guess
+        root = self._secant(h, guess, h0)
+        if root is not None:
+            return root
         # the residual decreases through the stable root: move up if positive, down if not
         direction = 1.0 if h0 > 0 else -1.0
         step, a = 1e-3, guess
@@ -137,9 +152,44 @@ class _Equilibrium:
             hb = h(b)
             if (hb < 0) == (h0 > 0) or hb == 0.0:
                 lo, hi = (a, b) if a < b else (b, a)
-                return float(brentq(h, lo, hi, xtol=1e-15, rtol=4 * np.finfo(float).eps))
+                root = float(brentq(h, lo, hi, xtol=XTOL, rtol=RTOL_ROOT))
+                self._remember_slope(h, root)
+                return root
             a, step = b, step * 2.0
         raise ConvergenceError(f"equilibrium swelling not bracketed at ln Jg = {ln_jg:.6g}")
+
+    def _remember_slope(self, h, root: float) -> None:
+        """Slope at a root found by bracketing, for the next solve's secant steps."""
+        d = 1e-7 * (1.0 + abs(root))
+        self._slope = (h(root + d) - h(root - d)) / (2.0 * d)
+
+    def _secant(self, h, s0: float, h0: float) -> float | None:
+        """The root near ``s0`` by secant steps from the last root's slope, or ``None``.
+
+        Successive solves (the stages of one time step) move the root very little, so
+        two or three secant steps replace a bracketing search and ~10 Brent steps.
+        ``None`` (the caller brackets instead) as soon as a step does not halve the
+        residual or the slope turns non-negative: only the stable root, where the
+        residual decreases, is accepted.
+        """
+        slope = self._slope
+        for _ in range(SECANT_STEPS):
+            if slope is None or not slope < 0.0:
+                return None
+            s1 = s0 - h0 / slope
+            if abs(s1 - s0) <= SECANT_XTOL * (1.0 + abs(s1)):
+                # superlinear convergence: the error is far below this last step
+                self._slope = slope
+                return s1
+            h1 = h(s1)
+            if h1 == 0.0:
+                self._slope = slope
+                return s1
+            if not math.isfinite(h1) or abs(h1) > 0.5 * abs(h0):
+                return None
+            slope = (h1 - h0) / (s1 - s0)
+            s0, h0 = s1, h1
+        return None
 
 
 def _derived(scn: Scenario) -> dict[str, float]:
@@ -196,7 +246,9 @@ def solve_uniform(scn: Scenario) -> UniformResult:
     t_out = np.asarray(scn.time.output, dtype=float)
     rows: dict[float, tuple[float, float, float]] = {}  # output time -> (ln Jg, logit phi, P_b/G)
     events_at: dict[str, float | None] = dict(contact_time=None, burst_time=burst, arrest_time=None)
-    stats = dict(steps=0, rhs_evaluations=0, equilibrium_solves=0, segments=0)
+    stats = dict(
+        steps=0, rhs_evaluations=0, equilibrium_solves=0, equilibrium_residuals=0, segments=0
+    )
     last = {"s": s0}
 
     def s_at(ln_jg: float, ld: _Loading) -> float:
@@ -219,6 +271,7 @@ def solve_uniform(scn: Scenario) -> UniformResult:
 
     def partial(msg: str) -> UniformResult:
         stats["equilibrium_solves"] = eq.solves
+        stats["equilibrium_residuals"] = eq.residual_evaluations
         return _assemble(rows, par, events_at, stats, shell, complete=False, message=msg)
 
     try:
@@ -230,6 +283,7 @@ def solve_uniform(scn: Scenario) -> UniformResult:
         msg = f"interrupted after the output at t = {done:.6g} tau_g"
         raise RunInterrupted(msg, time=done, partial=partial(msg)) from None
     stats["equilibrium_solves"] = eq.solves
+    stats["equilibrium_residuals"] = eq.residual_evaluations
     return _assemble(rows, par, events_at, stats, shell, complete=True, message="")
 
 
