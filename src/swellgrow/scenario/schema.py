@@ -92,7 +92,11 @@ class SolverSpec:
     """``[solver]`` (optional): tolerances of the time integration (``None``: model default).
 
     ``fixed_step`` (spherical model) switches off the error control, for convergence
-    studies; ``order`` (spherical model) is the highest BDF order, 1 to 3.
+    studies; ``order`` (spherical model) is the highest BDF order, 1 to 3 (default
+    3).  A fixed-step run starts with one BDF1 step, which caps its observed order
+    at 2 unless it resumes from a checkpoint of an accurate run.  The spherical
+    model's differential unknowns are logarithms, so ``atol`` is in effect a
+    relative error of the growth stretches (default ``atol = 1e-5``, ``rtol = 1e-6``).
     """
 
     rtol: float | None = None
