@@ -204,3 +204,24 @@ def test_missing_netcdf_backend_is_a_warning_not_a_crash(tmp_path, monkeypatch, 
     assert "skipped" in err and "swellgrow[io]" in err
     assert (tmp_path / "o" / "summary.json").exists()
     assert not (tmp_path / "o" / "results.nc").exists()
+
+
+def test_a_checkpoint_of_other_numerics_is_refused(tmp_path, scenario_file, capsys):
+    # e.g. written by a version with other default tolerances: resuming it would be
+    # neither the uninterrupted run nor say so
+    out = tmp_path / "run"
+    args = ["run", str(scenario_file), "--out", str(out), "--checkpoint-every", "3"]
+    assert cli.main([*args, "--no-progress"]) == 0
+    state, source, every = ck.read_checkpoint(out)
+    assert state["numerics"]["n_cells"] == 30 and state["numerics"]["order"] == 3
+    state["numerics"]["atol"] = 1e-9
+    ck.write_checkpoint(out, state, source, every)
+    assert cli.main(["run", "--resume", str(out), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "other numerics" in err and "atol 1e-09 -> 1e-05" in err
+    # and one of another mesh (from before the settings were recorded)
+    del state["numerics"]
+    state["hist_x"] = np.asarray(state["hist_x"])[:, :-5]
+    ck.write_checkpoint(out, state, source, every)
+    assert cli.main(["run", "--resume", str(out), "--no-progress"]) == 2
+    assert "another mesh" in capsys.readouterr().err

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from scipy.optimize import brentq
 
 from swellgrow.errors import ConvergenceError, ParameterError
 from swellgrow.numerics import bdf
@@ -166,3 +167,56 @@ def test_bdf2_failure_is_a_convergence_error_with_the_time():
     with pytest.raises(ConvergenceError) as exc:
         solver.integrate(0.0, np.zeros(1), 1.0, np.array([1.0]), record=lambda t, x: None)
     assert exc.value.time == pytest.approx(0.5)
+
+
+def _cubic_through(x0, f0, df0, x1, f1, df1, curvature=0.0):
+    """A scalar residual with given values and slopes at x0 and x1 (and curvature at x1)."""
+    # f(y) = f1 + df1 y + curvature y^2 + c3 y^3 + c4 y^4 with y = x - x1
+    y0 = x0 - x1
+    a = np.array([[y0**3, y0**4], [3 * y0**2, 4 * y0**3]])
+    b = np.array([f0 - f1 - df1 * y0 - curvature * y0**2, df0 - df1 - 2 * curvature * y0])
+    c3, c4 = np.linalg.solve(a, b)
+
+    def f(x):
+        y = x - x1
+        return f1 + df1 * y + curvature * y**2 + c3 * y**3 + c4 * y**4
+
+    def df(x):
+        y = x - x1
+        return np.reshape(df1 + 2 * curvature * y + 3 * c3 * y**2 + 4 * c4 * y**3, (1, 1))
+
+    return f, df
+
+
+def _newton(f, df, x0):
+    solver = BDF(lambda t, x, xd: x, 1, np.array([False]), 0, 0, BDFOptions())
+    return solver.solve_newton(f, np.array([x0]), 0.0, jacobian=df)
+
+
+def test_newton_does_not_trust_an_old_contraction_rate_after_a_failure():
+    # a full step from x = 1 lands at x = 2 (good contraction); there the curvature is
+    # huge and f has no root nearby: Newton must fail, not stop on the old rate
+    f, df = _cubic_through(1.0, -1.0, 1.0, 2.0, 1e-3, -100.0, curvature=1e7)
+    assert np.min(f(np.linspace(1.99, 2.01, 20001))) > 0  # no root near 2
+    with pytest.raises(ConvergenceError):
+        _newton(f, df, 1.0)
+
+
+def test_newton_uses_the_rate_estimate_only_for_small_corrections():
+    # one tiny contraction sample must not accept a correction 100x the tolerance
+    f, df = _cubic_through(1.0, -1.0, 1.0, 2.0, 1e-4, -1.0)
+    x = _newton(f, df, 1.0)[0]
+    root = brentq(f, 1.999, 2.001)
+    weight = 1.0 / (BDFOptions().atol + BDFOptions().rtol * abs(x))
+    assert abs(x - root) * weight < 1e-1  # the old test stopped at about 99
+
+
+def test_a_blow_up_raises_a_convergence_error_near_its_time():
+    # y' = y^2, y(0) = 1 blows up at t = 1: the step must not creep towards it forever
+    solver = BDF(
+        lambda t, x, xd: xd - x * x, 1, np.array([True]), 0, 0, BDFOptions(order=3, rtol=1e-6)
+    )
+    with pytest.raises(ConvergenceError) as exc:
+        solver.integrate(0.0, np.ones(1), 2.0, np.array([2.0]), record=lambda t, x: None)
+    assert exc.value.time == pytest.approx(1.0, abs=1e-3)
+    assert solver.stats.steps + solver.stats.rejected_steps < 10_000

@@ -157,7 +157,9 @@ def test_time_convergence_has_the_order_of_the_bdf_formula(order):
     def fixed(h):
         solver = {"fixed_step": h, "order": order, "rtol": 1e-10, "atol": 1e-10}
         scn = _scenario(t_end=2.0, output=[0.0, 2.0], solver=solver)
-        return solve_spherical(scn, resume=copy.deepcopy(snap["state"])).J_over_J0[-1]
+        state = copy.deepcopy(snap["state"])
+        del state["numerics"]  # deliberately continued with other solver settings
+        return solve_spherical(scn, resume=state).J_over_J0[-1]
 
     ref = fixed(0.005)
     errs = [abs(fixed(h) - ref) for h in (0.1, 0.05, 0.025)]
@@ -255,8 +257,10 @@ def test_pressure_history_is_followed():
         output=[0.0, 0.5, 1.0, 2.0, 3.0],
     )
     assert res.pressure == pytest.approx([0.0, 25.0, 50.0, 50.0, 50.0], abs=1e-12)
-    # fast diffusion: the surface traction is the applied pressure at every output time
-    assert res.profiles["T_r"][:, -1] == pytest.approx(-res.pressure, abs=1e-6)
+    # fast diffusion: the surface traction is the applied pressure at every output time,
+    # to the Newton tolerance (1e-2 of the error tolerance ATOL, relative to the stress)
+    tol = 1e-2 * ATOL * np.max(res.pressure)
+    assert res.profiles["T_r"][:, -1] == pytest.approx(-res.pressure, abs=tol)
     steady = L.growth_rate(50.0, 0.55, res.parameters["dmu0_bar"], 4e-5)
     assert res.growth_rate_mean[-1] == pytest.approx(steady, rel=1e-6)
 

@@ -40,6 +40,7 @@ def write_checkpoint(
         burst=bool(state["burst"]),
         contact_time=float("nan") if state.get("contact_time") is None else state["contact_time"],
         stats=dumps(state["stats"]),
+        numerics=dumps(state.get("numerics")),
         scenario=dumps(scenario_source),
         checkpoint_every=float(checkpoint_every),
     )
@@ -63,6 +64,8 @@ def read_checkpoint(out_dir: Path) -> tuple[dict[str, Any], dict[str, Any], floa
                 "contact_time": None if np.isnan(z["contact_time"]) else float(z["contact_time"]),
                 "stats": json.loads(str(z["stats"])),
             }
+            if "numerics" in z.files:  # absent in checkpoints of earlier versions
+                state["numerics"] = json.loads(str(z["numerics"]))
             scenario = json.loads(str(z["scenario"]))
             every = float(z["checkpoint_every"])
     except FileNotFoundError:

@@ -279,6 +279,15 @@ def solve_spherical(
         batched=True,
         constant_mass=not p.transient,
     )
+    # what a checkpoint must share with the run that resumes it (see _check_resume)
+    numerics = dict(
+        n_cells=mesh.n_cells,
+        grading=float(scn.mesh.grading),
+        order=opt.order,
+        rtol=opt.rtol,
+        atol=opt.atol,
+        fixed_step=opt.fixed_step,
+    )
     t_out = np.asarray(scn.time.output, dtype=float)
     rows: list[tuple[float, dict[str, np.ndarray], float]] = []
     saved: list[tuple[float, np.ndarray]] = []
@@ -308,6 +317,7 @@ def solve_spherical(
         x0 = _initial_state(model, bdf, scn, pressure, p)
         J0 = float(model.fields(0.0, x0)["J_bar"])
     else:
+        _check_resume(resume, model.n, numerics)
         x0 = np.array(resume["hist_x"][-1], dtype=float)
         J0 = float(resume["J0"])
         pressure.burst = bool(resume["burst"])
@@ -358,6 +368,7 @@ def solve_spherical(
             return
         state = dict(
             state,
+            numerics=numerics,
             contact_time=events["contact_time"],
             J0=J0,
             burst=pressure.burst,
@@ -411,6 +422,34 @@ def solve_spherical(
     return _assemble(
         rows, mesh, derived, bdf, events, complete=True, message="", last_state=last["x"]
     )
+
+
+def _check_resume(resume: dict[str, Any], n: int, numerics: dict[str, Any]) -> None:
+    """Refuse a checkpoint written with another mesh or other solver settings.
+
+    Resuming it would not continue the same run: the result would neither be the
+    uninterrupted one nor say so.  Defaults count too (they may change between
+    versions), so the settings in effect are compared, not the scenario text.
+    """
+    width = np.shape(resume["hist_x"])[-1]
+    if width != n:
+        raise ParameterError(
+            f"resume: the checkpoint has {width} unknowns, this scenario {n} "
+            f"({n // fv.NVAR} cells): it was written with another mesh"
+        )
+    saved = resume.get("numerics")
+    if saved is None:
+        return  # written before the settings were recorded: the mesh check above is all
+    diff = [
+        f"{key} {saved.get(key)!r} -> {value!r}"
+        for key, value in numerics.items()
+        if saved.get(key) != value
+    ]
+    if diff:
+        raise ParameterError(
+            "resume: the checkpoint was written with other numerics (" + ", ".join(diff) + "); "
+            "set them in the scenario's [mesh] and [solver] to continue it"
+        )
 
 
 def _initial_state(model, bdf, scn, pressure, p) -> np.ndarray:

@@ -33,11 +33,12 @@ from swellgrow.numerics.jacobian import banded_jacobian
 #: a smaller mismatch only slows the simplified Newton iteration slightly.
 C0_REFACTOR = 0.2
 
-#: Largest step-size ratio per order.  BDF1 is a one-step method; variable-step BDF2
-#: is zero-stable for ratios below 1 + sqrt(2) (Grigorieff 1983) and BDF3 when the
-#: ratios stay below 2.553 (Li & Liao 2022, "Stability of variable-step BDF2 and BDF3
-#: methods"); 2 keeps both inside their bounds.
-MAX_RATIO = {1: 2.0, 2: 2.0, 3: 2.0}
+#: Largest step-size ratio per order, applied to the order of the next step.  BDF1 is
+#: a one-step method; variable-step BDF2 is zero-stable for constant ratios below
+#: 1 + sqrt(2) (Grigorieff 1983).  For BDF3 the spurious roots at a sustained ratio r
+#: leave the unit circle near r = 1.62 (modulus 1.43 at r = 2), and the start-up ramp
+#: does sustain the cap for a dozen steps: 1.5 stays inside.
+MAX_RATIO = {1: 2.0, 2: 2.0, 3: 1.5}
 
 #: Newton stops when the distance to the solution, estimated from the last correction
 #: and the observed contraction rate, is below this fraction of the error tolerance.
@@ -68,10 +69,10 @@ class BDFStats:
 class BDFOptions:
     """Tolerances and limits of :class:`BDF` (times in the model's units).
 
-    ``order`` is the highest BDF order used (1, 2 or 3).  With ``fixed_step`` the
-    first ``order - 1`` steps run at lower order, so the global error of a
-    fixed-step run is of order ``min(order, 2)`` unless started from an exact
-    history (``resume``).
+    ``order`` is the highest BDF order used (1, 2 or 3).  The first ``order`` steps
+    after a start run at lower order (BDF1, BDF1, BDF2 for order 3), so the global
+    error of a fixed-step run is of order ``min(order, 2)`` unless it starts from
+    an exact history (``resume``).
     """
 
     order: int = 2
@@ -247,7 +248,9 @@ class BDF:
         for _ in range(self.opt.max_newton):
             w = self._weights(x)
             ndx = self._norm(dx, w)
-            if ndx * safety < NEWTON_TOL:
+            # the rate-based estimate only once the correction is within the tolerance:
+            # one contraction sample is too little to trust for a larger one
+            if ndx < NEWTON_TOL or (ndx <= 1.0 and ndx * safety < NEWTON_TOL):
                 return x + dx
             lam, accepted, theta, dx_bar, x_try, r_try = 1.0, False, 1.0, dx, x, res
             while lam >= 1e-4:
@@ -266,6 +269,7 @@ class BDF:
                 if not fresh:  # a stale Jacobian: rebuild it here and try again
                     self._factor(jacobian(x))
                     fresh = True
+                    safety = 1.0  # the failure has just shown the old rate to be wrong
                     dx = self._solve(res)
                     continue
                 self.stats.newton_failures += 1
@@ -460,8 +464,10 @@ class BDF:
             t_new = t + h
             if t_new + 0.1 * h >= target:
                 t_new = target
-            if self.stats.steps >= opt.max_steps:
-                raise ConvergenceError(f"more than {opt.max_steps} steps", time=t)
+            if self.stats.steps + self.stats.rejected_steps >= opt.max_steps:
+                raise ConvergenceError(
+                    f"more than {opt.max_steps} steps (accepted and rejected)", time=t
+                )
             try:
                 x_new = self.step(hist, t_new)
             except ConvergenceError as exc:
@@ -471,20 +477,28 @@ class BDF:
                 h = 0.25 * (t_new - t)
                 self.invalidate()
                 continue
-            k = hist.order(opt.order)
-            factor = MAX_RATIO[k]
+            k = hist.order(opt.order)  # the order of the step just solved
+            factor = math.inf
             if opt.fixed_step is None and len(hist.t) >= 2:
                 err = self._error(hist, x_new, t_new)
-                if err > 1.0:
+                if not err <= 1.0:  # NaN included
                     self.stats.rejected_steps += 1
-                    h = (t_new - t) * max(0.2, 0.9 * err ** (-1.0 / (k + 1)))
+                    shrink = 0.2 if not math.isfinite(err) else 0.9 * err ** (-1.0 / (k + 1))
+                    h = (t_new - t) * max(0.2, shrink)
+                    if h < 1e-12 * max(1.0, abs(t)):
+                        raise ConvergenceError(
+                            f"step size {h:.3e} too small for the error tolerance "
+                            f"(error estimate {err:.3e}): a singularity or blow-up?",
+                            time=t,
+                        )
                     continue
                 if err > 0:
-                    factor = min(factor, max(0.5, 0.9 * err ** (-1.0 / (k + 1))))
+                    factor = max(0.5, 0.9 * err ** (-1.0 / (k + 1)))
             self.stats.steps += 1
             h_taken = t_new - t
             t, x = t_new, x_new
             hist.push(t, x.copy())
+            factor = min(factor, MAX_RATIO[hist.order(opt.order)])  # the next step's cap
             if progress is not None:
                 progress(t)
             if on_step is not None:
