@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from swellgrow.errors import GrowthInfeasibleError, NoEquilibriumError, ParameterError
@@ -328,6 +328,7 @@ def test_bad_arguments_name_the_parameter(kwargs, match):
 
 @settings(max_examples=80, deadline=None)
 @given(chi=st.floats(0.0, 1.2), eta=st.floats(-20.0, 0.99), logk=st.floats(1.0, 6.0))
+@example(chi=0.0, eta=-16.0, logk=6.0)  # phi_c = 1 - 4e-7: f_g at the rounded phi is 2e-10
 def test_compressible_limits_are_feasible_when_free_growth_is(chi, eta, logk):
     k, g = 10.0**logk, 4e-5
     dmu0, _ = L.conversion_energy(chi, g, eta=eta)
@@ -336,7 +337,11 @@ def test_compressible_limits_are_feasible_when_free_growth_is(chi, eta, logk):
     if fg_free > 0:  # free growth proceeds, so a critical fraction above phi_f must exist
         pc = L.phi_crit(chi, dmu0, g, k)
         assert pc > pf
-        assert float(L.fg_bar_uniform(pc, chi, dmu0, g, k)) == pytest.approx(0.0, abs=1e-10)
+        # a root to round-off where it is computed, in logit space: near phi = 1 the
+        # rounding of phi itself moves f_g by eps |d f_g / d phi| (3e-10 at eta = -16)
+        x = L.LogitState.at(np.array([L.phi_crit_logit(chi, dmu0, g, k)]))
+        fg = float(L.fg_uniform_logit(x, chi, dmu0, g, k)[0])
+        assert fg == pytest.approx(0.0, abs=1e-13 * (1.0 + abs(dmu0)))
         assert L.p_homeostatic(chi, dmu0, g, k) > 0
 
 
