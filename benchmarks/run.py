@@ -72,12 +72,18 @@ def scenario(t_end=20.0, loading=None, mesh=None, solver=None, diffusion=None):
     return parse_scenario(d)
 
 
-def timed(fn, repeat=1, stat=min):
+def timings(fn, repeat=1):
+    """Wall-clock seconds of ``repeat`` calls, and the last result."""
     times, out = [], None
     for _ in range(repeat):
         t0 = time.perf_counter()
         out = fn()
         times.append(time.perf_counter() - t0)
+    return np.array(times), out
+
+
+def timed(fn, repeat=1, stat=min):
+    times, out = timings(fn, repeat)
     return float(stat(times)), out
 
 
@@ -159,8 +165,8 @@ def main(argv=None) -> int:
     # 1. reference and default run for case A
     t_ref, ref = timed(lambda: solve(scenario(mesh=REFERENCE_MESH, solver=TIGHT)))
     j_ref = float(ref.J_over_J0[-1])
-    t_def, res = timed(lambda: solve(scenario()), repeat=5, stat=np.median)
-    best = timed(lambda: solve(scenario()), repeat=3)[0]
+    times, res = timings(lambda: solve(scenario()), repeat=5)
+    t_def, best = float(np.median(times)), float(times.min())
     j_def = float(res.J_over_J0[-1])
     err = j_def / j_ref - 1
     j_time = float(solve(scenario(solver=TIGHT)).J_over_J0[-1])  # default mesh, tight
@@ -187,7 +193,7 @@ def main(argv=None) -> int:
     row(
         "case A: time [s] (median of 5)",
         f"{t_def:.3f}",
-        f"target < 0.3 s; best of 3 {best:.3f}; {res.stats['steps']} steps, "
+        f"target < 0.3 s; best of 5 {best:.3f}; {res.stats['steps']} steps, "
         f"{res.stats['jacobians']} Jacobians",
     )
     row(

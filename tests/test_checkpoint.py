@@ -34,6 +34,19 @@ SCENARIO = textwrap.dedent("""
 """)
 
 
+UNIFORM = textwrap.dedent("""
+    model = "uniform"
+    [material]
+    chi = 0.55
+    G_over_mustar = 4e-5
+    K_over_G = "inf"
+    eta = 0.95
+    [time]
+    t_end = 1.0
+    output = [0, 1]
+""")
+
+
 @pytest.fixture
 def scenario_file(tmp_path):
     path = tmp_path / "s.toml"
@@ -136,19 +149,7 @@ def test_resume_errors(tmp_path, scenario_file, capsys):
 
 def test_uniform_model_refuses_checkpoints(tmp_path, capsys):
     path = tmp_path / "u.toml"
-    path.write_text(
-        textwrap.dedent("""
-        model = "uniform"
-        [material]
-        chi = 0.55
-        G_over_mustar = 4e-5
-        K_over_G = "inf"
-        eta = 0.95
-        [time]
-        t_end = 1.0
-        output = [0, 1]
-    """)
-    )
+    path.write_text(UNIFORM)
     assert (
         cli.main(["run", str(path), "--out", str(tmp_path / "o"), "--checkpoint-every", "0.5"]) == 2
     )
@@ -186,19 +187,7 @@ def test_missing_netcdf_backend_is_a_warning_not_a_crash(tmp_path, monkeypatch, 
 
     monkeypatch.setattr(builtins, "__import__", no_h5py)
     path = tmp_path / "u.toml"
-    path.write_text(
-        textwrap.dedent("""
-        model = "uniform"
-        [material]
-        chi = 0.55
-        G_over_mustar = 4e-5
-        K_over_G = "inf"
-        eta = 0.95
-        [time]
-        t_end = 1.0
-        output = [0, 1]
-    """)
-    )
+    path.write_text(UNIFORM)
     assert cli.main(["run", str(path), "--out", str(tmp_path / "o")]) == 0
     err = capsys.readouterr().err
     assert "skipped" in err and "swellgrow[io]" in err

@@ -362,8 +362,8 @@ class BDF:
             pred = pred + w[i] * hist.x[-m + i]
         return pred
 
-    def step(self, hist: _History, t_new: float) -> np.ndarray:
-        """Solve one BDF step to ``t_new``; returns ``x_{n+1}``.
+    def step(self, hist: _History, t_new: float, x_pred: np.ndarray) -> np.ndarray:
+        """Solve one BDF step to ``t_new`` from the predictor ``x_pred``; returns ``x_{n+1}``.
 
         The Jacobian of the step, ``dF/dx + c0 dF/dxdot``, is kept as its two parts,
         so that a new step size only needs a new factorisation, not new derivatives.
@@ -402,16 +402,16 @@ class BDF:
         elif self._lu is None or abs(c0 / self._c0 - 1.0) > C0_REFACTOR:
             self._factor(self._parts[0] + c0 * self._parts[1])
             self._c0 = c0
-        return self.solve_newton(fun, self._predict(hist, t_new), t_new, jacobian)
+        return self.solve_newton(fun, x_pred, t_new, jacobian)
 
-    def _error(self, hist: _History, x_new: np.ndarray, t_new: float) -> float:
+    def _error(self, hist: _History, x_new: np.ndarray, x_pred: np.ndarray, t_new: float) -> float:
         """Weighted local error of the step just solved (needs ``k + 1`` past points)."""
         k = hist.order(self.opt.order)
         h = t_new - hist.t[-1]
         past = (np.array(hist.t[-k - 1 :]) - t_new) / h
         const = _error_constant(np.concatenate([[0.0], past[::-1][:k]]), past)
         w = self._weights(x_new)[self.diff]
-        return self._norm(const * (x_new - self._predict(hist, t_new))[self.diff], w)
+        return self._norm(const * (x_new - x_pred)[self.diff], w)
 
     def integrate(
         self,
@@ -469,7 +469,8 @@ class BDF:
                     f"more than {opt.max_steps} steps (accepted and rejected)", time=t
                 )
             try:
-                x_new = self.step(hist, t_new)
+                x_pred = self._predict(hist, t_new)  # Newton's start and the error estimate
+                x_new = self.step(hist, t_new, x_pred)
             except ConvergenceError as exc:
                 if opt.fixed_step is not None or (t_new - t) < 1e-12 * max(1.0, abs(t)):
                     raise ConvergenceError(str(exc), time=t_new, residual=exc.residual) from exc
@@ -480,7 +481,7 @@ class BDF:
             k = hist.order(opt.order)  # the order of the step just solved
             factor = math.inf
             if opt.fixed_step is None and len(hist.t) >= 2:
-                err = self._error(hist, x_new, t_new)
+                err = self._error(hist, x_new, x_pred, t_new)
                 if not err <= 1.0:  # NaN included
                     self.stats.rejected_steps += 1
                     shrink = 0.2 if not math.isfinite(err) else 0.9 * err ** (-1.0 / (k + 1))
