@@ -123,16 +123,14 @@ class _Pressure:
         if self.burst:
             return 0.0 * jbar
         s = self.shell
-        return s.Gc_over_G * confinement.shell_pressure(
-            confinement.contact_stretch(jbar / self.Jc), s.B_over_A, s.n
-        )
+        return confinement.confinement_pressure(jbar / self.Jc, s.Gc_over_G, s.B_over_A, s.n)
 
 
 def _parameters(scn: Scenario) -> tuple[fv.SphericalParameters, dict[str, Any]]:
     m = scn.material
     g, k, chi = m.G_over_mustar, m.K_over_G, m.chi
     groups = growth_groups(m)
-    dmu0, eta, fstar = groups["dmu0_bar"], groups["eta"], groups["f_star"]
+    dmu0, fstar = groups["dmu0_bar"], groups["f_star"]
     if math.isinf(dmu0):
         raise ParameterError("material: the spherical model needs a finite conversion energy")
     ratio = scn.diffusion.tau_g_over_tau_d
@@ -151,12 +149,7 @@ def _parameters(scn: Scenario) -> tuple[fv.SphericalParameters, dict[str, Any]]:
         transient=scn.diffusion.transient,
     )
     derived = dict(
-        chi=chi,
-        G_over_mustar=g,
-        K_over_G=k,
-        dmu0_bar=dmu0,
-        eta=eta,
-        f_star=fstar,
+        groups,
         tau_g_over_tau_d=ratio,
         alpha=m.alpha,
         mobility=m.mobility,
@@ -302,7 +295,7 @@ def solve_spherical(
         else:
             # mismatch relative to the first recorded consumption: a fixed scale, since
             # both sides vanish once growth is arrested
-            influx, used = model.surface_influx(x), model.consumption(x)
+            influx, used = model.surface_influx(x), model.consumption(x, f)
             if scale["flux"] is None:
                 scale["flux"] = max(abs(used), abs(influx), 1e-300)
             mb = abs(influx - used) / scale["flux"]

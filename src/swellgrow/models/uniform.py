@@ -115,14 +115,19 @@ class _Equilibrium:
         self.residual_evaluations = 0
         self._slope: float | None = None  # d residual / d s at the last root found
 
-    def volume(self, s: np.ndarray, ln_jg: float) -> np.ndarray:
+    def _state(self, s: np.ndarray, ln_jg: float):
+        """``(x, ln Je, J)`` at logit ``s``: the pieces both the volume and the residual need."""
         x = L.LogitState.at(s)
-        return np.exp(ln_jg + L.ln_je_logit(x, self.chi, self.g, self.k) - x.lnphi)
+        ln_je = L.ln_je_logit(x, self.chi, self.g, self.k)
+        return x, ln_je, np.exp(ln_jg + ln_je - x.lnphi)
+
+    def volume(self, s: np.ndarray, ln_jg: float) -> np.ndarray:
+        return self._state(s, ln_jg)[2]
 
     def residual(self, s, ln_jg: float, loading: _Loading) -> np.ndarray:
-        s = np.asarray(s, dtype=float)
-        pb = loading.pressure(self.volume(s, ln_jg))
-        return L.equilibrium_residual_logit(L.LogitState.at(s), pb, self.chi, self.g, self.k)
+        x, ln_je, J = self._state(np.asarray(s, dtype=float), ln_jg)
+        pb = loading.pressure(J)
+        return L.equilibrium_residual_logit(x, pb, self.chi, self.g, self.k, ln_je=ln_je)
 
     def solve(self, ln_jg: float, loading: _Loading, guess: float | None) -> float:
         """Logit of the stable equilibrium; local bracketing from ``guess`` when given."""
@@ -269,22 +274,20 @@ def solve_uniform(scn: Scenario) -> UniformResult:
     ):
         events_at["contact_time"] = 0.0  # the shell touches the body from the start
 
-    def partial(msg: str) -> UniformResult:
+    def result(msg: str, *, complete: bool = False) -> UniformResult:
         stats["equilibrium_solves"] = eq.solves
         stats["equilibrium_residuals"] = eq.residual_evaluations
-        return _assemble(rows, par, events_at, stats, shell, complete=False, message=msg)
+        return _assemble(rows, par, events_at, stats, shell, complete=complete, message=msg)
 
     try:
         _integrate_phases(
-            phases, t_out, rtol, atol, rows, events_at, stats, eq, gamma, s_at, J0, partial
+            phases, t_out, rtol, atol, rows, events_at, stats, eq, gamma, s_at, J0, result
         )
     except KeyboardInterrupt:
         done = max(rows) if rows else 0.0
         msg = f"interrupted after the output at t = {done:.6g} tau_g"
-        raise RunInterrupted(msg, time=done, partial=partial(msg)) from None
-    stats["equilibrium_solves"] = eq.solves
-    stats["equilibrium_residuals"] = eq.residual_evaluations
-    return _assemble(rows, par, events_at, stats, shell, complete=True, message="")
+        raise RunInterrupted(msg, time=done, partial=result(msg)) from None
+    return result("", complete=True)
 
 
 def _integrate_phases(

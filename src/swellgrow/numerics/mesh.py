@@ -53,7 +53,7 @@ class RadialMesh:
         _check_n(n_cells)
         if not grading >= 1.0:
             raise ParameterError(f"mesh grading must be >= 1, got {grading!r}")
-        if grading == 1.0 or n_cells == 1:
+        if grading == 1.0:
             return cls.uniform(n_cells)
         ratio = grading ** (-1.0 / (n_cells - 1))
         sizes = ratio ** np.arange(n_cells)

@@ -36,6 +36,7 @@ import numpy as np
 
 from swellgrow.numerics.mesh import RadialMesh
 from swellgrow.physics import spherical as sph
+from swellgrow.physics.constitutive import mobility_swelling_factor
 
 NVAR = 5
 A, B, S, Q, R = range(NVAR)
@@ -78,10 +79,9 @@ class SphericalFV:
         self._h = mesh.h
         self._V = mesh.volume
         self._dR3 = np.diff(R_nodes**3)
-        self._Rn = R_nodes
+        self._R_faces = R_nodes[1:-1]
         c = mesh.centre
-        self._dRc = np.diff(c)  # interior face spacings
-        self._face_factor = R_nodes[1:-1] ** 2 / self._dRc
+        self._face_factor = self._R_faces**2 / np.diff(c)  # area over centre spacing
         self._dRs = 1.0 - c[-1]  # last centre to surface
         mask = np.zeros(self.n, dtype=bool)
         mask[A::NVAR] = True
@@ -145,12 +145,13 @@ class SphericalFV:
         if self.initialising and p.transient:
             out[..., Q::NVAR] = mu - self.mu_init
         else:
-            hjs = sph.mobility_factor(s, p.mobility)
-            lt_face = r[..., 1:-1] / self._Rn[1:-1]
+            js = np.exp(s)
+            hjs = mobility_swelling_factor(js, p.mobility)
+            lt_face = r[..., 1:-1] / self._R_faces
             lr_face = 0.5 * (lr[..., :-1] + lr[..., 1:])
-            m_face = 0.5 * (hjs[..., :-1] + hjs[..., 1:]) * lt_face**2 / lr_face
+            m_face = sph.radial_mobility(0.5 * (hjs[..., :-1] + hjs[..., 1:]), lt_face, lr_face)
             flux = m_face * (mu[..., 1:] - mu[..., :-1]) * self._face_factor
-            m_surf = hjs[..., -1] * r[..., -1] ** 2 / lr[..., -1]
+            m_surf = sph.radial_mobility(hjs[..., -1], r[..., -1], lr[..., -1])  # lt = r at R = 1
             flux_surf = -m_surf * mu[..., -1] / self._dRs
             influx = np.empty_like(mu)
             influx[..., :-1] = flux
@@ -158,11 +159,10 @@ class SphericalFV:
             influx[..., 1:] -= flux
             jg = lrg * ltg * ltg
             if p.transient:
-                js = np.exp(s)
                 lnjg_dot = xdot[..., A::NVAR] + 2.0 * xdot[..., B::NVAR]
                 rate = jg * js * (lnjg_dot + xdot[..., S::NVAR]) + (p.alpha - 1.0) * jg * lnjg_dot
             else:
-                rate = (np.exp(s) - 1.0 + p.alpha) * jg * gam
+                rate = (js - 1.0 + p.alpha) * jg * gam
             out[..., Q::NVAR] = p.eps * rate * self._V - influx
 
         # mechanical equilibrium in virtual-work form, cell-constant stresses:
@@ -184,9 +184,19 @@ class SphericalFV:
         a, b, s, q, r = self.split(x)
         lr, lt, J, _, _ = self.kinematics(r)
         lrg, ltg = np.exp(a), np.exp(b)
-        tr, tt, _, _ = sph.stresses(lr, lt, lrg, ltg, q)
-        fg = sph.driving_stress(
-            lr, lt, lrg, ltg, s, q, chi=p.chi, g=p.g, k=p.k, dmu0=p.dmu0, alpha=p.alpha
+        laws = sph.cell_laws(
+            lr,
+            lt,
+            lrg,
+            ltg,
+            s,
+            q,
+            chi=p.chi,
+            g=p.g,
+            k=p.k,
+            dmu0=p.dmu0,
+            f_star=p.f_star,
+            alpha=p.alpha,
         )
         jg, js = lrg * ltg * ltg, np.exp(s)
         w = 3.0 * self._V
@@ -197,11 +207,11 @@ class SphericalFV:
             Js=js,
             J=J,
             Je=J / (jg * js),
-            T_r=tr,
-            T_theta=tt,
+            T_r=laws.T_r,
+            T_theta=laws.T_t,
             anisotropy=lrg / ltg - 1.0,
-            mu=sph.chemical_potential(s, q, p.chi, p.g),
-            Gamma=sph.growth_rate(fg, p.f_star),
+            mu=laws.mu,
+            Gamma=laws.gamma,
             q=q,
             J_bar=np.array(r[-1] ** 3),
             Js_bar=np.array(np.sum(w * js)),
@@ -215,12 +225,15 @@ class SphericalFV:
         a, b, s, q, r = self.split(x)
         lr = self.kinematics(r)[0]
         mu = sph.chemical_potential(s, q, p.chi, p.g)
-        hjs = sph.mobility_factor(s, p.mobility)
-        return float(hjs[-1] * r[-1] ** 2 / lr[-1] * (0.0 - mu[-1]) / self._dRs)
+        hjs = mobility_swelling_factor(np.exp(s), p.mobility)
+        return float(sph.radial_mobility(hjs[-1], r[-1], lr[-1]) * (0.0 - mu[-1]) / self._dRs)
 
-    def consumption(self, x: np.ndarray) -> float:
-        """Total consumption ``sum eps (Js - 1 + alpha) Jg Gamma V`` (equilibrated form)."""
-        f = self.fields(0.0, x)
+    def consumption(self, x: np.ndarray, f: dict[str, np.ndarray] | None = None) -> float:
+        """Total consumption ``sum eps (Js - 1 + alpha) Jg Gamma V`` (equilibrated form).
+
+        ``f``: the :meth:`fields` of ``x`` when already computed.
+        """
+        f = self.fields(0.0, x) if f is None else f
         return float(
             np.sum(self.p.eps * (f["Js"] - 1.0 + self.p.alpha) * f["Jg"] * f["Gamma"] * self._V)
         )

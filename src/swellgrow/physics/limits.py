@@ -159,14 +159,16 @@ def fg_uniform_logit(x: LogitState, chi: float, dmu0: float, g: float, k: float)
 
 
 def equilibrium_residual_logit(
-    x: LogitState, pb: float, chi: float, g: float, k: float
+    x: LogitState, pb: float, chi: float, g: float, k: float, *, ln_je: np.ndarray | None = None
 ) -> np.ndarray:
     """``(mu - mu_0^f)/mu*`` inside a uniform body at pressure ``pb``.
 
     Zero at diffusion equilibrium: ``g (Je^(2/3) phi^(1/3) - phi + Je pb) + mu^mix``
     (eq:eqb_sol_incomp multiplied by ``g``, and the compressible pair above it).
+    ``ln_je``: :func:`ln_je_logit` of ``x`` when the caller has it already.
     """
-    ln_je = ln_je_logit(x, chi, g, k)
+    if ln_je is None:
+        ln_je = ln_je_logit(x, chi, g, k)
     je = np.exp(ln_je)
     return g * (np.exp(2.0 / 3.0 * ln_je + x.lnphi / 3.0) - x.phi + je * pb) + _mu_mix(x, chi)
 
@@ -352,6 +354,7 @@ def _infeasible(chi: float, g: float, dmu0_bar: float, k: float = INF) -> Growth
     )
 
 
+@lru_cache(maxsize=4096)
 def phi_crit_logit(chi: float, dmu0_bar: float, g: float, k: float) -> float:
     """Logit of :func:`phi_crit`.
 

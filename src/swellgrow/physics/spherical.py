@@ -128,13 +128,9 @@ def cell_laws(lr, lt, lrg, ltg, ln_js, q, *, chi, g, k, dmu0, f_star, alpha=1.0)
     return CellLaws(tr, tt, sr, st, mu, fg, growth_rate(fg, f_star), dev_r, dev_t)
 
 
-def mobility_factor(ln_js, law: str):
-    """Swelling dependence ``h(Js)`` of the mobility (eq:mstardef), complex-safe."""
-    if law == "one":
-        return np.ones_like(ln_js)
-    js = np.exp(ln_js)
-    if law == "js_minus_1":
-        return js - 1.0
-    if law == "js_minus_1_over_js":
-        return (js - 1.0) / js
-    raise ValueError(f"unknown mobility law {law!r}")
+def radial_mobility(h, lt, lr):
+    """Referential radial mobility ``h(Js) lt^2 / lr`` over ``m*`` (eq:reacdiff_dimlss).
+
+    ``h`` is :func:`swellgrow.physics.constitutive.mobility_swelling_factor`.
+    """
+    return h * lt**2 / lr
