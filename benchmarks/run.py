@@ -110,9 +110,7 @@ def paper_baseline(t_end: float, n_cells: int = 200, dt: float = 1e-3) -> float:
         BDFOptions(rtol=1e-8, atol=1e-10),
         batched=True,
     )
-    phi0 = S.L.phi_eq(0.0, p.chi, p.g)
-    guess = model.uniform_state(1 / phi0, float(S.mu_mix_bar(phi0, p.chi)) / (p.g * phi0))
-    x = S.consistent_state(model, solver, guess, 0.0, np.zeros(model.n))
+    x = S.consistent_state(model, solver, S.uniform_guess(model, p), 0.0, np.zeros(model.n))
     j0 = float(model.fields(0.0, x)["J_bar"])
     growth = model.differential  # the a and b components (equilibrated diffusion)
 
@@ -134,13 +132,13 @@ def paper_baseline(t_end: float, n_cells: int = 200, dt: float = 1e-3) -> float:
         y = x.copy()
         k1 = rates(t, y)
         y2 = y.copy()
-        y2[growth] += 0.5 * dt * k1  # noqa: E702
+        y2[growth] += 0.5 * dt * k1
         k2 = rates(t + 0.5 * dt, y2)
         y3 = y.copy()
-        y3[growth] += 0.5 * dt * k2  # noqa: E702
+        y3[growth] += 0.5 * dt * k2
         k3 = rates(t + 0.5 * dt, y3)
         y4 = y.copy()
-        y4[growth] += dt * k3  # noqa: E702
+        y4[growth] += dt * k3
         k4 = rates(t + dt, y4)
         y_new = y.copy()
         y_new[growth] += dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)

@@ -267,11 +267,6 @@ def read_toml(path: str | Path, what: str) -> dict[str, Any]:
 # ---------------------------------------------------------------------------
 
 
-def _is_physical(data: Mapping[str, Any]) -> bool:
-    material = data.get("material")
-    return isinstance(material, Mapping) and "G" in material and "G_over_mustar" not in material
-
-
 def _inf(value: float) -> Any:
     return "inf" if value == math.inf else value
 
@@ -323,7 +318,7 @@ def load_base_scenario(top: Table, base_dir: Path) -> dict[str, Any]:
     except ScenarioError as exc:
         sep = "." if label.endswith("scenario") else ": "
         raise ConfigError(f"{label}{sep}{exc}") from None
-    if _is_physical(data):
+    if scn.units is not None:  # physical units: the dimensionless form of it
         return scenario_mapping(scn)
     return copy.deepcopy(data)
 
@@ -504,9 +499,7 @@ def _dataset(where: str, base_dir: Path, i: int, raw: Any) -> DatasetSpec:
     )
 
 
-def _free_or_fixed(
-    tab: Table, name: str, model: str, default_unit: str | None
-) -> FreeParameter | float:
+def _free_or_fixed(tab: Table, name: str, default_unit: str | None) -> FreeParameter | float:
     if not isinstance(tab.table.get(name), Mapping):
         raise tab.error(
             name,
@@ -586,7 +579,7 @@ def parse_fit_config(
             raise params.error(
                 name, "an integer setting cannot be fitted; set it in [scenario.mesh]"
             )
-        got = _free_or_fixed(params, name, model, tau_g_unit)
+        got = _free_or_fixed(params, name, tau_g_unit)
         if isinstance(got, FreeParameter):
             free.append(got)
             if name == TIME_SCALE:

@@ -445,14 +445,23 @@ def _check_resume(resume: dict[str, Any], n: int, numerics: dict[str, Any]) -> N
         )
 
 
+def uniform_guess(model: fv.SphericalFV, p: fv.SphericalParameters, pb: float = 0.0) -> np.ndarray:
+    """The uniform incompressible equilibrium at pressure ``pb`` with ``Fg = I``.
+
+    ``phi_eq(pb)`` (eq:eqb_sol_incomp) and the volumetric stress ``q`` that puts
+    ``mu = 0`` there; a starting point for :func:`consistent_state`.
+    """
+    phi0 = L.phi_eq(pb, p.chi, p.g)
+    return model.uniform_state(1.0 / phi0, float(mu_mix_bar(phi0, p.chi)) / (p.g * phi0))
+
+
 def _initial_state(model, bdf, scn, pressure, p) -> np.ndarray:
     """Consistent state at t = 0: Fg = I, diffusion equilibrated (or at the initial mu).
 
     The initial conditions eq:initialconds with ``F^g_0 = I``.
     """
     p0 = float(np.real(pressure(0.0, 1.0))) if pressure.kind != "shell" else 0.0
-    phi0 = L.phi_eq(p0, p.chi, p.g)
-    guess = model.uniform_state(1.0 / phi0, float(mu_mix_bar(phi0, p.chi)) / (p.g * phi0))
+    guess = uniform_guess(model, p, p0)
     try:
         if p.transient:
             model.mu_init = scn.diffusion.initial_mu_bar

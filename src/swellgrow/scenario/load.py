@@ -16,6 +16,7 @@ from typing import Any
 
 from swellgrow.errors import ParameterError
 from swellgrow.physics.constitutive import MOBILITY_LAWS
+from swellgrow.physics.limits import CHI_RANGE, K_MIN
 from swellgrow.scenario.schema import (
     DiffusionSpec,
     LoadingSpec,
@@ -26,7 +27,7 @@ from swellgrow.scenario.schema import (
     SolverSpec,
     TimeSpec,
 )
-from swellgrow.scenario.units import UnitsError, is_physical, to_dimensionless  # noqa: E402
+from swellgrow.scenario.units import UnitsError, is_physical, to_dimensionless
 
 MODELS = ("uniform", "spherical")
 _PLAIN_KEY = re.compile(r"[A-Za-z0-9_]+")
@@ -139,7 +140,9 @@ def _hint(allowed: str | None) -> str:
 
 
 def _material(sec: _Section) -> MaterialSpec:
-    chi = sec.number("chi", low=-10, high=10, allowed="a number, typically 0 to 1.2")
+    chi = sec.number(
+        "chi", low=CHI_RANGE[0], high=CHI_RANGE[1], allowed="a number, typically 0 to 1.2"
+    )
     g = sec.number(
         "G_over_mustar",
         low=0,
@@ -150,8 +153,8 @@ def _material(sec: _Section) -> MaterialSpec:
     k = sec.number(
         "K_over_G",
         allow_inf=True,
-        low=10.0,
-        allowed='K/G >= 10 (validated range), or "inf" for perfect incompressibility',
+        low=K_MIN,
+        allowed=f'K/G >= {K_MIN:g} (validated range), or "inf" for perfect incompressibility',
     )
     has_eta, has_dmu0 = sec.has("eta"), sec.has("dmu0_bar")
     if has_eta == has_dmu0:

@@ -35,9 +35,9 @@ from typing import Any
 
 from swellgrow.errors import ParameterError, SwellgrowError
 from swellgrow.physics.groups import dimensionless_groups
+from swellgrow.physics.limits import CHI_RANGE
 
 #: pint dimensionality strings of the physical keys
-PRESSURE = "[mass] / [length] / [time] ** 2"
 DIMENSIONS = {
     "pressure": "[mass] / [length] / [time] ** 2",
     "length": "[length]",
@@ -188,8 +188,10 @@ def to_dimensionless(data: dict[str, Any]) -> tuple[dict[str, Any], UnitsInfo]:
     omega = quantity_si(mat.pop("omega_f"), "volume", "material.omega_f")
     chi = _number(mat, "chi", "material")
     mat.pop("chi")
-    if not -10 <= chi <= 10:
-        raise UnitsError(f"material.chi: {chi!r} is out of range; allowed: -10 to 10")
+    if not CHI_RANGE[0] <= chi <= CHI_RANGE[1]:
+        raise UnitsError(
+            f"material.chi: {chi!r} is out of range; allowed: {CHI_RANGE[0]:g} to {CHI_RANGE[1]:g}"
+        )
     if ("dmu0" in mat) == ("eta" in mat):
         raise UnitsError("material: give exactly one of dmu0 (with a unit) and eta")
     dmu0 = quantity_si(mat.pop("dmu0"), "pressure", "material.dmu0") if "dmu0" in mat else None
