@@ -173,6 +173,9 @@ def test_progress_line_only_on_a_terminal():
         p.close()
     assert quiet.getvalue() == ""
     assert "10 / 10 day" in tty.getvalue() and "3 steps" in tty.getvalue()
+    # redrawn in place: a carriage return before each line, one newline at the end
+    out = tty.getvalue()
+    assert out.count("\r") == 3 and out.endswith("\n") and "\\" not in out
 
 
 def test_missing_netcdf_backend_is_a_warning_not_a_crash(tmp_path, monkeypatch, capsys):

@@ -35,12 +35,12 @@ class ProgressLine:
         frac = min(1.0, t / self.t_end) if self.t_end > 0 else 1.0
         bar = "#" * int(30 * frac)
         self.stream.write(
-            f"\\r[{bar:<30}] t = {t * self.scale:.4g} / {self.t_end * self.scale:.4g} {self.unit}"
+            f"\r[{bar:<30}] t = {t * self.scale:.4g} / {self.t_end * self.scale:.4g} {self.unit}"
             f"  {self.steps} steps"
         )
         self.stream.flush()
 
     def close(self) -> None:
         if self.enabled:
-            self.stream.write("\\n")
+            self.stream.write("\n")
             self.stream.flush()
