@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 import swellgrow
+from figure_csv import read_csv, sample
 from swellgrow.errors import ParameterError, SwellgrowError
 from swellgrow.figures import FIGURES, Figure, reproduce
 from swellgrow.figures import limits_figures as lf
@@ -42,22 +43,6 @@ EXPECTED = {
 # ---------------------------------------------------------------------------
 # helpers
 # ---------------------------------------------------------------------------
-
-
-def read_csv(path: Path) -> tuple[list[str], dict[str, np.ndarray]]:
-    """Header comment lines and the columns of a figure CSV."""
-    lines = path.read_text(encoding="utf-8").splitlines()
-    header = [line for line in lines if line.startswith("#")]
-    body = [line for line in lines if line and not line.startswith("#")]
-    names = body[0].split(",")
-    data = np.array([[float(v) for v in line.split(",")] for line in body[1:]], dtype=float)
-    assert data.ndim == 2 and data.shape[1] == len(names)
-    return header, {n: data[:, i] for i, n in enumerate(names)}
-
-
-def sample(n: int, k: int = 7) -> np.ndarray:
-    """``k`` row indices spread over ``n`` rows, both ends included."""
-    return np.unique(np.linspace(0, n - 1, min(k, n)).astype(int))
 
 
 @pytest.fixture(scope="module")
