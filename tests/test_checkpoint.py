@@ -10,6 +10,7 @@ import pytest
 
 from swellgrow.cli import main as cli
 from swellgrow.io import checkpoint as ck
+from swellgrow.models.spherical import RTOL
 
 SCENARIO = textwrap.dedent("""
     model = "spherical"
@@ -133,7 +134,11 @@ def test_checkpointing_does_not_change_the_answer_beyond_tolerance(tmp_path, sce
         )
         == 0
     )
-    np.testing.assert_allclose(summary(chk)["J_over_J0"], summary(plain)["J_over_J0"], rtol=1e-4)
+    # checkpoint times are extra step stops, so the runs differ by the global error of the
+    # default tolerance (measured 3.4e-6 at rtol = 1e-6), not by round-off
+    np.testing.assert_allclose(
+        summary(chk)["J_over_J0"], summary(plain)["J_over_J0"], rtol=20 * RTOL
+    )
 
 
 def test_resume_errors(tmp_path, scenario_file, capsys):

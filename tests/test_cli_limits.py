@@ -44,7 +44,8 @@ def test_limits_with_pressure_and_dmu0(capsys):
     assert {"phi_eq", "Js_eq", "growth_rate"} <= set(out)
     assert out["dmu0"] == -0.3
     assert out["phi_eq"] == pytest.approx(L.phi_eq(10, 0.55, 4e-5), rel=1e-15)
-    assert 0 < out["growth_rate"] < 1
+    assert out["growth_rate"] == pytest.approx(L.growth_rate(10, 0.55, -0.3, 4e-5), rel=1e-15)
+    assert 0 < out["growth_rate"] < 1  # pressure slows growth without stopping it
 
 
 def test_infinite_values_are_strict_json(capsys):

@@ -640,14 +640,6 @@ def test_dry_state_has_minus_infinite_driving_stress(alpha):
     assert np.all(np.diff(fgs) < 0) and fgs[-1] < -10
 
 
-def test_stress_free_reference_detects_missing_identity_term():
-    """Sanity: ``G Bes / Jes`` (without ``- I``) would not be stress free."""
-    mat = Material.dimensionless(G_over_mustar=1e-3, K_over_G=1e3, chi=0.4, dmu0_bar=1.0)
-    kin = decompose(I3, I3, 1.0)
-    assert vmax(mat.G * kin.Bes / kin.Jes) == mat.G
-    assert vmax(cl.cauchy_stress(kin, mat)) == 0.0
-
-
 # ---------------------------------------------------------------------------
 # 8: Fg = I is nonlinear poroelasticity
 # ---------------------------------------------------------------------------

@@ -61,12 +61,17 @@ def test_max_fg_mix_is_continuous_at_half():
 
 @pytest.mark.parametrize("chi", [0.2, 0.45, 0.55, 0.6, 0.9])
 def test_exact_critical_energy_tends_to_the_limit(chi):
+    """The gap to the g -> 0 limit closes at the rate of the maximum's location.
+
+    For chi > 1/2 the maximum is interior and smooth, so the gap is O(g). For chi < 1/2 it
+    sits at phi -> 0, where (1/2 - chi) phi balances the elastic g phi^(-5/3): phi ~ g^(3/5).
+    """
     limit = L.dmu0_crit(chi, 0.0)
-    gaps = [abs(L.dmu0_crit(chi, g) - limit) for g in (1e-2, 1e-3, 1e-4, 1e-5, 1e-6)]
-    assert all(b < a for a, b in zip(gaps, gaps[1:], strict=False))
-    assert gaps[-1] < 2e-3
-    if chi > 0.5:  # a smooth interior maximum: the gap is O(g)
-        assert gaps[-1] < 10 * 1e-6
+    gs = np.array([1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8])
+    gaps = np.array([abs(L.dmu0_crit(chi, g) - limit) for g in gs])
+    assert np.all(np.diff(gaps) < 0)
+    order = np.log(gaps[-1] / gaps[-2]) / np.log(gs[-1] / gs[-2])
+    assert order == pytest.approx(1.0 if chi > 0.5 else 0.6, abs=1e-3 if chi > 0.5 else 1e-2)
 
 
 @pytest.mark.parametrize("chi", [0.2, 0.45, 0.55, 0.6, 0.9])

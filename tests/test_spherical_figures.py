@@ -350,8 +350,12 @@ def test_tumor_headers(tables) -> None:
         assert "0.972" in text and f"eta = {groups.eta:.6g}" in text
         assert f"tau_g/tau_d = {groups.tau_g_over_tau_d:.6g}" in text
     assert "burst" in "\n".join(tables["tumor_caseD"][0])
-    assert groups.G_over_mustar == pytest.approx(4.0078e-5, rel=1e-4)
-    assert groups.tau_g_over_tau_d == pytest.approx(1011.3, rel=1e-4)
+    # the groups written out from the SI values of Table 2 (k_B exact since the 2019 SI)
+    k_b, temperature, omega_f = 1.380649e-23, 300.0, 1.66e-28
+    mu_star = k_b * temperature / omega_f
+    assert groups.G_over_mustar == pytest.approx(1e3 / mu_star, rel=1e-14)
+    tau_g, diffusivity, r0 = 1.0317 * 86400.0, 3.6e-7 * 1e-4, 56.33e-6
+    assert groups.tau_g_over_tau_d == pytest.approx(tau_g * diffusivity / r0**2, rel=1e-14)
 
 
 def test_tumor_time_in_days_and_initial_volume(tables) -> None:
@@ -439,12 +443,24 @@ def test_full_reproduce(tmp_path: Path, name: str) -> None:
                     "model": "spherical",
                     "material": {"chi": 0.55, "G_over_mustar": 4e-5, "K_over_G": 1e6, "eta": 0.9},
                     "diffusion": {"tau_g_over_tau_d": 1000.0},
-                    "time": {"t_end": 20.0, "output": [0.0, 20.0]},
+                    # the figure's output grid, so both runs take the same steps
+                    "time": {"t_end": 20.0, "output": np.linspace(0.0, 20.0, 101).tolist()},
                 }
             )
         ).J_over_J0[-1]
-        assert final == pytest.approx(direct, rel=2e-3)
+        assert final == pytest.approx(direct, rel=1e-12)
     if name == "tumor":
         _, a = read_csv(tmp_path / "tumor_caseA.csv")
         assert a["t_days"][-1] == pytest.approx(20.0)
-        assert 5e2 < a["J_over_J0"][-1] < 2e3
+        # case A against the shipped physical-units example, converted by the scenario
+        # reader rather than by the figure, on the figure's output days
+        import tomllib
+
+        from swellgrow.scenario import parse_scenario
+        from swellgrow.solve import solve
+
+        examples = Path(__file__).resolve().parents[1] / "examples"
+        data = tomllib.loads((examples / "tumor_free_physical.toml").read_text())
+        data["time"]["output"] = [f"{float(d)!r} day" for d in a["t_days"]]
+        direct = solve(parse_scenario(data))
+        np.testing.assert_allclose(a["J_over_J0"], direct.J_over_J0, rtol=1e-10)

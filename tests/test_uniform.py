@@ -147,9 +147,10 @@ def test_neo_hookean_medium_saturates_at_the_cavitation_pressure():
     assert 0.9 * 2.5 * Gc < res.pressure[-1] < 2.5 * Gc
     assert res.homeostatic["J_over_J0"] is None  # P_h >> 2.5 G_c: no arrest
     dmu0 = res.parameters["dmu0_bar"]
-    assert res.growth_rate_mean[-1] == pytest.approx(
-        L.growth_rate(2.5 * Gc, 0.59, dmu0, 4e-5), rel=1e-2
-    )
+    # the uniform growth rate is the closed form eq:exact_fg at the current pressure ...
+    rates = [L.growth_rate(p, 0.59, dmu0, 4e-5) for p in res.pressure]
+    np.testing.assert_allclose(res.growth_rate_mean, rates, rtol=1e-9)
+    # ... and stays near free growth, since 2.5 G_c is far below P_h
     assert res.growth_rate_mean[-1] > 0.99
 
 

@@ -96,8 +96,23 @@ def test_cli_reports_days_and_the_derived_groups(tmp_path, capsys):
     out = json.loads(capsys.readouterr().out)
     assert out["t_unit"] == "day"
     assert out["t"] == pytest.approx([0.0, 5.0, 20.0], rel=1e-14)
+    gr = dimensionless_groups(
+        G=1e3,
+        K=1e9,
+        temperature=300.0,
+        omega_f=1.66e-28,
+        chi=0.6,
+        dmu0=-10.15e6,
+        D=3.6e-11,
+        R0=56.33e-6,
+        tau_g=1.0317 * DAY,
+    )
+    assert out["G_over_mustar"] == pytest.approx(gr.G_over_mustar, rel=1e-14)
+    assert out["K_over_G"] == pytest.approx(gr.K_over_G, rel=1e-14)
+    assert out["eta"] == pytest.approx(gr.eta, rel=1e-14)
+    assert out["tau_g_over_tau_d"] == pytest.approx(gr.tau_g_over_tau_d, rel=1e-14)
+    # the groups the paper quotes (section 5.6), to its rounding
     assert out["G_over_mustar"] == pytest.approx(4e-5, rel=3e-3)
-    assert out["K_over_G"] == pytest.approx(1e6)
     assert out["eta"] == pytest.approx(0.972, abs=3e-3)
     assert out["tau_g_over_tau_d"] == pytest.approx(1000, rel=0.02)
     assert out["J0"] > 1
@@ -151,7 +166,26 @@ def test_uniform_physical_scenario_with_shell_and_hours():
     assert scn.loading.shell.Gc_over_G == pytest.approx(100.0, rel=1e-14)
     res = solve(scn)
     assert res.t[-1] == pytest.approx(20 / 2.17, rel=1e-14)
-    assert np.all(np.isfinite(res.J_over_J0))
+    # the same problem written in dimensionless groups by hand
+    k_b = 1.380649e-23
+    g_over_mustar = 1e3 * 1.66e-28 / (k_b * 300.0)
+    ref = solve(
+        parse_scenario(
+            {
+                "model": "uniform",
+                "material": {
+                    "chi": 0.59,
+                    "G_over_mustar": g_over_mustar,
+                    "K_over_G": "inf",
+                    "eta": -10.0,
+                },
+                "loading": {"shell": {"Gc_over_G": 100.0, "B_over_A": "inf", "n": 0.0}},
+                "time": {"t_end": 20 / 2.17, "output": [0.0, 10 / 2.17, 20 / 2.17]},
+            }
+        )
+    )
+    np.testing.assert_allclose(res.J_over_J0, ref.J_over_J0, rtol=1e-12)
+    np.testing.assert_allclose(res.pressure, ref.pressure, rtol=1e-12)
 
 
 def test_infinite_bulk_modulus_and_pressure_in_units():
