@@ -28,6 +28,8 @@ from swellgrow.analysis import (
 from swellgrow.analysis.config import load_fit_config
 from swellgrow.analysis.fit import fit
 from swellgrow.errors import ParameterError
+from swellgrow.scenario import parse_scenario
+from swellgrow.solve import solve
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
@@ -273,6 +275,13 @@ def test_uniform_shell_recovers_eta_and_tau_g(tmp_path):
     assert 0.2 < res.reduced_chi2 < 3.0
     assert res.correlation.shape == (2, 2) and abs(res.correlation[0, 1]) < 0.99
     assert len(res.datasets[0]["curve"]) == 200
+    # the reported model values are those of the optimum (reused, not re-solved) ...
+    ds = res.datasets[0]
+    model = np.asarray(ds["model"])
+    np.testing.assert_allclose((model - ds["data"]) / ds["error"], ds["residual"], rtol=1e-12)
+    (scn_opt,) = res.scenarios.values()
+    fresh = solve(parse_scenario(scn_opt)).J_over_J0
+    np.testing.assert_allclose(model, fresh, rtol=1e-13)
 
     out = write_fit_outputs(res, tmp_path / "out")
     names = {p.name for p in out}

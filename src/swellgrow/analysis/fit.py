@@ -141,6 +141,8 @@ class FitProblem:
         self.n_evaluations = 0
         self.failures: list[str] = []
         self._cache: dict[bytes, np.ndarray | None] = {}
+        # model values behind each cached residual, so the report needs no re-solve
+        self._predicted: dict[bytes, list[np.ndarray]] = {}
         #: how a batch of solves is mapped: ``map``, or a process pool's ``map``
         self.map: Callable[..., Any] = map
         self.penalty: float | None = None
@@ -244,16 +246,14 @@ class FitProblem:
             out.append(s[inverse])
         return out
 
-    def predict(self, values: dict[str, float]) -> list[np.ndarray]:
-        """Model values at the data points of every dataset (raises on solver failure)."""
-        series = []
-        for scn, quantity in self._tasks(values):
-            ok, payload = solve_series(scn, quantity)
-            self.n_solves += 1
-            if not ok:
-                raise ConvergenceError(payload)
-            series.append(payload)
-        return self._assemble(values, series)
+    def predict(self, z: np.ndarray) -> list[np.ndarray]:
+        """Model values at the data points of every dataset (raises on solver failure).
+
+        Reuses the solves behind :meth:`try_residuals` at the same ``z``.
+        """
+        if self.try_residuals(z) is None:
+            raise ConvergenceError(self.failures[-1])
+        return self._predicted[np.asarray(z, dtype=float).tobytes()]
 
     def _weighted(self, predicted: list[np.ndarray]) -> np.ndarray:
         parts = []
@@ -290,6 +290,7 @@ class FitProblem:
         self.n_solves += len(batch)
         if len(self._cache) > 256:
             self._cache.clear()
+            self._predicted.clear()
         for i in todo:
             values = self.values(zs[i])
             mine = [outcomes[k] for k, o in enumerate(owners) if o == i]
@@ -299,7 +300,9 @@ class FitProblem:
                 message = failed[0]
             else:
                 try:
-                    r = self._weighted(self._assemble(values, [s for _, s in mine]))
+                    predicted = self._assemble(values, [s for _, s in mine])
+                    r = self._weighted(predicted)
+                    self._predicted[keys[i]] = predicted
                 except SwellgrowError as exc:
                     message = str(exc)
             if r is None:
@@ -671,7 +674,7 @@ def fit(
     if problem.failures:
         notes.append(f"{len(problem.failures)} trial points failed (rejected by the optimiser)")
 
-    predicted = problem.predict(values)
+    predicted = problem.predict(z)
     tau = problem.tau_g_seconds(values)
     datasets = []
     offset = 0
