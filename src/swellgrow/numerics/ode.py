@@ -83,14 +83,17 @@ def integrate(
         if solver.status == "failed":
             raise ConvergenceError(f"time integration failed: {msg}", time=solver.t, partial=seg)
         seg.steps += 1
-        dense = solver.dense_output()
-        t_lo, t_hi = dense.t_old, dense.t
+        t_lo, t_hi = solver.t_old, solver.t
         t_stop = t_hi
+        # DOP853's interpolant costs three extra evaluations of fun: build it only for
+        # steps that hold an output time or an event root
+        dense = None
         for ev in events:
             if ev.name not in armed:
                 continue
             g_now = ev.fun(t_hi, solver.y)
             if armed[ev.name] < 0 <= g_now:
+                dense = solver.dense_output() if dense is None else dense
                 root = float(
                     brentq(
                         lambda t, f=ev.fun, d=dense: f(t, d(t)), t_lo, t_hi, xtol=1e-14, rtol=1e-15
@@ -105,8 +108,13 @@ def integrate(
         while pending and pending[0] <= t_stop:
             tp = pending.pop(0)
             seg.t.append(tp)
-            seg.y.append(dense(tp))
+            if tp == t_hi:
+                seg.y.append(solver.y.copy())
+            else:
+                dense = solver.dense_output() if dense is None else dense
+                seg.y.append(dense(tp))
         if seg.event_time is not None:
+            dense = solver.dense_output() if dense is None else dense
             seg.t_final, seg.y_final = t_stop, dense(t_stop)
             break
     else:
