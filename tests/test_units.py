@@ -35,6 +35,18 @@ t_end = "20 day"
 output = ["0 day", "5 day", "10 day", "20 day"]
 """
 DAY = 86400.0
+# ISSUE_EXAMPLE in SI units (Table 2), for non-dimensionalising by hand
+TABLE2_SI = dict(
+    G=1e3,
+    K=1e9,
+    temperature=300.0,
+    omega_f=1.66e-28,
+    chi=0.6,
+    dmu0=-10.15e6,
+    D=3.6e-11,
+    R0=56.33e-6,
+    tau_g=1.0317 * DAY,
+)
 
 
 def physical(**changes):
@@ -55,17 +67,7 @@ def test_physical_and_dimensionless_scenarios_agree_to_round_off():
     data = physical(mesh__n_cells=40)
     phys = solve(parse_scenario(data))
     # the same problem, non-dimensionalised by hand with the SI values of Table 2
-    gr = dimensionless_groups(
-        G=1e3,
-        K=1e9,
-        temperature=300.0,
-        omega_f=1.66e-28,
-        chi=0.6,
-        dmu0=-10.15e6,
-        D=3.6e-11,
-        R0=56.33e-6,
-        tau_g=1.0317 * DAY,
-    )
+    gr = dimensionless_groups(**TABLE2_SI)
     tau = 1.0317 * DAY
     dimless = {
         "model": "spherical",
@@ -96,17 +98,7 @@ def test_cli_reports_days_and_the_derived_groups(tmp_path, capsys):
     out = json.loads(capsys.readouterr().out)
     assert out["t_unit"] == "day"
     assert out["t"] == pytest.approx([0.0, 5.0, 20.0], rel=1e-14)
-    gr = dimensionless_groups(
-        G=1e3,
-        K=1e9,
-        temperature=300.0,
-        omega_f=1.66e-28,
-        chi=0.6,
-        dmu0=-10.15e6,
-        D=3.6e-11,
-        R0=56.33e-6,
-        tau_g=1.0317 * DAY,
-    )
+    gr = dimensionless_groups(**TABLE2_SI)
     assert out["G_over_mustar"] == pytest.approx(gr.G_over_mustar, rel=1e-14)
     assert out["K_over_G"] == pytest.approx(gr.K_over_G, rel=1e-14)
     assert out["eta"] == pytest.approx(gr.eta, rel=1e-14)

@@ -30,7 +30,15 @@ from typing import Any
 import numpy as np
 
 from swellgrow.errors import GrowthInfeasibleError, NoEquilibriumError
-from swellgrow.figures.output import Column, FigureData, Layer, Panel, Table, write_figure
+from swellgrow.figures.output import (
+    Column,
+    FigureData,
+    Layer,
+    Panel,
+    Table,
+    format_values,
+    write_figure,
+)
 from swellgrow.physics.limits import (
     conversion_energy,
     dmu0_crit,
@@ -153,10 +161,6 @@ def _attempt(table: Table, what: str, fn: Callable[..., float], *args: float) ->
     return value
 
 
-def _values(xs: Any) -> str:
-    return ", ".join(f"{float(x):g}" for x in xs)
-
-
 def _math_number(x: float) -> str:
     """``x`` as math text, e.g. ``4e-05`` as ``4 \\times 10^{-5}``."""
     text = f"{x:g}"
@@ -243,7 +247,7 @@ def build_fig3(params: Mapping[str, Any] = FIG3_PARAMETERS) -> FigureData:
         parameters=(
             "G/mu* -> 0 (limit)",
             f"Delta mu_0/mu* = {dmu0_a:g}",
-            f"chi = {_values(p['chi_a'])}",
+            f"chi = {format_values(p['chi_a'])}",
             grid,
         ),
         equations=("eq:fgbar_zero", "eq:fgbarmix", "eq:solidvolfrac"),
@@ -298,7 +302,7 @@ def build_fig3(params: Mapping[str, Any] = FIG3_PARAMETERS) -> FigureData:
         parameters=(
             "G/mu* -> 0 (limit)",
             f"chi = {chi_b:g}",
-            f"eta = {_values(p['eta_b'])}",
+            f"eta = {format_values(p['eta_b'])}",
             f"Delta mu_0^c/mu* = {dmu0_crit(chi_b, g):.12g} (G/mu* -> 0)",
             grid,
         ),
@@ -410,7 +414,7 @@ def build_fig4(params: Mapping[str, Any] = FIG4_PARAMETERS) -> FigureData:
             _DMU0,
             Column("phi_c", "critical solid volume fraction phi_c", symbol=r"\phi_c"),
         ),
-        parameters=("G/mu* -> 0 (limit)", f"eta = {_values(p['eta_b'])}", grid),
+        parameters=("G/mu* -> 0 (limit)", f"eta = {format_values(p['eta_b'])}", grid),
         equations=("eq:fgbar_zero", "eq:fgbarmix", "eq:maxcost", "eq:maxfg"),
         provenance=provenance,
     )
@@ -502,7 +506,7 @@ def build_fig5(params: Mapping[str, Any] = FIG5_PARAMETERS) -> FigureData:
         ),
         parameters=(
             *base,
-            f"chi = {_values(chis)}",
+            f"chi = {format_values(chis)}",
             f"P_b/G from {pb_lo:g} to {pb_hi:g}, {int(p['n_Pb'])} points per curve: the end "
             "points solve eq:eqb_sol_incomp for phi_eq (physics.limits.phi_eq), the interior "
             "points are uniform in phi between them with P_b/G from the exact inverse "
@@ -528,7 +532,7 @@ def build_fig5(params: Mapping[str, Any] = FIG5_PARAMETERS) -> FigureData:
         title="homeostatic pressure P_h/G against the conversion energy ratio eta, uniform "
         "state, infinitely fast diffusion, perfect incompressibility",
         columns=(_CHI, _ETA, _DMU0, ph_col),
-        parameters=(*base, f"chi = {_values(chis)}", eta_grid, eta_note),
+        parameters=(*base, f"chi = {format_values(chis)}", eta_grid, eta_note),
         equations=("eq:Th_sol", "eq:eqb_sol_incomp", "eq:exact_uniform", "eq:exact_fg"),
         provenance=provenance,
     )

@@ -18,7 +18,7 @@ is drawn from a table, hence every plotted curve is in a CSV.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal
@@ -26,7 +26,12 @@ from typing import Literal
 import numpy as np
 
 import swellgrow
-from swellgrow.errors import SwellgrowError
+from swellgrow.errors import (
+    ConvergenceError,
+    GrowthInfeasibleError,
+    NoEquilibriumError,
+    SwellgrowError,
+)
 
 __all__ = [
     "Column",
@@ -34,7 +39,10 @@ __all__ = [
     "Layer",
     "Panel",
     "Table",
+    "SOLVER_ERRORS",
     "format_value",
+    "format_values",
+    "scenario_number",
     "write_csv",
     "write_figure",
     "write_png",
@@ -50,6 +58,20 @@ _WSPACE, _HSPACE = 0.95, 0.9
 
 def _one_line(text: str) -> str:
     return " ".join(str(text).split())
+
+
+SOLVER_ERRORS = (ConvergenceError, GrowthInfeasibleError, NoEquilibriumError)
+"""The failures of one model run that a figure records as a skipped curve."""
+
+
+def format_values(xs: Iterable[float]) -> str:
+    """Numbers as a comma-separated list in ``g`` format, for table parameters."""
+    return ", ".join(f"{float(x):g}" for x in xs)
+
+
+def scenario_number(x: float) -> float | str:
+    """A number as a scenario file spells it (``"inf"`` for infinity)."""
+    return "inf" if x == math.inf else float(x)
 
 
 def format_value(value: float) -> str:

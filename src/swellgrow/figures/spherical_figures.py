@@ -43,8 +43,18 @@ from typing import Any
 import numpy as np
 
 from swellgrow import parameters as parameter_sets
-from swellgrow.errors import ConvergenceError, GrowthInfeasibleError, NoEquilibriumError
-from swellgrow.figures.output import Column, FigureData, Layer, Panel, Table, write_figure
+from swellgrow.errors import GrowthInfeasibleError, NoEquilibriumError
+from swellgrow.figures.output import (
+    SOLVER_ERRORS,
+    Column,
+    FigureData,
+    Layer,
+    Panel,
+    Table,
+    format_values,
+    scenario_number,
+    write_figure,
+)
 from swellgrow.models.spherical import ATOL, ORDER, RTOL, SphericalResult
 from swellgrow.physics.groups import groups_from_values
 from swellgrow.physics.limits import (
@@ -256,7 +266,6 @@ _R = Column("R", "dry reference radius R/R0 (cell centre of the mesh)", symbol=r
 _RCUR = Column("r", "current radius r/R0 of the cell centre", symbol=r"\bar{r}")
 _TDAY = Column("t_days", "time t = t_bar tau_g", unit="day", symbol="t")
 
-_SOLVER_ERRORS = (ConvergenceError, GrowthInfeasibleError, NoEquilibriumError)
 _SPHERICAL_EQUATIONS = (
     "eq:Fsph",
     "eq:spher_eqb",
@@ -267,15 +276,6 @@ _SPHERICAL_EQUATIONS = (
     "eq:spatialaverage",
 )
 _SHELL_EQUATIONS = ("eq:Tb_shell", "eq:lama_confine")
-
-
-def _values(xs: Any) -> str:
-    return ", ".join(f"{float(x):g}" for x in xs)
-
-
-def _scenario_number(x: float) -> float | str:
-    """A number as a scenario file spells it (``"inf"`` for infinity)."""
-    return "inf" if x == INF else float(x)
 
 
 def _material(p: Mapping[str, Any], eta: float) -> dict[str, float]:
@@ -315,8 +315,8 @@ def _spherical_scenario(
     """The scenario mapping of one spherical run."""
     data: dict[str, Any] = {
         "model": "spherical",
-        "material": {k: _scenario_number(v) for k, v in material.items()},
-        "diffusion": {"tau_g_over_tau_d": _scenario_number(tau)},
+        "material": {k: scenario_number(v) for k, v in material.items()},
+        "diffusion": {"tau_g_over_tau_d": scenario_number(tau)},
         "time": {"t_end": float(t_out[-1]), "output": [float(t) for t in t_out]},
         "mesh": {"n_cells": int(p["n_cells"]), "grading": float(p["grading"])},
     }
@@ -329,7 +329,7 @@ def _attempt(tables: Sequence[Table], what: str, data: Mapping[str, Any]) -> Sph
     """Run the scenario ``data``; on failure record ``what`` as skipped in every table."""
     try:
         res = solve(parse_scenario(data))
-    except _SOLVER_ERRORS as err:
+    except SOLVER_ERRORS as err:
         partial = getattr(err, "partial", None)
         reason: str | BaseException = err
         if partial is not None and getattr(partial, "t", np.empty(0)).size:
@@ -421,7 +421,7 @@ def build_fig7(params: Mapping[str, Any] = FIG7_PARAMETERS) -> FigureData:
         parameters = (
             *_base(p),
             f"eta = {eta:g} (Delta mu_0/mu* = {dmu0:.10g}), free growth (P_b = 0)",
-            f"tau_g/tau_d = {_values(taus)}",
+            f"tau_g/tau_d = {format_values(taus)}",
             f"t/tau_g uniform from 0 to {t_out[-1]:g}, {t_out.size} output times per curve",
         )
         runs = Table(
@@ -652,7 +652,7 @@ def build_fig8(params: Mapping[str, Any] = FIG8_PARAMETERS) -> FigureData:
     parameters = (
         *_base(p),
         f"eta = {eta:g} (Delta mu_0/mu* = {dmu0:.10g}), tau_g/tau_d = {tau:g}, free growth",
-        f"profiles at t/tau_g = {_values(times)}",
+        f"profiles at t/tau_g = {format_values(times)}",
     )
     fields = ("Jg", "Js", "T_r", "T_theta", "Je", "anisotropy")
     what = "every profile"
@@ -750,7 +750,7 @@ def build_fig9(params: Mapping[str, Any] = FIG9_PARAMETERS) -> FigureData:
                 *_base(p),
                 f"eta = {eta:g} (Delta mu_0/mu* = {dmu0:.10g}), tau_g/tau_d = {tau:g}",
                 f"{load}; P_h/G = {ph:.10g} (eq:Th_sol, fast-diffusion incompressible limit)",
-                f"profiles at t/tau_g = {_values(times)}",
+                f"profiles at t/tau_g = {format_values(times)}",
             ),
             p["provenance"],
         )

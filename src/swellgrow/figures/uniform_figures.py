@@ -39,12 +39,21 @@ import numpy as np
 
 from swellgrow import parameters as parameter_sets
 from swellgrow.errors import (
-    ConvergenceError,
     GrowthInfeasibleError,
     NoEquilibriumError,
     ParameterError,
 )
-from swellgrow.figures.output import Column, FigureData, Layer, Panel, Table, write_figure
+from swellgrow.figures.output import (
+    SOLVER_ERRORS,
+    Column,
+    FigureData,
+    Layer,
+    Panel,
+    Table,
+    format_values,
+    scenario_number,
+    write_figure,
+)
 from swellgrow.models.uniform import UniformResult
 from swellgrow.physics.confinement import cavitation_pressure
 from swellgrow.physics.groups import groups_from_values
@@ -166,7 +175,6 @@ _GAMMA_H = Column(
     "Gamma_per_h", "volumetric growth rate Gamma = Gamma_bar/tau_g", unit="1/h", symbol=r"\Gamma"
 )
 
-_SOLVER_ERRORS = (ConvergenceError, GrowthInfeasibleError, NoEquilibriumError)
 _UNIFORM_EQUATIONS = (
     "eq:uniformsol",
     "eq:eqb_sol_incomp",
@@ -177,15 +185,6 @@ _UNIFORM_EQUATIONS = (
 )
 
 
-def _values(xs: Any) -> str:
-    return ", ".join(f"{float(x):g}" for x in xs)
-
-
-def _scenario_number(x: float) -> float | str:
-    """A number as a scenario file spells it (``"inf"`` for infinity)."""
-    return "inf" if x == INF else float(x)
-
-
 def _run(
     material: Mapping[str, float],
     shell: Mapping[str, float] | None,
@@ -194,11 +193,11 @@ def _run(
     """One uniform simulation; ``shell = None`` is free growth."""
     data: dict[str, Any] = {
         "model": "uniform",
-        "material": {k: _scenario_number(v) for k, v in material.items()},
+        "material": {k: scenario_number(v) for k, v in material.items()},
         "time": {"t_end": float(t_out[-1]), "output": [float(t) for t in t_out]},
     }
     if shell is not None:
-        data["loading"] = {"shell": {k: _scenario_number(v) for k, v in shell.items()}}
+        data["loading"] = {"shell": {k: scenario_number(v) for k, v in shell.items()}}
     return solve(parse_scenario(data))
 
 
@@ -206,7 +205,7 @@ def _attempt_run(table: Table, what: str, *args: Any) -> UniformResult | None:
     """:func:`_run`, or ``None`` (recorded in ``table``) if the model fails."""
     try:
         return _run(*args)
-    except _SOLVER_ERRORS as err:
+    except SOLVER_ERRORS as err:
         table.skip(what, err)
         return None
 
@@ -230,7 +229,7 @@ def _fig6_curves(
             shell = {"Gc_over_G": gc, "B_over_A": ba, "n": p["n"], "Jc_over_J0": p["Jc_over_J0"]}
         try:
             out[(gc, ba)] = _run(material, shell, t_out)
-        except _SOLVER_ERRORS as err:
+        except SOLVER_ERRORS as err:
             out[(gc, ba)] = err
     return out
 
@@ -391,7 +390,11 @@ def build_fig6(params: Mapping[str, Any] = FIG6_PARAMETERS) -> FigureData:
         results,
         p,
         t_out,
-        (*base, "B/A -> inf (confining medium)", f"G_c/G = {_values(gc_a)} (0 = free growth)"),
+        (
+            *base,
+            "B/A -> inf (confining medium)",
+            f"G_c/G = {format_values(gc_a)} (0 = free growth)",
+        ),
         "uniform swelling-growth against a confining medium (B/A -> inf) of stiffness "
         "ratio G_c/G: J/J_0 (a1), J^s (a2) and J^g (a3) against t/tau_g",
     )
@@ -405,7 +408,8 @@ def build_fig6(params: Mapping[str, Any] = FIG6_PARAMETERS) -> FigureData:
         (
             *base,
             f"G_c/G = {gc_b:g}",
-            f"B/A = {_values(ba_b)} (column A_over_B = A/B; A/B = 0 is the medium B/A -> inf)",
+            f"B/A = {format_values(ba_b)} "
+            "(column A_over_B = A/B; A/B = 0 is the medium B/A -> inf)",
         ),
         f"uniform swelling-growth against shells of thickness ratio B/A at G_c/G = {gc_b:g}: "
         "J/J_0 (b1), J^s (b2) and J^g (b3) against t/tau_g",
@@ -668,7 +672,7 @@ def build_fig11(
         parameters=(
             *base,
             f"contact at t = 0 (J_c/J_0 = {p['Jc_over_J0']:g})",
-            f"G_c/G = {_values(gcs)}",
+            f"G_c/G = {format_values(gcs)}",
             f"time uniform from 0 to {t_end_h:g} h, {hours.size} output times per curve",
         ),
         equations=_UNIFORM_EQUATIONS,

@@ -119,20 +119,7 @@ class SphericalFV:
         out = np.empty(np.broadcast_shapes(x.shape, xdot.shape), dtype=np.result_type(x, xdot))
 
         # growth laws (eq:gammabar_dimlss, eq:growthlawspher)
-        laws = sph.cell_laws(
-            lr,
-            lt,
-            lrg,
-            ltg,
-            s,
-            q,
-            chi=p.chi,
-            g=p.g,
-            k=p.k,
-            dmu0=p.dmu0,
-            f_star=p.f_star,
-            alpha=p.alpha,
-        )
+        laws = self._laws(lr, lt, lrg, ltg, s, q)
         gam = laws.gamma
         out[..., A::NVAR] = xdot[..., A::NVAR] - (gam / 3.0 + laws.dev_r)
         out[..., B::NVAR] = xdot[..., B::NVAR] - (gam / 3.0 + laws.dev_t)
@@ -177,27 +164,19 @@ class SphericalFV:
         out[..., R::NVAR] = mech
         return out
 
+    def _laws(self, lr, lt, lrg, ltg, s, q) -> sph.CellLaws:
+        """The constitutive laws of every cell with this problem's material."""
+        p = self.p
+        material = dict(chi=p.chi, g=p.g, k=p.k, dmu0=p.dmu0, f_star=p.f_star, alpha=p.alpha)
+        return sph.cell_laws(lr, lt, lrg, ltg, s, q, **material)
+
     # -------------------------------------------------------------- fields
     def fields(self, t: float, x: np.ndarray) -> dict[str, np.ndarray]:
         """Cell fields and volume averages (eq:spatialaverage) of a state ``x``."""
-        p = self.p
         a, b, s, q, r = self.split(x)
         lr, lt, J, _, _ = self.kinematics(r)
         lrg, ltg = np.exp(a), np.exp(b)
-        laws = sph.cell_laws(
-            lr,
-            lt,
-            lrg,
-            ltg,
-            s,
-            q,
-            chi=p.chi,
-            g=p.g,
-            k=p.k,
-            dmu0=p.dmu0,
-            f_star=p.f_star,
-            alpha=p.alpha,
-        )
+        laws = self._laws(lr, lt, lrg, ltg, s, q)
         jg, js = lrg * ltg * ltg, np.exp(s)
         w = 3.0 * self._V
         return dict(
