@@ -306,3 +306,13 @@ def test_missing_matplotlib_writes_csv_then_raises(
         _, cols = read_csv(path)
         assert all(v.size > 0 for v in cols.values())
     assert not (out / "fig4.png").exists()
+
+
+def test_every_plot_names_what_needed_matplotlib(monkeypatch: pytest.MonkeyPatch) -> None:
+    from swellgrow.io.plots import new_figure
+
+    for mod in [m for m in sys.modules if m == "matplotlib" or m.startswith("matplotlib.")]:
+        monkeypatch.setitem(sys.modules, mod, None)
+    monkeypatch.setitem(sys.modules, "matplotlib", None)
+    with pytest.raises(SwellgrowError, match=r'^the fit plots need matplotlib: pip install "sw'):
+        new_figure((1.0, 1.0), what="the fit plots")

@@ -1041,29 +1041,18 @@ def _csv(v: Any) -> str:
     return str(v)
 
 
-def _figure_class():
-    try:
-        from matplotlib.backends.backend_agg import FigureCanvasAgg
-        from matplotlib.figure import Figure
-    except ImportError as err:
-        raise SwellgrowError(
-            'the fit plots need matplotlib: pip install "swellgrow[plot]" (the CSV and JSON '
-            "files are written)"
-        ) from err
-    return Figure, FigureCanvasAgg
-
-
 def plot_fit(result: FitResult, out_dir: str | Path) -> list[Path]:
     """Draw the fitted curves over the data and the weighted residuals (PNG, matplotlib)."""
-    Figure, Canvas = _figure_class()
+    from swellgrow.io.plots import new_figure
+
+    what = "the fit plots (the CSV and JSON files are written)"
     out = Path(out_dir)
     n = len(result.datasets)
     ncols = min(n, 3)
     nrows = math.ceil(n / ncols)
     written = []
 
-    fig = Figure(figsize=(4.2 * ncols, 3.4 * nrows))
-    Canvas(fig)
+    fig = new_figure((4.2 * ncols, 3.4 * nrows), what=what)
     for i, ds in enumerate(result.datasets):
         ax = fig.add_subplot(nrows, ncols, i + 1)
         data = np.array(ds["data"])
@@ -1094,8 +1083,7 @@ def plot_fit(result: FitResult, out_dir: str | Path) -> list[Path]:
     fig.savefig(path, dpi=110)
     written.append(path)
 
-    fig = Figure(figsize=(4.2 * ncols, 3.0 * nrows))
-    Canvas(fig)
+    fig = new_figure((4.2 * ncols, 3.0 * nrows), what=what)
     for i, ds in enumerate(result.datasets):
         ax = fig.add_subplot(nrows, ncols, i + 1)
         ax.axhline(0.0, color="0.5", lw=0.8)
@@ -1114,8 +1102,7 @@ def plot_fit(result: FitResult, out_dir: str | Path) -> list[Path]:
         post = result.posterior
         samples = np.array(post["samples"])
         p = samples.shape[1]
-        fig = Figure(figsize=(3.4 * p, 2.8))
-        Canvas(fig)
+        fig = new_figure((3.4 * p, 2.8), what=what)
         for j, name in enumerate(post["names"]):
             ax = fig.add_subplot(1, p, j + 1)
             ax.hist(samples[:, j], bins=40, color="C0", alpha=0.8)

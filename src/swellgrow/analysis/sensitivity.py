@@ -248,21 +248,13 @@ def write_indices_csv(ds, path: str | Path) -> Path:
 
 def plot_indices(ds, path: str | Path) -> Path:
     """Grouped bar plot of S1 and ST with their confidence half-widths (matplotlib)."""
-    from swellgrow.errors import SwellgrowError
+    from swellgrow.io.plots import new_figure
 
-    try:
-        from matplotlib.backends.backend_agg import FigureCanvasAgg
-        from matplotlib.figure import Figure
-    except ImportError as err:
-        raise SwellgrowError(
-            'the sensitivity plot needs matplotlib: pip install "swellgrow[plot]"'
-        ) from err
     outputs = [str(o) for o in ds["output"].values]
     names = [str(p) for p in ds["parameter"].values]
     n = len(outputs)
     panel = max(3.5, 0.8 * len(names) + 1.2)
-    fig = Figure(figsize=(panel * min(n, 3), 3.4 * math.ceil(n / 3)))
-    FigureCanvasAgg(fig)
+    fig = new_figure((panel * min(n, 3), 3.4 * math.ceil(n / 3)), what="sensitivity plots")
     x = np.arange(len(names))
     for i, out in enumerate(outputs):
         ax = fig.add_subplot(math.ceil(n / 3), min(n, 3), i + 1)

@@ -48,7 +48,6 @@ __all__ = [
     "write_png",
 ]
 
-PLOT_INSTALL_HINT = 'pip install "swellgrow[plot]"'
 
 # PNG geometry, inches
 _PANEL_WIDTH, _PANEL_HEIGHT = 5.2, 4.0
@@ -390,13 +389,7 @@ def write_png(figure: FigureData, out_dir: Path, *, dpi: int = 120) -> Path:
     SwellgrowError
         If matplotlib is not installed.
     """
-    try:
-        from matplotlib.backends.backend_agg import FigureCanvasAgg
-        from matplotlib.figure import Figure
-    except ImportError as err:
-        raise SwellgrowError(
-            f"matplotlib is required to draw {figure.name}.png; install it with {PLOT_INSTALL_HINT}"
-        ) from err
+    from swellgrow.io.plots import new_figure
 
     n = len(figure.panels)
     ncols = max(1, min(figure.ncols, n))
@@ -406,8 +399,7 @@ def write_png(figure: FigureData, out_dir: Path, *, dpi: int = 120) -> Path:
     width, height = _PANEL_WIDTH * ncols, _PANEL_HEIGHT * nrows + _TOP
     ax_width = (width - _LEFT - _RIGHT - (ncols - 1) * _WSPACE) / ncols
     ax_height = (height - _TOP - _BOTTOM - (nrows - 1) * _HSPACE) / nrows
-    fig = Figure(figsize=(width, height))
-    FigureCanvasAgg(fig)
+    fig = new_figure((width, height), what=f"{figure.name}.png and other figures")
     fig.subplots_adjust(
         left=_LEFT / width,
         right=1.0 - _RIGHT / width,

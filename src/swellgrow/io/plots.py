@@ -16,16 +16,27 @@ from swellgrow.errors import ParameterError, SwellgrowError
 INSTALL_HINT = 'pip install "swellgrow[plot]"'
 
 
-def _figure(nrows: int, ncols: int, size: tuple[float, float]):
+def new_figure(size: tuple[float, float], *, what: str = "plots"):
+    """A matplotlib ``Figure`` of ``size`` inches on the Agg canvas (no GUI, no pyplot state).
+
+    Raises
+    ------
+    SwellgrowError
+        If matplotlib is missing; the message names ``what`` needed it and the extra.
+    """
     try:
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
     except ImportError:
-        raise SwellgrowError(f"plots need matplotlib: {INSTALL_HINT}") from None
+        raise SwellgrowError(f"{what} need matplotlib: {INSTALL_HINT}") from None
     fig = Figure(figsize=size)
     FigureCanvasAgg(fig)
-    axes = fig.subplots(nrows, ncols, squeeze=False)
-    return fig, axes
+    return fig
+
+
+def _figure(nrows: int, ncols: int, size: tuple[float, float]):
+    fig = new_figure(size)
+    return fig, fig.subplots(nrows, ncols, squeeze=False)
 
 
 def _floats(values):
