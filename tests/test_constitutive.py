@@ -797,7 +797,7 @@ def test_mobility_swelling_factor_laws_and_errors():
     assert np.array_equal(cl.mobility_swelling_factor(js, "one"), np.ones(3))
     assert np.array_equal(cl.mobility_swelling_factor(js), np.ones(3))
     assert np.array_equal(cl.mobility_swelling_factor(js, "js_minus_1"), js - 1)
-    assert np.allclose(cl.mobility_swelling_factor(js, "js_minus_1_over_js"), (js - 1) / js)
+    assert np.array_equal(cl.mobility_swelling_factor(js, "js_minus_1_over_js"), (js - 1) / js)
     kin = decompose(2.0 * I3, I3, 8.0)
     for bad in ("One", "js-1", "", "linear"):
         with pytest.raises(ParameterError):

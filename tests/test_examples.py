@@ -68,14 +68,25 @@ def test_uniform_example_runs(path: Path, capsys) -> None:
         assert values.size == len(out["t"]) and np.all(np.isfinite(values)), key
     assert out["J_over_J0"][0] == pytest.approx(1.0, rel=1e-12)
     assert np.all(np.diff(out["Jg_mean"]) >= 0)
+    # uniform growth: swelling and growth rate are the closed forms at the current
+    # pressure (eq:eqb_sol_incomp, eq:exact_fg), whatever the loading
+    par = out["parameters"]
+    chi, g, dmu0 = par["chi"], par["G_over_mustar"], par["dmu0_bar"]
+    if par["K_over_G"] == "inf":
+        pressure = np.array(out["pressure"], dtype=float)
+        phis = [phi_eq(p, chi, g) for p in pressure]
+        np.testing.assert_allclose(out["phi"], phis, rtol=1e-12)
+        rates = [growth_rate(p, chi, dmu0, g) for p in pressure]
+        # near arrest the rate is a difference of O(1) terms: absolute round-off
+        np.testing.assert_allclose(out["growth_rate_mean"], rates, rtol=1e-12, atol=1e-13)
 
 
 def test_free_growth_is_exponential(capsys) -> None:
     out = run_json(capsys, EXAMPLES / "uniform_free.toml")
     t = np.array(out["t"])
-    np.testing.assert_allclose(out["J_over_J0"], np.exp(t), rtol=1e-8)
-    np.testing.assert_allclose(out["growth_rate_mean"], 1.0, rtol=1e-10)
-    np.testing.assert_allclose(out["phi"], phi_free(0.55, 4e-5), rtol=1e-10)
+    np.testing.assert_allclose(out["J_over_J0"], np.exp(t), rtol=1e-12)
+    np.testing.assert_allclose(out["growth_rate_mean"], 1.0, rtol=1e-13)
+    np.testing.assert_allclose(out["phi"], phi_free(0.55, 4e-5), rtol=1e-13)
 
 
 def homeostatic_volume(out, gc_over_g, b_over_a, n=0.9, jc=1.0):
@@ -109,8 +120,8 @@ def test_constant_pressure_half_the_homeostatic(capsys) -> None:
     np.testing.assert_allclose(out["pressure"], pb, rtol=1e-12)
     rate = growth_rate(pb, par["chi"], par["dmu0_bar"], par["G_over_mustar"])
     assert 0 < rate < 1
-    np.testing.assert_allclose(out["growth_rate_mean"], rate, rtol=1e-9)
-    np.testing.assert_allclose(out["J_over_J0"], np.exp(rate * np.array(out["t"])), rtol=1e-8)
+    np.testing.assert_allclose(out["growth_rate_mean"], rate, rtol=1e-13)
+    np.testing.assert_allclose(out["J_over_J0"], np.exp(rate * np.array(out["t"])), rtol=1e-12)
 
 
 def test_shell_burst_resumes_free_growth(capsys) -> None:
@@ -134,7 +145,8 @@ def test_biofilm_example_is_table_3(capsys) -> None:
     assert raw["material"]["G_over_mustar"] == pytest.approx(groups.G_over_mustar, rel=1e-15)
     assert raw["material"]["dmu0_bar"] == pytest.approx(groups.dmu0_bar, rel=1e-15)
     out = run_json(capsys, path)
-    assert out["parameters"]["eta"] == pytest.approx(-10.0, abs=0.01)
+    assert out["parameters"]["eta"] == pytest.approx(groups.eta, rel=1e-14)
+    assert groups.eta == pytest.approx(-10.0, abs=0.01)  # Table 3 rounds it
     gc = raw["loading"]["shell"]["Gc_over_G"]
     pressure = np.array(out["pressure"])
     assert np.all(pressure <= cavitation_pressure() * gc) and pressure[-1] > 0.9 * 2.5 * gc
@@ -185,6 +197,17 @@ def test_spherical_example_runs(path: Path, capsys) -> None:
         assert values.size == n_t and np.all(np.isfinite(values)), key
     assert out["J_over_J0"][0] == pytest.approx(1.0, rel=1e-12)
     assert np.all(np.diff(out["Jg_mean"]) >= 0)
+    # uniform growth: swelling and growth rate are the closed forms at the current
+    # pressure (eq:eqb_sol_incomp, eq:exact_fg), whatever the loading
+    par = out["parameters"]
+    chi, g, dmu0 = par["chi"], par["G_over_mustar"], par["dmu0_bar"]
+    if par["K_over_G"] == "inf":
+        pressure = np.array(out["pressure"], dtype=float)
+        phis = [phi_eq(p, chi, g) for p in pressure]
+        np.testing.assert_allclose(out["phi"], phis, rtol=1e-12)
+        rates = [growth_rate(p, chi, dmu0, g) for p in pressure]
+        # near arrest the rate is a difference of O(1) terms: absolute round-off
+        np.testing.assert_allclose(out["growth_rate_mean"], rates, rtol=1e-12, atol=1e-13)
     n_r = len(out["R"])
     for name in ("Jg", "Js", "T_r", "T_theta"):
         profile = np.array(out["profiles"][name], dtype=float)
@@ -229,7 +252,8 @@ def test_tumor_examples_behave_as_the_paper_describes() -> None:
     a, b, c, d = (res[x].J_over_J0 for x in "ABCD")
     assert np.all(c[1:] < a[1:]) and np.all(b <= a * (1 + 1e-9))
     before = a < 40.0  # free growth of case B until contact with its capsule
-    np.testing.assert_allclose(b[before], a[before], rtol=1e-6)
+    # before contact the capsule exerts no pressure: the same steps, the same numbers
+    np.testing.assert_allclose(b[before], a[before], rtol=1e-14)
     assert b[-1] < 0.5 * a[-1] and c[-1] < 2.0
     t = res["D"].t
     burst = res["D"].events["burst_time"]
@@ -256,6 +280,6 @@ def test_fig10_example_pressure_is_half_the_homeostatic() -> None:
     pb = 0.5 * par["P_homeostatic"]
     np.testing.assert_allclose(res.pressure, pb, rtol=1e-12)
     js_eq = 1.0 / phi_eq(pb, par["chi"], par["G_over_mustar"])
-    assert res.profiles["Js"][0, -1] == pytest.approx(js_eq, rel=5e-3)
+    assert res.profiles["Js"][0, -1] == pytest.approx(js_eq, rel=2e-4)  # surface cell centre
     rate = growth_rate(pb, par["chi"], par["dmu0_bar"], par["G_over_mustar"], par["K_over_G"])
     assert np.all(res.J_over_J0[1:] < np.exp(rate * res.t[1:]))

@@ -171,7 +171,7 @@ def test_fig4b_values(tables) -> None:
         dmu0, _ = conversion_energy(chi, 0.0, eta=eta)
         assert c["dmu0_bar"][i] == pytest.approx(dmu0, abs=1e-15)
         assert c["phi_c"][i] == pytest.approx(phi_crit(chi, dmu0), rel=1e-12)
-        assert float(fg_bar_zero(c["phi_c"][i], chi, dmu0)) == pytest.approx(0.0, abs=1e-9)
+        assert float(fg_bar_zero(c["phi_c"][i], chi, dmu0)) == pytest.approx(0.0, abs=1e-13)
     assert np.all((c["phi_c"] > 0) & (c["phi_c"] < 1))
 
 
@@ -185,7 +185,7 @@ def test_fig5a_values(tables) -> None:
         assert np.all(np.diff(pb) > 0) and np.all(np.diff(phi) > 0)
         assert phi[0] == pytest.approx(phi_free(chi, G5), rel=1e-12)
         for i in sample(pb.size):
-            assert phi[i] == pytest.approx(phi_eq(float(pb[i]), chi, G5), rel=1e-9, abs=1e-12)
+            assert phi[i] == pytest.approx(phi_eq(float(pb[i]), chi, G5), rel=1e-12)
 
 
 def test_fig5b_values(tables) -> None:
@@ -196,7 +196,7 @@ def test_fig5b_values(tables) -> None:
         chi, eta = float(c["chi"][i]), float(c["eta"][i])
         dmu0, _ = conversion_energy(chi, G5, eta=eta)
         assert c["dmu0_bar"][i] == pytest.approx(dmu0, abs=1e-15)
-        assert c["Ph_over_G"][i] == pytest.approx(p_homeostatic(chi, dmu0, G5), rel=1e-9)
+        assert c["Ph_over_G"][i] == pytest.approx(p_homeostatic(chi, dmu0, G5), rel=1e-12)
 
 
 def test_fig5c_values(tables) -> None:
@@ -205,7 +205,7 @@ def test_fig5c_values(tables) -> None:
     for i in sample(c["chi"].size, 12):
         chi, dmu0 = float(c["chi"][i]), float(c["dmu0_bar"][i])
         ratio = phi_free(chi, G5) / phi_crit(chi, dmu0, G5)
-        assert c["phi_f_over_phi_c"][i] == pytest.approx(ratio, rel=1e-9)
+        assert c["phi_f_over_phi_c"][i] == pytest.approx(ratio, rel=1e-12)
     # fig5b and fig5c agree on the sign: P_h > 0 exactly where phi_f < phi_c
     _, b = tables["fig5b"]
     np.testing.assert_array_equal(b["eta"], c["eta"])

@@ -98,7 +98,7 @@ def test_synthetic_data_round_trip_and_label(tmp_path):
     back = read_data(path)
     assert back.synthetic
     np.testing.assert_array_equal(back.value, d.value)
-    np.testing.assert_allclose(back.error, 0.05 * np.exp(times), rtol=1e-8)
+    np.testing.assert_allclose(back.error, 0.05 * np.exp(times), rtol=1e-12)
     again = synthesize(uniform_scenario(), times, relative_noise=0.05, seed=4)
     np.testing.assert_array_equal(again.value, d.value)  # seeded
 
@@ -353,6 +353,12 @@ def test_identifiability_flag_fires_for_eta_in_free_growth(tmp_path):
     assert res["eta"].status == "not determined" and math.isinf(res["eta"].std_error)
     assert res["tau_g"].status == "determined"
     assert res["tau_g"].ci_lower < 12.0 < res["tau_g"].ci_upper
+    # J/J0 = exp(t/tau_g) whatever eta: with log residuals the fit is linear least squares
+    # in 1/tau_g, weights (value/error)^2, so the estimate has a closed form
+    d = read_data(path)
+    w = (d.value / d.error) ** 2
+    inverse = np.sum(w * d.time * np.log(d.value)) / np.sum(w * d.time**2)
+    assert res["tau_g"].estimate == pytest.approx(1.0 / inverse, rel=1e-6)  # optimiser's xtol
     assert any(note.startswith("eta: not determined") for note in res.diagnosis)
     assert res.singular_values[-1] < 1e-7 * res.singular_values[0]
     assert "NOT all parameters determined" in format_report(res)

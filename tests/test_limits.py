@@ -103,7 +103,12 @@ def test_phi_crit_is_a_root_and_growth_stops_above_it(chi, eta):
 def test_phi_crit_limits_in_eta():
     chi = 0.6
     near_one, _ = L.conversion_energy(chi, 0.0, eta=1 - 1e-10)
-    assert L.phi_crit(chi, near_one) == pytest.approx(1 / L.js_max(chi), rel=1e-4)
+    # eta = 1 - d: the root lies above phi_m = 1/Js_max by the quadratic expansion of
+    # fg_mix about its maximum (fg_mix'' = -1/(1 - phi)^2): sqrt(2 d max) (1 - phi_m)
+    pc, pm = L.phi_crit(chi, near_one), 1 / L.js_max(chi)
+    assert pc > pm
+    expected = pm + math.sqrt(2e-10 * L.max_fg_mix(chi)) * (1 - pm)
+    assert pc == pytest.approx(expected, rel=1e-8)
     very_favourable, _ = L.conversion_energy(chi, 0.0, eta=-1e3)
     assert L.phi_crit(chi, very_favourable) == 1.0
     assert L.phi_crit(chi, math.inf) == 1.0
@@ -236,7 +241,7 @@ def test_growth_rate_against_pressure(chi, eta):
     ratios = np.linspace(0, 1, 21)
     rates = [L.growth_rate(r * ph, chi, dmu0, G_TUMOR) for r in ratios]
     assert all(b < a for a, b in zip(rates, rates[1:], strict=False))
-    assert rates[-1] == pytest.approx(0.0, abs=1e-9)
+    assert rates[-1] == pytest.approx(0.0, abs=1e-13)  # P_h is the root of the rate
     for r in (1.0 + 1e-6, 1.2, 3.0):
         assert L.growth_rate(r * ph, chi, dmu0, G_TUMOR) == 0.0
 

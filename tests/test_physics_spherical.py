@@ -34,16 +34,20 @@ def test_spherical_laws_match_the_tensor_laws(lr, lt, lrg, ltg, js, chi, logk, a
     T = C.cauchy_stress(kin, mat) / mat.G
     S = C.piola_stress(kin, mat) / mat.G
     tr, tt, SR, ST = sph.stresses(lr, lt, lrg, ltg, q)
-    assert tr == pytest.approx(T[0, 0], rel=1e-10, abs=1e-12)
-    assert tt == pytest.approx(T[1, 1], rel=1e-10, abs=1e-12)
-    assert SR == pytest.approx(S[0, 0], rel=1e-10, abs=1e-12)
-    assert ST == pytest.approx(S[1, 1], rel=1e-10, abs=1e-12)
+    # round-off relative to the largest term, the volumetric stress q ~ K ln Je
+    tol = 64 * np.finfo(float).eps * (1 + abs(q))
+    assert tr == pytest.approx(T[0, 0], rel=1e-13, abs=tol)
+    assert tt == pytest.approx(T[1, 1], rel=1e-13, abs=tol)
+    assert SR == pytest.approx(S[0, 0], rel=1e-13, abs=tol)
+    assert ST == pytest.approx(S[1, 1], rel=1e-13, abs=tol)
     ln_js = np.log(js)
-    assert sph.volume_constraint(lr, lt, lrg, ltg, ln_js, q, k) == pytest.approx(0.0, abs=1e-12)
+    assert sph.volume_constraint(lr, lt, lrg, ltg, ln_js, q, k) == pytest.approx(0.0, abs=1e-14)
+    # mu and f_g (units of mu*) add O(1) mixing terms to g q: absolute round-off of those
+    tol_mu = 64 * np.finfo(float).eps * (1 + g * abs(q))
     mu = sph.chemical_potential(ln_js, q, chi, g)
-    assert mu == pytest.approx(float(C.chemical_potential(kin, mat)), rel=1e-9, abs=1e-13)
+    assert mu == pytest.approx(float(C.chemical_potential(kin, mat)), rel=1e-12, abs=tol_mu)
     fg = sph.driving_stress(lr, lt, lrg, ltg, ln_js, q, chi=chi, g=g, k=k, dmu0=dmu0, alpha=alpha)
-    assert fg == pytest.approx(float(C.driving_stress(kin, mat)), rel=1e-9, abs=1e-12)
+    assert fg == pytest.approx(float(C.driving_stress(kin, mat)), rel=1e-12, abs=tol_mu)
     # growth directionality: dev(L^g) = (k_g/3) dev(Mes) with k_g = 1/(tau_g mu* f*)
     fstar = 0.01
     dev_r, dev_t = sph.growth_directionality(lr, lt, lrg, ltg, g=g, f_star=fstar)

@@ -177,9 +177,18 @@ def test_adaptive_steps_follow_the_tolerance():
 
 
 def test_perfectly_incompressible_and_very_stiff_bulk_agree():
+    """The compressible formulation tends to the incompressible one at first order in G/K.
+
+    The same mesh and tolerances, so discretisation errors cancel: what is left is the
+    physical gap, which must scale as G/K down to K/G = 1e8 (no loss of conditioning).
+    """
     inf = run(material=INCOMPRESSIBLE).J_over_J0
-    stiff = run(material=dict(MATERIAL, K_over_G=1e8)).J_over_J0
-    assert stiff == pytest.approx(inf, rel=1e-6)
+    ks = np.array([1e5, 1e6, 1e7, 1e8])
+    gaps = np.array(
+        [np.max(np.abs(run(material=dict(MATERIAL, K_over_G=k)).J_over_J0 / inf - 1)) for k in ks]
+    )
+    np.testing.assert_allclose(gaps * ks, gaps[0] * ks[0], rtol=1e-3)
+    assert gaps[-1] < 1e-8
 
 
 def test_confinement_with_contact_and_burst():
@@ -196,7 +205,8 @@ def test_confinement_with_contact_and_burst():
     free = run(t_end=3.0, output=[0.0, 0.3, 1.0, 1.99, 2.0, 2.5, 3.0])
     assert res.pressure[0] == 0 and res.pressure[3] > 0
     assert res.pressure[-1] == 0  # the shell is gone
-    assert res.J_over_J0[1] == pytest.approx(free.J_over_J0[1], rel=1e-6)  # before contact
+    # before contact the shell exerts nothing: the same steps and numbers as free growth
+    assert res.J_over_J0[1] == pytest.approx(free.J_over_J0[1], rel=1e-14)
     assert res.J_over_J0[3] < free.J_over_J0[3]
     # after the burst the volume grows faster again
     rate_before = math.log(res.J_over_J0[3] / res.J_over_J0[2]) / 0.99

@@ -262,11 +262,13 @@ def test_fig8_qualitative_facts(tables) -> None:
     assert abs(t_r[-1]) < 0.1 * t_r[0]  # nearly free at the surface cell
     t_th = _last(tables["fig8d"][1])["T_theta_over_G"]
     assert t_th[-1] < 0 and t_th[0] > 0  # compressive at the surface, tensile in the core
-    assert t_th[0] == pytest.approx(t_r[0], rel=0.05)  # isotropic at the centre
+    # isotropic at the centre: the centre cell deforms homothetically (lr = lt there)
+    assert t_th[0] == pytest.approx(t_r[0], rel=1e-12)
 
     jg = _last(tables["fig8a"][1])["Jg"]
     assert jg[0] > 1 and np.all(np.diff(jg) > 0)  # faster growth near the surface
-    assert np.all(np.abs(tables["fig8e"][1]["Je_minus_1"]) < 1e-2)  # nearly incompressible
+    # nearly incompressible: K/G = 1e6 keeps |Je - 1| at 2.3e-4 in this run
+    assert np.all(np.abs(tables["fig8e"][1]["Je_minus_1"]) < 1e-3)
     aniso = tables["fig8f"][1]
     np.testing.assert_allclose(select(aniso, t_bar=0.0)["anisotropy"], 0.0, atol=1e-12)
     assert np.all(_last(aniso)["anisotropy"] >= 0)  # radial growth stretch the larger
@@ -284,7 +286,7 @@ def test_fig9_pressure_lowers_the_swelling(tables) -> None:
     js_eq = 1.0 / phi_eq(0.5 * ph, CHI, G)
     assert np.all(loaded["Js"] <= js_eq * (1 + 1e-3))
     surface = select(loaded, t_bar=0.0)["Js"][-1]
-    assert surface == pytest.approx(js_eq, rel=2e-3)
+    assert surface == pytest.approx(js_eq, rel=2e-4)  # surface cell centre, measured 6.4e-5
     assert np.all(select(loaded, t_bar=0.0)["Js"] < select(free, t_bar=0.0)["Js"])
     header = "\n".join(tables["fig9b"][0])
     assert f"P_h/G = {ph:.10g}" in header
@@ -386,7 +388,8 @@ def test_tumor_case_b_follows_a_until_contact(tables) -> None:
     jc = 40.0  # Table 4
     before = a["J_over_J0"] < jc
     assert before.sum() > 5 and not before.all()
-    np.testing.assert_allclose(b["J_over_J0"][before], a["J_over_J0"][before], rtol=1e-6)
+    # no pressure before contact: the same steps, the same numbers
+    np.testing.assert_allclose(b["J_over_J0"][before], a["J_over_J0"][before], rtol=1e-14)
     np.testing.assert_allclose(b["Pb_over_G"][before], 0.0, atol=0)
     assert b["Pb_over_G"][-1] > 0 and b["J_over_J0"][-1] < 0.5 * a["J_over_J0"][-1]
 

@@ -242,8 +242,8 @@ def test_failed_and_crashed_points_are_recorded(monkeypatch):
 def test_run_point_is_self_contained():
     out = run_point({"index": 7, "scenario": FREE, "outputs": ["J_over_J0"], "times": [0, 1, 2]})
     assert out["index"] == 7 and out["status"] == "ok"
-    np.testing.assert_allclose(out["series"]["J_over_J0"], np.exp([0, 1, 2]), rtol=1e-8)
-    assert out["scalars"]["eta"] == pytest.approx(0.95)
+    np.testing.assert_allclose(out["series"]["J_over_J0"], np.exp([0, 1, 2]), rtol=1e-12)
+    assert out["scalars"]["eta"] == 0.95  # passed through
     json.dumps(out)  # plain data: picklable and serialisable for any executor
 
 

@@ -82,6 +82,44 @@ def test_confined_growth_approaches_the_analytic_homeostatic_volume(Gc):
     assert p == pytest.approx(res.parameters["P_homeostatic"], rel=1e-12)
 
 
+@pytest.mark.parametrize("BA", ["inf", 1.25])
+def test_confined_growth_matches_an_independent_integration(BA):
+    """The model against scipy's DOP853 on d ln Jg/dt = Gamma(P(J)) written out directly.
+
+    J solves J = Jg phi_f / phi_eq(P(J)) with P the shell pressure at lambda_a^3 = J
+    (eq:uniformsol, eq:eqb_sol_incomp, eq:Tb_shell); Brent's method on ln J, no logits.
+    """
+    from scipy.integrate import solve_ivp
+    from scipy.optimize import brentq
+
+    res = solve(scenario(loading=shell(BA=BA)))
+    par = res.parameters
+    chi, g, dmu0 = par["chi"], par["G_over_mustar"], par["dmu0_bar"]
+    phi_f, ba = L.phi_free(chi, g), float(BA)
+
+    def pressure(J):
+        return 250.0 * float(confinement.shell_pressure(J ** (1 / 3), ba, 0.9))
+
+    def volume(jg):
+        def f(ln_j):
+            return ln_j - math.log(jg * phi_f / L.phi_eq(pressure(math.exp(ln_j)), chi, g))
+
+        return 1.0 if f(0.0) >= 0 else math.exp(brentq(f, 0.0, math.log(jg), xtol=1e-15))
+
+    sol = solve_ivp(
+        lambda t, y: [L.growth_rate(pressure(volume(math.exp(y[0]))), chi, dmu0, g)],
+        (0.0, res.t[-1]),
+        [0.0],
+        t_eval=res.t,
+        method="DOP853",
+        rtol=1e-12,
+        atol=1e-14,
+    )
+    jg = np.exp(sol.y[0])
+    np.testing.assert_allclose(res.Jg_mean, jg, rtol=1e-9)
+    np.testing.assert_allclose(res.J_over_J0, [volume(x) for x in jg], rtol=1e-9)
+
+
 def test_time_integration_is_converged_to_1e_6():
     ref = solve(scenario(loading=shell(), solver={"rtol": 1e-13, "atol": 1e-15}))
     default = solve(scenario(loading=shell()))

@@ -21,6 +21,7 @@ from swellgrow.figures import uniform_figures as uf
 from swellgrow.physics.confinement import shell_pressure, stretch_at_pressure
 from swellgrow.physics.limits import (
     conversion_energy,
+    dmu0_crit,
     growth_rate,
     p_homeostatic,
     phi_eq,
@@ -129,10 +130,10 @@ def test_fig6_free_curve_is_exponential(tables) -> None:
     _, c = tables["fig6a"]
     free = select(c, Gc_over_G=0.0)
     assert free["t_bar"][0] == 0.0 and free["t_bar"][-1] == pytest.approx(P6["t_end"])
-    np.testing.assert_allclose(free["J_over_J0"], np.exp(free["t_bar"]), rtol=1e-8)
-    np.testing.assert_allclose(free["Jg"], np.exp(free["t_bar"]), rtol=1e-8)
-    np.testing.assert_allclose(free["Js"], 1.0 / phi_free(CHI6, G6), rtol=1e-10)
-    np.testing.assert_allclose(free["Gamma_bar"], 1.0, rtol=1e-10)
+    np.testing.assert_allclose(free["J_over_J0"], np.exp(free["t_bar"]), rtol=1e-12)
+    np.testing.assert_allclose(free["Jg"], np.exp(free["t_bar"]), rtol=1e-12)
+    np.testing.assert_allclose(free["Js"], 1.0 / phi_free(CHI6, G6), rtol=1e-13)
+    np.testing.assert_allclose(free["Gamma_bar"], 1.0, rtol=1e-13)
     assert np.all(free["Pb_over_G"] == 0.0)
 
 
@@ -210,7 +211,8 @@ def test_fig11b_steady_state_at_the_cavitation_pressure(tables) -> None:
     assert b["Gc_over_G"][0] == pytest.approx(lo) and b["Gc_over_G"][-1] == pytest.approx(hi)
     np.testing.assert_allclose(b["Pb_over_G"], 2.5 * b["Gc_over_G"], rtol=1e-15)
     chi, g, dmu0 = BIOFILM.chi, BIOFILM.G_over_mustar, BIOFILM.dmu0_bar
-    assert chi == 0.59 and BIOFILM.eta == pytest.approx(-10.0, abs=0.01)
+    assert chi == 0.59 and BIOFILM.eta == pytest.approx(-10.0, abs=0.01)  # paper's rounding
+    assert BIOFILM.eta == pytest.approx(dmu0 / dmu0_crit(chi, g), rel=1e-14)
     assert TAU_H == pytest.approx(2.17, rel=1e-12)
     for i in sample(b["Gc_over_G"].size, 12):
         pb = 2.5 * b["Gc_over_G"][i]
@@ -223,6 +225,10 @@ def test_fig11b_steady_state_at_the_cavitation_pressure(tables) -> None:
     assert np.all(b["Gamma_bar"][upto100] > 0.99)
     gam = b["Gamma_per_h"][upto100]
     assert gam.max() <= 1.0 / TAU_H and (gam.max() - gam.min()) / gam.max() < 0.01
+    spread = 1 - growth_rate(2.5 * b["Gc_over_G"][upto100][-1], chi, dmu0, g) / growth_rate(
+        2.5 * b["Gc_over_G"][0], chi, dmu0, g
+    )
+    assert (gam.max() - gam.min()) / gam.max() == pytest.approx(spread, rel=1e-12)
     # the swelling does depend on it
     assert b["phi"][upto100][-1] / b["phi"][0] > 1.5
 
@@ -244,6 +250,16 @@ def test_fig11a_nearly_free_growth_in_hours(tables) -> None:
         assert curve["phi"][-1] <= steady * (1 + 1e-12)
         assert curve["phi"][-1] == pytest.approx(steady, rel=0.02)
         assert np.all(curve["Pb_over_G"] <= 2.5 * gc)
+        # every row obeys the closed forms: the medium's pressure at the current volume
+        # (eq:Tb_shell, n = 0, B/A -> inf, in contact from the start), the equilibrium
+        # swelling at that pressure (eq:eqb_sol_incomp) and the growth rate (eq:exact_fg)
+        pb = curve["Pb_over_G"]
+        lam = (curve["Jg"] * curve["Js"] / curve["Js"][0]) ** (1 / 3)
+        np.testing.assert_allclose(pb, gc * shell_pressure(lam, math.inf, 0.0), rtol=1e-12)
+        phis = [phi_eq(x, BIOFILM.chi, BIOFILM.G_over_mustar) for x in pb]
+        np.testing.assert_allclose(curve["phi"], phis, rtol=1e-12)
+        rates = [growth_rate(x, BIOFILM.chi, BIOFILM.dmu0_bar, BIOFILM.G_over_mustar) for x in pb]
+        np.testing.assert_allclose(curve["Gamma_per_h"] * TAU_H, rates, rtol=1e-12)
         finals.append(curve["Jg"][-1])
     assert np.all(np.diff(finals) < 0)
     assert b["phi"].size > 0
