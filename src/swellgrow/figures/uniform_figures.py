@@ -54,7 +54,7 @@ from swellgrow.figures.output import (
     scenario_number,
     write_figure,
 )
-from swellgrow.models.uniform import UniformResult
+from swellgrow.models.uniform import ARREST_RATE, UniformResult
 from swellgrow.physics.confinement import cavitation_pressure
 from swellgrow.physics.groups import groups_from_values
 from swellgrow.physics.limits import growth_rate, phi_eq
@@ -300,7 +300,8 @@ def _fig6_tables(
         runs.notes.append(
             f"{what}: J/J_0(t = {res.t[-1]:g}) = {res.J_over_J0[-1]:.10g}, analytic "
             f"homeostatic J/J_0 = {'none' if jh is None else f'{jh:.10g}'}, arrest time "
-            f"(Gamma_bar <= 1e-6) = {'not reached' if arrest is None else f'{arrest:.6g}'}"
+            f"(Gamma_bar <= {ARREST_RATE:g}) = "
+            f"{'not reached' if arrest is None else f'{arrest:.6g}'}"
         )
         if jh is None or ph is None or not math.isfinite(jh):
             reason = (

@@ -81,10 +81,18 @@ def _header(fh, d: dict[str, Any], what: str, columns: dict[str, str], source: d
 
 def write_timeseries_csv(path: Path, result: Any, scenario: Any) -> Path:
     """Write the time series of ``result`` with a '# ' header of units, parameters and stats."""
-    d = result_dict(result, scenario)
+    return _write_timeseries(path, result_dict(result, scenario), scenario.source)
+
+
+def write_profiles_csv(path: Path, result: Any, scenario: Any) -> Path:
+    """Write the spherical profiles in long format: one row per output time and cell."""
+    return _write_profiles(path, result_dict(result, scenario), scenario.source)
+
+
+def _write_timeseries(path: Path, d: dict[str, Any], source: dict) -> Path:
     columns = TIMESERIES_COLUMNS[d["model"]]
     with path.open("w", newline="", encoding="utf-8") as fh:
-        _header(fh, d, "time series", columns, scenario.source)
+        _header(fh, d, "time series", columns, source)
         writer = csv.writer(fh)
         writer.writerow(list(columns))
         for i in range(len(d["t"])):
@@ -92,11 +100,9 @@ def write_timeseries_csv(path: Path, result: Any, scenario: Any) -> Path:
     return path
 
 
-def write_profiles_csv(path: Path, result: Any, scenario: Any) -> Path:
-    """Write the spherical profiles in long format: one row per output time and cell."""
-    d = result_dict(result, scenario)
+def _write_profiles(path: Path, d: dict[str, Any], source: dict) -> Path:
     with path.open("w", newline="", encoding="utf-8") as fh:
-        _header(fh, d, "profiles", PROFILE_COLUMNS, scenario.source)
+        _header(fh, d, "profiles", PROFILE_COLUMNS, source)
         writer = csv.writer(fh)
         writer.writerow(list(PROFILE_COLUMNS))
         fields = [c for c in PROFILE_COLUMNS if c not in ("t", "R")]
@@ -121,10 +127,10 @@ def write_results(
     from swellgrow.io.plots import plot_summary
 
     out_dir.mkdir(parents=True, exist_ok=True)
-    paths = [write_timeseries_csv(out_dir / "timeseries.csv", result, scenario)]
     d = result_dict(result, scenario)
+    paths = [_write_timeseries(out_dir / "timeseries.csv", d, scenario.source)]
     if d["model"] == "spherical":
-        paths.append(write_profiles_csv(out_dir / "profiles.csv", result, scenario))
+        paths.append(_write_profiles(out_dir / "profiles.csv", d, scenario.source))
     summary = dict(d, scenario=scenario.source, version=__version__)
     json_path = out_dir / "summary.json"
     json_path.write_text(dumps(summary, indent=1) + "\n", encoding="utf-8")
