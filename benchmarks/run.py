@@ -31,6 +31,7 @@ import time
 
 import numpy as np
 
+from swellgrow import parameters as parameter_sets
 from swellgrow.models import spherical as S
 from swellgrow.numerics import spherical_fv as fv
 from swellgrow.numerics.bdf import BDF, BDFOptions
@@ -38,22 +39,30 @@ from swellgrow.numerics.mesh import RadialMesh
 from swellgrow.scenario import parse_scenario
 from swellgrow.solve import solve
 
-TUMOR = {"chi": 0.6, "G_over_mustar": 4e-5, "K_over_G": 1e6, "eta": 0.972}
-BURST = 10.35 / 1.0317  # 10.35 days in units of tau_g = 1.0317 days (Table 2)
-CASES = {
-    "A": None,
-    "B": {"shell": {"Gc_over_G": 250.0, "B_over_A": 1.25, "n": 0.9, "Jc_over_J0": 40.0}},
-    "C": {"shell": {"Gc_over_G": 250.0, "B_over_A": 1.25, "n": 0.9, "Jc_over_J0": 1.0}},
-    "D": {
-        "shell": {
-            "Gc_over_G": 250.0,
-            "B_over_A": 1.12,
-            "n": 0.9,
-            "Jc_over_J0": 1.135,
-            "burst_time": BURST,
+TUMOR = {"chi": 0.6, "G_over_mustar": 4e-5, "K_over_G": 1e6, "eta": 0.972}  # section 5.6
+
+
+def _tumor_cases() -> dict[str, dict | None]:
+    """The loadings of cases A-D from the parameter set (Tables 2 and 4), times in tau_g."""
+    ps = parameter_sets.load("tumor")
+    cases: dict[str, dict | None] = {}
+    for name, case in ps.cases.items():
+        if "Jc_over_J0" not in case:
+            cases[name] = None
+            continue
+        shell = {
+            "Gc_over_G": ps["Gc"] / ps["G"],
+            "B_over_A": case["B_over_A"],
+            "n": ps["n"],
+            "Jc_over_J0": case["Jc_over_J0"],
         }
-    },
-}
+        if "burst_time" in case:
+            shell["burst_time"] = case["burst_time"] / ps["tau_g"]
+        cases[name] = {"shell": shell}
+    return cases
+
+
+CASES = _tumor_cases()
 
 
 def scenario(t_end=20.0, loading=None, mesh=None, solver=None, diffusion=None):
