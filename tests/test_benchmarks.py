@@ -1,0 +1,37 @@
+"""The benchmark script runs and its accuracy claims hold (its timings are not tested)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+SCRIPT = Path(__file__).resolve().parents[1] / "benchmarks" / "run.py"
+
+
+@pytest.mark.slow
+def test_benchmark_runs_and_meets_the_accuracy_target():
+    res = subprocess.run(
+        [sys.executable, str(SCRIPT), "--quick", "--json"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert res.returncode == 0, res.stderr
+    out = json.loads(res.stdout)
+    assert set(out) == {"case_A", "cases_ABCD", "paper_baseline", "scaling", "transient"}
+    a = out["case_A"]
+    # within 0.1% of the reference, and without the time and space errors cancelling
+    assert abs(a["rel_error"]) < 1e-3
+    assert abs(a["time_error"]) < 5e-4 and abs(a["space_error"]) < 5e-4
+    assert a["stats"]["n_cells"] == 200 and a["stats"]["rejected_steps"] <= 5
+    assert set(out["cases_ABCD"]["J_over_J0"]) == {"A", "B", "C", "D"}
+    # --quick stops the paper baseline at t = 2, before the thin rim that makes its
+    # uniform mesh inaccurate: only that it ran and measured both errors is checked
+    base = out["paper_baseline"]
+    assert base["t_end"] == 2.0 and 0 < abs(base["rel_error"]) < 1e-3
+    assert 0 < abs(base["ours_rel_error"]) < 1e-3
+    assert abs(out["transient"]["rel_difference"]) < 0.05
