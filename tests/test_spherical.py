@@ -398,3 +398,11 @@ def test_default_settings_meet_the_tumor_accuracy_target_without_cancellation():
     assert abs(default / ref - 1) < 1e-3
     assert abs(default / default_mesh_tight - 1) < 5e-4  # time error
     assert abs(default_mesh_tight / ref - 1) < 5e-4  # space error
+
+
+def test_tolerances_beyond_round_off_fail_clearly_at_the_start():
+    """rtol = atol = 1e-12 is below what the residual's round-off allows: say so, at t = 0."""
+    with pytest.raises(ConvergenceError, match=r"round-off level.*loosen them") as info:
+        run(solver={"rtol": 1e-12, "atol": 1e-12})
+    assert info.value.time == 0.0
+    assert run(solver={"rtol": 1e-10, "atol": 1e-10}).complete

@@ -293,7 +293,10 @@ class BDF:
         nres = self.scaled_residual(res)
         hint = ""
         if nres < ROUNDOFF_RESIDUAL:
-            hint = "; the residual is at round-off level: rtol/atol ask for more than it allows"
+            hint = (
+                "; the residual is at round-off level: rtol/atol ask for more than it allows "
+                "(loosen them, e.g. to 1e-10)"
+            )
         raise ConvergenceError(
             f"Newton's method did not converge in {self.opt.max_newton} iterations "
             f"(scaled residual {nres:.3e}){hint}",
