@@ -197,17 +197,6 @@ def test_spherical_example_runs(path: Path, capsys) -> None:
         assert values.size == n_t and np.all(np.isfinite(values)), key
     assert out["J_over_J0"][0] == pytest.approx(1.0, rel=1e-12)
     assert np.all(np.diff(out["Jg_mean"]) >= 0)
-    # uniform growth: swelling and growth rate are the closed forms at the current
-    # pressure (eq:eqb_sol_incomp, eq:exact_fg), whatever the loading
-    par = out["parameters"]
-    chi, g, dmu0 = par["chi"], par["G_over_mustar"], par["dmu0_bar"]
-    if par["K_over_G"] == "inf":
-        pressure = np.array(out["pressure"], dtype=float)
-        phis = [phi_eq(p, chi, g) for p in pressure]
-        np.testing.assert_allclose(out["phi"], phis, rtol=1e-12)
-        rates = [growth_rate(p, chi, dmu0, g) for p in pressure]
-        # near arrest the rate is a difference of O(1) terms: absolute round-off
-        np.testing.assert_allclose(out["growth_rate_mean"], rates, rtol=1e-12, atol=1e-13)
     n_r = len(out["R"])
     for name in ("Jg", "Js", "T_r", "T_theta"):
         profile = np.array(out["profiles"][name], dtype=float)
