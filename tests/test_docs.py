@@ -14,12 +14,27 @@ PAPER = ROOT.parent / "shared" / "paper" / "swelling-growth-theory.tex"
 
 
 def test_theory_to_code_page_is_up_to_date():
-    if not PAPER.exists():
-        pytest.skip("the paper is not next to this checkout (the page lists its labels)")
+    """Checked in full with the paper beside the checkout; without it, every row the
+    docstrings decide (which functions cite a label) is still checked."""
     res = subprocess.run(
-        [sys.executable, str(ROOT / "tools" / "theory_to_code.py"), "--check"], check=False
+        [sys.executable, str(ROOT / "tools" / "theory_to_code.py"), "--check"],
+        capture_output=True,
+        text=True,
+        check=False,
     )
-    assert res.returncode == 0, "run: python tools/theory_to_code.py"
+    assert res.returncode == 0, f"run: python tools/theory_to_code.py ({res.stderr.strip()})"
+
+
+def test_page_check_without_the_paper_sees_a_stale_row():
+    sys.path.insert(0, str(ROOT / "tools"))
+    try:
+        import theory_to_code as ttc
+    finally:
+        sys.path.pop(0)
+    page = (ROOT / "docs" / "theory-to-code.md").read_text()
+    assert ttc.stale_rows(page) == []
+    stale = page.replace("`swellgrow.physics.spherical.radial_mobility`, ", "", 1)
+    assert stale != page and ttc.stale_rows(stale) == ["eq:reacdiff_dimlss"]
 
 
 def test_cited_labels_exist_in_the_paper():

@@ -73,11 +73,45 @@ def render() -> str:
     return "\n".join(lines) + "\n"
 
 
+def _page_rows(text: str) -> dict[str, str]:
+    """``label -> implemented in`` of the page's table."""
+    rows = {}
+    for line in text.splitlines():
+        m = re.fullmatch(r"\| `(eq:[^`]+)` \| (.*) \|", line)
+        if m:
+            rows[m.group(1)] = m.group(2).removesuffix(" (not in the paper)")
+    return rows
+
+
+def stale_rows(text: str) -> list[str]:
+    """Labels whose row differs from the docstrings, judged without the paper.
+
+    The paper fixes the page's order and its uncited labels; the code alone still
+    fixes, for every label it cites, which functions the row must list.
+    """
+    rows, found = _page_rows(text), collect()
+    stale = []
+    for label in sorted(set(rows) | set(found)):
+        where = ", ".join(sorted(found.get(label, ()))) or "-"
+        if rows.get(label) != where:
+            stale.append(label)
+    return stale
+
+
 def main(argv: list[str]) -> int:
-    text = render()
     if "--check" in argv:
-        return 0 if PAGE.exists() and PAGE.read_text() == text else 1
-    PAGE.write_text(text)
+        if not PAGE.exists():
+            return 1
+        if not PAPER.exists():  # check what the code decides; the paper decides the rest
+            stale = stale_rows(PAGE.read_text())
+            if stale:
+                print(f"out of date for: {', '.join(stale)}", file=sys.stderr)
+            return 1 if stale else 0
+        return 0 if PAGE.read_text() == render() else 1
+    if not PAPER.exists():
+        print(f"the paper is needed to write the page: {PAPER}", file=sys.stderr)
+        return 1
+    PAGE.write_text(render())
     return 0
 
 
