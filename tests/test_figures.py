@@ -316,3 +316,37 @@ def test_every_plot_names_what_needed_matplotlib(monkeypatch: pytest.MonkeyPatch
     monkeypatch.setitem(sys.modules, "matplotlib", None)
     with pytest.raises(SwellgrowError, match=r'^the fit plots need matplotlib: pip install "sw'):
         new_figure((1.0, 1.0), what="the fit plots")
+
+
+def test_reproduce_all_runs_every_figure_and_names_the_failures(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import swellgrow.figures as figs
+    from swellgrow.cli.main import main
+    from swellgrow.errors import ConvergenceError
+
+    def writes(name):
+        def produce(out_dir, data=None):
+            path = Path(out_dir) / f"{name}.csv"
+            path.write_text(f"{data}\n")
+            return [path]
+
+        return produce
+
+    def breaks(out_dir):
+        raise ConvergenceError("no convergence at t = 1")
+
+    fake = {
+        "a": Figure("a", "first", writes("a")),
+        "b": Figure("b", "breaks", breaks),
+        "c": Figure("c", "takes data", writes("c"), accepts_data=True),
+    }
+    monkeypatch.setattr(figs, "FIGURES", fake)
+    data = tmp_path / "d.csv"
+    code = main(["reproduce", "all", "--out", str(tmp_path / "out"), "--data", str(data)])
+    out, err = capsys.readouterr()
+    assert code == 3  # a solver failure among them
+    assert out.split() == [str(tmp_path / "out" / "a.csv"), str(tmp_path / "out" / "c.csv")]
+    assert "b failed: no convergence at t = 1" in err and "not reproduced: b" in err
+    assert (tmp_path / "out" / "a.csv").read_text() == "None\n"  # no data for figure a
+    assert (tmp_path / "out" / "c.csv").read_text() == f"{data}\n"

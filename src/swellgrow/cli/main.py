@@ -146,10 +146,16 @@ def _add_reproduce(sub: argparse._SubParsersAction) -> None:
             "in the caption or text are used as given; other curve parameters are "
             "representative choices, recorded in each CSV header."
         ),
-        epilog=f"figures:\n{names}\n\nexample:\n  swellgrow reproduce fig5 --out figures/",
+        epilog=(
+            f"figures:\n{names}\n  {'all':<8} every figure above, one after the other, into "
+            "the same folder\n\nexamples:\n  swellgrow reproduce fig5 --out figures/\n"
+            "  swellgrow reproduce all --out figures/   # every figure, about 20 s on 2 cores"
+        ),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("figure", choices=list(FIGURES), metavar="FIGURE", help="which figure")
+    p.add_argument(
+        "figure", choices=[*FIGURES, "all"], metavar="FIGURE", help="which figure, or all"
+    )
     p.add_argument("--out", default="out", help="output folder (created if missing; default ./out)")
     p.add_argument(
         "--data",
@@ -161,11 +167,29 @@ def _add_reproduce(sub: argparse._SubParsersAction) -> None:
 def _cmd_reproduce(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from swellgrow.figures import reproduce
+    from swellgrow.figures import FIGURES, reproduce
 
-    kwargs = {} if args.data is None else {"data": Path(args.data)}
-    for path in reproduce(args.figure, Path(args.out), **kwargs):
-        print(path)
+    if args.figure != "all":
+        kwargs = {} if args.data is None else {"data": Path(args.data)}
+        for path in reproduce(args.figure, Path(args.out), **kwargs):
+            print(path)
+        return 0
+    # every figure; one that fails does not stop the others, and is named at the end
+    failed: list[str] = []
+    solver_failed = False
+    for i, (name, fig) in enumerate(FIGURES.items(), start=1):
+        print(f"swellgrow: {name} ({i}/{len(FIGURES)})", file=sys.stderr, flush=True)
+        kwargs = {"data": Path(args.data)} if args.data and fig.accepts_data else {}
+        try:
+            for path in reproduce(name, Path(args.out), **kwargs):
+                print(path, flush=True)
+        except SwellgrowError as exc:
+            failed.append(name)
+            solver_failed |= isinstance(exc, ConvergenceError)
+            print(f"swellgrow: {name} failed: {_one_line(exc)}", file=sys.stderr)
+    if failed:
+        print(f"swellgrow: not reproduced: {', '.join(failed)}", file=sys.stderr)
+        return EXIT_SOLVER if solver_failed else EXIT_USAGE
     return 0
 
 
