@@ -464,3 +464,26 @@ def test_example_tumor_cases_fit():
     assert res.identifiable
     assert res["eta"].ci_lower < 0.972 < res["eta"].ci_upper
     assert res["tau_g_over_tau_d"].ci_lower < 1000 < res["tau_g_over_tau_d"].ci_upper
+
+
+def test_a_full_cache_is_cleared_without_losing_the_points_asked_for(tmp_path):
+    """Past 256 cached points the cache is emptied, before, not during, a look-up."""
+    from swellgrow.analysis.fit import FitProblem
+
+    data = synthesize(uniform_scenario(), [0.0, 1.0, 2.0], relative_noise=0.05, seed=3)
+    cfg = {
+        "scenario": uniform_scenario(),
+        "datasets": [{"file": str(write_data(tmp_path / "d.csv", data))}],
+        "parameters": {"eta": {"initial": 0.9, "bounds": [0.5, 0.99]}},
+        "fit": {"residuals": "log"},
+    }
+    problem = FitProblem(parse_fit_config(cfg, where="cfg", base_dir=tmp_path))
+    z = problem.z0
+    r = problem.residuals(z)
+    for i in range(256):  # fill the cache with other points
+        problem._cache[np.float64(i).tobytes()] = None
+    # residuals, then the Jacobian's own look-up of the same point, then the report's
+    np.testing.assert_array_equal(problem.residuals(z), r)
+    assert problem.jacobian(z).shape == (3, 1)
+    assert [p.shape for p in problem.predict(z)] == [(3,)]
+    assert len(problem._cache) < 10

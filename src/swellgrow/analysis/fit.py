@@ -143,6 +143,7 @@ class FitProblem:
         self._cache: dict[bytes, np.ndarray | None] = {}
         # model values behind each cached residual, so the report needs no re-solve
         self._predicted: dict[bytes, list[np.ndarray]] = {}
+        self._failed_at: dict[bytes, str] = {}
         #: how a batch of solves is mapped: ``map``, or a process pool's ``map``
         self.map: Callable[..., Any] = map
         self.penalty: float | None = None
@@ -252,8 +253,12 @@ class FitProblem:
         Reuses the solves behind :meth:`try_residuals` at the same ``z``.
         """
         if self.try_residuals(z) is None:
-            raise ConvergenceError(self.failures[-1])
+            raise ConvergenceError(self.failure_at(z))
         return self._predicted[np.asarray(z, dtype=float).tobytes()]
+
+    def failure_at(self, z: np.ndarray) -> str:
+        """Why the model failed at ``z`` (a point :meth:`try_residuals` returned ``None`` for)."""
+        return self._failed_at[np.asarray(z, dtype=float).tobytes()]
 
     def _weighted(self, predicted: list[np.ndarray]) -> np.ndarray:
         parts = []
@@ -277,6 +282,10 @@ class FitProblem:
         All solves of the batch (points x datasets) go to :attr:`map` at once, so a
         process pool (``workers > 1``) evaluates them in parallel.
         """
+        if len(self._cache) > 256:  # before the look-ups below, which must all hit
+            self._cache.clear()
+            self._predicted.clear()
+            self._failed_at.clear()
         keys = [np.asarray(z, dtype=float).tobytes() for z in zs]
         todo = [i for i, k in enumerate(keys) if k not in self._cache]
         todo = [i for n, i in enumerate(todo) if keys[i] not in {keys[j] for j in todo[:n]}]
@@ -288,9 +297,6 @@ class FitProblem:
                 owners.append(i)
         outcomes = list(self.map(_solve_task, batch)) if batch else []
         self.n_solves += len(batch)
-        if len(self._cache) > 256:
-            self._cache.clear()
-            self._predicted.clear()
         for i in todo:
             values = self.values(zs[i])
             mine = [outcomes[k] for k, o in enumerate(owners) if o == i]
@@ -308,6 +314,7 @@ class FitProblem:
             if r is None:
                 msg = f"{_fmt_values(values)}: {message}"
                 self.failures.append(msg)
+                self._failed_at[keys[i]] = msg
                 if self.log:
                     self.log(f"  model failed at {msg}")
             self._cache[keys[i]] = r
@@ -323,7 +330,7 @@ class FitProblem:
         r = self.try_residuals(z)
         if r is None:
             if self.penalty is None:
-                raise FitError(f"the model fails at the initial values: {self.failures[-1]}")
+                raise FitError(f"the model fails at the initial values: {self.failure_at(z)}")
             return np.full(self.n_data, self.penalty)
         if self.penalty is None:
             self.penalty = 1e3 * (float(np.max(np.abs(r))) + 1.0)
@@ -627,7 +634,7 @@ def fit(
         z = np.asarray(res.x, dtype=float)
         r = problem.try_residuals(z)
         if r is None:
-            raise FitError(f"the model fails at the optimum: {problem.failures[-1]}")
+            raise FitError(f"the model fails at the optimum: {problem.failure_at(z)}")
         jac = problem.jacobian(z, central=True)
     cov, corr, s, red, dof, statuses, notes, se, q = _uncertainty(problem, z, r, jac)
 
