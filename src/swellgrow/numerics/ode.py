@@ -88,6 +88,7 @@ def integrate(
         # DOP853's interpolant costs three extra evaluations of fun: build it only for
         # steps that hold an output time or an event root
         dense = None
+        roots: dict[str, tuple[float, bool]] = {}
         for ev in events:
             if ev.name not in armed:
                 continue
@@ -99,12 +100,16 @@ def integrate(
                         lambda t, f=ev.fun, d=dense: f(t, d(t)), t_lo, t_hi, xtol=1e-14, rtol=1e-15
                     )
                 )
-                seg.event_times[ev.name] = root
-                del armed[ev.name]
-                if ev.terminal and root < t_stop:
-                    t_stop, seg.event_time = root, root
+                roots[ev.name] = (root, ev.terminal)
             else:
                 armed[ev.name] = g_now
+        terminal = [root for root, is_terminal in roots.values() if is_terminal]
+        if terminal:  # the earliest terminal root ends the segment, even at the step's end
+            t_stop = seg.event_time = min(terminal)
+        for name, (root, _) in roots.items():
+            if root <= t_stop:  # a root beyond the stop lies outside this segment
+                seg.event_times[name] = root
+                del armed[name]
         while pending and pending[0] <= t_stop:
             tp = pending.pop(0)
             seg.t.append(tp)
@@ -114,8 +119,11 @@ def integrate(
                 dense = solver.dense_output() if dense is None else dense
                 seg.y.append(dense(tp))
         if seg.event_time is not None:
-            dense = solver.dense_output() if dense is None else dense
-            seg.t_final, seg.y_final = t_stop, dense(t_stop)
+            if t_stop == t_hi:
+                seg.t_final, seg.y_final = t_stop, solver.y.copy()
+            else:
+                dense = solver.dense_output() if dense is None else dense
+                seg.t_final, seg.y_final = t_stop, dense(t_stop)
             break
     else:
         seg.t_final, seg.y_final = solver.t, solver.y.copy()
