@@ -7,6 +7,8 @@ against the layer order below; a new module that breaks it fails here with the l
 from __future__ import annotations
 
 import ast
+import re
+import tomllib
 from pathlib import Path
 
 import pytest
@@ -28,7 +30,23 @@ ALLOWED: dict[str, set[str]] = {
 }
 # the light core must not pull in an extra at import time (they are imported lazily)
 CORE = ("errors", "parameters", "physics", "numerics", "scenario", "models", "solve")
-EXTRAS = {"matplotlib", "xarray", "h5netcdf", "netCDF4", "emcee", "SALib", "dask", "distributed"}
+
+
+def _extras() -> set[str]:
+    """Import names of every optional dependency declared in pyproject.toml."""
+    project = tomllib.loads((SRC.parents[1] / "pyproject.toml").read_text())["project"]
+    names = set()
+    for requirements in project["optional-dependencies"].values():
+        for req in requirements:
+            name = re.split(r"[\[<>=!~ ;]", req, maxsplit=1)[0]
+            if name != "swellgrow":
+                names.add(name)  # the import names equal the distribution names here
+    if "dask" in names:
+        names.add("distributed")  # dask[distributed]
+    return names
+
+
+EXTRAS = _extras()
 
 
 def _part(path: Path) -> str:
@@ -37,16 +55,29 @@ def _part(path: Path) -> str:
 
 
 def _imports(path: Path):
-    """``(line, module, top_level)`` of every absolute import in ``path``."""
+    """``(line, module, top_level)`` of every absolute import in ``path``.
+
+    ``from swellgrow import a, b`` yields ``swellgrow.a`` and ``swellgrow.b``. An import
+    is top level unless it sits inside a function or a class (a module-level ``try``
+    counts: it runs at import time).
+    """
     tree = ast.parse(path.read_text())
-    top = set(map(id, tree.body))
+    nested: set[int] = set()
     for node in ast.walk(tree):
+        if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef):
+            nested.update(id(n) for n in ast.walk(node) if n is not node)
+    for node in ast.walk(tree):
+        top = id(node) not in nested
         if isinstance(node, ast.Import):
             for alias in node.names:
-                yield node.lineno, alias.name, id(node) in top
+                yield node.lineno, alias.name, top
         elif isinstance(node, ast.ImportFrom):
             assert node.level == 0, f"{path}:{node.lineno}: use absolute imports"
-            yield node.lineno, node.module or "", id(node) in top
+            if node.module == "swellgrow":
+                for alias in node.names:
+                    yield node.lineno, f"swellgrow.{alias.name}", top
+            else:
+                yield node.lineno, node.module or "", top
 
 
 def _sources():
@@ -55,13 +86,15 @@ def _sources():
 
 def violations(path: Path, part: str) -> list[str]:
     """The imports of ``path`` (a module of ``part``) that go up or sideways."""
+    packages = {p.name.removesuffix(".py") for p in SRC.iterdir()} - {"__init__", "__pycache__"}
     found = []
     for line, module, _ in _imports(path):
         names = module.split(".")
         if names[0] != "swellgrow":
             continue
-        target = names[1] if len(names) > 1 else ""
-        if target in ("", *ALLOWED) and target != part and target not in ALLOWED[part]:
+        # swellgrow itself, or a name defined in its __init__ (e.g. __version__)
+        target = names[1] if len(names) > 1 and names[1] in packages else ""
+        if target != part and target not in ALLOWED[part]:
             found.append(f"{path.name}:{line}: {part} imports {module}")
     return found
 
@@ -88,3 +121,25 @@ def test_the_checker_sees_a_lazy_upward_import(tmp_path: Path) -> None:
     bad.write_text("import numpy\n\ndef f():\n    from swellgrow.numerics import bdf\n")
     assert violations(bad, "physics") == ["bad.py:4: physics imports swellgrow.numerics"]
     assert violations(bad, "models") == []
+
+
+@pytest.mark.parametrize(
+    ("text", "part"),
+    [
+        ("from swellgrow import analysis, __version__", "io"),  # names of the package
+        ("import swellgrow.numerics.bdf as x", "physics"),
+        ("from swellgrow.cli.main import main", "physics"),  # the CLI is the top layer
+        ("from swellgrow import models", "numerics"),
+    ],
+)
+def test_the_checker_sees_every_form_of_import(tmp_path: Path, text: str, part: str) -> None:
+    bad = tmp_path / "bad.py"
+    bad.write_text(text + "\n")
+    assert len(violations(bad, part)) == 1
+
+
+def test_a_module_level_try_import_counts_as_import_time(tmp_path: Path) -> None:
+    mod = tmp_path / "m.py"
+    mod.write_text("try:\n    import pint\nexcept ImportError:\n    pint = None\n")
+    assert list(_imports(mod)) == [(2, "pint", True)]
+    assert {"pint", "matplotlib", "h5py", "xarray", "emcee", "SALib"} <= EXTRAS
