@@ -405,4 +405,4 @@ def test_tolerances_beyond_round_off_fail_clearly_at_the_start():
     with pytest.raises(ConvergenceError, match=r"round-off level.*loosen them") as info:
         run(solver={"rtol": 1e-12, "atol": 1e-12})
     assert info.value.time == 0.0
-    assert run(solver={"rtol": 1e-10, "atol": 1e-10}).complete
+    assert run(solver={"rtol": 1e-9, "atol": 1e-9}).complete  # the hint's value works

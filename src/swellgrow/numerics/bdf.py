@@ -295,7 +295,7 @@ class BDF:
         if nres < ROUNDOFF_RESIDUAL:
             hint = (
                 "; the residual is at round-off level: rtol/atol ask for more than it allows "
-                "(loosen them, e.g. to 1e-10)"
+                "(loosen them, e.g. to 1e-9)"
             )
         raise ConvergenceError(
             f"Newton's method did not converge in {self.opt.max_newton} iterations "

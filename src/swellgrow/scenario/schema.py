@@ -98,10 +98,10 @@ class SolverSpec:
     model's differential unknowns are logarithms, so ``atol`` is in effect a
     relative error of the growth stretches (default ``atol = 1e-5``, ``rtol = 1e-6``).
     Its Newton iteration stops at 1e-2 of the error weight ``atol + rtol |x|``, so
-    both tolerances near 1e-11 or below ask for more than the residual's round-off
-    allows (where exactly depends on the material); the run then stops at once with a
-    ``ConvergenceError`` that says so. ``rtol = atol = 1e-10`` works for the paper's
-    materials.
+    both tolerances near 1e-10 or below ask for more than the residual's round-off
+    allows (where exactly depends on the material and the mesh); the run then stops at
+    once with a ``ConvergenceError`` that says so. ``rtol = atol = 1e-9`` leaves a
+    margin of about 10 for the paper's materials.
     """
 
     rtol: float | None = None
