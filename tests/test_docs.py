@@ -35,6 +35,8 @@ def test_page_check_without_the_paper_sees_a_stale_row():
     assert ttc.stale_rows(page) == []
     stale = page.replace("`swellgrow.physics.spherical.radial_mobility`, ", "", 1)
     assert stale != page and ttc.stale_rows(stale) == ["eq:reacdiff_dimlss"]
+    retitled = page.replace("# Theory to code", "# Theory and code", 1)
+    assert ttc.stale_rows(retitled) == ["(the text above the table)"]
 
 
 def test_cited_labels_exist_in_the_paper():

@@ -91,6 +91,9 @@ def stale_rows(text: str) -> list[str]:
     """
     rows, found = _page_rows(text), collect()
     stale = []
+    head = render().split("| --- | --- |")[0]
+    if not text.startswith(head + "| --- | --- |"):
+        stale.append("(the text above the table)")
     for label in sorted(set(rows) | set(found)):
         where = ", ".join(sorted(found.get(label, ()))) or "-"
         if rows.get(label) != where:
