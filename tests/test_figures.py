@@ -308,14 +308,27 @@ def test_missing_matplotlib_writes_csv_then_raises(
     assert not (out / "fig4.png").exists()
 
 
-def test_every_plot_names_what_needed_matplotlib(monkeypatch: pytest.MonkeyPatch) -> None:
-    from swellgrow.io.plots import new_figure
+def test_every_plot_names_what_needed_matplotlib(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from types import SimpleNamespace
+
+    from swellgrow.analysis.fit import plot_fit
+    from swellgrow.analysis.sensitivity import plot_indices
+    from swellgrow.io.plots import plot_summary
 
     for mod in [m for m in sys.modules if m == "matplotlib" or m.startswith("matplotlib.")]:
         monkeypatch.setitem(sys.modules, mod, None)
     monkeypatch.setitem(sys.modules, "matplotlib", None)
-    with pytest.raises(SwellgrowError, match=r'^the fit plots need matplotlib: pip install "sw'):
-        new_figure((1.0, 1.0), what="the fit plots")
+    hint = r'need matplotlib: pip install "swellgrow\[plot\]"'
+    with pytest.raises(SwellgrowError, match=rf"^the fit plots {hint} \(the CSV and JSON"):
+        plot_fit(SimpleNamespace(datasets=[{}]), tmp_path)
+    axis = SimpleNamespace(values=["J_over_J0"])
+    with pytest.raises(SwellgrowError, match=rf"^sensitivity plots {hint}$"):
+        plot_indices({"output": axis, "parameter": axis}, tmp_path / "s.png")
+    summary = {"model": "uniform", "t": [0.0], "t_unit": "tau_g"}
+    with pytest.raises(SwellgrowError, match=rf"^plots {hint}$"):
+        plot_summary(summary, tmp_path)
 
 
 def test_reproduce_all_runs_every_figure_and_names_the_failures(

@@ -1052,14 +1052,14 @@ def plot_fit(result: FitResult, out_dir: str | Path) -> list[Path]:
     """Draw the fitted curves over the data and the weighted residuals (PNG, matplotlib)."""
     from swellgrow.io.plots import new_figure
 
-    what = "the fit plots (the CSV and JSON files are written)"
+    needs = dict(what="the fit plots", note="the CSV and JSON files are written")
     out = Path(out_dir)
     n = len(result.datasets)
     ncols = min(n, 3)
     nrows = math.ceil(n / ncols)
     written = []
 
-    fig = new_figure((4.2 * ncols, 3.4 * nrows), what=what)
+    fig = new_figure((4.2 * ncols, 3.4 * nrows), **needs)
     for i, ds in enumerate(result.datasets):
         ax = fig.add_subplot(nrows, ncols, i + 1)
         data = np.array(ds["data"])
@@ -1090,7 +1090,7 @@ def plot_fit(result: FitResult, out_dir: str | Path) -> list[Path]:
     fig.savefig(path, dpi=110)
     written.append(path)
 
-    fig = new_figure((4.2 * ncols, 3.0 * nrows), what=what)
+    fig = new_figure((4.2 * ncols, 3.0 * nrows), **needs)
     for i, ds in enumerate(result.datasets):
         ax = fig.add_subplot(nrows, ncols, i + 1)
         ax.axhline(0.0, color="0.5", lw=0.8)
@@ -1109,7 +1109,7 @@ def plot_fit(result: FitResult, out_dir: str | Path) -> list[Path]:
         post = result.posterior
         samples = np.array(post["samples"])
         p = samples.shape[1]
-        fig = new_figure((3.4 * p, 2.8), what=what)
+        fig = new_figure((3.4 * p, 2.8), **needs)
         for j, name in enumerate(post["names"]):
             ax = fig.add_subplot(1, p, j + 1)
             ax.hist(samples[:, j], bins=40, color="C0", alpha=0.8)

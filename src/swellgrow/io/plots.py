@@ -16,19 +16,21 @@ from swellgrow.errors import ParameterError, SwellgrowError
 INSTALL_HINT = 'pip install "swellgrow[plot]"'
 
 
-def new_figure(size: tuple[float, float], *, what: str = "plots"):
+def new_figure(size: tuple[float, float], *, what: str = "plots", note: str = ""):
     """A matplotlib ``Figure`` of ``size`` inches on the Agg canvas (no GUI, no pyplot state).
 
     Raises
     ------
     SwellgrowError
-        If matplotlib is missing; the message names ``what`` needed it and the extra.
+        If matplotlib is missing; the message names ``what`` needed it and the extra,
+        followed by ``note`` in parentheses (e.g. what was written nevertheless).
     """
     try:
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
     except ImportError:
-        raise SwellgrowError(f"{what} need matplotlib: {INSTALL_HINT}") from None
+        tail = f" ({note})" if note else ""
+        raise SwellgrowError(f"{what} need matplotlib: {INSTALL_HINT}{tail}") from None
     fig = Figure(figsize=size)
     FigureCanvasAgg(fig)
     return fig
