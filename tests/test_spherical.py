@@ -228,13 +228,26 @@ def test_transient_diffusion_approaches_the_equilibrated_solution():
     assert gaps[-1] < 0.1 * gaps[0]
 
 
-def test_mobility_laws_and_non_isochoric_conversion_run():
-    base = run(t_end=2.0, output=[0.0, 2.0]).J_over_J0[-1]
-    for law in ("js_minus_1", "js_minus_1_over_js"):
-        other = run(material=dict(MATERIAL, mobility=law), t_end=2.0, output=[0.0, 2.0])
-        assert other.complete and other.J_over_J0[-1] != pytest.approx(base, rel=1e-9)
-    alpha = run(material=dict(MATERIAL, alpha=1.2), t_end=2.0, output=[0.0, 2.0])
-    assert alpha.complete and np.all(np.isfinite(alpha.J_over_J0))
+def test_mobility_laws_and_non_isochoric_conversion():
+    """More mobility feeds more growth; a costlier conversion (larger alpha) less.
+
+    At the free swelling (Js ~ 4 here) h = Js - 1 > 1 > (Js - 1)/Js, so the volumes must
+    order as the mobilities; alpha enters the consumption (Js - 1 + alpha) Jg Gamma.
+    Mass balance holds for each; with infinitely fast diffusion the mobility is moot.
+    """
+
+    def final(material, ratio=1000.0):
+        res = run(material=material, ratio=ratio, t_end=2.0, output=[0.0, 1.0, 2.0])
+        if math.isfinite(ratio):
+            assert np.max(res.mass_balance) < MASS_BALANCE_TOL
+        return res.J_over_J0[-1]
+
+    laws = ("js_minus_1_over_js", "one", "js_minus_1")
+    volumes = [final(dict(MATERIAL, mobility=law)) for law in laws]
+    assert volumes[0] < volumes[1] < volumes[2]
+    assert final(dict(MATERIAL, alpha=0.8)) > volumes[1] > final(dict(MATERIAL, alpha=1.2))
+    fast = [final(dict(MATERIAL, mobility=law), ratio=math.inf) for law in laws]
+    np.testing.assert_allclose(fast, fast[1], rtol=1e-13)
 
 
 def test_solver_failure_keeps_partial_results(monkeypatch):
