@@ -419,3 +419,18 @@ def test_tolerances_beyond_round_off_fail_clearly_at_the_start():
         run(solver={"rtol": 1e-12, "atol": 1e-12})
     assert info.value.time == 0.0
     assert run(solver={"rtol": 1e-9, "atol": 1e-9}).complete  # the hint's value works
+
+
+def test_mass_balance_is_meaningful_when_growth_is_arrested():
+    """Above P_h nothing grows and nothing is consumed; the mismatch must still be small.
+
+    Relative to the consumption itself it would be 0/0 (it read 1.0 at t = 0 before).
+    """
+    res = run(
+        ratio=100.0,
+        loading={"pressure_over_Ph": 1.2},
+        t_end=1.0,
+        output=[0.0, 0.5, 1.0],
+    )
+    assert np.max(np.abs(res.growth_rate_mean)) < 1e-12
+    assert np.all(res.mass_balance < MASS_BALANCE_TOL)

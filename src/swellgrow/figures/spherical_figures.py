@@ -356,8 +356,7 @@ def _run_note(what: str, res: SphericalResult) -> str:
         f"{what}: J_bar0 = {res.parameters['J0']:.10g}, J_bar/J_bar0(t_bar = {res.t[-1]:g}) = "
         f"{res.J_over_J0[-1]:.10g}, {res.stats.get('steps', '?')} time steps, largest mismatch "
         f"of surface influx and total consumption over the output times {mb_text} (relative to "
-        "the consumption, SphericalResult.mass_balance; large where growth is nearly arrested "
-        "and the consumption nearly zero)"
+        "the consumption at Gamma_bar = 1, SphericalResult.mass_balance)"
     )
 
 

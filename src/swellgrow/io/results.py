@@ -37,7 +37,8 @@ TIMESERIES_COLUMNS: dict[str, dict[str, str]] = {
         "Jg_mean": "volume averaged growth volume ratio Jg",
         "pressure": "applied pressure P_b / G",
         "growth_rate_mean": "growth rate of the total grown volume, tau_g dln(Jg_bar)/dt",
-        "mass_balance": "|surface influx - consumption| / consumption at the first output "
+        "mass_balance": "|surface influx - consumption| / consumption at Gamma_bar = 1, "
+        "the algebraic residual of the conservative scheme "
         "(nan for transient or infinitely fast diffusion)",
     },
 }

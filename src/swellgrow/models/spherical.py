@@ -59,8 +59,11 @@ class SphericalResult:
     of the total grown volume ``d ln Jg_bar / dt``.  ``profiles[name]`` has shape
     ``(n_times, n_cells)`` at the cell centres ``R`` (fields: ``Jg, Js, Je, T_r,
     T_theta`` (over G), ``anisotropy = lr^g/lt^g - 1``, ``mu`` (over mu*), ``Gamma``,
-    ``r``).  ``mass_balance`` is the relative mismatch between surface influx and
-    total consumption at each output time (equilibrated diffusion).
+    ``r``).  ``mass_balance`` is the mismatch between surface influx and total
+    consumption at each output time (equilibrated diffusion), relative to the
+    consumption at the free growth rate ``Gamma_bar = 1``. The finite volumes conserve
+    mass by construction, so it measures how well the algebraic equations were solved,
+    not the discretisation error.
     """
 
     t: np.ndarray
@@ -286,19 +289,15 @@ def solve_spherical(
     saved: list[tuple[float, np.ndarray]] = []
     last = {"x": None}
 
-    scale = {"flux": None}
-
     def record(t: float, x: np.ndarray) -> None:
         f = model.fields(t, x)
         if p.transient or p.eps == 0:
             mb = math.nan
         else:
-            # mismatch relative to the first recorded consumption: a fixed scale, since
-            # both sides vanish once growth is arrested
+            # relative to the consumption at the free growth rate, which, unlike the
+            # consumption itself, does not vanish when growth is arrested (P_b >= P_h)
             influx, used = model.surface_influx(x), model.consumption(x, f)
-            if scale["flux"] is None:
-                scale["flux"] = max(abs(used), abs(influx), 1e-300)
-            mb = abs(influx - used) / scale["flux"]
+            mb = abs(influx - used) / model.consumption(x, f, free_rate=True)
         rows.append((t, f, mb))
         saved.append((t, x.copy()))
         last["x"] = x

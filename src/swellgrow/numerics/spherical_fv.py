@@ -207,14 +207,19 @@ class SphericalFV:
         hjs = mobility_swelling_factor(np.exp(s), p.mobility)
         return float(sph.radial_mobility(hjs[-1], r[-1], lr[-1]) * (0.0 - mu[-1]) / self._dRs)
 
-    def consumption(self, x: np.ndarray, f: dict[str, np.ndarray] | None = None) -> float:
+    def consumption(
+        self, x: np.ndarray, f: dict[str, np.ndarray] | None = None, *, free_rate: bool = False
+    ) -> float:
         """Total consumption ``sum eps (Js - 1 + alpha) Jg Gamma V`` (equilibrated form).
 
-        ``f``: the :meth:`fields` of ``x`` when already computed.
+        ``f``: the :meth:`fields` of ``x`` when already computed. ``free_rate``: with
+        ``Gamma = 1`` in every cell, a scale of the consumption that stays positive when
+        growth stops.
         """
         f = self.fields(0.0, x) if f is None else f
+        gamma = 1.0 if free_rate else f["Gamma"]
         return float(
-            np.sum(self.p.eps * (f["Js"] - 1.0 + self.p.alpha) * f["Jg"] * f["Gamma"] * self._V)
+            np.sum(self.p.eps * (f["Js"] - 1.0 + self.p.alpha) * f["Jg"] * gamma * self._V)
         )
 
     # -------------------------------------------------------------- initial guess
