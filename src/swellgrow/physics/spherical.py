@@ -71,6 +71,12 @@ def driving_stress(lr, lt, lrg, ltg, ln_js, q, *, chi, g, k, dmu0, alpha=1.0):
     ``dmu0 + f_mix(phi) + g (ln Jes - q^2/(2 k) - (lres^2 + 2 ltes^2 - 3)/6)``, plus
     ``(alpha - 1)(mu - mu_0^f)/mu*`` for non-isochoric conversion (appendix A, taking
     ``mu_0^f = 0``).
+
+    For ``alpha = 1`` the value of ``mu_0^f`` only shifts ``mu`` (section 5.3). For
+    ``alpha != 1`` it does not drop out, and ``dmu0`` here is the paper's
+    ``Delta mu_0^nis = Delta mu_0 + (alpha - 1) mu_0^f`` (eq:app_Tg2) over ``mu*``.
+    Converting ``eta`` with the isochoric ``Delta mu_0^c`` stays valid, since
+    ``mu = mu_0^f`` in the fast-diffusion limit.
     """
     phi = np.exp(-ln_js)
     mu = _mu(phi, q, chi, g) if alpha != 1.0 else None

@@ -13,7 +13,14 @@ from typing import Any
 
 @dataclass(frozen=True)
 class MaterialSpec:
-    """``[material]``: chi, G/mu*, K/G and the conversion energy (eta or dmu0_bar)."""
+    """``[material]``: chi, G/mu*, K/G and the conversion energy (eta or dmu0_bar).
+
+    ``alpha`` (appendix A: non-isochoric conversion, 1 = isochoric) and ``mobility``
+    (the law h(Js) of eq:mstardef) are optional. With ``alpha != 1``, ``dmu0_bar`` is
+    ``Delta mu_0^nis/mu* = (Delta mu_0 + (alpha - 1) mu_0^f)/mu*`` (eq:app_Tg2), as mu
+    is measured from ``mu_0^f``
+    (see :func:`swellgrow.physics.spherical.driving_stress`).
+    """
 
     chi: float
     G_over_mustar: float
