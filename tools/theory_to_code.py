@@ -1,7 +1,10 @@
 """Generate docs/theory-to-code.md: each equation label of the paper -> where it is implemented.
 
-    python tools/theory_to_code.py            # rewrite the page
+    python tools/theory_to_code.py            # rewrite the page (needs the paper)
     python tools/theory_to_code.py --check    # exit 1 if the page is out of date
+
+The paper (``../shared/paper`` beside the checkout) fixes the order of the labels;
+without it, ``--check`` still checks every row the docstrings decide.
 
 The map is read from the docstrings of swellgrow's public functions and classes,
 which cite the labels they implement (``eq:...``).
