@@ -289,12 +289,16 @@ def test_table_rejects_non_finite_values() -> None:
     assert table.rows == []
 
 
-def test_missing_matplotlib_writes_csv_then_raises(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
+@pytest.fixture
+def no_matplotlib(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Make every ``import matplotlib...`` fail, as on a machine without the plot extra."""
     for mod in [m for m in sys.modules if m == "matplotlib" or m.startswith("matplotlib.")]:
         monkeypatch.setitem(sys.modules, mod, None)
     monkeypatch.setitem(sys.modules, "matplotlib", None)
+
+
+@pytest.mark.usefixtures("no_matplotlib")
+def test_missing_matplotlib_writes_csv_then_raises(tmp_path: Path) -> None:
     out = tmp_path / "nested" / "out"
     with pytest.raises(SwellgrowError, match=r'pip install "swellgrow\[plot\]"') as info:
         reproduce("fig4", out)
@@ -308,18 +312,14 @@ def test_missing_matplotlib_writes_csv_then_raises(
     assert not (out / "fig4.png").exists()
 
 
-def test_every_plot_names_what_needed_matplotlib(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
+@pytest.mark.usefixtures("no_matplotlib")
+def test_every_plot_names_what_needed_matplotlib(tmp_path: Path) -> None:
     from types import SimpleNamespace
 
     from swellgrow.analysis.fit import plot_fit
     from swellgrow.analysis.sensitivity import plot_indices
     from swellgrow.io.plots import plot_summary
 
-    for mod in [m for m in sys.modules if m == "matplotlib" or m.startswith("matplotlib.")]:
-        monkeypatch.setitem(sys.modules, mod, None)
-    monkeypatch.setitem(sys.modules, "matplotlib", None)
     hint = r'need matplotlib: pip install "swellgrow\[plot\]"'
     with pytest.raises(SwellgrowError, match=rf"^the fit plots {hint} \(the CSV and JSON"):
         plot_fit(SimpleNamespace(datasets=[{}]), tmp_path)
