@@ -11,6 +11,7 @@ ratios far above 1, i.e. that the tests can fail.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from decimal import Decimal, localcontext
@@ -986,15 +987,7 @@ def reference_state(P: float | None = None, incompressible: bool = False) -> Sta
 
 
 def perturbed(mat: Material, rel: float) -> Material:
-    return Material(
-        G=mat.G * (1 + rel),
-        K=mat.K,
-        mu_star=mat.mu_star,
-        chi=mat.chi,
-        dmu0=mat.dmu0,
-        mu0f=mat.mu0f,
-        alpha=mat.alpha,
-    )
+    return dataclasses.replace(mat, G=mat.G * (1 + rel))
 
 
 def test_checkers_detect_wrong_formulas():

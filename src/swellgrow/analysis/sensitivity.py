@@ -258,24 +258,12 @@ def plot_indices(ds, path: str | Path) -> Path:
     x = np.arange(len(names))
     for i, out in enumerate(outputs):
         ax = fig.add_subplot(math.ceil(n / 3), min(n, 3), i + 1)
-        ax.bar(
-            x - 0.2,
-            ds["S1"].values[i],
-            0.4,
-            yerr=ds["S1_conf"].values[i],
-            capsize=2,
-            label="S1 (first order)",
-            color="C0",
-        )
-        ax.bar(
-            x + 0.2,
-            ds["ST"].values[i],
-            0.4,
-            yerr=ds["ST_conf"].values[i],
-            capsize=2,
-            label="ST (total)",
-            color="C1",
-        )
+        bars = ((-0.2, "S1", "S1 (first order)", "C0"), (0.2, "ST", "ST (total)", "C1"))
+        for shift, key, label, colour in bars:
+            conf = ds[f"{key}_conf"].values[i]
+            ax.bar(
+                x + shift, ds[key].values[i], 0.4, yerr=conf, capsize=2, label=label, color=colour
+            )
         ax.set_xticks(x)
         ax.set_xticklabels(names, rotation=30, ha="right", fontsize=8)
         ax.set_ylim(min(0.0, float(np.nanmin(ds["S1"].values[i], initial=0.0)) - 0.05), 1.1)
