@@ -92,3 +92,45 @@ def test_step_limit_raises_with_the_partial_segment():
     partial = info.value.partial
     assert partial.t == [0.0] and partial.steps == 3
     assert info.value.time > 0.0
+
+
+# issue 13: a root finder's ValueError never escapes; non-finite or unbracketable events and
+# inner-solve failures are ConvergenceErrors with the time
+
+
+def test_an_event_that_loses_its_sign_change_on_the_dense_output_is_a_convergence_error():
+    """A history-dependent (noisy) event: negative when first seen, then never again.
+
+    Before: brentq's ``ValueError: f(a) and f(b) must have different signs`` escaped.
+    """
+    calls = {"n": 0}
+
+    def noisy(t, y):
+        calls["n"] += 1
+        return -1.0 if calls["n"] == 1 else 1.0  # its sign change is seen once only
+
+    ev = Event("noisy", noisy)
+    with pytest.raises(ConvergenceError, match="not on the dense output") as info:
+        integrate(grow, 0.0, [1.0], 1.0, rtol=1e-9, atol=1e-12, t_out=np.array([0.0]), events=(ev,))
+    assert info.value.time is not None and 0.0 <= info.value.time < 1.0
+    assert info.value.partial is not None
+
+
+@pytest.mark.parametrize("bad", [math.nan, math.inf])
+def test_a_non_finite_event_function_is_a_convergence_error_with_the_time(bad):
+    ev = Event("bad", lambda t, y: bad if t > 0.3 else -1.0)
+    with pytest.raises(ConvergenceError, match="'bad': its function is") as info:
+        integrate(grow, 0.0, [1.0], 1.0, rtol=1e-9, atol=1e-12, t_out=np.array([]), events=(ev,))
+    assert info.value.time > 0.3
+
+
+def test_an_inner_failure_in_the_right_hand_side_gets_the_time():
+    def fun(t, y):
+        if y[0] > 2.0:
+            raise ConvergenceError("inner solve failed")
+        return y
+
+    with pytest.raises(ConvergenceError, match="inner solve failed") as info:
+        integrate(fun, 0.0, [1.0], 5.0, rtol=1e-9, atol=1e-12, t_out=np.array([0.0, 0.1]))
+    assert info.value.time == pytest.approx(math.log(2.0), abs=0.5)
+    assert info.value.partial.t == [0.0, 0.1]

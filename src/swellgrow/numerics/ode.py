@@ -60,8 +60,10 @@ def integrate(
     ``t_out`` values inside ``[t0, t_stop]`` are recorded from the dense output.
     The first root of each event is located on the dense output to round-off and
     stored in ``event_times``; a terminal one stops the integration there.
-    Raises :class:`ConvergenceError` if the step size collapses; ``partial`` is the
-    :class:`Segment` so far.
+    Raises :class:`ConvergenceError` if the step size collapses, or if an event
+    function is not finite or cannot be bracketed on the dense output (a noisy
+    function whose sign change in a step is not seen again at the step's ends);
+    ``partial`` is the :class:`Segment` so far.
     """
     seg = Segment()
     y0 = np.atleast_1d(np.asarray(y0, dtype=float))
@@ -75,7 +77,25 @@ def integrate(
         seg.t_final, seg.y_final = t0, y0
         return seg
     solver = DOP853(fun, t0, y0, t1, rtol=rtol, atol=atol)
-    armed = {ev.name: ev.fun(t0, y0) for ev in events}
+    try:
+        _march(solver, seg, pending, events, t0, y0, max_steps)
+    except ConvergenceError as exc:
+        if exc.time is not None:
+            raise
+        # raised by fun or an event function (an inner solve): give it the time
+        raise ConvergenceError(
+            f"{exc} (in the step from t = {solver.t:.10g})",
+            time=solver.t,
+            residual=exc.residual,
+            partial=seg if exc.partial is None else exc.partial,
+        ) from exc
+    seg.nfev = solver.nfev
+    return seg
+
+
+def _march(solver, seg: Segment, pending: list, events, t0: float, y0, max_steps: int) -> None:
+    """The step loop of :func:`integrate`: fills ``seg`` up to the end or a terminal root."""
+    armed = {ev.name: _event_value(ev, t0, y0, seg) for ev in events}
     while solver.status == "running":
         if seg.steps >= max_steps:
             raise ConvergenceError(f"more than {max_steps} steps", time=solver.t, partial=seg)
@@ -92,15 +112,10 @@ def integrate(
         for ev in events:
             if ev.name not in armed:
                 continue
-            g_now = ev.fun(t_hi, solver.y)
+            g_now = _event_value(ev, t_hi, solver.y, seg)
             if armed[ev.name] < 0 <= g_now:
                 dense = solver.dense_output() if dense is None else dense
-                root = float(
-                    brentq(
-                        lambda t, f=ev.fun, d=dense: f(t, d(t)), t_lo, t_hi, xtol=1e-14, rtol=1e-15
-                    )
-                )
-                roots[ev.name] = (root, ev.terminal)
+                roots[ev.name] = (_locate(ev, dense, t_lo, t_hi, seg), ev.terminal)
             else:
                 armed[ev.name] = g_now
         terminal = [root for root, is_terminal in roots.values() if is_terminal]
@@ -127,5 +142,39 @@ def integrate(
             break
     else:
         seg.t_final, seg.y_final = solver.t, solver.y.copy()
-    seg.nfev = solver.nfev
-    return seg
+
+
+def _event_value(ev: Event, t: float, y: np.ndarray, seg: Segment) -> float:
+    """``ev.fun(t, y)``, checked: a NaN or infinite value cannot be bracketed."""
+    value = float(ev.fun(t, y))
+    if not np.isfinite(value):
+        raise ConvergenceError(
+            f"event {ev.name!r}: its function is {value} at t = {t:.10g}", time=t, partial=seg
+        )
+    return value
+
+
+def _locate(ev: Event, dense, t_lo: float, t_hi: float, seg: Segment) -> float:
+    """The root of ``ev`` in a step ``[t_lo, t_hi]`` in which its sign changed.
+
+    The sign change was seen at the solver's nodes; on the dense output the two ends
+    must show it again.  If they do not (an event function with round-off noise of its
+    own, e.g. an inner solve resolved to a few ulps only), there is no bracket:
+    a :class:`ConvergenceError` with the time, never brentq's ``ValueError``.
+    """
+
+    def f(t: float) -> float:
+        return _event_value(ev, t, dense(t), seg)
+
+    f_lo, f_hi = f(t_lo), f(t_hi)
+    if f_hi == 0.0:  # a root exactly at the step's end (a terminal stop there)
+        return t_hi
+    if not (f_lo <= 0.0 < f_hi):
+        raise ConvergenceError(
+            f"event {ev.name!r}: changed sign in [{t_lo:.10g}, {t_hi:.10g}] but not on the dense "
+            f"output ({f_lo:.3g} at the start, {f_hi:.3g} at the end); the event function is "
+            "not resolved this finely",
+            time=t_lo,
+            partial=seg,
+        )
+    return float(brentq(f, t_lo, t_hi, xtol=1e-14, rtol=1e-15))
