@@ -7,9 +7,12 @@ wrong, never a traceback), 3 when a numerical solver fails, 130 when interrupted
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
+import signal
 import sys
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from pathlib import Path
 
 from swellgrow import __version__
 from swellgrow.cli.analysis_commands import add_fit_parser, add_sweep_parser
@@ -225,13 +228,26 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
             "  [time] t_end, output = [...]   (units of tau_g)\n"
             "  [mesh] n_cells, grading        (spherical)\n"
             "  [solver] rtol, atol, fixed_step, order (1-3; spherical)\n"
+            "result files: written atomically; manifest.json, written last, lists every file\n"
+            "  of the set with its SHA-256 (a folder without it holds an unfinished write).\n"
             "exit status: 0 success, 2 bad scenario or arguments, 3 solver failure,\n"
-            "130 interrupted (partial results, marked incomplete, are still written to --out)."
+            "130 interrupted by Ctrl-C or SIGTERM (partial results, marked incomplete, are\n"
+            "still written to --out; a failure before the first output writes the scenario\n"
+            "and the message to summary.json)."
         ),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("scenario", nargs="?", help="scenario TOML file (omit with --resume)")
-    p.add_argument("--out", help="folder for the result files (created if missing)")
+    p.add_argument(
+        "--out",
+        help="folder for the result files (created if missing; must be empty unless --overwrite)",
+    )
+    p.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="let --out name a folder that is not empty: swellgrow's own files there (results, "
+        "plots, manifest, checkpoint) are removed first; other files are left alone",
+    )
     p.add_argument(
         "--json",
         action="store_true",
@@ -241,55 +257,144 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
         "--checkpoint-every",
         type=_float,
         metavar="T",
-        help="spherical model: save a checkpoint to --out every T (the scenario's time unit)",
+        help="spherical model: save a checkpoint and the results so far to --out every T "
+        "(the scenario's time unit)",
     )
     p.add_argument("--resume", metavar="DIR", help="continue the run checkpointed in DIR")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on a terminal")
     p.set_defaults(func=_cmd_run)
 
 
-def _cmd_run(args: argparse.Namespace) -> int:
-    import signal
-    from pathlib import Path
+@contextlib.contextmanager
+def _deferred_signals() -> Iterator[None]:
+    """Hold Ctrl-C and SIGTERM while result files are replaced; act on them afterwards.
 
-    from swellgrow.cli.progress import ProgressLine
+    Writing a result set takes well under a second for the CSV and JSON files; a
+    signal in the middle would leave a folder whose manifest is missing.  Outside
+    the main thread (where signal handlers cannot be set) this is a no-op.
+    """
+    caught: list[int] = []
+
+    def hold(signum, frame):
+        caught.append(signum)
+
+    try:
+        old = {s: signal.signal(s, hold) for s in (signal.SIGINT, signal.SIGTERM)}
+    except ValueError:  # not the main thread
+        yield
+        return
+    try:
+        yield
+    finally:
+        for s, handler in old.items():
+            signal.signal(s, handler)
+        if caught:
+            raise KeyboardInterrupt
+
+
+def _out_folder(args: argparse.Namespace, resume_dir: str | None) -> Path | None:
+    """The ``--out`` folder, checked before anything runs (see ``run --help``)."""
+    from swellgrow.errors import ParameterError
+    from swellgrow.io.results import clear_owned
+
+    out = args.out if args.out is not None else resume_dir
+    if out is None:
+        if args.overwrite:
+            raise ParameterError("--overwrite: needs --out DIR (the folder to replace)")
+        return None
+    if not str(out).strip():
+        raise ParameterError("--out: empty folder name; give a folder, e.g. --out results")
+    folder = Path(out)
+    if folder.exists() and not folder.is_dir():
+        raise ParameterError(f"--out {out}: exists and is not a folder")
+    if resume_dir is not None and folder.resolve() == Path(resume_dir).resolve():
+        return folder  # a resumed run continues its own folder
+    entries = sorted(p.name for p in folder.iterdir()) if folder.is_dir() else []
+    if entries and not args.overwrite:
+        shown = ", ".join(entries[:4]) + (", ..." if len(entries) > 4 else "")
+        raise ParameterError(
+            f"--out {out}: the folder is not empty ({shown}); give --overwrite to replace "
+            "swellgrow's result files there, or choose a new folder"
+        )
+    if entries:
+        clear_owned(folder)
+    return folder
+
+
+def _checkpoint_interval(args: argparse.Namespace, scenario) -> float | None:
+    """``--checkpoint-every`` in units of tau_g, checked (``None`` without the option)."""
+    from swellgrow.errors import ParameterError
+
+    every = args.checkpoint_every
+    if every is None:
+        return None
+    if not args.out:
+        raise ParameterError("--checkpoint-every needs --out DIR for the checkpoint file")
+    if not (math.isfinite(every) and every > 0):
+        raise ParameterError(f"--checkpoint-every: {every!r}; must be a positive finite time")
+    if scenario.model != "spherical":
+        raise ParameterError(
+            f"--checkpoint-every: not available for the {scenario.model} model (it is fast)"
+        )
+    scale = 1.0
+    if scenario.units is not None:
+        scale = scenario.units.seconds_per_unit() / scenario.units.tau_g_seconds
+    every_bar = every * scale
+    if every_bar >= scenario.time.t_end:
+        _warn(
+            f"--checkpoint-every {every:g} is not shorter than time.t_end: the run ends "
+            "before the first checkpoint, so none is written"
+        )
+    return every_bar
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
     from swellgrow.errors import ParameterError, RunInterrupted
+
+    if args.resume:
+        if args.scenario or args.checkpoint_every is not None:
+            raise ParameterError("--resume DIR takes no scenario file and no --checkpoint-every")
+    elif not args.scenario:
+        raise ParameterError("run: give a scenario file (or --resume DIR)")
+    previous = signal.signal(signal.SIGTERM, _on_term)
+    try:
+        return _run(args)
+    except RunInterrupted as exc:
+        _warn(str(exc))
+        return EXIT_INTERRUPTED
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _on_term(signum, frame):  # SIGTERM: stop like Ctrl-C, keeping partial results
+    raise KeyboardInterrupt
+
+
+def _run(args: argparse.Namespace) -> int:
+    from swellgrow.cli.progress import ProgressLine
+    from swellgrow.errors import RunInterrupted
     from swellgrow.io.checkpoint import read_checkpoint, write_checkpoint
     from swellgrow.io.jsonout import dumps
     from swellgrow.io.present import result_dict
-    from swellgrow.io.results import write_results
+    from swellgrow.io.results import write_failure, write_results
     from swellgrow.scenario import load_scenario, parse_scenario
     from swellgrow.solve import solve
 
     options: dict = {}
     if args.resume:
-        if args.scenario or args.checkpoint_every is not None:
-            raise ParameterError("--resume DIR takes no scenario file and no --checkpoint-every")
-        state, source, every = read_checkpoint(Path(args.resume))
+        state, source, every_bar = read_checkpoint(Path(args.resume))
         scenario = parse_scenario(source)
-        args.out = args.out or args.resume
         options.update(resume=state)
-        every_bar = every
     else:
-        if not args.scenario:
-            raise ParameterError("run: give a scenario file (or --resume DIR)")
         scenario = load_scenario(args.scenario)
-        every_bar = None
-        if args.checkpoint_every is not None:
-            if not args.out:
-                raise ParameterError("--checkpoint-every needs --out DIR for the checkpoint file")
-            if not args.checkpoint_every > 0:
-                raise ParameterError("--checkpoint-every: must be positive")
-            scale = 1.0
-            if scenario.units is not None:
-                scale = scenario.units.seconds_per_unit() / scenario.units.tau_g_seconds
-            every_bar = args.checkpoint_every * scale
+        every_bar = _checkpoint_interval(args, scenario)
+    out_dir = _out_folder(args, args.resume)
     if every_bar is not None:
-        out_dir = Path(args.out)
 
         def on_checkpoint(snapshot: dict) -> None:
-            write_checkpoint(out_dir, snapshot["state"], scenario.source, every_bar)
-            write_results(out_dir, snapshot["partial"], scenario, extras=False)
+            with _deferred_signals():
+                write_checkpoint(out_dir, snapshot["state"], scenario.source, every_bar)
+                write_results(out_dir, snapshot["partial"], scenario, extras=False)
 
         options.update(checkpoint_every=every_bar, on_checkpoint=on_checkpoint)
     unit, scale = "tau_g", 1.0
@@ -299,27 +404,41 @@ def _cmd_run(args: argparse.Namespace) -> int:
     progress = None
     if not args.json and not args.no_progress and scenario.model == "spherical":
         progress = ProgressLine(scenario.time.t_end, unit, scale)
-
-    def on_term(signum, frame):  # SIGTERM: stop like Ctrl-C, keeping partial results
-        raise KeyboardInterrupt
-
-    previous = signal.signal(signal.SIGTERM, on_term)
     try:
         result = solve(scenario, progress=progress, **options)
     except (ConvergenceError, RunInterrupted) as exc:
-        if args.out and exc.partial is not None:
-            write_results(Path(args.out), exc.partial, scenario, warn=_warn)
-            _warn(f"partial results (marked incomplete) written to {args.out}")
-        if isinstance(exc, RunInterrupted):
-            _warn(str(exc))
-            return EXIT_INTERRUPTED
-        raise
-    finally:
-        signal.signal(signal.SIGTERM, previous)
         if progress is not None:
             progress.close()
-    if args.out:
-        for path in write_results(Path(args.out), result, scenario, warn=_warn):
+        where = ""
+        if out_dir is not None:
+            with _deferred_signals():
+                if exc.partial is not None:
+                    write_results(out_dir, exc.partial, scenario)
+                else:
+                    write_failure(out_dir, scenario, _one_line(exc))
+            where = f" (partial results, marked incomplete, written to {out_dir})"
+        if isinstance(exc, RunInterrupted):
+            raise RunInterrupted(f"{exc}{where}", time=exc.time, partial=exc.partial) from None
+        print(f"swellgrow: solver failed: {_one_line(exc)}{where}", file=sys.stderr)
+        return EXIT_SOLVER
+    except SwellgrowError as exc:  # bad input found by the model: keep the record
+        if progress is not None:
+            progress.close()
+        if out_dir is not None:
+            with _deferred_signals():
+                write_failure(out_dir, scenario, _one_line(exc))
+        raise
+    if progress is not None:
+        progress.close()
+    if out_dir is not None:
+        try:
+            paths = write_results(out_dir, result, scenario, warn=_warn, guard=_deferred_signals)
+        except KeyboardInterrupt:
+            raise RunInterrupted(
+                f"interrupted while writing the plots and NetCDF file; the files listed in "
+                f"{out_dir / 'manifest.json'} are complete"
+            ) from None
+        for path in paths:
             _warn(f"wrote {path}")
     d = result_dict(result, scenario)
     if args.json:

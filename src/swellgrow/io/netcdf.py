@@ -14,9 +14,10 @@ from typing import Any
 
 from swellgrow import __version__
 from swellgrow.errors import SwellgrowError
+from swellgrow.io.atomic import ResultSet, atomic_path
+from swellgrow.io.columns import PROFILE_COLUMNS, TIMESERIES_COLUMNS
 from swellgrow.io.jsonout import dumps
 from swellgrow.io.present import result_dict
-from swellgrow.io.results import PROFILE_COLUMNS, TIMESERIES_COLUMNS
 
 INSTALL_HINT = 'pip install "swellgrow[io]"'
 
@@ -69,11 +70,18 @@ def to_dataset(result: Any, scenario: Any):
     return xr.Dataset(data_vars=data_vars, coords=coords, attrs=attrs)
 
 
-def write_netcdf(path: Path, result: Any, scenario: Any) -> Path:
-    """Write the run to ``path`` (NetCDF4 via h5netcdf)."""
+def write_netcdf(path: Path, result: Any, scenario: Any, *, files: ResultSet | None = None) -> Path:
+    """Write the run to ``path`` (NetCDF4 via h5netcdf), atomically.
+
+    With ``files`` (a :class:`~swellgrow.io.atomic.ResultSet` of ``path``'s folder)
+    the file joins that set's manifest.
+    """
     ds = to_dataset(result, scenario)
+    path = Path(path)
+    target = files.path(path.name) if files is not None else atomic_path(path)
     try:
-        ds.to_netcdf(path, engine="h5netcdf")
+        with target as tmp:
+            ds.to_netcdf(tmp, engine="h5netcdf")
     except ImportError as exc:  # a backend piece missing after all: say which
         raise SwellgrowError(f"NetCDF output failed ({exc}): {INSTALL_HINT}") from None
     return path

@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from swellgrow.errors import ParameterError, SwellgrowError
+from swellgrow.io.atomic import ResultSet, atomic_path, update_manifest
 
 INSTALL_HINT = 'pip install "swellgrow[plot]"'
 
@@ -48,8 +49,21 @@ def _floats(values):
     return float(values)
 
 
-def plot_summary(summary: dict[str, Any], out_dir: Path) -> list[Path]:
-    """Draw the standard plots of a run summary into ``out_dir``; returns the PNG paths."""
+def _save(fig, out_dir: Path, name: str, files: ResultSet | None) -> Path:
+    """Save ``fig`` as ``out_dir/name`` atomically (and into ``files``' manifest if given)."""
+    target = files.path(name) if files is not None else atomic_path(Path(out_dir) / name)
+    with target as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
+    return Path(out_dir) / name
+
+
+def plot_summary(
+    summary: dict[str, Any], out_dir: Path, *, files: ResultSet | None = None
+) -> list[Path]:
+    """Draw the standard plots of a run summary into ``out_dir``; returns the PNG paths.
+
+    Each PNG is written atomically; with ``files`` it joins that result set.
+    """
     summary = dict(summary)
     for key in ("t", "J_over_J0", "Js_mean", "Jg_mean", "pressure", "growth_rate_mean", "R"):
         if key in summary:
@@ -79,8 +93,7 @@ def plot_summary(summary: dict[str, Any], out_dir: Path) -> list[Path]:
         title += " - INCOMPLETE: " + summary.get("message", "")[:80]
     fig.suptitle(title)
     fig.tight_layout()
-    paths = [out_dir / "timeseries.png"]
-    fig.savefig(paths[0], dpi=110)
+    paths = [_save(fig, out_dir, "timeseries.png", files)]
     if summary["model"] == "spherical" and "profiles" in summary:
         R = summary["R"]
         fields = [
@@ -103,8 +116,7 @@ def plot_summary(summary: dict[str, Any], out_dir: Path) -> list[Path]:
             ax.flat[0].set_yscale("log")
         fig.suptitle(title + " - profiles")
         fig.tight_layout()
-        paths.append(out_dir / "profiles.png")
-        fig.savefig(paths[-1], dpi=110)
+        paths.append(_save(fig, out_dir, "profiles.png", files))
     return paths
 
 
@@ -120,4 +132,6 @@ def plot_directory(out_dir: Path) -> list[Path]:
     needed = ("model", "t", "J_over_J0", "Js_mean", "Jg_mean", "pressure", "growth_rate_mean")
     if not isinstance(summary, dict) or any(k not in summary for k in needed):
         raise ParameterError(f"{path}: not a swellgrow run summary (needs {', '.join(needed)})")
-    return plot_summary(summary, Path(out_dir))
+    paths = plot_summary(summary, Path(out_dir))
+    update_manifest(Path(out_dir), paths)
+    return paths

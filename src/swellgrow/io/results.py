@@ -3,60 +3,55 @@
 * ``timeseries.csv``: the time series of either model;
 * ``profiles.csv`` (spherical model): the fields at the cell centres at every
   output time, in long format;
-* ``summary.json``: the whole result with the scenario and the package version.
+* ``summary.json``: the whole result with the scenario and the package version;
+* ``results.nc`` and the PNG plots, when their extras are installed;
+* ``manifest.json``, written last: every file of the set with its SHA-256
+  (:mod:`swellgrow.io.atomic`), so a folder caught in the middle of a write, or
+  holding files of two different runs, can be told from a finished one.
+
+Each file is written atomically; a run killed at any moment leaves the previous
+complete set or no manifest.
 """
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import math
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 from swellgrow import __version__
+from swellgrow.io.atomic import MANIFEST, ResultSet, atomic_open, is_temporary
+from swellgrow.io.checkpoint import NAME as CHECKPOINT
+from swellgrow.io.columns import PROFILE_COLUMNS, TIMESERIES_COLUMNS
 from swellgrow.io.jsonout import dumps
 from swellgrow.io.present import result_dict
 
-#: Column descriptions of the time series, per model (all dimensionless).
-TIMESERIES_COLUMNS: dict[str, dict[str, str]] = {
-    "uniform": {
-        "t": "time / tau_g",
-        "J_over_J0": "body volume / initial volume",
-        "Js_mean": "swelling ratio Js",
-        "Jg_mean": "growth volume ratio Jg",
-        "Je": "elastic volume ratio Je",
-        "phi": "solid volume fraction 1/Js",
-        "pressure": "applied pressure P_b / G",
-        "growth_rate_mean": "growth rate Gamma_bar = tau_g dlnJg/dt",
-    },
-    "spherical": {
-        "t": "time / tau_g",
-        "J_bar": "volume averaged J = body volume / dry reference volume (eq:spatialaverage)",
-        "J_over_J0": "J_bar / J_bar(t = 0)",
-        "Js_mean": "volume averaged swelling ratio Js over the dry reference sphere",
-        "Jg_mean": "volume averaged growth volume ratio Jg",
-        "pressure": "applied pressure P_b / G",
-        "growth_rate_mean": "growth rate of the total grown volume, tau_g dln(Jg_bar)/dt",
-        "mass_balance": "|surface influx - consumption| / consumption at Gamma_bar = 1, "
-        "the algebraic residual of the conservative scheme "
-        "(nan for transient or infinitely fast diffusion)",
-    },
-}
+__all__ = [
+    "OWNED",
+    "PROFILE_COLUMNS",
+    "TIMESERIES_COLUMNS",
+    "clear_owned",
+    "owned_files",
+    "write_failure",
+    "write_profiles_csv",
+    "write_results",
+    "write_timeseries_csv",
+]
 
-#: Column descriptions of the spherical profiles.
-PROFILE_COLUMNS: dict[str, str] = {
-    "t": "time / tau_g",
-    "R": "dry reference radius / R0 (cell centre)",
-    "r": "current radius / R0",
-    "Jg": "growth volume ratio",
-    "Js": "swelling ratio",
-    "Je": "elastic volume ratio",
-    "T_r": "radial Cauchy stress / G",
-    "T_theta": "hoop Cauchy stress / G",
-    "anisotropy": "lambda_r^g / lambda_theta^g - 1",
-    "mu": "(mu - mu_0^f) / mu*",
-    "Gamma": "growth rate Gamma_bar",
-}
+#: The files ``swellgrow run --out`` writes into a folder (and may replace or remove).
+OWNED = (
+    "timeseries.csv",
+    "profiles.csv",
+    "summary.json",
+    "results.nc",
+    "timeseries.png",
+    "profiles.png",
+    MANIFEST,
+    CHECKPOINT,
+)
 
 
 def _fmt(v: float) -> str:
@@ -82,70 +77,134 @@ def _header(fh, d: dict[str, Any], what: str, columns: dict[str, str], source: d
 
 def write_timeseries_csv(path: Path, result: Any, scenario: Any) -> Path:
     """Write the time series of ``result`` with a '# ' header of units, parameters and stats."""
-    return _write_timeseries(path, result_dict(result, scenario), scenario.source)
+    d = result_dict(result, scenario)
+    with atomic_open(Path(path), "w", encoding="utf-8", newline="") as fh:
+        _timeseries(fh, d, scenario.source)
+    return Path(path)
 
 
 def write_profiles_csv(path: Path, result: Any, scenario: Any) -> Path:
     """Write the spherical profiles in long format: one row per output time and cell."""
-    return _write_profiles(path, result_dict(result, scenario), scenario.source)
+    d = result_dict(result, scenario)
+    with atomic_open(Path(path), "w", encoding="utf-8", newline="") as fh:
+        _profiles(fh, d, scenario.source)
+    return Path(path)
 
 
-def _write_timeseries(path: Path, d: dict[str, Any], source: dict) -> Path:
+def _timeseries(fh, d: dict[str, Any], source: dict) -> None:
     columns = TIMESERIES_COLUMNS[d["model"]]
-    with path.open("w", newline="", encoding="utf-8") as fh:
-        _header(fh, d, "time series", columns, source)
-        writer = csv.writer(fh)
-        writer.writerow(list(columns))
-        for i in range(len(d["t"])):
-            writer.writerow([_fmt(d[c][i]) for c in columns])
-    return path
+    _header(fh, d, "time series", columns, source)
+    writer = csv.writer(fh)
+    writer.writerow(list(columns))
+    for i in range(len(d["t"])):
+        writer.writerow([_fmt(d[c][i]) for c in columns])
 
 
-def _write_profiles(path: Path, d: dict[str, Any], source: dict) -> Path:
-    with path.open("w", newline="", encoding="utf-8") as fh:
-        _header(fh, d, "profiles", PROFILE_COLUMNS, source)
-        writer = csv.writer(fh)
-        writer.writerow(list(PROFILE_COLUMNS))
-        fields = [c for c in PROFILE_COLUMNS if c not in ("t", "R")]
-        for i, t in enumerate(d["t"]):
-            for j, R in enumerate(d["R"]):
-                row = [_fmt(t), _fmt(R)] + [_fmt(d["profiles"][f][i][j]) for f in fields]
-                writer.writerow(row)
-    return path
+def _profiles(fh, d: dict[str, Any], source: dict) -> None:
+    _header(fh, d, "profiles", PROFILE_COLUMNS, source)
+    writer = csv.writer(fh)
+    writer.writerow(list(PROFILE_COLUMNS))
+    fields = [c for c in PROFILE_COLUMNS if c not in ("t", "R")]
+    for i, t in enumerate(d["t"]):
+        for j, R in enumerate(d["R"]):
+            row = [_fmt(t), _fmt(R)] + [_fmt(d["profiles"][f][i][j]) for f in fields]
+            writer.writerow(row)
+
+
+def owned_files(out_dir: Path) -> list[Path]:
+    """The files of ``out_dir`` that ``run --out`` writes (see :data:`OWNED`), with
+    temporary files left by an interrupted write."""
+    out_dir = Path(out_dir)
+    if not out_dir.is_dir():
+        return []
+    return sorted(p for p in out_dir.iterdir() if p.name in OWNED or is_temporary(p.name))
+
+
+def clear_owned(out_dir: Path) -> list[Path]:
+    """Remove the files of an earlier run from ``out_dir`` (only those, see :data:`OWNED`)."""
+    removed = owned_files(out_dir)
+    for path in removed:
+        path.unlink()
+    return removed
 
 
 def write_results(
-    out_dir: Path, result: Any, scenario: Any, *, warn=None, extras: bool = True
+    out_dir: Path,
+    result: Any,
+    scenario: Any,
+    *,
+    warn: Callable[[str], None] | None = None,
+    extras: bool = True,
+    guard: Callable[[], contextlib.AbstractContextManager] = contextlib.nullcontext,
 ) -> list[Path]:
     """Write the result files into ``out_dir`` (created if needed); returns their paths.
 
-    CSV and JSON first, so that nothing is lost; then, with ``extras``, NetCDF (``io``
-    extra) and the PNG plots (``plot`` extra).  A missing extra skips its files with a
-    message to ``warn`` (a callable taking a string) instead of failing.
+    CSV and JSON first, then the manifest, so that the data are safe whatever
+    happens next; then, with ``extras``, NetCDF (``io`` extra) and the PNG plots
+    (``plot`` extra), each added to the manifest once it is in place.  A missing
+    extra skips its files with a message to ``warn`` (a callable taking a string)
+    instead of failing.  ``guard()`` is entered around each step that must not be
+    cut short (the command line defers Ctrl-C and SIGTERM there).
+
+    A file of an earlier result that this result does not have (``profiles.*`` of
+    a spherical run in a folder now written by a uniform one) is removed, so the
+    folder holds one result only.
     """
     from swellgrow.errors import SwellgrowError
     from swellgrow.io.netcdf import write_netcdf
     from swellgrow.io.plots import plot_summary
 
-    out_dir.mkdir(parents=True, exist_ok=True)
     d = result_dict(result, scenario)
-    paths = [_write_timeseries(out_dir / "timeseries.csv", d, scenario.source)]
-    if d["model"] == "spherical":
-        paths.append(_write_profiles(out_dir / "profiles.csv", d, scenario.source))
     summary = dict(d, scenario=scenario.source, version=__version__)
-    json_path = out_dir / "summary.json"
-    json_path.write_text(dumps(summary, indent=1) + "\n", encoding="utf-8")
-    paths.append(json_path)
-    if not extras:
-        return paths
+    files = ResultSet(
+        out_dir,
+        meta={"swellgrow_version": __version__, "model": d["model"], "complete": d["complete"]},
+    )
+    with guard():
+        files.write("timeseries.csv", lambda fh: _timeseries(fh, d, scenario.source))
+        if d["model"] == "spherical":
+            files.write("profiles.csv", lambda fh: _profiles(fh, d, scenario.source))
+        files.write("summary.json", lambda fh: fh.write(dumps(summary, indent=1) + "\n"))
+        written = {p.name for p in files.files}
+        stale = [n for n in OWNED if n not in written and n not in (MANIFEST, CHECKPOINT)]
+        for name in stale:  # the extras come back below if they are written again
+            (Path(out_dir) / name).unlink(missing_ok=True)
+        files.commit()
+    if not extras or not d["t"]:
+        return list(files.files)
     for make in (
-        lambda: [write_netcdf(out_dir / "results.nc", result, scenario)],
-        lambda: plot_summary(summary, out_dir),
+        lambda: [write_netcdf(out_dir / "results.nc", result, scenario, files=files)],
+        lambda: plot_summary(summary, out_dir, files=files),
     ):
         try:
-            paths += make()
+            make()
         except SwellgrowError as exc:
             if warn is None:
                 raise
             warn(f"skipped: {exc}")
-    return paths
+        with guard():
+            files.commit()
+    return list(files.files)
+
+
+def write_failure(out_dir: Path, scenario: Any, message: str) -> list[Path]:
+    """Record a run that failed before it produced any result: the scenario and why.
+
+    Writes ``summary.json`` (``complete: false``, the message, the scenario, no
+    rows) and the manifest, replacing an earlier result in ``out_dir``.
+    """
+    files = ResultSet(out_dir, meta={"swellgrow_version": __version__, "complete": False})
+    body = {
+        "model": getattr(scenario, "model", None),
+        "complete": False,
+        "message": message,
+        "t": [],
+        "scenario": getattr(scenario, "source", None),
+        "version": __version__,
+    }
+    files.write("summary.json", lambda fh: fh.write(dumps(body, indent=1) + "\n"))
+    for name in OWNED:
+        if name not in ("summary.json", MANIFEST, CHECKPOINT):
+            (Path(out_dir) / name).unlink(missing_ok=True)
+    files.commit()
+    return list(files.files)
