@@ -237,3 +237,17 @@ def test_plot_redraw_keeps_the_manifest_true(tmp_path):
     (out / "timeseries.png").unlink()
     assert cli.main(["plot", str(out)]) == 0
     assert atomic.check_manifest(out) == []
+
+
+def test_a_sweep_file_cut_short_leaves_no_file(tmp_path, monkeypatch):
+    xr = pytest.importorskip("xarray")
+    from swellgrow.analysis.sweep import write_dataset
+
+    def write_half_then_die(self, path, **kwargs):
+        Path(path).write_bytes(b"\x89HDF half")
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", write_half_then_die)
+    with pytest.raises(KeyboardInterrupt):
+        write_dataset(xr.Dataset({"a": ("x", [1.0])}), tmp_path / "sweep.nc")
+    assert list(tmp_path.iterdir()) == []

@@ -956,6 +956,7 @@ def write_fit_outputs(result: FitResult, out_dir: str | Path, *, plots: bool = T
     written first.
     """
     from swellgrow import __version__
+    from swellgrow.io.atomic import atomic_open, atomic_write_text
     from swellgrow.io.jsonout import dumps
 
     out = Path(out_dir)
@@ -964,11 +965,11 @@ def write_fit_outputs(result: FitResult, out_dir: str | Path, *, plots: bool = T
     d = result.to_dict()
     d["swellgrow_version"] = __version__
     path = out / "fit.json"
-    path.write_text(dumps(d, indent=1) + "\n", encoding="utf-8")
+    atomic_write_text(path, dumps(d, indent=1) + "\n")
     written.append(path)
 
     path = out / "parameters.csv"
-    with path.open("w", newline="", encoding="utf-8") as fh:
+    with atomic_open(path, "w", newline="", encoding="utf-8") as fh:
         fh.write(
             f"# swellgrow {__version__} fit: estimates, std errors, "
             f"{result.settings['confidence']:.0%} intervals\n"
@@ -993,7 +994,7 @@ def write_fit_outputs(result: FitResult, out_dir: str | Path, *, plots: bool = T
     written.append(path)
 
     path = out / "residuals.csv"
-    with path.open("w", newline="", encoding="utf-8") as fh:
+    with atomic_open(path, "w", newline="", encoding="utf-8") as fh:
         fh.write("# residual = (model - data) / error (weighted; log residuals if chosen)\n")
         w = csv.writer(fh)
         w.writerow(["dataset", "time", "time_unit", "data", "error", "model", "residual"])
@@ -1014,7 +1015,7 @@ def write_fit_outputs(result: FitResult, out_dir: str | Path, *, plots: bool = T
     written.append(path)
 
     path = out / "curves.csv"
-    with path.open("w", newline="", encoding="utf-8") as fh:
+    with atomic_open(path, "w", newline="", encoding="utf-8") as fh:
         fh.write("# fitted model curves at the estimates\n")
         w = csv.writer(fh)
         w.writerow(["dataset", "time", "time_unit", "quantity", "model"])
@@ -1025,7 +1026,7 @@ def write_fit_outputs(result: FitResult, out_dir: str | Path, *, plots: bool = T
 
     if result.posterior:
         path = out / "posterior_samples.csv"
-        with path.open("w", newline="", encoding="utf-8") as fh:
+        with atomic_open(path, "w", newline="", encoding="utf-8") as fh:
             w = csv.writer(fh)
             w.writerow(result.posterior["names"])
             for row in result.posterior["samples"]:
@@ -1050,6 +1051,7 @@ def _csv(v: Any) -> str:
 
 def plot_fit(result: FitResult, out_dir: str | Path) -> list[Path]:
     """Draw the fitted curves over the data and the weighted residuals (PNG, matplotlib)."""
+    from swellgrow.io.atomic import atomic_path
     from swellgrow.io.plots import new_figure
 
     needs = dict(what="the fit plots", note="the CSV and JSON files are written")
@@ -1087,7 +1089,8 @@ def plot_fit(result: FitResult, out_dir: str | Path) -> list[Path]:
     )
     fig.tight_layout()
     path = out / "fit_curves.png"
-    fig.savefig(path, dpi=110)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
     written.append(path)
 
     fig = new_figure((4.2 * ncols, 3.0 * nrows), **needs)
@@ -1102,7 +1105,8 @@ def plot_fit(result: FitResult, out_dir: str | Path) -> list[Path]:
         ax.set_title(f"{ds['name']}: chi2 = {ds['chi2']:.3g}", fontsize=9)
     fig.tight_layout()
     path = out / "fit_residuals.png"
-    fig.savefig(path, dpi=110)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
     written.append(path)
 
     if result.posterior:
@@ -1117,6 +1121,7 @@ def plot_fit(result: FitResult, out_dir: str | Path) -> list[Path]:
             ax.set_xlabel(name)
         fig.tight_layout()
         path = out / "posterior.png"
-        fig.savefig(path, dpi=110)
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=110, format="png")
         written.append(path)
     return written

@@ -415,12 +415,15 @@ _DESCR = {
 
 
 def write_dataset(ds, path: str | Path) -> Path:
-    """Write a sweep Dataset to NetCDF with the h5netcdf engine."""
+    """Write a sweep Dataset to NetCDF with the h5netcdf engine, atomically."""
     require("h5netcdf", "writing NetCDF")
     require("h5py", "writing NetCDF with h5netcdf")
+    from swellgrow.io.atomic import atomic_path
+
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    ds.to_netcdf(path, engine="h5netcdf")
+    with atomic_path(path) as tmp:  # a killed sweep leaves the old file or none
+        ds.to_netcdf(tmp, engine="h5netcdf")
     return path
 
 
