@@ -11,7 +11,8 @@ import textwrap
 import pytest
 
 from swellgrow.cli.main import main
-from swellgrow.scenario import ScenarioError, load_scenario, parse_scenario
+from swellgrow.physics import limits as L
+from swellgrow.scenario import ScenarioError, load_scenario, parse_scenario, validate_material
 
 ISSUE_EXAMPLE = """
 model = "uniform"            # infinitely fast diffusion
@@ -190,3 +191,102 @@ def test_cli_run_table(tmp_path, capsys):
     assert main(["run", str(write(tmp_path, SHELL_EXAMPLE))]) == 0
     text = capsys.readouterr().out
     assert "burst_time = 10" in text and "solver:" in text
+
+
+def test_a_scenario_file_with_a_utf8_byte_order_mark_is_read(tmp_path):
+    path = tmp_path / "bom.toml"
+    path.write_bytes(b"\xef\xbb\xbf" + textwrap.dedent(ISSUE_EXAMPLE).encode())
+    assert load_scenario(path) == load_scenario(write(tmp_path, ISSUE_EXAMPLE))
+
+
+def test_dmu0_bar_below_the_critical_energy_is_blamed_on_dmu0_bar(tmp_path):
+    text = mutate(ISSUE_EXAMPLE, "eta = 0.95", "dmu0_bar = -1")
+    with pytest.raises(ScenarioError) as exc:
+        load_scenario(write(tmp_path, text))
+    msg = str(exc.value)
+    crit = L.dmu0_crit(0.55, 4e-5)
+    assert msg.startswith("material.dmu0_bar: -1.0 implies eta = ")
+    assert f"{-1 / crit:.6g} >= 1: growth is never feasible" in msg
+    assert f"allowed: dmu0_bar > dmu0_crit = {crit:.6g} for chi = 0.55 and G/mu* = 4e-05" in msg
+
+
+HUGE = 10**400  # TOML integers have no size limit
+
+
+@pytest.mark.parametrize(
+    ("text", "key"),
+    [
+        (mutate(ISSUE_EXAMPLE, "chi = 0.55", f"chi = {HUGE}"), "material.chi"),
+        (mutate(ISSUE_EXAMPLE, "eta = 0.95", f"eta = -{HUGE}"), "material.eta"),
+        (mutate(ISSUE_EXAMPLE, "t_end = 6.0", f"t_end = {HUGE}"), "time.t_end"),
+        (
+            mutate(ISSUE_EXAMPLE, "output = [0, 0.5, 1, 2, 4, 6]", f"output = [0, {HUGE}]"),
+            "time.output[1]",
+        ),
+        (
+            mutate(ISSUE_EXAMPLE, "pressure_over_G = 0.0", f"pressure_over_G = {HUGE}"),
+            "loading.pressure_over_G",
+        ),
+        (
+            mutate(
+                ISSUE_EXAMPLE, "pressure_over_G = 0.0", f"pressure_history = [[0, 0], [6, {HUGE}]]"
+            ),
+            "loading.pressure_history[1]",
+        ),
+        (
+            mutate(SHELL_EXAMPLE, "Gc_over_G = 250", f"Gc_over_G = {HUGE}"),
+            "loading.shell.Gc_over_G",
+        ),
+        (mutate(ISSUE_EXAMPLE, "[time]", f"[mesh]\nn_cells = {HUGE}\n[time]"), "mesh.n_cells"),
+    ],
+)
+def test_integers_beyond_the_float_range_are_named(tmp_path, text, key):
+    with pytest.raises(ScenarioError) as exc:
+        load_scenario(write(tmp_path, text))
+    msg = str(exc.value)
+    assert msg.startswith(key + ":")
+    assert "401 digits" in msg and len(msg) < 400
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "key", "match"),
+    [
+        (dict(chi=11.0, g=4e-5, eta=0.5), "chi", "the validated range"),
+        (dict(chi=math.nan, g=4e-5, eta=0.5), "chi", "out of range"),
+        (dict(chi=0.6, g=2.0, eta=0.5), "G_over_mustar", "0 < G/mu\\* <= 1"),
+        (dict(chi=0.6, g=0.0, eta=0.5), "G_over_mustar", "0 < G/mu\\* <= 1"),
+        (dict(chi=0.6, g=4e-5, k=5.0, eta=0.5), "K_over_G", "over- or underflows"),
+        (dict(chi=0.6, g=4e-5, k=math.nan, eta=0.5), "K_over_G", "K/G >= 10"),
+        (dict(chi=0.6, g=4e-5, eta=1.0), "eta", "growth is never feasible"),
+        (dict(chi=0.6, g=4e-5, eta=math.inf), "eta", "growth is never feasible"),
+        (dict(chi=0.6, g=4e-5, eta=math.nan), "eta", "eta < 1"),
+        (dict(chi=0.6, g=4e-5, dmu0_bar=-0.5), "dmu0_bar", "dmu0_bar > dmu0_crit = -0.4177"),
+        (dict(chi=0.6, g=4e-5, dmu0_bar=-math.inf), "dmu0_bar", "out of range"),
+    ],
+)
+def test_validate_material_names_the_key_it_is_told(kwargs, key, match):
+    names = {"chi": "--chi", "G_over_mustar": "--g", "K_over_G": "--k", "eta": "--eta"}
+    names["dmu0_bar"] = "--dmu0"
+    with pytest.raises(ScenarioError, match=rf"^material\.{key}: .*{match}"):
+        validate_material(**kwargs)
+    with pytest.raises(ScenarioError, match=rf"^{names[key]}: .*{match}"):
+        validate_material(**kwargs, names=names)
+
+
+def test_validate_material_returns_both_forms_of_the_conversion_energy():
+    crit = L.dmu0_crit(0.6, 4e-5)
+    assert validate_material(0.6, 4e-5, eta=0.9) == (0.9 * crit, 0.9)
+    assert validate_material(0.6, 4e-5, 1e6, dmu0_bar=-0.3) == (-0.3, -0.3 / crit)
+    assert validate_material(0.6, 4e-5, eta=-math.inf) == (math.inf, -math.inf)
+    with pytest.raises(ScenarioError, match="^material: give exactly one of eta and dmu0_bar"):
+        validate_material(0.6, 4e-5)
+    with pytest.raises(ScenarioError, match="^give exactly one of --eta and --dmu0"):
+        validate_material(
+            0.6, 4e-5, eta=0.5, dmu0_bar=-0.3, names={"eta": "--eta", "dmu0_bar": "--dmu0"}
+        )
+
+
+def test_a_soft_bulk_is_refused_with_the_reason(tmp_path):
+    text = mutate(ISSUE_EXAMPLE, 'K_over_G = "inf"', "K_over_G = 1")
+    with pytest.raises(ScenarioError, match=r"^material\.K_over_G: 1\.0 .*Je = exp\("):
+        load_scenario(write(tmp_path, text))

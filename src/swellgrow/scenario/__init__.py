@@ -1,6 +1,11 @@
 """Scenario files: one TOML file describes one simulation (model, material, loading, times)."""
 
-from swellgrow.scenario.load import ScenarioError, load_scenario, parse_scenario
+from swellgrow.scenario.load import (
+    ScenarioError,
+    load_scenario,
+    parse_scenario,
+    validate_material,
+)
 from swellgrow.scenario.schema import (
     DiffusionSpec,
     LoadingSpec,
@@ -20,4 +25,5 @@ __all__ = [
     "TimeSpec",
     "load_scenario",
     "parse_scenario",
+    "validate_material",
 ]

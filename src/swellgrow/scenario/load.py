@@ -11,12 +11,13 @@ import math
 import re
 import tomllib
 from collections.abc import Mapping
+from numbers import Real
 from pathlib import Path
 from typing import Any
 
 from swellgrow.errors import ParameterError
 from swellgrow.physics.constitutive import MOBILITY_LAWS
-from swellgrow.physics.limits import CHI_RANGE, K_MIN
+from swellgrow.physics.limits import CHI_RANGE, K_MIN, dmu0_crit
 from swellgrow.scenario.schema import (
     DiffusionSpec,
     LoadingSpec,
@@ -27,7 +28,14 @@ from swellgrow.scenario.schema import (
     SolverSpec,
     TimeSpec,
 )
-from swellgrow.scenario.units import UnitsError, is_physical, to_dimensionless
+from swellgrow.scenario.units import (
+    K_MIN_REASON,
+    UnitsError,
+    float_or_none,
+    is_physical,
+    to_dimensionless,
+)
+from swellgrow.scenario.units import short_repr as _short
 
 MODELS = ("uniform", "spherical")
 _PLAIN_KEY = re.compile(r"[A-Za-z0-9_]+")
@@ -81,21 +89,29 @@ class _Section:
             return math.inf
         if isinstance(value, str):
             raise ScenarioError(
-                f"{self._key(key)}: expected a number, got the string {value!r}"
+                f"{self._key(key)}: expected a number, got the string {_short(value)}"
                 f"{_hint(allowed)} (for physical quantities use the physical keys, e.g. "
                 f"material.G = '1 kPa', loading.pressure = '2 kPa': see swellgrow.scenario.units)"
             )
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise ScenarioError(
-                f"{self._key(key)}: expected a number, got {value!r}{_hint(allowed)}"
+                f"{self._key(key)}: expected a number, got {_short(value)}{_hint(allowed)}"
             )
-        value = float(value)
+        as_float = float_or_none(value)
+        if as_float is None:  # an integer beyond the float range (TOML allows any size)
+            raise ScenarioError(
+                f"{self._key(key)}: an integer of {len(str(abs(value)))} digits is beyond the "
+                f"range of a float{_hint(allowed)}"
+            )
+        value = as_float
         if math.isnan(value) or (math.isinf(value) and not allow_inf) or value == -math.inf:
-            raise ScenarioError(f"{self._key(key)}: {value!r} is not allowed{_hint(allowed)}")
+            raise ScenarioError(f"{self._key(key)}: {_short(value)} is not allowed{_hint(allowed)}")
         bad_low = low is not None and (value < low or (low_open and value == low))
         bad_high = high is not None and (value > high or (high_open and value == high))
         if bad_low or bad_high:
-            raise ScenarioError(f"{self._key(key)}: {value!r} is out of range{_hint(allowed)}")
+            raise ScenarioError(
+                f"{self._key(key)}: {_short(value)} is out of range{_hint(allowed)}"
+            )
         return value
 
     def boolean(self, key: str, default: bool) -> bool:
@@ -103,7 +119,7 @@ class _Section:
             return default
         value = self.raw(key)
         if not isinstance(value, bool):
-            raise ScenarioError(f"{self._key(key)}: expected true or false, got {value!r}")
+            raise ScenarioError(f"{self._key(key)}: expected true or false, got {_short(value)}")
         return value
 
     def integer(self, key: str, default: int | None, low: int, high: int) -> int | None:
@@ -112,7 +128,7 @@ class _Section:
         value = self.raw(key)
         if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
             raise ScenarioError(
-                f"{self._key(key)}: expected an integer from {low} to {high}, got {value!r}"
+                f"{self._key(key)}: expected an integer from {low} to {high}, got {_short(value)}"
             )
         return value
 
@@ -124,7 +140,8 @@ class _Section:
         value = self.raw(key)
         if value not in choices:
             raise ScenarioError(
-                f"{self._key(key)}: {value!r} is not one of {', '.join(repr(c) for c in choices)}"
+                f"{self._key(key)}: {_short(value)} is not one of "
+                + ", ".join(repr(c) for c in choices)
             )
         return value
 
@@ -139,34 +156,117 @@ def _hint(allowed: str | None) -> str:
     return f"; allowed: {allowed}" if allowed else ""
 
 
+def _finite(value: Any) -> bool:
+    """A finite int or float (not a bool, not an integer beyond the float range)."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return False
+    as_float = float_or_none(value)
+    return as_float is not None and math.isfinite(as_float)
+
+
+#: how :func:`validate_material` names its inputs in a scenario file
+MATERIAL_KEYS = {
+    "chi": "material.chi",
+    "G_over_mustar": "material.G_over_mustar",
+    "K_over_G": "material.K_over_G",
+    "eta": "material.eta",
+    "dmu0_bar": "material.dmu0_bar",
+}
+CHI_ALLOWED = (
+    f"{CHI_RANGE[0]:g} <= chi <= {CHI_RANGE[1]:g} (the validated range; "
+    "physical materials lie within 0 to 1.5)"
+)
+G_ALLOWED = "0 < G/mu* <= 1 (validated range 1e-6 to 1e-1)"
+K_ALLOWED = f'K/G >= {K_MIN:g}, or "inf" for perfect incompressibility ({K_MIN_REASON})'
+
+
+def _real(value: Any) -> bool:
+    return isinstance(value, Real) and not isinstance(value, bool)
+
+
+def validate_material(
+    chi: float,
+    g: float,
+    k: float = math.inf,
+    *,
+    eta: float | None = None,
+    dmu0_bar: float | None = None,
+    names: Mapping[str, str] | None = None,
+) -> tuple[float, float]:
+    """Check a material of the dimensionless theory; return ``(dmu0_bar, eta)``.
+
+    The one set of material rules, shared by scenario files and ``swellgrow limits``:
+    ``chi`` in :data:`~swellgrow.physics.limits.CHI_RANGE`, ``0 < g = G/mu* <= 1``,
+    ``k = K/G >= K_MIN`` or ``inf``, and exactly one of ``eta < 1`` (``-inf``
+    allowed) and ``dmu0_bar > dmu0_bar^c(chi, g)`` (``+inf`` allowed), the
+    conversion energy ratio ``eta = dmu0_bar/dmu0_bar^c`` of section 5.1 with the
+    exact critical energy of eq:exact_uniform: ``eta >= 1`` makes growth impossible.
+
+    Parameters
+    ----------
+    chi, g, k, eta, dmu0_bar
+        Flory-Huggins parameter, ``G/mu*``, ``K/G``, conversion energy ratio or
+        ``Delta mu_0/mu*``.
+    names
+        How to name each input in a message, by the keys of :data:`MATERIAL_KEYS`
+        (default: the scenario keys ``material.chi`` ...); a command line passes
+        its flags (``--chi`` ...).
+
+    Raises
+    ------
+    ScenarioError
+        One line: the key, the value and what is allowed.
+    """
+    name = {**MATERIAL_KEYS, **(names or {})}
+
+    def bad(key: str, value: Any, allowed: str) -> ScenarioError:
+        return ScenarioError(f"{name[key]}: {_short(value)} is out of range; allowed: {allowed}")
+
+    if not _real(chi) or not math.isfinite(chi) or not CHI_RANGE[0] <= chi <= CHI_RANGE[1]:
+        raise bad("chi", chi, CHI_ALLOWED)
+    if not _real(g) or not 0 < g <= 1:  # also refuses NaN
+        raise bad("G_over_mustar", g, G_ALLOWED)
+    if not _real(k) or not k >= K_MIN:  # +inf passes, NaN does not
+        raise bad("K_over_G", k, K_ALLOWED)
+    if (eta is None) == (dmu0_bar is None):
+        both = (name["eta"], name["dmu0_bar"])
+        section = {n.rpartition(".")[0] for n in both}
+        if len(section) == 1 and "" not in section:
+            both = tuple(n.rpartition(".")[2] for n in both)
+            raise ScenarioError(f"{section.pop()}: give exactly one of {both[0]} and {both[1]}")
+        raise ScenarioError(f"give exactly one of {both[0]} and {both[1]}")
+    crit = dmu0_crit(float(chi), float(g))
+    if eta is not None:
+        if not _real(eta) or math.isnan(eta):
+            raise bad("eta", eta, "eta < 1 (-inf: an infinitely favourable conversion)")
+        if eta >= 1:
+            raise ScenarioError(
+                f"{name['eta']}: {eta!r} means growth is never feasible (eta >= 1: f_g < 0 at "
+                "every swelling); allowed: eta < 1 (-inf: an infinitely favourable conversion)"
+            )
+        return (math.inf if eta == -math.inf else float(eta) * crit), float(eta)
+    if not _real(dmu0_bar) or math.isnan(dmu0_bar) or dmu0_bar == -math.inf:
+        raise bad("dmu0_bar", dmu0_bar, "a number (inf: an infinitely favourable conversion)")
+    if dmu0_bar <= crit:
+        raise ScenarioError(
+            f"{name['dmu0_bar']}: {dmu0_bar!r} implies eta = dmu0_bar/dmu0_crit = "
+            f"{dmu0_bar / crit:.6g} >= 1: growth is never feasible; allowed: dmu0_bar > "
+            f"dmu0_crit = {crit:.6g} for chi = {chi:g} and G/mu* = {g:g} (eq:exact_uniform)"
+        )
+    return float(dmu0_bar), (-math.inf if dmu0_bar == math.inf else dmu0_bar / crit)
+
+
 def _material(sec: _Section) -> MaterialSpec:
-    chi = sec.number(
-        "chi", low=CHI_RANGE[0], high=CHI_RANGE[1], allowed="a number, typically 0 to 1.2"
-    )
-    g = sec.number(
-        "G_over_mustar",
-        low=0,
-        low_open=True,
-        high=1,
-        allowed="0 < G/mu* <= 1 (validated range 1e-6 to 1e-1)",
-    )
-    k = sec.number(
-        "K_over_G",
-        allow_inf=True,
-        low=K_MIN,
-        allowed=f'K/G >= {K_MIN:g} (validated range), or "inf" for perfect incompressibility',
-    )
+    # types and finiteness here, the ranges in validate_material (shared with the CLI)
+    chi = sec.number("chi", allowed=CHI_ALLOWED)
+    g = sec.number("G_over_mustar", allowed=G_ALLOWED)
+    k = sec.number("K_over_G", allow_inf=True, allowed=K_ALLOWED)
     has_eta, has_dmu0 = sec.has("eta"), sec.has("dmu0_bar")
     if has_eta == has_dmu0:
         raise ScenarioError("material: give exactly one of eta and dmu0_bar")
-    eta = sec.number(
-        "eta",
-        default=None,
-        high=1,
-        high_open=True,
-        allowed="eta < 1 (eta >= 1: growth is never feasible)",
-    )
+    eta = sec.number("eta", default=None, allowed="eta < 1 (eta >= 1: growth is never feasible)")
     dmu0 = sec.number("dmu0_bar", default=None, allowed="a finite number")
+    validate_material(chi, g, k, eta=eta, dmu0_bar=dmu0)
     alpha = sec.number("alpha", default=1.0, low=0, low_open=True, allowed="alpha > 0")
     mobility = sec.string("mobility", MOBILITY_LAWS, default="one")
     sec.finish()
@@ -230,17 +330,10 @@ def _history(raw: Any, t_end: float) -> tuple[tuple[float, float], ...]:
         raise ScenarioError(f"{key}: expected a list of [t, P_b/G] pairs, got {raw!r}")
     pairs = []
     for i, item in enumerate(raw):
-        ok = (
-            isinstance(item, list)
-            and len(item) == 2
-            and all(
-                isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
-                for v in item
-            )
-        )
+        ok = isinstance(item, list) and len(item) == 2 and all(_finite(v) for v in item)
         if not ok:
             raise ScenarioError(
-                f"{key}[{i}]: expected [t, P_b/G] with finite numbers, got {item!r}"
+                f"{key}[{i}]: expected [t, P_b/G] with finite numbers, got {_short(item)}"
             )
         pairs.append((float(item[0]), float(item[1])))
     ts = [p[0] for p in pairs]
@@ -260,8 +353,8 @@ def _time(sec: _Section) -> TimeSpec:
         raise ScenarioError(f"time.output: expected a non-empty list of times, got {raw!r}")
     out = []
     for i, v in enumerate(raw):
-        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
-            raise ScenarioError(f"time.output[{i}]: expected a finite number, got {v!r}")
+        if not _finite(v):
+            raise ScenarioError(f"time.output[{i}]: expected a finite number, got {_short(v)}")
         if v < 0 or v > t_end:
             raise ScenarioError(
                 f"time.output[{i}]: {v!r} is outside the simulated interval [0, t_end = {t_end:g}]"
@@ -388,9 +481,13 @@ def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a scenario TOML file."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        raw = path.read_bytes()
     except OSError as exc:
         raise ScenarioError(f"{path}: cannot read the scenario file ({exc.strerror})") from None
+    try:
+        # utf-8-sig: editors on Windows start UTF-8 files with a byte order mark, which
+        # TOML does not allow; the data CSVs accept it too
+        text = raw.decode("utf-8-sig")
     except UnicodeDecodeError:
         raise ScenarioError(f"{path}: not a UTF-8 text file") from None
     try:
