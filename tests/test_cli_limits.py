@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import subprocess
 import sys
 
@@ -10,6 +11,7 @@ import pytest
 
 from swellgrow.cli.main import main
 from swellgrow.physics import limits as L
+from swellgrow.scenario import ScenarioError, parse_scenario
 
 BASE_KEYS = {
     "dmu0_crit",
@@ -96,3 +98,77 @@ def test_console_script_help_runs():
     )
     assert res.returncode == 0
     assert "homeostatic" in res.stdout
+
+
+@pytest.mark.parametrize(
+    ("args", "flag"),
+    [
+        (["--chi", "0.6", "--eta", "0.5", "--g", "2"], "--g"),
+        (["--chi", "11", "--eta", "0.5", "--g", "4e-5"], "--chi"),
+        (["--chi", "nan", "--eta", "0.5", "--g", "4e-5"], "--chi"),
+        (["--chi", "0.6", "--eta", "0.5", "--g", "4e-5", "--k-over-g", "5"], "--k-over-g"),
+        (["--chi", "0.6", "--eta", "nan", "--g", "4e-5"], "--eta"),
+        (["--chi", "0.6", "--dmu0", "-1", "--g", "4e-5"], "--dmu0"),
+        (["--chi", "0.6", "--eta", "0.5", "--g", "4e-5", "--pb", "inf"], "--pb"),
+    ],
+)
+def test_bad_flags_are_named(capsys, args, flag):
+    assert main(["limits", *args]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"swellgrow: error: {flag}: ")
+    assert len(err.strip().splitlines()) == 1
+
+
+MATERIALS = [
+    dict(chi=0.6, g=4e-5, k=math.inf, eta=0.9),
+    dict(chi=0.6, g=2.0, k=math.inf, eta=0.5),
+    dict(chi=0.6, g=1.0, k=math.inf, eta=0.5),
+    dict(chi=11.0, g=4e-5, k=math.inf, eta=0.5),
+    dict(chi=0.55, g=4e-5, k=5.0, eta=0.5),
+    dict(chi=0.55, g=4e-5, k=10.0, eta=0.5),
+    dict(chi=0.55, g=4e-5, k=math.inf, dmu0_bar=-1.0),
+    dict(chi=0.55, g=4e-5, k=math.inf, dmu0_bar=-0.3),
+    dict(chi=0.6, g=4e-5, k=math.inf, eta=1.0),
+]
+
+
+@pytest.mark.parametrize("m", MATERIALS)
+def test_limits_and_run_accept_the_same_materials(capsys, m):
+    """One validation: a material `run` refuses is refused by `limits`, and back."""
+    material = {"chi": m["chi"], "G_over_mustar": m["g"], "K_over_G": m["k"]}
+    material.update({k: v for k, v in m.items() if k in ("eta", "dmu0_bar")})
+    scenario = {"model": "uniform", "material": material, "time": {"t_end": 1, "output": [0]}}
+    try:
+        parse_scenario(scenario)
+        run_ok = True
+    except ScenarioError:
+        run_ok = False
+    energy = ["--eta", str(m["eta"])] if "eta" in m else ["--dmu0", str(m["dmu0_bar"])]
+    args = ["limits", "--chi", str(m["chi"]), "--g", str(m["g"]), "--k-over-g", str(m["k"])]
+    assert (main([*args, *energy]) == 0) == run_ok
+    capsys.readouterr()
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["--chi", "1.5", "--eta", "0.5", "--g", "4e-5"],
+        ["--chi", "0.6", "--eta", "0.99999999999", "--g", "4e-5"],
+    ],
+)
+def test_a_negative_homeostatic_pressure_says_free_growth_is_arrested(capsys, args):
+    out = run_json(capsys, *args)
+    assert out["P_homeostatic"] < 0
+    assert out["free_growth_arrested"] is True
+    # the physics behind it (paper, fig 5c): the free body is past the critical swelling
+    assert out["Js_free"] <= out["Js_crit"] and out["f_star"] <= 0
+    assert main(["limits", *args]) == 0
+    notes = [line for line in capsys.readouterr().out.splitlines() if "note:" in line]
+    assert len(notes) == 1 and "arrested even when free" in notes[0]
+
+
+def test_a_positive_homeostatic_pressure_has_no_note(capsys):
+    out = run_json(capsys, "--chi", "0.6", "--eta", "0.9", "--g", "4e-5")
+    assert out["P_homeostatic"] > 0 and out["free_growth_arrested"] is False
+    assert main(["limits", "--chi", "0.6", "--eta", "0.9", "--g", "4e-5"]) == 0
+    assert "note:" not in capsys.readouterr().out

@@ -290,3 +290,13 @@ def test_a_soft_bulk_is_refused_with_the_reason(tmp_path):
     text = mutate(ISSUE_EXAMPLE, 'K_over_G = "inf"', "K_over_G = 1")
     with pytest.raises(ScenarioError, match=r"^material\.K_over_G: 1\.0 .*Je = exp\("):
         load_scenario(write(tmp_path, text))
+
+
+def test_readme_states_the_k_over_g_limit_the_code_enforces():
+    from pathlib import Path
+
+    readme = (Path(__file__).parents[1] / "README.md").read_text(encoding="utf-8")
+    text = " ".join(readme.split())
+    assert "from `K/G = 1`" not in text
+    assert f"`K/G` below {L.K_MIN:g} is refused" in text
+    assert "Je = exp(mu_mix/(G/mu* K/G phi))" in text

@@ -61,7 +61,9 @@ def _add_limits(sub: argparse._SubParsersAction) -> None:
             "examples:\n"
             "  swellgrow limits --chi 0.6 --eta 0.972 --g 4e-5\n"
             "  swellgrow limits --chi 0.55 --dmu0 -0.3 --g 4e-5 --pb 10 --json\n"
-            'Non-finite values are printed as the strings "inf"/"-inf" in JSON.'
+            'Non-finite values are printed as the strings "inf"/"-inf" in JSON.\n'
+            "P_h <= 0 means growth is arrested even when free (free_growth_arrested in JSON,\n"
+            "a note in the table). The material rules are those of scenario files."
         ),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
@@ -91,15 +93,28 @@ def _add_limits(sub: argparse._SubParsersAction) -> None:
 
 
 def _cmd_limits(args: argparse.Namespace) -> int:
+    from swellgrow.errors import ParameterError
     from swellgrow.io.jsonout import dumps
     from swellgrow.physics.limits import fast_diffusion_limits
+    from swellgrow.scenario import validate_material
 
+    # the material rules of scenario files, named by this command's flags
+    flags = {"chi": "--chi", "G_over_mustar": "--g", "K_over_G": "--k-over-g"}
+    flags.update(eta="--eta", dmu0_bar="--dmu0")
+    validate_material(
+        args.chi, args.g, args.k_over_g, eta=args.eta, dmu0_bar=args.dmu0, names=flags
+    )
+    if args.pb is not None and not math.isfinite(args.pb):
+        raise ParameterError(f"--pb: {args.pb!r} is not allowed; allowed: a finite P_b/G")
     res = fast_diffusion_limits(
         args.chi, args.g, eta=args.eta, dmu0_bar=args.dmu0, pb=args.pb, k=args.k_over_g
     ).as_dict()
     if args.pb is None:
         for key in ("pressure", "phi_eq", "Js_eq", "growth_rate"):
             res.pop(key)
+    # P_h <= 0 is physics, not a failure (section 5.2, fig 5c): phi_f >= phi_c, so the
+    # free body (P_b = 0 >= P_h) does not grow; it would only under a tension P_b < P_h
+    res["free_growth_arrested"] = not res["P_homeostatic"] > 0
     if args.json:
         print(dumps(res))
         return 0
@@ -110,6 +125,11 @@ def _cmd_limits(args: argparse.Namespace) -> int:
     for key, text in _LIMIT_ROWS:
         if key in res:
             print(f"  {key:<14} {res[key]:>16.10g}   {text}")
+    if res["free_growth_arrested"]:
+        print(
+            "  note: P_h <= 0: growth is arrested even when free (Js_free <= Js_crit, so "
+            "f_g <= 0 at P_b = 0); only a tension P_b < P_h would let it grow"
+        )
     return 0
 
 
