@@ -19,13 +19,14 @@ right-hand side is not smooth, so the error control is not spoiled by a kink.
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from scipy.optimize import brentq
 
-from swellgrow.errors import ConvergenceError, ParameterError, RunInterrupted
+from swellgrow.errors import ConvergenceError, NoEquilibriumError, ParameterError, RunInterrupted
 from swellgrow.models.material_groups import growth_groups
 from swellgrow.numerics import ode
 from swellgrow.physics import confinement
@@ -36,6 +37,14 @@ from swellgrow.scenario.schema import Scenario
 ARREST_RATE = 1e-6
 #: Default tolerances of the time integration of ``ln Jg``.
 RTOL, ATOL = 1e-10, 1e-12
+#: ``ln`` of the largest double: a volume ratio beyond it is not representable.
+LN_DBL_MAX = math.log(sys.float_info.max)
+#: Largest logit of ``phi`` searched for the equilibrium at t = 0.  The bracket search
+#: (``limits.largest_root_logit``) doubles its upper end about 60 times, to ~6e19; an
+#: equilibrium beyond 1e18 (``1 - phi < exp(-1e18)``: a body squeezed dry) is refused.
+S_DRY = 1e18
+#: A shell this much stiffer than needed is rigid to double precision (see ``_rigid_limit``).
+SQRT_EPS = math.sqrt(np.finfo(float).eps)
 
 
 @dataclass
@@ -86,18 +95,31 @@ class UniformResult:
 
 
 class _Loading:
-    """Pressure ``P_b/G`` as a function of the body volume ratio ``J`` (all of them)."""
+    """Pressure ``P_b/G`` as a function of the body volume ratio ``J`` (all of them).
 
-    def __init__(self, pressure: float = 0.0, shell=None, Jc: float = 1.0) -> None:
+    ``rigid``: the shell is so stiff that its pressure cannot be resolved as a function
+    of ``J`` in double precision; the body volume is then held at ``Jc`` while in
+    contact and the pressure follows from the equilibrium (see ``_rigid_limit``).
+    """
+
+    def __init__(
+        self, pressure: float = 0.0, shell=None, Jc: float = 1.0, rigid: bool = False
+    ) -> None:
         self.constant = pressure
         self.shell = shell
         self.Jc = Jc
+        self.ln_jc = math.log(Jc)
+        self.rigid = rigid and shell is not None
 
-    def pressure(self, J: np.ndarray) -> np.ndarray:
+    def pressure_ln(self, ln_j: np.ndarray) -> np.ndarray:
+        """``P_b/G`` at ``ln J`` (a finite shell; the rigid one has no ``P(J)``)."""
         if self.shell is None:
-            return np.full_like(J, self.constant)
+            return np.full_like(ln_j, self.constant)
         s = self.shell
-        return confinement.confinement_pressure(J / self.Jc, s.Gc_over_G, s.B_over_A, s.n)
+        # J/Jc from logarithms: no overflow of J itself; inf only if J/Jc is not a double
+        with np.errstate(over="ignore"):
+            ratio = np.exp(ln_j - self.ln_jc)
+        return confinement.confinement_pressure(ratio, s.Gc_over_G, s.B_over_A, s.n)
 
 
 #: Convergence of the swelling root in logit ``s``, as for Brent's method.
@@ -114,31 +136,57 @@ class _Equilibrium:
         self.solves = 0
         self.residual_evaluations = 0
         self._slope: float | None = None  # d residual / d s at the last root found
+        self._s_free: float | None = None  # the free state (rigid shells only)
 
     def _state(self, s: np.ndarray, ln_jg: float):
-        """``(x, ln Je, J)`` at logit ``s``: the pieces both the volume and the residual need."""
+        """``(x, ln Je, ln J)`` at logit ``s``: what both the volume and the residual need.
+
+        Logarithms throughout: ``J`` itself may exceed the largest double long before
+        any output does (the overflow is caught where the outputs are formed).
+        """
         x = L.LogitState.at(s)
         ln_je = L.ln_je_logit(x, self.chi, self.g, self.k)
-        return x, ln_je, np.exp(ln_jg + ln_je - x.lnphi)
+        return x, ln_je, ln_jg + ln_je - x.lnphi
 
-    def volume(self, s: np.ndarray, ln_jg: float) -> np.ndarray:
+    def ln_volume(self, s: np.ndarray, ln_jg: float) -> np.ndarray:
+        """``ln J`` of the body at logit ``s`` and growth ``ln Jg``."""
         return self._state(s, ln_jg)[2]
 
+    def volume(self, s: np.ndarray, ln_jg: float) -> np.ndarray:
+        with np.errstate(over="ignore"):
+            return np.exp(self.ln_volume(s, ln_jg))
+
     def residual(self, s, ln_jg: float, loading: _Loading) -> np.ndarray:
-        x, ln_je, J = self._state(np.asarray(s, dtype=float), ln_jg)
-        pb = loading.pressure(J)
-        return L.equilibrium_residual_logit(x, pb, self.chi, self.g, self.k, ln_je=ln_je)
+        x, ln_je, ln_j = self._state(np.asarray(s, dtype=float), ln_jg)
+        pb = loading.pressure_ln(ln_j)
+        # exp(ln Je) may overflow in the search far from the root: an inf residual there
+        # only says which way the root lies
+        with np.errstate(over="ignore", invalid="ignore"):
+            return L.equilibrium_residual_logit(x, pb, self.chi, self.g, self.k, ln_je=ln_je)
+
+    def pressure(self, s: float, ln_jg: float, loading: _Loading) -> float:
+        """``P_b/G`` on the body in the state ``(s, ln Jg)``."""
+        if loading.rigid:
+            # in contact the pressure is what holds this phi in equilibrium (eq:eqb_sol_incomp
+            # solved for P_b; at the contact instant 0 up to round-off, never a tension)
+            if self.contact_gap(ln_jg, loading, s) < 0.0:
+                return 0.0
+            x = L.LogitState.at(np.array([s]))
+            return max(float(L.pressure_logit(x, self.chi, self.g, self.k)[0]), 0.0)
+        return float(loading.pressure_ln(self.ln_volume(np.array([s]), ln_jg))[0])
 
     def solve(self, ln_jg: float, loading: _Loading, guess: float | None) -> float:
         """Logit of the stable equilibrium; local bracketing from ``guess`` when given."""
         self.solves += 1
+        if loading.rigid:
+            return self._solve_rigid(ln_jg, loading, guess)
 
         def h(s: float) -> float:
             self.residual_evaluations += 1
             return float(self.residual(np.array([s]), ln_jg, loading)[0])
 
         if guess is None or not math.isfinite(guess):
-            s = L.largest_root_logit(lambda s: self.residual(s, ln_jg, loading), 40.0)
+            s = self.largest_root(ln_jg, loading)
             if s is None:
                 raise ConvergenceError(f"no swelling equilibrium at ln Jg = {ln_jg:.6g}")
             self._remember_slope(h, s)
@@ -149,19 +197,71 @@ class _Equilibrium:
         root = self._secant(h, guess, h0)
         if root is not None:
             return root
-        # the residual decreases through the stable root: move up if positive, down if not
-        direction = 1.0 if h0 > 0 else -1.0
-        step, a = 1e-3, guess
-        for _ in range(80):
-            b = guess + direction * step
-            hb = h(b)
-            if (hb < 0) == (h0 > 0) or hb == 0.0:
-                lo, hi = (a, b) if a < b else (b, a)
-                root = float(brentq(h, lo, hi, xtol=XTOL, rtol=RTOL_ROOT))
-                self._remember_slope(h, root)
-                return root
-            a, step = b, step * 2.0
-        raise ConvergenceError(f"equilibrium swelling not bracketed at ln Jg = {ln_jg:.6g}")
+        root = _bracket_decreasing(h, guess, h0)
+        if root is None:
+            raise ConvergenceError(f"equilibrium swelling not bracketed at ln Jg = {ln_jg:.6g}")
+        self._remember_slope(h, root)
+        return root
+
+    def largest_root(
+        self, ln_jg: float, loading: _Loading, s_start: float | None = None
+    ) -> float | None:
+        """The stable equilibrium by a global search, or ``None`` if there is none."""
+        h = lambda s: self.residual(s, ln_jg, loading)  # noqa: E731
+        if s_start is None:
+            return L.largest_root_logit(h, 40.0)
+        return L.largest_root_logit(h, 40.0, s_start)
+
+    def _solve_rigid(self, ln_jg: float, loading: _Loading, guess: float | None) -> float:
+        """Equilibrium against a rigid shell: the free state, or ``J = Jc`` in contact.
+
+        With the volume held at ``Jc`` the shell takes whatever pressure equilibrium
+        needs; it is in contact exactly when that pressure is >= 0, i.e. when the free
+        body would be larger than ``Jc`` (the equilibrium pressure rises with ``phi``).
+        """
+        s_c = self._contact_logit(ln_jg, loading, guess)
+        if s_c is not None:
+            x = L.LogitState.at(np.array([s_c]))
+            if float(L.pressure_logit(x, self.chi, self.g, self.k)[0]) >= 0.0:
+                return s_c
+        return self.free_logit()
+
+    def free_logit(self) -> float:
+        """Logit of the free state (no pressure), which does not depend on ``ln Jg``."""
+        if self._s_free is None:
+            self._s_free = self.solve(0.0, _Loading(0.0), None)
+        return self._s_free
+
+    def contact_gap(self, ln_jg: float, loading: _Loading, s: float) -> float:
+        """``ln(J/Jc)`` at the state ``(s, ln Jg)``: negative before contact.
+
+        Against a rigid shell the body volume sticks at ``Jc`` (a gap of 0 up to
+        round-off of either sign) once in contact, so the crossing is located on the
+        free body's volume, which reaches ``Jc`` at the same ``ln Jg`` and crosses cleanly.
+        """
+        if loading.rigid:
+            s = self.free_logit()
+        return float(self.ln_volume(np.array([s]), ln_jg)[0]) - loading.ln_jc
+
+    def _contact_logit(self, ln_jg: float, loading: _Loading, guess: float | None):
+        """Logit at which ``J = Jc`` (eq:lama_confine with ``lambda_a = 1``), or ``None``.
+
+        ``None`` when no such state exists: the growth volume alone exceeds ``Jc``.
+        """
+        target = loading.ln_jc - ln_jg  # ln(Je / phi) = ln(Jc / Jg)
+        if math.isinf(self.k):  # Je = 1: phi = Jg / Jc in closed form
+            if target <= 0.0:
+                return None
+            return -target - math.log(-math.expm1(-target))
+
+        def f(s: float) -> float:
+            self.residual_evaluations += 1
+            x = L.LogitState.at(np.array([s]))
+            return float((L.ln_je_logit(x, self.chi, self.g, self.k) - x.lnphi)[0]) - target
+
+        # ln(Je/phi) falls from +80 at s = -80 towards -inf as phi -> 1
+        start = guess if guess is not None and math.isfinite(guess) else 0.0
+        return _bracket_decreasing(f, start, f(start))
 
     def _remember_slope(self, h, root: float) -> None:
         """Slope at a root found by bracketing, for the next solve's secant steps."""
@@ -197,6 +297,26 @@ class _Equilibrium:
         return None
 
 
+def _bracket_decreasing(h, guess: float, h0: float) -> float | None:
+    """Root of a function decreasing through it, bracketed outwards from ``guess``.
+
+    Moves up if ``h0 = h(guess)`` is positive, down if not, doubling the step; ``None``
+    if no sign change is found (or only a non-finite value).
+    """
+    direction = 1.0 if h0 > 0 else -1.0
+    step, a = 1e-3, guess
+    for _ in range(80):
+        b = guess + direction * step
+        hb = h(b)
+        if math.isnan(hb):
+            return None
+        if (hb < 0) == (h0 > 0) or hb == 0.0:
+            lo, hi = (a, b) if a < b else (b, a)
+            return float(brentq(h, lo, hi, xtol=XTOL, rtol=RTOL_ROOT))
+        a, step = b, step * 2.0
+    return None
+
+
 def _derived(scn: Scenario) -> dict[str, float]:
     m = scn.material
     if m.alpha != 1.0:
@@ -221,8 +341,12 @@ def solve_uniform(scn: Scenario) -> UniformResult:
     ------
     GrowthInfeasibleError
         For ``eta >= 1`` or arrested free growth.
+    NoEquilibriumError
+        If the loading admits no swelling equilibrium at t = 0 (a tension beyond what
+        the mixing free energy sustains, or a compression that squeezes the body dry).
     ConvergenceError
-        If the integrator fails; ``partial`` holds the result up to the failure.
+        If the integrator fails, or a volume ratio exceeds the largest double; ``partial``
+        always holds the result up to the failure (possibly no rows, ``complete = False``).
     """
     if scn.model != "uniform":
         raise ParameterError(f"model: solve_uniform needs model = 'uniform', got {scn.model!r}")
@@ -235,13 +359,28 @@ def solve_uniform(scn: Scenario) -> UniformResult:
     shell = scn.loading.shell
     if scn.loading.pressure_over_Ph is not None:
         pressure = scn.loading.pressure_over_Ph * par["P_homeostatic"]
+        key, value = "loading.pressure_over_Ph", scn.loading.pressure_over_Ph
     else:
         pressure = scn.loading.pressure_over_G or 0.0
+        key, value = "loading.pressure_over_G", pressure
+    par.update(pressure_over_G=pressure)
     # J0 = J(t = 0) of the equilibrated body; a shell does not load it yet (Jc >= J0)
-    s0 = eq.solve(0.0, _Loading(pressure), None)
-    J0 = float(eq.volume(np.array([s0]), 0.0)[0])
-    loaded = _Loading(pressure, shell, Jc=shell.Jc_over_J0 * J0 if shell else 1.0)
-    par.update(J0=J0, pressure_over_G=pressure)
+    s0 = _initial_swelling(eq, pressure, key, value, par)
+    ln_j0 = float(eq.ln_volume(np.array([s0]), 0.0)[0])
+    J0 = math.exp(ln_j0)
+    notes = []
+    rigid = False
+    if shell is not None and shell.Gc_over_G > 0:
+        rigid, gc_rigid = _rigid_limit(shell, par["P_homeostatic"])
+        par.update(shell_rigid_above_Gc_over_G=gc_rigid)
+        if rigid:
+            notes.append(
+                f"loading.shell.Gc_over_G = {shell.Gc_over_G:.6g} is above {gc_rigid:.3g}, "
+                "beyond which the shell's pressure is not resolved in double precision: "
+                "the shell is treated as rigid (the body volume is held at contact)"
+            )
+    loaded = _Loading(pressure, shell, Jc=shell.Jc_over_J0 * J0 if shell else 1.0, rigid=rigid)
+    par.update(J0=J0, ln_J0=ln_j0)
     burst = shell.burst_time if shell is not None else None
     t_end = scn.time.t_end
     phases = [(0.0, t_end, loaded)]
@@ -281,20 +420,126 @@ def solve_uniform(scn: Scenario) -> UniformResult:
 
     try:
         _integrate_phases(
-            phases, t_out, rtol, atol, rows, events_at, stats, eq, gamma, s_at, J0, result
+            phases, t_out, rtol, atol, rows, events_at, stats, eq, gamma, s_at, ln_j0, result
         )
     except KeyboardInterrupt:
         done = max(rows) if rows else 0.0
         msg = f"interrupted after the output at t = {done:.6g} tau_g"
         raise RunInterrupted(msg, time=done, partial=result(msg)) from None
-    return result("", complete=True)
+    except ConvergenceError as exc:
+        if exc.partial is not None:
+            raise
+        # a failure outside the time integration proper (e.g. an equilibrium at an output)
+        done = max(rows) if rows else 0.0
+        t_fail = exc.time if exc.time is not None else done
+        msg = f"uniform model failed at t = {t_fail:g}: {exc}"
+        raise ConvergenceError(msg, time=t_fail, partial=result(msg)) from exc
+    return _checked(result("; ".join(notes), complete=True))
+
+
+def _initial_swelling(eq: _Equilibrium, pressure: float, key: str, value: float, par) -> float:
+    """Logit of the equilibrium at t = 0 under the constant pressure, or bad input.
+
+    A loading with no equilibrium at t = 0 is a property of the input, not a numerical
+    failure: :class:`NoEquilibriumError` naming the key, the value and the limit.
+    """
+    ld = _Loading(pressure)
+    g = par["G_over_mustar"]
+    if float(eq.residual(np.array([S_DRY]), 0.0, ld)[0]) >= 0.0:
+        # the residual only turns negative beyond logit phi = S_DRY: for an incompressible
+        # body the root lies near s = g P_b/G (ln(1 - phi) ~ -g P_b/G)
+        hint = f" (at most about {S_DRY / g:.3g} here)" if math.isinf(par["K_over_G"]) else ""
+        raise NoEquilibriumError(
+            f"{key} = {value:.6g}: a compression this large squeezes the body dry beyond what "
+            f"double precision resolves (the equilibrium 1 - phi is below exp(-{S_DRY:.0e})); "
+            f"give a smaller pressure{hint}"
+        )
+    s0 = eq.largest_root(0.0, ld)
+    if s0 is None:
+        limit, s_min = _tensile_limit(eq)
+        if pressure >= limit:
+            # a tension just short of the limit: the two roots on either side of the
+            # pressure minimum are nearly double and the global grid misses them; from
+            # the minimum, where the residual is >= 0, the crossing is certain
+            s0 = eq.largest_root(0.0, ld, s_start=s_min)
+            if s0 is not None:
+                return s0
+        raise NoEquilibriumError(
+            f"{key} = {value:.6g}: no swelling equilibrium under this tension (P_b/G = "
+            f"{pressure:.6g}); the mixing free energy sustains P_b/G >= {limit:.6g} at most "
+            f"(chi = {eq.chi:g}, G/mu* = {g:g})"
+        )
+    return s0
+
+
+def _tensile_limit(eq: _Equilibrium) -> tuple[float, float]:
+    """Most negative ``P_b/G`` with a uniform equilibrium, and the logit where it is.
+
+    The minimum over ``phi`` of the equilibrium pressure (eq:eqb_sol_incomp solved for
+    ``P_b``, ``limits.pressure_logit``); the residual is ``g Je (P_b - P(phi))``.
+    """
+    from scipy.optimize import minimize_scalar
+
+    def p(s):
+        return L.pressure_logit(L.LogitState.at(np.asarray(s, dtype=float)), eq.chi, eq.g, eq.k)
+
+    grid = np.linspace(-60.0, 40.0, 2001)
+    with np.errstate(over="ignore", invalid="ignore"):
+        vals = p(grid)
+    i = int(np.nanargmin(vals))
+    lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, grid.size - 1)]
+    best = minimize_scalar(lambda s: float(p(np.array([s]))[0]), bounds=(lo, hi), method="bounded")
+    if best.fun < vals[i]:
+        return float(best.fun), float(best.x)
+    return float(vals[i]), float(grid[i])
+
+
+def _rigid_limit(shell, p_homeostatic: float) -> tuple[bool, float]:
+    """Whether a shell is rigid to double precision, and the ``G_c/G`` beyond which it is.
+
+    In contact the shell pressure is ``P_b ~ G_c kappa ln(J/Jc)`` (kappa from
+    ``confinement.contact_stiffness``).  ``ln(J/Jc)`` is a difference of O(1) logarithms,
+    known to ~eps only, so the pressure is resolved to ``G_c kappa eps``: relative error
+    ``G_c kappa eps / P``.  Treating the shell as rigid (``J = Jc``) instead errs by the
+    volume change ``P / (G_c kappa)`` it neglects.  The two errors cross at
+    ``G_c kappa = P / sqrt(eps)``, both ~sqrt(eps) = 1.5e-8 there, with ``P`` the largest
+    pressure growth reaches, ``P_h`` (at least 1).  Above that the rigid limit is the
+    more accurate one, and the finite shell's pressure becomes a staircase in which the
+    equilibrium solve and the event location fail (issue 13).
+    """
+    kappa = confinement.contact_stiffness(shell.B_over_A)
+    scale = abs(p_homeostatic) if math.isfinite(p_homeostatic) else 1.0
+    gc_rigid = max(scale, 1.0) / (kappa * SQRT_EPS)
+    return shell.Gc_over_G > gc_rigid, gc_rigid
+
+
+def _big_logs(eq: _Equilibrium, s: float, ln_jg: float, ln_j0: float, ld: _Loading):
+    """``ln`` of the volume ratios the model forms: Jg, J/J0, Je and J/Jc."""
+    x = L.LogitState.at(np.array([s]))
+    ln_je = float(L.ln_je_logit(x, eq.chi, eq.g, eq.k)[0])
+    ln_j = ln_jg + ln_je - float(x.lnphi[0])
+    out = {"J/J0": ln_j - ln_j0, "Jg": ln_jg, "Je": ln_je}
+    if ld.shell is not None:
+        out["J/Jc"] = ln_j - ld.ln_jc
+    return out
 
 
 def _integrate_phases(
-    phases, t_out, rtol, atol, rows, events_at, stats, eq, gamma, s_at, J0, partial
+    phases, t_out, rtol, atol, rows, events_at, stats, eq, gamma, s_at, ln_j0, partial
 ) -> None:
-    """Integrate ``ln Jg`` through the loading phases, splitting at contact."""
+    """Integrate ``ln Jg`` through the loading phases, splitting at contact.
+
+    A terminal ``overflow`` event stops the run where a volume ratio would exceed the
+    largest double: a :class:`ConvergenceError` with the rows so far, never an inf.
+    """
     y = np.zeros(1)  # ln Jg(0) = 0: Fg = I at t = 0
+
+    def record(seg: ode.Segment, ld: _Loading) -> None:
+        for ti, yi in zip(seg.t, seg.y, strict=True):
+            ln_jg = float(yi[0])
+            s = s_at(ln_jg, ld)
+            rows[ti] = (ln_jg, s, eq.pressure(s, ln_jg, ld))
+
     for t_a, t_b, ld in phases:
         t_start = t_a
         while True:
@@ -303,12 +548,20 @@ def _integrate_phases(
             def rhs(t, yy, ld=ld):
                 return np.array([gamma(s_at(float(yy[0]), ld))])
 
-            events: list[ode.Event] = []
-            if ld.shell is not None and events_at["contact_time"] is None and ld.Jc > J0:
+            def overflow(t, yy, ld=ld):
+                ln_jg = float(yy[0])
+                return max(_big_logs(eq, s_at(ln_jg, ld), ln_jg, ln_j0, ld).values()) - LN_DBL_MAX
+
+            events: list[ode.Event] = [ode.Event("overflow", overflow, terminal=True)]
+            if (
+                ld.shell is not None
+                and events_at["contact_time"] is None
+                and ld.Jc > math.exp(ln_j0)
+            ):
 
                 def contact(t, yy, ld=ld):
                     ln_jg = float(yy[0])
-                    return float(eq.volume(np.array([s_at(ln_jg, ld)]), ln_jg)[0]) / ld.Jc - 1.0
+                    return eq.contact_gap(ln_jg, ld, s_at(ln_jg, ld))
 
                 events.append(ode.Event("contact_time", contact, terminal=True))
             if events_at["arrest_time"] is None:
@@ -330,38 +583,55 @@ def _integrate_phases(
                     events=tuple(events),
                 )
             except ConvergenceError as exc:
+                if isinstance(exc.partial, ode.Segment):  # its outputs before the failure
+                    record(exc.partial, ld)
                 msg = f"uniform model failed at t = {exc.time:g}: {exc}"
                 raise ConvergenceError(msg, time=exc.time, partial=partial(msg)) from exc
             stats["steps"] += seg.steps
             stats["rhs_evaluations"] += seg.nfev
-            for ti, yi in zip(seg.t, seg.y, strict=True):
-                ln_jg = float(yi[0])
-                s = s_at(ln_jg, ld)
-                rows[ti] = (ln_jg, s, float(ld.pressure(eq.volume(np.array([s]), ln_jg))[0]))
+            record(seg, ld)
             y = seg.y_final
+            over = seg.event_times.pop("overflow", None)
             events_at.update(seg.event_times)
+            if over is not None:
+                ln_jg = float(y[0])
+                logs = _big_logs(eq, s_at(ln_jg, ld), ln_jg, ln_j0, ld)
+                # the first (J/J0 before Jg) of those at the limit: in free growth they
+                # are equal up to round-off
+                name = next(
+                    (n for n, v in logs.items() if v >= LN_DBL_MAX - 1e-6), max(logs, key=logs.get)
+                )
+                msg = (
+                    f"{name} exceeds the largest double ({sys.float_info.max:.2g}) at "
+                    f"t = {over:.6g}; the run stops there"
+                )
+                raise ConvergenceError(msg, time=over, partial=partial(msg))
             if seg.event_time is None:
                 break
             t_start = seg.event_time
 
 
 def _assemble(rows, par, events, stats, shell, *, complete: bool, message: str) -> UniformResult:
-    t = np.array(sorted(rows))
-    lnjg = np.array([rows[ti][0] for ti in t])
-    x = L.LogitState.at(np.array([rows[ti][1] for ti in t]))
+    t = np.array(sorted(rows), dtype=float)
+    lnjg = np.array([rows[ti][0] for ti in t], dtype=float)
+    x = L.LogitState.at(np.array([rows[ti][1] for ti in t], dtype=float))
     chi, g, k = par["chi"], par["G_over_mustar"], par["K_over_G"]
     ln_je = L.ln_je_logit(x, chi, g, k)
     rate = np.maximum(L.fg_uniform_logit(x, chi, par["dmu0_bar"], g, k), 0.0) / par["f_star"]
-    # the same expression as J0 in solve_uniform, so that J/J0 = 1 exactly at t = 0
-    J = np.exp(lnjg + ln_je - x.lnphi)
+    # the same expression as ln J0 in solve_uniform, so that J/J0 = 1 exactly at t = 0;
+    # the overflow event keeps every ratio finite, errstate only keeps a miss from warning
+    # (_checked then refuses it)
+    with np.errstate(over="ignore"):
+        J_over_J0 = np.exp(lnjg + ln_je - x.lnphi - par["ln_J0"])
+        Jg, Je = np.exp(lnjg), np.exp(ln_je)
     return UniformResult(
         t=t,
-        J_over_J0=J / par["J0"],
+        J_over_J0=J_over_J0,
         Js_mean=1.0 / x.phi,
-        Jg_mean=np.exp(lnjg),
-        Je=np.exp(ln_je),
+        Jg_mean=Jg,
+        Je=Je,
         phi=x.phi,
-        pressure=np.array([rows[ti][2] for ti in t]),
+        pressure=np.array([rows[ti][2] for ti in t], dtype=float),
         growth_rate_mean=rate,
         events=events,
         homeostatic=_homeostatic(par, shell),
@@ -370,6 +640,24 @@ def _assemble(rows, par, events, stats, shell, *, complete: bool, message: str) 
         complete=complete,
         message=message,
     )
+
+
+def _checked(res: UniformResult) -> UniformResult:
+    """``res`` if every series is finite; else a ConvergenceError with the finite rows."""
+    finite = np.ones(res.t.size, dtype=bool)
+    for key in res.SERIES:
+        finite &= np.isfinite(getattr(res, key))
+    if finite.all():
+        return res
+    i = int(np.argmin(finite))
+    bad = [key for key in res.SERIES if not np.isfinite(getattr(res, key)[i])]
+    msg = f"{', '.join(bad)} not finite at t = {res.t[i]:.6g}; the run stops there"
+    t_bad = float(res.t[i])
+    keep = np.arange(res.t.size) < i
+    for key in ("t", *res.SERIES):
+        setattr(res, key, getattr(res, key)[keep])
+    res.complete, res.message = False, msg
+    raise ConvergenceError(msg, time=t_bad, partial=res)
 
 
 def _homeostatic(par: dict[str, float], shell) -> dict[str, float | None]:

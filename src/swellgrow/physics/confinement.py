@@ -44,13 +44,34 @@ def outer_stretch(lam_a: ArrayLike, B_over_A: float) -> NDArray:
 
 
 def shell_pressure(lam_a: ArrayLike, B_over_A: float, n: float) -> NDArray:
-    """Pressure ``P_b / G_c`` on the body at inner stretch ``lambda_a`` (eq:Tb_shell)."""
+    """Pressure ``P_b / G_c`` on the body at inner stretch ``lambda_a`` (eq:Tb_shell).
+
+    At ``lambda_a = inf`` (a body volume beyond the largest double) the limit: ``5/2
+    (1 - n)`` for a medium, 0 for a neo-Hookean finite shell, ``inf`` if ``n > 0``.
+    """
     _check_shell(B_over_A, n)
     la = _as_array(lam_a)
-    lb = outer_stretch(la, B_over_A)
-    neo = 4.0 / lb + lb**-4 - la**-4 - 4.0 / la
-    stiff = -4.0 * lb + 2.0 * lb**-2 + 4.0 * la - 2.0 * la**-2
-    return 0.5 * (1.0 - n) * neo + 0.5 * n * stiff
+    with np.errstate(over="ignore", invalid="ignore"):
+        lb = outer_stretch(la, B_over_A)
+        neo = 4.0 / lb + lb**-4 - la**-4 - 4.0 / la
+        stiff = -4.0 * lb + 2.0 * lb**-2 + 4.0 * la - 2.0 * la**-2
+        out = 0.5 * (1.0 - n) * neo + (0.5 * n * stiff if n else 0.0)
+    if not np.iscomplexobj(out) and np.any(np.isinf(la)):
+        # inf - inf in the stiffening term: la - lb -> la (1 - A/B) -> inf
+        neo_inf = 2.5 * (1.0 - n) if math.isinf(B_over_A) else 0.0
+        out = np.where(np.isinf(la), neo_inf + (math.inf if n else 0.0), out)
+    return out
+
+
+def contact_stiffness(B_over_A: float) -> float:
+    """``d(P_b/G_c) / d ln(J/J_c)`` at contact, ``(4/3)(1 - (A/B)^3)`` (eq:Tb_shell).
+
+    From eq:Tb_shell and eq:lamb_confine at ``lambda_a = 1 + delta``: both the
+    neo-Hookean and the stiffening terms are ``8 delta (1 - (A/B)^3)``, and
+    ``delta = ln(J/J_c) / 3``; independent of ``n``.
+    """
+    _check_shell(B_over_A, 0.0)
+    return 4.0 / 3.0 * (1.0 - (0.0 if math.isinf(B_over_A) else B_over_A**-3.0))
 
 
 def contact_stretch(J_over_Jc: ArrayLike) -> NDArray:
@@ -59,7 +80,8 @@ def contact_stretch(J_over_Jc: ArrayLike) -> NDArray:
     Complex-step safe: the branch is chosen on the real part.
     """
     x = _as_array(J_over_Jc)
-    return np.where(np.real(x) >= 1.0, x, 1.0 + 0.0 * x) ** (1.0 / 3.0)
+    # ones_like, not 1 + 0 x: the dtype (complex steps) without 0 * inf = nan
+    return np.where(np.real(x) >= 1.0, x, np.ones_like(x)) ** (1.0 / 3.0)
 
 
 def confinement_pressure(
