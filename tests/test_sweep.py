@@ -331,6 +331,65 @@ def test_sobol_output_with_failed_points_is_not_computed():
     assert np.all(np.isnan(idx["ST"])) and "not computed" in idx["notes"][0]
 
 
+def sobol_config(points):
+    return parse_sweep_config(
+        {
+            "scenario": FREE,
+            "sweep": {"method": "sobol_sensitivity", "points": points},
+            "parameters": {"eta": {"bounds": [0.9, 0.95]}, "chi": {"bounds": [0.5, 0.6]}},
+            "sensitivity": {"outputs": ["J_over_J0@end"]},
+        },
+        where="s.toml",
+    )
+
+
+def test_sobol_with_too_few_base_samples_is_refused_naming_the_key():
+    """Issue 13: points = 2 printed ST = 1.58 +- 0.41 without a word."""
+    from swellgrow.analysis.sensitivity import MIN_BASE_SAMPLES
+    from swellgrow.errors import ParameterError
+
+    assert MIN_BASE_SAMPLES == 4
+    with pytest.raises(ParameterError, match=r"^sweep.points = 2: Sobol indices need at least 4"):
+        sample_points(sobol_config(2))
+    assert sample_points(sobol_config(4)).shape == (4 * (2 + 2), 2)
+    ds = run_sweep(sobol_config(4), workers=1)
+    # J/J0 = e^t at every point: constant up to round-off, so no indices of round-off
+    # noise (before: S1 = 1.22 +- 0.75 for chi)
+    assert "J_over_J0@end: constant over the sample" in ds.attrs["sobol_notes"]
+    assert ds.attrs["sobol_warnings"] == "none"
+
+
+def test_noisy_sobol_indices_are_flagged_in_the_result_and_the_report():
+    from swellgrow.analysis.sensitivity import format_indices, noise_warnings
+
+    def arr(*rows):
+        return np.array(rows, dtype=float)
+
+    idx = dict(
+        outputs=["J_over_J0@end"],
+        parameters=["eta", "chi", "K_over_G"],
+        S1=arr([0.5, 1.205, np.nan]),
+        S1_conf=arr([0.1, 0.2, np.nan]),
+        ST=arr([0.6, 1.58, np.nan]),
+        ST_conf=arr([0.7, 0.41, np.nan]),
+    )
+    warns = noise_warnings(idx)
+    assert warns == [
+        "J_over_J0@end, eta: ST +- 0.7",
+        "J_over_J0@end, chi: S1 = 1.21 not in [-0.1, 1.1], ST = 1.58 not in [-0.1, 1.1]",
+    ]
+    ds = xr.Dataset(
+        {key: (("output", "parameter"), idx[key]) for key in ("S1", "S1_conf", "ST", "ST_conf")},
+        coords={"output": idx["outputs"], "parameter": idx["parameters"]},
+        attrs={"sobol_notes": "none", "sobol_warnings": "; ".join(warns), "sobol_base_samples": 4},
+    )
+    text = format_indices(ds)
+    assert "  warning: indices are noise at N = 4 base samples" in text
+    assert "ST = 1.58 not in [-0.1, 1.1]" in text
+    ds.attrs["sobol_warnings"] = "none"
+    assert "warning" not in format_indices(ds)
+
+
 # ---------------------------------------------------------------------------
 # command line and examples
 # ---------------------------------------------------------------------------

@@ -27,6 +27,12 @@ A parameter with ``log = true`` is sampled uniformly in ``log10``, so its indice
 refer to ``log10`` of the parameter.  If a point failed, the indices of the
 outputs it affects cannot be computed: they are ``NaN`` and the attribute
 ``sobol_notes`` says why (nothing is imputed).
+
+Sample size.  The indices are estimates from ``N`` base samples with errors
+~``1/sqrt(N)``; they are refused below :data:`MIN_BASE_SAMPLES` (see there) and
+flagged as noise (attribute ``sobol_warnings``, a line in :func:`format_indices`)
+when a confidence half-width exceeds :data:`MAX_CONF` or a value lies outside
+:data:`PLAUSIBLE` (true Sobol indices lie in ``[0, 1]``).
 """
 
 from __future__ import annotations
@@ -38,8 +44,20 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from swellgrow.analysis.config import SWEEP_SERIES, SweepConfig
+from swellgrow.errors import ParameterError
 
 SENSITIVITY_INSTALL = 'pip install "swellgrow[analysis]"'
+#: Fewest base samples ``N`` for Sobol indices.  With ``N = 2`` the bootstrap that gives
+#: the confidence half-widths has 3 distinct resamples, so the half-widths (and the flag
+#: below) mean nothing and an index such as ST = 1.58 passes unnoticed; from 4 on the
+#: bootstrap at least measures the scatter.  Useful indices need N of order 100 or more.
+MIN_BASE_SAMPLES = 4
+#: An output whose spread over the sample is below this (relative) counts as constant.
+CONSTANT_RTOL = 1e-12
+#: An index whose confidence half-width exceeds this is flagged as noise.
+MAX_CONF = 0.5
+#: An index outside this range (Sobol indices lie in [0, 1]) is flagged as noise.
+PLAUSIBLE = (-0.1, 1.1)
 
 
 class OutputSpec(NamedTuple):
@@ -102,10 +120,42 @@ def sobol_problem(config: SweepConfig) -> dict[str, Any]:
     }
 
 
+def check_base_samples(config: SweepConfig) -> None:
+    """Refuse a Sobol analysis with fewer than :data:`MIN_BASE_SAMPLES` base samples."""
+    if config.points is not None and config.points < MIN_BASE_SAMPLES:
+        raise ParameterError(
+            f"sweep.points = {config.points}: Sobol indices need at least {MIN_BASE_SAMPLES} "
+            "base samples (a power of 2), else their bootstrap confidence intervals cannot "
+            "even flag them as noise; use 128 or more for indices worth reading"
+        )
+
+
+def noise_warnings(idx: dict[str, Any]) -> list[str]:
+    """Indices too uncertain to read: half-width above :data:`MAX_CONF`, or a value
+    outside :data:`PLAUSIBLE`.  One message per output and parameter."""
+    out = []
+    lo, hi = PLAUSIBLE
+    for i, output in enumerate(idx["outputs"]):
+        for j, name in enumerate(idx["parameters"]):
+            why = []
+            for key in ("S1", "ST"):
+                v, c = float(idx[key][i, j]), float(idx[f"{key}_conf"][i, j])
+                if not math.isfinite(v):
+                    continue  # not computed: said in the notes
+                if not lo <= v <= hi:
+                    why.append(f"{key} = {v:.3g} not in [{lo:g}, {hi:g}]")
+                if c > MAX_CONF:
+                    why.append(f"{key} +- {c:.3g}")
+            if why:
+                out.append(f"{output}, {name}: {', '.join(why)}")
+    return out
+
+
 def saltelli_points(config: SweepConfig) -> np.ndarray:
     """The Saltelli design of the sweep, in natural units (``N (D + 2)`` or ``N (2D + 2)`` rows)."""
-    sample = _salib("SALib.sample.sobol")
     assert config.sensitivity is not None and config.points is not None
+    check_base_samples(config)
+    sample = _salib("SALib.sample.sobol")
     z = sample.sample(
         sobol_problem(config),
         config.points,
@@ -158,7 +208,9 @@ def sobol_indices(ds, config: SweepConfig) -> dict[str, Any]:
         if bad:
             notes.append(f"{text}: not computed, {bad} points have no value (failed points)")
             continue
-        if np.ptp(y) == 0:
+        # constant up to round-off (e.g. free growth, J/J0 = e^t at every point): the
+        # indices would apportion round-off noise
+        if np.ptp(y) <= CONSTANT_RTOL * float(np.max(np.abs(y))):
             notes.append(f"{text}: constant over the sample, indices undefined")
             continue
         si = analyze.analyze(
@@ -175,7 +227,9 @@ def sobol_indices(ds, config: SweepConfig) -> dict[str, Any]:
         if sens.second_order:
             res["S2"][i] = np.asarray(si["S2"], dtype=float)
             res["S2_conf"][i] = np.asarray(si["S2_conf"], dtype=float)
-    return dict(outputs=list(sens.outputs), parameters=problem["names"], notes=notes, **res)
+    out = dict(outputs=list(sens.outputs), parameters=problem["names"], notes=notes, **res)
+    out["warnings"] = noise_warnings(out)
+    return out
 
 
 def add_sobol_indices(ds, config: SweepConfig):
@@ -207,6 +261,7 @@ def add_sobol_indices(ds, config: SweepConfig):
     out.attrs["sobol_base_samples"] = int(config.points or 0)
     out.attrs["sobol_second_order"] = int(sens.second_order)
     out.attrs["sobol_notes"] = "; ".join(idx["notes"]) or "none"
+    out.attrs["sobol_warnings"] = "; ".join(idx["warnings"]) or "none"
     return out
 
 
@@ -225,6 +280,14 @@ def format_indices(ds) -> str:
     notes = ds.attrs.get("sobol_notes", "none")
     if notes != "none":
         lines.append(f"  notes: {notes}")
+    warns = ds.attrs.get("sobol_warnings", "none")
+    if warns != "none":
+        lines.append(
+            f"  warning: indices are noise at N = {ds.attrs.get('sobol_base_samples')} base "
+            f"samples (half-width > {MAX_CONF:g}, or a value not in [{PLAUSIBLE[0]:g}, "
+            f"{PLAUSIBLE[1]:g}]; increase sweep.points): "
+            f"{warns}"
+        )
     return "\n".join(lines)
 
 
