@@ -300,3 +300,25 @@ def test_readme_states_the_k_over_g_limit_the_code_enforces():
     assert "from `K/G = 1`" not in text
     assert f"`K/G` below {L.K_MIN:g} is refused" in text
     assert "Je = exp(mu_mix/(G/mu* K/G phi))" in text
+
+
+@pytest.mark.parametrize(
+    ("section", "key", "value"),
+    [
+        ("time", "output", [1.0] * 5000),
+        ("material", "chi", "x" * 5000),
+        ("material", "mobility", ["one"] * 5000),
+        ("loading", "pressure_history", [[0, 0]] * 5000),
+    ],
+)
+def test_messages_stay_short_for_huge_values(section, key, value):
+    data = {
+        "model": "uniform",
+        "material": {"chi": 0.55, "G_over_mustar": 4e-5, "K_over_G": "inf", "eta": 0.9},
+        "time": {"t_end": 1.0, "output": [0.0, 1.0]},
+    }
+    data.setdefault(section, {})[key] = value
+    with pytest.raises(ScenarioError) as exc:
+        parse_scenario(data)
+    assert str(exc.value).startswith(f"{section}.{key}")
+    assert len(str(exc.value)) < 400

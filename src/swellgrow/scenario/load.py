@@ -50,7 +50,7 @@ class _Section:
 
     def __init__(self, name: str, table: Any) -> None:
         if not isinstance(table, Mapping):
-            raise ScenarioError(f"{name}: expected a table ([{name}]), got {table!r}")
+            raise ScenarioError(f"{name}: expected a table ([{name}]), got {_short(table)}")
         self.name = name
         self.table = dict(table)
         self.used: set[str] = set()
@@ -327,7 +327,7 @@ def _loading(sec: _Section | None, t_end: float) -> LoadingSpec:
 def _history(raw: Any, t_end: float) -> tuple[tuple[float, float], ...]:
     key = "loading.pressure_history"
     if not isinstance(raw, list) or len(raw) < 1:
-        raise ScenarioError(f"{key}: expected a list of [t, P_b/G] pairs, got {raw!r}")
+        raise ScenarioError(f"{key}: expected a list of [t, P_b/G] pairs, got {_short(raw)}")
     pairs = []
     for i, item in enumerate(raw):
         ok = isinstance(item, list) and len(item) == 2 and all(_finite(v) for v in item)
@@ -339,7 +339,8 @@ def _history(raw: Any, t_end: float) -> tuple[tuple[float, float], ...]:
     ts = [p[0] for p in pairs]
     if ts[0] > 0 or ts[-1] < t_end or any(b <= a for a, b in zip(ts, ts[1:], strict=False)):
         raise ScenarioError(
-            f"{key}: times must increase strictly and cover [0, t_end = {t_end:g}], got {ts!r}"
+            f"{key}: times must increase strictly and cover [0, t_end = {t_end:g}], "
+            f"got {_short(ts)}"
         )
     return tuple(pairs)
 
@@ -350,7 +351,7 @@ def _time(sec: _Section) -> TimeSpec:
         raise ScenarioError("time.output: missing (required; a list of output times)")
     raw = sec.raw("output")
     if not isinstance(raw, list) or not raw:
-        raise ScenarioError(f"time.output: expected a non-empty list of times, got {raw!r}")
+        raise ScenarioError(f"time.output: expected a non-empty list of times, got {_short(raw)}")
     out = []
     for i, v in enumerate(raw):
         if not _finite(v):
@@ -361,7 +362,7 @@ def _time(sec: _Section) -> TimeSpec:
             )
         out.append(float(v))
     if any(b <= a for a, b in zip(out, out[1:], strict=False)):
-        raise ScenarioError(f"time.output: times must be strictly increasing, got {raw!r}")
+        raise ScenarioError(f"time.output: times must be strictly increasing, got {_short(raw)}")
     sec.finish()
     return TimeSpec(t_end=t_end, output=tuple(out))
 
