@@ -30,8 +30,8 @@ exception) and finite time series at every ``ok`` point.
 
 The output folder contract (``assert_consistent_out``): after any exit, either the
 folder has no ``manifest.json`` and no result files, or every file ``manifest.json``
-lists exists with its sha256.  ``manifest.json`` is not written yet, so that check has
-its own tests, marked ``xfail(strict=False)``.
+lists exists with its sha256 (``swellgrow.io.atomic``); checked after every ``run --out``
+case, and in tests of its own.
 
 Known regressions (issue 13) are ``@example`` cases of the property tests; failures
 found by the random search are added the same way.  ``test_fuzz_cli_long`` (slow) runs
@@ -376,7 +376,7 @@ def mutated_case(draw, bases: list[str]) -> Case:
             parent[key] = value = draw(NASTY)
             what.append(f"{path[:-1]} + {key!r} = {value!r}")
     text: str | bytes = to_toml(data)
-    damage = draw(st.sampled_from([None] * 6 + ["bom", "dup", "cut", "junk"]))
+    damage = draw(st.sampled_from([None] * 12 + ["bom", "dup", "cut", "junk"]))
     if damage == "bom":
         text = "\ufeff" + text
     elif damage == "dup":
@@ -521,6 +521,8 @@ def check_case(c: Case) -> Outcome:
             check_success(c, o, label)
         else:
             check_failure_message(c, o, label)
+        if c.out and c.command == "run":
+            assert_consistent_out(o.out)
         return o
 
 
@@ -580,7 +582,7 @@ def check_sweep(path: Path, label: str) -> None:
 
 
 def check_sobol(path: Path, printed: str, label: str) -> None:
-    """Sobol indices lie in [0, 1]: one far outside, or a huge interval, must be flagged."""
+    """Sobol indices lie in [0, 1]: one far outside, NaN, or a huge interval, must be flagged."""
     import csv
 
     with path.open(encoding="utf-8") as fh:
@@ -591,8 +593,10 @@ def check_sobol(path: Path, printed: str, label: str) -> None:
             value, conf = float(row[key]), float(row[key + "_conf"])
             if not math.isfinite(value) or not -0.1 <= value <= 1.1 or not conf <= 0.5:
                 suspect.append(f"{row['output']} {row['parameter']} {key} = {value} +- {conf}")
+    # flagged: a warning line, or (NaN indices of a constant output) a note saying why
+    flagged = "warning" in printed.lower() or "undefined" in printed.lower()
     if suspect:
-        assert "warning" in printed.lower(), f"{label}: unflagged Sobol indices {suspect}"
+        assert flagged, f"{label}: unflagged Sobol indices {suspect}"
 
 
 def sha256(path: Path) -> str:
@@ -605,8 +609,8 @@ def assert_consistent_out(folder: Path) -> None:
     Either no ``manifest.json`` and none of the result files (``timeseries.csv``,
     ``profiles.csv``, ``summary.json``, ``results.nc``, ``*.png``), or every file
     that ``manifest.json`` lists exists with the sha256 it gives.  The manifest is
-    read as ``{"files": {name: sha256}}`` or ``{"files": [{"name"/"path": ...,
-    "sha256": ...}]}``.
+    read as ``{"files": {name: {"sha256": ...}}}`` (``swellgrow.io.atomic``), or
+    ``{"files": {name: sha256}}`` or ``{"files": [{"name"/"path": ..., "sha256": ...}]}``.
     """
     folder = Path(folder)
     manifest = folder / "manifest.json"
@@ -616,8 +620,8 @@ def assert_consistent_out(folder: Path) -> None:
         assert not results, f"{folder}: result files {sorted(results)} but no manifest.json"
         return
     listed = json.loads(manifest.read_text())["files"]
-    if isinstance(listed, dict):
-        entries = list(listed.items())
+    if isinstance(listed, dict):  # {name: sha256} or {name: {"sha256": ..., ...}}
+        entries = [(k, v["sha256"] if isinstance(v, dict) else v) for k, v in listed.items()]
     else:
         entries = [(e.get("name") or e.get("path"), e["sha256"]) for e in listed]
     assert entries, f"{manifest}: lists no files"
@@ -648,7 +652,7 @@ KNOWN = [
     case("physical_uniform", ("set", ("material", "temperature"), "26.85 degC")),
     case("physical_uniform", ("set", ("material", "temperature"), "300 delta_degC")),
 ]
-#: Failures the random search found (on d5607ba), beyond the issue's list.
+#: Failures the random search found (on d5607ba and the tree after it), beyond the issue's list.
 FOUND = [
     # OverflowError in physics/limits.py largest_root_logit
     case("uniform_free", ("set", ("material", "eta"), -1e308)),
@@ -660,6 +664,8 @@ FOUND = [
     case("spherical", ("del", ("diffusion",))),
     # RuntimeWarnings of numpy/scipy printed on stderr next to the one-line message
     case("uniform_pressure", ("set", ("time", "t_end"), 1e308)),
+    # a derived parameter reported as inf (parameters.shell_rigid_above_Gc_over_G)
+    case("uniform_burst", ("set", ("material", "G_over_mustar"), 4e-305)),
     # a Sobol index above 1.1, not flagged
     case("sweep_sobol", ("set", ("scenario", "material", "G_over_mustar"), 4e-305), out=True),
 ]
@@ -745,7 +751,7 @@ def test_fuzz_sweep(c):
 
 
 # ---------------------------------------------------------------------------
-# the output folder contract (needs manifest.json, not written yet)
+# the output folder contract (manifest.json)
 # ---------------------------------------------------------------------------
 
 OUT_CASES = {
@@ -758,7 +764,6 @@ OUT_CASES = {
 }
 
 
-@pytest.mark.xfail(strict=False, reason="manifest not yet written")
 @pytest.mark.parametrize("name", OUT_CASES)
 def test_out_folder_is_never_half_written(name):
     with tempfile.TemporaryDirectory() as tmp:
@@ -767,7 +772,6 @@ def test_out_folder_is_never_half_written(name):
         assert_consistent_out(o.out)
 
 
-@pytest.mark.xfail(strict=False, reason="manifest not yet written")
 @settings(FUZZ, max_examples=15)
 @given(mutated_case(list(RUN_BASES)).filter(lambda c: c.out))
 def test_fuzz_out_folder_is_never_half_written(c):

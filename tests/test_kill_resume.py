@@ -26,6 +26,8 @@ from pathlib import Path
 
 import pytest
 
+from test_fuzz_cli import assert_consistent_out
+
 #: Tumor case C (examples/tumor_case_C.toml) on a coarse mesh: about 1 s of solving
 #: and, with a checkpoint every 2 tau_g, 9 checkpoints that each rewrite the result files
 #: (a few seconds in all), so the kills land mid-run.
@@ -168,6 +170,7 @@ def kill_and_resume(reference, tmp_path: Path, seed: int) -> None:
     assert summary["complete"] is True, log
     diff = differences(out, ref)
     assert not diff, f"seed {seed}, {log}: " + "; ".join(diff)
+    assert_consistent_out(out)  # the manifest matches the files (once it is written)
 
 
 SEEDS = [1, 2, 3]
