@@ -203,12 +203,27 @@ def test_missing_netcdf_backend_is_a_warning_not_a_crash(tmp_path, monkeypatch, 
     assert not (tmp_path / "o" / "results.nc").exists()
 
 
-def test_a_checkpoint_of_other_numerics_is_refused(tmp_path, scenario_file, capsys):
+def _killed_after_first_checkpoint(tmp_path, scenario_file, monkeypatch, every="3"):
+    """A run folder as a run killed right after its first checkpoint leaves it."""
+    real = ck.write_checkpoint
+
+    def write_then_die(*args, **kwargs):
+        real(*args, **kwargs)
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(ck, "write_checkpoint", write_then_die)
+    out = tmp_path / "run"
+    args = ["run", str(scenario_file), "--out", str(out), "--checkpoint-every", every]
+    assert cli.main([*args, "--no-progress"]) == 130
+    monkeypatch.setattr(ck, "write_checkpoint", real)
+    return out
+
+
+def test_a_checkpoint_of_other_numerics_is_refused(tmp_path, scenario_file, monkeypatch, capsys):
     # e.g. written by a version with other default tolerances: resuming it would be
     # neither the uninterrupted run nor say so
-    out = tmp_path / "run"
-    args = ["run", str(scenario_file), "--out", str(out), "--checkpoint-every", "3"]
-    assert cli.main([*args, "--no-progress"]) == 0
+    out = _killed_after_first_checkpoint(tmp_path, scenario_file, monkeypatch)
+    capsys.readouterr()
     state, source, every = ck.read_checkpoint(out)
     assert state["numerics"]["n_cells"] == 30 and state["numerics"]["order"] == 3
     state["numerics"]["atol"] = 1e-9
@@ -216,9 +231,216 @@ def test_a_checkpoint_of_other_numerics_is_refused(tmp_path, scenario_file, caps
     assert cli.main(["run", "--resume", str(out), "--no-progress"]) == 2
     err = capsys.readouterr().err
     assert "other numerics" in err and "atol 1e-09 -> 1e-05" in err
-    # and one of another mesh (from before the settings were recorded)
-    del state["numerics"]
-    state["hist_x"] = np.asarray(state["hist_x"])[:, :-5]
+    # and one whose scenario asks for another mesh than the stored state has
+    state["numerics"]["atol"] = 1e-5
+    source = json.loads(json.dumps(source))
+    source["mesh"]["n_cells"] = 29
     ck.write_checkpoint(out, state, source, every)
     assert cli.main(["run", "--resume", str(out), "--no-progress"]) == 2
     assert "another mesh" in capsys.readouterr().err
+
+
+# ------------------------------------------------------------- damaged or edited files
+@pytest.fixture(scope="module")
+def good_checkpoint():
+    """``(state, scenario source, interval)`` of a real checkpoint (t = 3, before the burst)."""
+    import tomllib
+
+    from swellgrow.models.spherical import solve_spherical
+    from swellgrow.scenario import parse_scenario
+
+    scn = parse_scenario(tomllib.loads(SCENARIO))
+    snaps: list = []
+    solve_spherical(scn, checkpoint_every=3.0, on_checkpoint=snaps.append)
+    return snaps[0]["state"], scn.source, 3.0
+
+
+@pytest.fixture
+def folder(tmp_path, good_checkpoint):
+    """A run folder holding a good checkpoint (a fresh copy for each test)."""
+    import copy
+
+    state, source, every = copy.deepcopy(good_checkpoint)
+    d = tmp_path / "run"
+    ck.write_checkpoint(d, state, source, every)
+    return d
+
+
+def members(d):
+    with np.load(d / ck.NAME, allow_pickle=False) as z:
+        return {name: z[name] for name in z.files}
+
+
+def rewrite(d, *, checksum: bool, **changes):
+    """Replace members of ``d``'s checkpoint; with ``checksum``, a matching new checksum."""
+    m = members(d)
+    m.update({k: np.asarray(v) for k, v in changes.items()})
+    m.pop("checksum")
+    if checksum:
+        m["checksum"] = np.asarray(ck.checksum(m))
+    else:  # edited with numpy: the old checksum stays
+        m["checksum"] = members(d)["checksum"]
+    np.savez(d / ck.NAME, **m)
+
+
+def refused(d, capsys, match):
+    """``read_checkpoint`` raises; ``run --resume`` exits 2 with one line, no traceback."""
+    from swellgrow.errors import ParameterError
+
+    with pytest.raises(ParameterError, match=match):
+        ck.read_checkpoint(d)
+    capsys.readouterr()
+    assert cli.main(["run", "--resume", str(d), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("swellgrow: error: ") and err.count("\n") == 1, err
+    assert "Traceback" not in err
+    return err
+
+
+def test_a_good_checkpoint_reads_back_exactly(folder, good_checkpoint):
+    state, source, every = ck.read_checkpoint(folder)
+    ref = good_checkpoint[0]
+    assert source == good_checkpoint[1] and every == 3.0
+    for key in ("hist_x", "out_x", "out_series", "out_profiles"):
+        np.testing.assert_array_equal(state[key], ref[key], strict=False)
+    assert state["hist_t"] == ref["hist_t"] and state["out_t"] == ref["out_t"]
+    assert state["stats"] == ref["stats"] and state["numerics"] == ref["numerics"]
+
+
+@pytest.mark.parametrize("keep", [0.0, 0.01, 0.3, 0.6, 0.95, -1])
+def test_a_truncated_checkpoint_is_refused(folder, capsys, keep):
+    path = folder / ck.NAME
+    data = path.read_bytes()
+    n = len(data) - 1 if keep == -1 else int(keep * len(data))
+    path.write_bytes(data[:n])
+    refused(folder, capsys, "not a readable|checksum|older")
+
+
+def test_a_bit_flip_anywhere_is_refused_or_harmless(folder, capsys):
+    from swellgrow.errors import ParameterError
+
+    path = folder / ck.NAME
+    data = path.read_bytes()
+    good = ck.read_checkpoint(folder)
+    step = max(1, len(data) // 400)
+    for pos in range(0, len(data), step):
+        flipped = bytearray(data)
+        flipped[pos] ^= 1 << (pos % 8)
+        path.write_bytes(bytes(flipped))
+        try:
+            got = ck.read_checkpoint(folder)
+        except ParameterError:
+            continue
+        # zip metadata no reader looks at (a local header's time stamp or extra field):
+        # what is read is still exactly what was written
+        assert repr(got) == repr(good), f"a bit flip at byte {pos} changed the content"
+    # in the data of an array: the zip's CRC catches it, reported in one line
+    flipped = bytearray(data)
+    flipped[len(data) // 2] ^= 0x10
+    path.write_bytes(bytes(flipped))
+    refused(folder, capsys, "not a readable|checksum")
+
+
+@pytest.mark.parametrize(
+    "edit",
+    [
+        "empty out_t",
+        "nan in hist_t",
+        "eta in the scenario",
+        "h",
+        "stats",
+        "checkpoint_every",
+    ],
+)
+def test_an_edited_checkpoint_is_refused_by_its_checksum(folder, capsys, edit):
+    m = members(folder)
+    if edit == "empty out_t":
+        changes = dict(out_t=np.zeros(0))
+    elif edit == "nan in hist_t":
+        hist_t = m["hist_t"].copy()
+        hist_t[-1] = np.nan
+        changes = dict(hist_t=hist_t)
+    elif edit == "eta in the scenario":
+        src = json.loads(str(m["scenario"]))
+        src["material"]["eta"] = 0.95
+        changes = dict(scenario=json.dumps(src))
+    elif edit == "stats":
+        stats = json.loads(str(m["stats"]))
+        stats["steps"] += 1
+        changes = dict(stats=json.dumps(stats))
+    else:
+        changes = {edit: 2 * m[edit]}
+    rewrite(folder, checksum=False, **changes)
+    err = refused(folder, capsys, "checksum mismatch")
+    assert "damaged or edited; refusing to resume" in err
+
+
+@pytest.mark.parametrize(
+    ("changes", "match"),
+    [
+        (dict(stats="[1, 2, 3]"), "stats"),
+        (dict(stats='{"steps": -1}'), "stats"),
+        (dict(stats='{"steps": 1.5}'), "stats"),
+        (dict(numerics="[30]"), "numerics"),
+        (dict(scenario='"a string"'), "scenario"),
+        (dict(stats="{not json"), "stats"),
+        (dict(hist_t=np.array([1.0, np.nan, 3.0, 2.9])), "hist_t"),
+        (dict(hist_t=np.array([1.0, 2.0, 2.0, 3.0])), "hist_t"),
+        (dict(hist_t=np.zeros(0)), "hist_t"),
+        (dict(out_t=np.array([0.0, 2.0, 3.5])), "out_t"),
+        (dict(out_t=np.array([2.0, 0.0])), "out_t"),
+        (dict(h=0.0), "h = "),
+        (dict(h=np.inf), "h = "),
+        (dict(J0=-1.0), "J0"),
+        (dict(checkpoint_every=np.nan), "checkpoint_every"),
+        (dict(contact_time=-1.0), "contact_time"),
+        (dict(burst=1.0), "burst"),
+        (dict(out_series=np.zeros((1, 5))), "out_series"),
+        (dict(out_x=np.zeros((2, 7))), "out_x"),
+        (dict(hist_x=np.zeros((2, 150))), "hist_x"),
+    ],
+    ids=lambda v: "-".join(v) if isinstance(v, dict) else None,
+)
+def test_a_well_formed_but_inconsistent_checkpoint_is_refused(folder, capsys, changes, match):
+    # e.g. written by a future bug: its checksum is right, its content is not possible
+    rewrite(folder, checksum=True, **changes)
+    err = refused(folder, capsys, "inconsistent checkpoint")
+    assert match in err
+
+
+def test_a_checkpoint_without_its_outputs_is_refused_on_resume(folder, capsys):
+    # consistent in itself, but not a checkpoint of this scenario's run (outputs 0 and 2
+    # come before t = 3)
+    m = members(folder)
+    empty = {k: np.zeros((0, *m[k].shape[1:])) for k in ("out_x", "out_series", "out_profiles")}
+    rewrite(folder, checksum=True, out_t=np.zeros(0), **empty)
+    ck.read_checkpoint(folder)
+    assert cli.main(["run", "--resume", str(folder), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "holds outputs at []" in err and err.count("\n") == 1
+
+
+def test_a_checkpoint_of_an_older_version_is_refused(folder, capsys):
+    m = members(folder)
+    del m["checksum"], m["out_series"], m["out_profiles"], m["out_fields"]
+    np.savez(folder / ck.NAME, **m)
+    err = refused(folder, capsys, "older swellgrow")
+    assert "cannot be verified" in err
+
+
+def test_an_integrator_state_with_impossible_statistics_is_refused(good_checkpoint):
+    import copy
+    import tomllib
+
+    from swellgrow.errors import ParameterError
+    from swellgrow.models.spherical import solve_spherical
+    from swellgrow.scenario import parse_scenario
+
+    scn = parse_scenario(tomllib.loads(SCENARIO))
+    for stats in ([1, 2], {"steps": -1}, {"steps": 3}):
+        state = copy.deepcopy(good_checkpoint[0])
+        state["stats"] = stats if not isinstance(stats, dict) else dict(state["stats"], **stats)
+        if stats == {"steps": 3}:
+            state["stats"]["unknown"] = 1
+        with pytest.raises(ParameterError, match="statistics"):
+            solve_spherical(scn, checkpoint_every=3.0, resume=state)

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -47,6 +48,12 @@ RTOL, ATOL = 1e-6, 1e-5
 ORDER = 3
 
 PROFILE_FIELDS = ("Jg", "Js", "Je", "T_r", "T_theta", "anisotropy", "mu", "Gamma", "r")
+#: The scalars recorded at each output time (with the profiles, all a result needs).
+ROW_SCALARS = ("J_bar", "Js_bar", "Jg_bar", "pressure", "mass_balance")
+
+#: Most checkpoints one run may write: each rewrites the result files, so more would
+#: spend the run writing files instead of integrating.
+MAX_CHECKPOINTS = 1000
 
 
 @dataclass
@@ -164,6 +171,47 @@ def _parameters(scn: Scenario) -> tuple[fv.SphericalParameters, dict[str, Any]]:
         grading=scn.mesh.grading,
     )
     return p, derived
+
+
+@dataclass(frozen=True)
+class _Row:
+    """What was recorded at one output time: ``ROW_SCALARS`` and ``PROFILE_FIELDS`` rows."""
+
+    t: float
+    scalars: np.ndarray  # (len(ROW_SCALARS),)
+    profiles: np.ndarray  # (len(PROFILE_FIELDS), n_cells)
+
+
+def checkpoint_times(checkpoint_every: float | None, t_end: float) -> tuple[float, ...]:
+    """The checkpoint times of a run to ``t_end`` (units of ``tau_g``): ``every, 2 every, ...``.
+
+    Empty for ``None`` and for an interval not shorter than the run (no checkpoint is
+    written: the result's ``stats["checkpoints"]`` is then 0).
+
+    Raises
+    ------
+    ParameterError
+        For a non-finite or non-positive interval, or one so short that the run would
+        write more than ``MAX_CHECKPOINTS`` checkpoints.
+    """
+    if checkpoint_every is None:
+        return ()
+    real = isinstance(checkpoint_every, numbers.Real) and not isinstance(checkpoint_every, bool)
+    every = float(checkpoint_every) if real else math.nan
+    if not (math.isfinite(every) and every > 0):
+        raise ParameterError(
+            "checkpoint_every: must be a finite positive time (units of tau_g), "
+            f"got {checkpoint_every!r}"
+        )
+    smallest = t_end / MAX_CHECKPOINTS
+    if every < smallest:
+        raise ParameterError(
+            f"checkpoint_every: {every:g} would write about {t_end / every:.3g} checkpoints "
+            f"before t_end = {t_end:g} tau_g; at most {MAX_CHECKPOINTS} are allowed (each "
+            f"rewrites the result files, so more would spend the run writing): the smallest "
+            f"interval for this t_end is {smallest:.6g} tau_g"
+        )
+    return tuple(float(t) for t in np.arange(every, t_end, every) if 0.0 < t < t_end)
 
 
 def consistent_state(
@@ -285,9 +333,17 @@ def solve_spherical(
         fixed_step=opt.fixed_step,
     )
     t_out = np.asarray(scn.time.output, dtype=float)
-    rows: list[tuple[float, dict[str, np.ndarray], float]] = []
+    checkpoints = checkpoint_times(checkpoint_every, scn.time.t_end)
+    # planned checkpoints, reported in the result's stats (0 when the interval is not
+    # shorter than the run: the caller can warn that nothing will be saved)
+    n_checkpoints = None if checkpoint_every is None else len(checkpoints)
+    # what was recorded at each output time, exactly as the result reports it: a resumed
+    # run restores these rows verbatim instead of recomputing them (the loading's state,
+    # e.g. the shell's contact volume or its burst, is that of the checkpoint, not of the
+    # output time)
+    rows: list[_Row] = []
     saved: list[tuple[float, np.ndarray]] = []
-    last = {"x": None}
+    last: dict[str, np.ndarray | None] = {"x": None}
 
     def record(t: float, x: np.ndarray) -> None:
         f = model.fields(t, x)
@@ -298,7 +354,9 @@ def solve_spherical(
             # consumption itself, does not vanish when growth is arrested (P_b >= P_h)
             influx, used = model.surface_influx(x), model.consumption(x, f)
             mb = abs(influx - used) / model.consumption(x, f, free_rate=True)
-        rows.append((t, f, mb))
+        scalars = np.array([float(np.real(f[k])) for k in ROW_SCALARS[:-1]] + [mb])
+        profiles = np.array([np.real(f[k]) for k in PROFILE_FIELDS], dtype=float)
+        rows.append(_Row(t, scalars, profiles.reshape(len(PROFILE_FIELDS), mesh.n_cells)))
         saved.append((t, x.copy()))
         last["x"] = x
 
@@ -306,16 +364,36 @@ def solve_spherical(
     if burst is not None and burst <= 0:
         pressure.burst = True  # the shell is gone before anything happens
     if resume is None:
-        x0 = _initial_state(model, bdf, scn, pressure, p)
+        try:
+            x0 = _initial_state(model, bdf, scn, pressure, p)
+        except ConvergenceError as exc:
+            # nothing computed, but the caller can still write the scenario and the reason
+            partial = _assemble(
+                rows,
+                mesh,
+                dict(derived, J0=None),
+                bdf,
+                {"burst_time": burst, "contact_time": None},
+                complete=False,
+                message=str(exc),
+                last_state=None,
+                checkpoints=n_checkpoints,
+            )
+            raise ConvergenceError(
+                str(exc), time=exc.time, residual=exc.residual, partial=partial
+            ) from exc
         J0 = float(model.fields(0.0, x0)["J_bar"])
     else:
-        _check_resume(resume, model.n, numerics)
+        _check_resume(resume, model.n, numerics, t_out, scn.time.t_end)
         x0 = np.array(resume["hist_x"][-1], dtype=float)
         J0 = float(resume["J0"])
         pressure.burst = bool(resume["burst"])
         contact_resumed = resume.get("contact_time")
-        for t, x in zip(resume["out_t"], resume["out_x"], strict=True):
-            record(float(t), np.array(x, dtype=float))
+        series, profiles = np.asarray(resume["out_series"]), np.asarray(resume["out_profiles"])
+        for i, (t, x) in enumerate(zip(resume["out_t"], resume["out_x"], strict=True)):
+            rows.append(_Row(float(t), series[i].copy(), profiles[i].copy()))
+            saved.append((float(t), np.array(x, dtype=float)))
+            last["x"] = saved[-1][1]
     if ld.shell is not None:
         pressure.Jc = ld.shell.Jc_over_J0 * J0
     derived["J0"] = J0
@@ -349,11 +427,6 @@ def solve_spherical(
     if resume is not None:
         events["contact_time"] = contact_resumed
         prev.update(t=float(resume["hist_t"][-1]), J=float(x0[fv.R - fv.NVAR] ** 3))
-    checkpoints: tuple[float, ...] = ()
-    if checkpoint_every is not None:
-        if not checkpoint_every > 0:
-            raise ParameterError(f"checkpoint_every must be positive, got {checkpoint_every!r}")
-        checkpoints = tuple(np.arange(checkpoint_every, scn.time.t_end, checkpoint_every))
 
     def checkpoint(state: dict[str, Any]) -> None:
         if on_checkpoint is None:
@@ -365,7 +438,12 @@ def solve_spherical(
             J0=J0,
             burst=pressure.burst,
             out_t=[t for t, _ in saved],
-            out_x=np.array([x for _, x in saved]),
+            out_x=np.array([x for _, x in saved]).reshape(len(saved), model.n),
+            out_fields=dict(series=list(ROW_SCALARS), profiles=list(PROFILE_FIELDS)),
+            out_series=np.array([r.scalars for r in rows]).reshape(len(rows), len(ROW_SCALARS)),
+            out_profiles=np.array([r.profiles for r in rows]).reshape(
+                len(rows), len(PROFILE_FIELDS), mesh.n_cells
+            ),
         )
         partial = _assemble(
             rows,
@@ -376,6 +454,7 @@ def solve_spherical(
             complete=False,
             message=f"checkpoint at t = {state['hist_t'][-1]:.6g} tau_g",
             last_state=state["hist_x"][-1],
+            checkpoints=n_checkpoints,
         )
         on_checkpoint(dict(state=state, partial=partial))
 
@@ -401,27 +480,59 @@ def solve_spherical(
             "validated range"
         )
         partial = _assemble(
-            rows, mesh, derived, bdf, events, complete=False, message=msg, last_state=last["x"]
+            rows,
+            mesh,
+            derived,
+            bdf,
+            events,
+            complete=False,
+            message=msg,
+            last_state=last["x"],
+            checkpoints=n_checkpoints,
         )
         raise ConvergenceError(msg, time=exc.time, residual=exc.residual, partial=partial) from exc
     except KeyboardInterrupt:
-        t_last = rows[-1][0] if rows else 0.0
+        t_last = rows[-1].t if rows else 0.0
         msg = f"interrupted after the output at t = {t_last:.6g} tau_g"
         partial = _assemble(
-            rows, mesh, derived, bdf, events, complete=False, message=msg, last_state=last["x"]
+            rows,
+            mesh,
+            derived,
+            bdf,
+            events,
+            complete=False,
+            message=msg,
+            last_state=last["x"],
+            checkpoints=n_checkpoints,
         )
         raise RunInterrupted(msg, time=t_last, partial=partial) from None
     return _assemble(
-        rows, mesh, derived, bdf, events, complete=True, message="", last_state=last["x"]
+        rows,
+        mesh,
+        derived,
+        bdf,
+        events,
+        complete=True,
+        message="",
+        last_state=last["x"],
+        checkpoints=n_checkpoints,
     )
 
 
-def _check_resume(resume: dict[str, Any], n: int, numerics: dict[str, Any]) -> None:
-    """Refuse a checkpoint written with another mesh or other solver settings.
+def _check_resume(
+    resume: dict[str, Any],
+    n: int,
+    numerics: dict[str, Any],
+    t_out: np.ndarray,
+    t_end: float,
+) -> None:
+    """Refuse a checkpoint that would not continue this very run.
 
-    Resuming it would not continue the same run: the result would neither be the
-    uninterrupted one nor say so.  Defaults count too (they may change between
-    versions), so the settings in effect are compared, not the scenario text.
+    One written with another mesh or other solver settings would give a result that
+    is neither the uninterrupted one nor says so.  Defaults count too (they may change
+    between versions), so the settings in effect are compared, not the scenario text.
+    The recorded outputs must be exactly this scenario's output times up to the
+    checkpoint, in the layout this version records.
     """
     width = np.shape(resume["hist_x"])[-1]
     if width != n:
@@ -429,19 +540,51 @@ def _check_resume(resume: dict[str, Any], n: int, numerics: dict[str, Any]) -> N
             f"resume: the checkpoint has {width} unknowns, this scenario {n} "
             f"({n // fv.NVAR} cells): it was written with another mesh"
         )
+    # a state without numerics continues with the scenario's settings: a caller's
+    # deliberate choice (e.g. fixed steps from an accurate history); the checkpoint
+    # files always record them (swellgrow.io.checkpoint refuses one that does not)
     saved = resume.get("numerics")
-    if saved is None:
-        return  # written before the settings were recorded: the mesh check above is all
+    if saved is not None and not isinstance(saved, dict):
+        raise ParameterError(f"resume: the checkpoint's numerics are not a dict: {saved!r}")
     diff = [
         f"{key} {saved.get(key)!r} -> {value!r}"
         for key, value in numerics.items()
-        if saved.get(key) != value
+        if saved is not None and saved.get(key) != value
     ]
     if diff:
         raise ParameterError(
             "resume: the checkpoint was written with other numerics (" + ", ".join(diff) + "); "
             "set them in the scenario's [mesh] and [solver] to continue it"
         )
+    hist_t = np.asarray(resume["hist_t"], dtype=float)
+    t_ck = float(hist_t[-1]) if hist_t.ndim == 1 and hist_t.size else math.nan
+    if not 0.0 < t_ck < t_end:
+        raise ParameterError(
+            f"resume: the checkpoint time {t_ck!r} is not inside this run (0, {t_end:g})"
+        )
+    expected = sorted({float(t) for t in t_out if 0.0 <= t <= t_ck})
+    out_t = [float(t) for t in resume["out_t"]]
+    if out_t != expected:
+        raise ParameterError(
+            f"resume: the checkpoint at t = {t_ck:.6g} holds outputs at {out_t}, this "
+            f"scenario has {expected} up to then"
+        )
+    layout = dict(series=list(ROW_SCALARS), profiles=list(PROFILE_FIELDS))
+    if resume.get("out_fields") != layout:
+        raise ParameterError(
+            f"resume: the checkpoint records the fields {resume.get('out_fields')!r}, "
+            f"this version {layout!r}"
+        )
+    n_cells = n // fv.NVAR
+    shapes = {
+        "out_x": (len(out_t), n),
+        "out_series": (len(out_t), len(ROW_SCALARS)),
+        "out_profiles": (len(out_t), len(PROFILE_FIELDS), n_cells),
+    }
+    for key, shape in shapes.items():
+        got = np.shape(resume[key])
+        if got != shape:
+            raise ParameterError(f"resume: the checkpoint's {key} has shape {got}, not {shape}")
 
 
 def uniform_guess(model: fv.SphericalFV, p: fv.SphericalParameters, pb: float = 0.0) -> np.ndarray:
@@ -478,32 +621,55 @@ def _initial_state(model, bdf, scn, pressure, p) -> np.ndarray:
         model.initialising = False
 
 
-def _assemble(rows, mesh, derived, bdf, events, *, complete, message, last_state):
-    t = np.array([r[0] for r in rows])
-    f = [r[1] for r in rows]
+def _assemble(
+    rows: list[_Row],
+    mesh: RadialMesh,
+    derived: dict[str, Any],
+    bdf: BDF,
+    events: dict[str, float | None],
+    *,
+    complete: bool,
+    message: str,
+    last_state: np.ndarray | None,
+    checkpoints: int | None = None,
+) -> SphericalResult:
+    """The result from the recorded rows (any number, zero included).
 
-    def series(key):
-        return np.array([float(np.real(fi[key])) for fi in f])
+    The growth rate of the total grown volume is ``sum 3 V Jg Gamma / Jg_bar``
+    (eq:spatialaverage of ``Jg Gamma``).  ``checkpoints``: how many checkpoint times
+    the run has (reported in ``stats``; ``None`` when it was not checkpointed).
+    """
+    n, nc = len(rows), mesh.n_cells
+    t = np.array([r.t for r in rows], dtype=float)
+    scalars = np.array([r.scalars for r in rows], dtype=float).reshape(n, len(ROW_SCALARS))
+    prof = np.array([r.profiles for r in rows], dtype=float).reshape(n, len(PROFILE_FIELDS), nc)
+
+    def series(key: str) -> np.ndarray:
+        return scalars[:, ROW_SCALARS.index(key)].copy()
 
     jbar = series("J_bar")
     jg_bar = series("Jg_bar")
+    profiles = {k: prof[:, i, :].copy() for i, k in enumerate(PROFILE_FIELDS)}
     growth = np.array(
-        [float(np.sum(3 * mesh.volume * fi["Jg"] * fi["Gamma"]) / fi["Jg_bar"]) for fi in f]
+        [
+            float(np.sum(3 * mesh.volume * profiles["Jg"][i] * profiles["Gamma"][i]) / jg_bar[i])
+            for i in range(n)
+        ],
+        dtype=float,
     )
-    profiles = {
-        k: np.array([np.real(fi[k]) for fi in f]).reshape(len(f), mesh.n_cells)
-        for k in PROFILE_FIELDS
-    }
-    stats = dict(bdf.stats.as_dict(), n_cells=mesh.n_cells, unknowns=fv.NVAR * mesh.n_cells)
+    stats = dict(bdf.stats.as_dict(), n_cells=nc, unknowns=fv.NVAR * nc)
+    if checkpoints is not None:
+        stats["checkpoints"] = checkpoints
+    J0 = derived.get("J0")
     return SphericalResult(
         t=t,
         J_bar=jbar,
-        J_over_J0=jbar / derived["J0"],
+        J_over_J0=jbar / J0 if J0 is not None else np.full(n, math.nan),
         Js_mean=series("Js_bar"),
         Jg_mean=jg_bar,
         pressure=series("pressure"),
         growth_rate_mean=growth,
-        mass_balance=np.array([r[2] for r in rows]),
+        mass_balance=series("mass_balance"),
         R=mesh.centre,
         profiles=profiles,
         parameters=derived,

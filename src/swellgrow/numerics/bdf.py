@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.linalg import lapack
 
-from swellgrow.errors import ConvergenceError
+from swellgrow.errors import ConvergenceError, ParameterError
 from swellgrow.numerics.jacobian import banded_jacobian
 
 #: Refactorise ``dF/dx + c0 dF/dxdot`` when ``c0`` (~1/h) moved by more than this;
@@ -455,11 +455,13 @@ class BDF:
             h = opt.fixed_step or opt.h0
             t, x = t0, x0
         else:
-            for ti, xi in zip(resume["hist_t"], resume["hist_x"], strict=True):
-                hist.push(float(ti), np.array(xi, dtype=float))
-            t, x, h = hist.t[-1], hist.x[-1].copy(), opt.fixed_step or float(resume["h"])
-            self.stats = BDFStats(**{k: int(v) for k, v in resume["stats"].items()})
+            hist_t, hist_x, h_saved, stats = _check_resume(resume, self.n)
+            for ti, xi in zip(hist_t, hist_x, strict=True):
+                hist.push(ti, xi.copy())
+            t, x, h = hist.t[-1], hist.x[-1].copy(), opt.fixed_step or h_saved
+            self.stats = stats
             self.invalidate()
+            self._jd_const = None
         marks = sorted({m for m in outputs | restart_set | check_set | {t_end} if t < m <= t_end})
         while marks:
             target = marks[0]
@@ -522,7 +524,10 @@ class BDF:
             if t in outputs:
                 record(t, x)
             if t in check_set:
-                self.invalidate()  # the resumed run starts without one: so do we
+                # the resumed run starts without any Jacobian (its constant mass part
+                # included, whose evaluation is counted): so do we, for equal statistics
+                self.invalidate()
+                self._jd_const = None
                 if on_checkpoint is not None:
                     on_checkpoint(
                         dict(
@@ -533,3 +538,43 @@ class BDF:
                         )
                     )
         return x
+
+
+def _check_resume(resume: dict, n: int) -> tuple[list[float], list[np.ndarray], float, BDFStats]:
+    """The history, step size and statistics of a ``resume`` state, or ``ParameterError``.
+
+    A state that no run of :meth:`BDF.integrate` can have produced is refused rather
+    than continued into a result that would look valid.
+    """
+    try:
+        hist_t = np.asarray(resume["hist_t"], dtype=float)
+        hist_x = np.asarray(resume["hist_x"], dtype=float)
+        h = float(resume["h"])
+        saved = resume["stats"]
+    except (KeyError, TypeError, ValueError) as exc:
+        raise ParameterError(f"resume: not an integrator state ({exc!r})") from None
+    # a longer history (e.g. of a higher-order run) is fine: only its last points are used
+    if hist_t.ndim != 1 or hist_t.size == 0:
+        raise ParameterError(f"resume: the history has shape {hist_t.shape}, not (n >= 1,)")
+    if not (np.all(np.isfinite(hist_t)) and np.all(np.diff(hist_t) > 0)):
+        raise ParameterError("resume: the history times are not finite and strictly increasing")
+    if hist_x.shape != (hist_t.size, n) or not np.all(np.isfinite(hist_x)):
+        raise ParameterError(
+            f"resume: the history states have shape {hist_x.shape}, not {(hist_t.size, n)}, "
+            "or are not finite"
+        )
+    if not (math.isfinite(h) and h > 0):
+        raise ParameterError(f"resume: the step size {h!r} is not finite and positive")
+    fields = set(BDFStats().as_dict())
+    if (
+        not isinstance(saved, dict)
+        or not set(saved) <= fields  # a count left out starts at zero
+        or not all(
+            isinstance(v, int) and not isinstance(v, bool) and v >= 0 for v in saved.values()
+        )
+    ):
+        raise ParameterError(
+            "resume: the solver statistics must be a dict of non-negative integers "
+            f"(keys among {', '.join(sorted(fields))}), got {saved!r}"
+        )
+    return list(hist_t.tolist()), list(hist_x), h, BDFStats(**saved)
