@@ -275,15 +275,24 @@ def solve_spherical(
     """Run a ``model = "spherical"`` scenario.
 
     ``checkpoint_every`` (units of ``tau_g``) makes the integrator stop at those
-    times and hand ``on_checkpoint`` a snapshot (plain arrays and numbers); passing a
-    snapshot as ``resume`` continues the run and gives the same result as a run that
-    was never stopped (with the same checkpoint times).
+    times (:func:`checkpoint_times`) and hand ``on_checkpoint`` a snapshot: ``state``
+    (plain arrays and numbers: the integrator's history, the states and the rows
+    recorded at the output times so far) and ``partial`` (the result so far).  Passing
+    a ``state`` as ``resume`` continues the run and gives, bit for bit, the result of a
+    run that was never stopped (with the same checkpoint times): the rows before the
+    checkpoint are restored as recorded, not recomputed.  With ``checkpoint_every``
+    the result's ``stats["checkpoints"]`` is the number of checkpoint times (0 when
+    the interval is not shorter than ``t_end``).
 
     Raises
     ------
+    ParameterError
+        For an invalid scenario, ``checkpoint_every`` (see :func:`checkpoint_times`)
+        or a ``resume`` state that is not a checkpoint of this run.
     ConvergenceError
         With ``time``, ``residual`` and ``partial`` (the result up to the last good
-        output time, ``complete = False``, its ``last_state`` the last converged state).
+        output time, ``complete = False``, its ``last_state`` the last converged state;
+        with no rows when no consistent initial state was found).
     RunInterrupted
         On ``KeyboardInterrupt`` (Ctrl-C, or SIGTERM turned into one by the CLI), with
         the partial result.
@@ -433,7 +442,7 @@ def solve_spherical(
             return
         state = dict(
             state,
-            numerics=numerics,
+            numerics=dict(numerics),  # the caller may keep or edit it
             contact_time=events["contact_time"],
             J0=J0,
             burst=pressure.burst,
