@@ -11,7 +11,7 @@ import warnings
 import numpy as np
 import pytest
 
-from swellgrow.errors import ConvergenceError, NoEquilibriumError
+from swellgrow.errors import ConvergenceError, NoEquilibriumError, ParameterError
 from swellgrow.models import uniform as U
 from swellgrow.physics import confinement
 from swellgrow.scenario import parse_scenario
@@ -221,3 +221,47 @@ def test_a_result_with_no_rows_converts_to_a_dict():
     )
     d = res.to_dict()
     assert d["t"] == [] and d["J_over_J0"] == [] and d["complete"] is False
+
+
+# --- item 6: other extremes -----------------------------------------------------------------
+
+ETA_EDGE = 0.9971301675473  # f_g* -> 0 for this chi and G/mu* (just below the refusal)
+
+
+def test_a_shell_out_of_reach_for_a_long_time_does_not_lose_the_equilibrium():
+    """Before: a long DOP853 trial stage at a huge compression left the equilibrium guess at
+    s ~ 1e70, from which no later solve could bracket the root (exit 3 at t = 0)."""
+    res, _ = solve_quietly(scenario(loading=shell(Jc=1e300), t_end=1000.0, output=[0, 500, 1000]))
+    assert res.complete
+    assert res.events["contact_time"] == pytest.approx(math.log(1e300), rel=1e-9)
+    assert res.J_over_J0[-1] == pytest.approx(res.homeostatic["J_over_J0"], rel=1e-6)
+
+
+def test_a_huge_outer_radius_is_a_medium():
+    """Before: OverflowError from B_over_A**3 (B/A = 1.05e300, found by the CLI fuzzer)."""
+    res, _ = solve_quietly(scenario(loading=shell(BA=1.05e300)))
+    medium = solve(scenario(loading=shell(BA="inf")))
+    assert res.J_over_J0 == pytest.approx(medium.J_over_J0, rel=1e-12)
+
+
+def test_close_to_the_feasibility_limit_the_rate_stays_exact_and_tolerances_honest():
+    """Before: f_g* = 4.6e-10 took 18000 steps (30 s) for 20 tau_g, and free growth drifted
+    from e^t by 1e-5 (f_g and f_g* from different expressions)."""
+    material = dict(FIG6_MATERIAL, eta=ETA_EDGE - 1e-7)
+    free, _ = solve_quietly(scenario(material=material, t_end=20.0, output=[0, 10, 20]))
+    assert free.J_over_J0 == pytest.approx(np.exp(free.t), rel=1e-12)
+    assert np.all(free.growth_rate_mean == 1.0)
+    assert "solver.rtol is raised" in free.message
+    res, _ = solve_quietly(
+        scenario(loading=shell(BA=1.05, Jc=2.0), material=material, t_end=20.0, output=[0, 20])
+    )
+    assert res.stats["steps"] < 200
+    assert res.events["contact_time"] == pytest.approx(math.log(2.0), rel=1e-6)
+    with pytest.raises(ParameterError, match=r"^material.eta = 0.99713016\d+: within round-off"):
+        solve(scenario(material=dict(FIG6_MATERIAL, eta=ETA_EDGE)))
+
+
+def test_before_contact_the_state_is_exactly_the_free_state():
+    res = solve(scenario(loading=shell(BA=1.05, Jc=2.0), t_end=0.6, output=[0, 0.2, 0.4, 0.6]))
+    assert np.all(res.growth_rate_mean == 1.0) and np.all(res.pressure == 0.0)
+    assert np.all(res.Js_mean == res.Js_mean[0])

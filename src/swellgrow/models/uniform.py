@@ -43,6 +43,9 @@ LN_DBL_MAX = math.log(sys.float_info.max)
 #: (``limits.largest_root_logit``) doubles its upper end about 60 times, to ~6e19; an
 #: equilibrium beyond 1e18 (``1 - phi < exp(-1e18)``: a body squeezed dry) is refused.
 S_DRY = 1e18
+#: Largest round-off of the growth rate ``Gamma_bar`` (relative) accepted; see
+#: ``_free_rate_scale``.  Beyond it eta is refused as too close to the feasibility limit.
+MAX_RATE_NOISE = 1e-6
 #: A shell this much stiffer than needed is rigid to double precision (see ``_rigid_limit``).
 SQRT_EPS = math.sqrt(np.finfo(float).eps)
 
@@ -137,6 +140,10 @@ class _Equilibrium:
         self.residual_evaluations = 0
         self._slope: float | None = None  # d residual / d s at the last root found
         self._s_free: float | None = None  # the free state (rigid shells only)
+        # roots under a constant pressure, which do not depend on ln Jg: solved once, so
+        # that the growth rate is exactly constant there rather than noisy at round-off
+        # (amplified by 1/f_g* near the feasibility limit eta -> eta_max)
+        self.constant_roots: dict[float, float] = {}
 
     def _state(self, s: np.ndarray, ln_jg: float):
         """``(x, ln Je, ln J)`` at logit ``s``: what both the volume and the residual need.
@@ -180,6 +187,19 @@ class _Equilibrium:
         self.solves += 1
         if loading.rigid:
             return self._solve_rigid(ln_jg, loading, guess)
+        if loading.shell is None:
+            root = self.constant_roots.get(loading.constant)
+            if root is None:
+                root = self._solve(ln_jg, loading, guess)
+                self.constant_roots[loading.constant] = root
+            return root
+        if loading.shell.Gc_over_G == 0 or self.contact_gap(ln_jg, loading, self.free_logit()) <= 0:
+            # out of contact the shell exerts nothing: the free state, exactly (a new root
+            # from each guess would differ at round-off, and the rate with it)
+            return self.free_logit()
+        return self._solve(ln_jg, loading, guess)
+
+    def _solve(self, ln_jg: float, loading: _Loading, guess: float | None) -> float:
 
         def h(s: float) -> float:
             self.residual_evaluations += 1
@@ -199,6 +219,11 @@ class _Equilibrium:
             return root
         root = _bracket_decreasing(h, guess, h0)
         if root is None:
+            # the guess is too far for the local search (it reaches |s - guess| ~ 1e21):
+            # e.g. a trial stage of a long DOP853 step jumped to a huge compression
+            # (s ~ 1e70) and this one is back at moderate ln Jg; search globally
+            root = self.largest_root(ln_jg, loading)
+        if root is None:
             raise ConvergenceError(f"equilibrium swelling not bracketed at ln Jg = {ln_jg:.6g}")
         self._remember_slope(h, root)
         return root
@@ -206,8 +231,14 @@ class _Equilibrium:
     def largest_root(
         self, ln_jg: float, loading: _Loading, s_start: float | None = None
     ) -> float | None:
-        """The stable equilibrium by a global search, or ``None`` if there is none."""
+        """The stable equilibrium by a global search, or ``None`` if there is none.
+
+        ``None`` also when the root lies beyond logit ``S_DRY`` (a body squeezed dry),
+        which the search (``limits.largest_root_logit``) cannot bracket.
+        """
         h = lambda s: self.residual(s, ln_jg, loading)  # noqa: E731
+        if float(h(np.array([S_DRY]))[0]) >= 0.0:
+            return None
         if s_start is None:
             return L.largest_root_logit(h, 40.0)
         return L.largest_root_logit(h, 40.0, s_start)
@@ -366,9 +397,11 @@ def solve_uniform(scn: Scenario) -> UniformResult:
     par.update(pressure_over_G=pressure)
     # J0 = J(t = 0) of the equilibrated body; a shell does not load it yet (Jc >= J0)
     s0 = _initial_swelling(eq, pressure, key, value, par)
+    eq.constant_roots[pressure] = s0
     ln_j0 = float(eq.ln_volume(np.array([s0]), 0.0)[0])
     J0 = math.exp(ln_j0)
     notes = []
+    fstar, rtol, atol = _free_rate_scale(eq, dmu0, par, rtol, atol, notes)
     rigid = False
     if shell is not None and shell.Gc_over_G > 0:
         rigid, gc_rigid = _rigid_limit(shell, par["P_homeostatic"])
@@ -435,6 +468,42 @@ def solve_uniform(scn: Scenario) -> UniformResult:
         msg = f"uniform model failed at t = {t_fail:g}: {exc}"
         raise ConvergenceError(msg, time=t_fail, partial=result(msg)) from exc
     return _checked(result("; ".join(notes), complete=True))
+
+
+def _free_rate_scale(eq: _Equilibrium, dmu0: float, par, rtol: float, atol: float, notes):
+    """``f_g^*`` evaluated as the growth rate is, and the tolerances it permits.
+
+    ``Gamma_bar = f_g / f_g^*`` (eq:gammabar_dimlss) with both from the same expression
+    at the same free state, so that free growth has ``Gamma_bar = 1`` exactly.  ``f_g`` is
+    a sum of O(1) terms; near the feasibility limit ``f_g^* -> 0`` its round-off, relative
+    to ``f_g^*``, can exceed ``rtol``, and the step size control then collapses on noise
+    (18000 steps for a run of 20 tau_g).  The tolerances are raised to 10x that noise
+    floor, and the result says so.
+    """
+    chi, g, k = eq.chi, eq.g, eq.k
+    x = L.LogitState.at(np.array([eq.solve(0.0, _Loading(0.0), None)]))
+    fstar = float(L.fg_uniform_logit(x, chi, dmu0, g, k)[0])
+    if not fstar > 0.0:  # the material check passed on the same state: round-off only
+        fstar = par["f_star"]
+    terms = abs(dmu0) + 1.0 + abs(float(x.l1m[0])) + abs(chi)
+    floor = 10.0 * np.finfo(float).eps * terms / fstar
+    par.update(f_star=fstar)
+    if floor > MAX_RATE_NOISE * 10.0:
+        raise ParameterError(
+            f"material.eta = {par['eta']:.12g}: within round-off of the feasibility limit "
+            f"(f_g* = {fstar:.3g} mu*, a sum of terms of order {terms:.2g}): the growth rate "
+            f"Gamma = f_g/f_g* would be resolved to ~{floor / 10:.1g} only (at most "
+            f"{MAX_RATE_NOISE:g} is accepted); take eta a little further from the limit"
+        )
+    if floor > rtol:
+        notes.append(
+            f"f_g* = {fstar:.3g} mu* (eta = {par['eta']:.12g}, close to the feasibility limit): "
+            f"the growth rate is resolved to ~{floor / 10:.1g} only, so solver.rtol is raised "
+            f"from {rtol:.3g} to {floor:.3g}"
+        )
+        atol, rtol = atol * floor / rtol, floor
+    par.update(rtol_effective=rtol)
+    return fstar, rtol, atol
 
 
 def _initial_swelling(eq: _Equilibrium, pressure: float, key: str, value: float, par) -> float:
@@ -533,6 +602,7 @@ def _integrate_phases(
     largest double: a :class:`ConvergenceError` with the rows so far, never an inf.
     """
     y = np.zeros(1)  # ln Jg(0) = 0: Fg = I at t = 0
+    inner: dict[str, ConvergenceError | None] = {"error": None}
 
     def record(seg: ode.Segment, ld: _Loading) -> None:
         for ti, yi in zip(seg.t, seg.y, strict=True):
@@ -546,7 +616,15 @@ def _integrate_phases(
             stats["segments"] += 1
 
             def rhs(t, yy, ld=ld):
-                return np.array([gamma(s_at(float(yy[0]), ld))])
+                try:
+                    return np.array([gamma(s_at(float(yy[0]), ld))])
+                except ConvergenceError as exc:
+                    # a trial stage of a long step can land far outside the solution (ln Jg
+                    # ~ 6000 for a shell out of reach for 500 tau_g, where no equilibrium is
+                    # resolved): NaN makes DOP853 reject the step and retry a shorter one;
+                    # if it cannot, its failure below says why
+                    inner["error"] = exc
+                    return np.array([np.nan])
 
             def overflow(t, yy, ld=ld):
                 ln_jg = float(yy[0])
@@ -586,6 +664,8 @@ def _integrate_phases(
                 if isinstance(exc.partial, ode.Segment):  # its outputs before the failure
                     record(exc.partial, ld)
                 msg = f"uniform model failed at t = {exc.time:g}: {exc}"
+                if inner["error"] is not None:
+                    msg += f" (the swelling equilibrium failed in trial steps: {inner['error']})"
                 raise ConvergenceError(msg, time=exc.time, partial=partial(msg)) from exc
             stats["steps"] += seg.steps
             stats["rhs_evaluations"] += seg.nfev

@@ -39,8 +39,9 @@ def outer_stretch(lam_a: ArrayLike, B_over_A: float) -> NDArray:
     lam_a = _as_array(lam_a)
     if math.isinf(B_over_A):
         return np.ones_like(lam_a)
-    # a power rather than cbrt: the base is positive and the power accepts complex steps
-    return (1.0 + (lam_a**3 - 1.0) / B_over_A**3) ** (1.0 / 3.0)
+    # a power rather than cbrt: the base is positive and the power accepts complex steps;
+    # (A/B)^3 rather than / B^3, which overflows (OverflowError) for B/A > 5.6e102
+    return (1.0 + (lam_a**3 - 1.0) * (1.0 / B_over_A) ** 3) ** (1.0 / 3.0)
 
 
 def shell_pressure(lam_a: ArrayLike, B_over_A: float, n: float) -> NDArray:
@@ -71,7 +72,7 @@ def contact_stiffness(B_over_A: float) -> float:
     ``delta = ln(J/J_c) / 3``; independent of ``n``.
     """
     _check_shell(B_over_A, 0.0)
-    return 4.0 / 3.0 * (1.0 - (0.0 if math.isinf(B_over_A) else B_over_A**-3.0))
+    return 4.0 / 3.0 * (1.0 - (1.0 / B_over_A) ** 3)
 
 
 def contact_stretch(J_over_Jc: ArrayLike) -> NDArray:
