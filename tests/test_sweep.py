@@ -496,3 +496,11 @@ def test_missing_extras_are_named(monkeypatch):
     )
     with pytest.raises(SwellgrowError, match=r"needs SALib: .*swellgrow\[analysis\]"):
         saltelli_points(config)
+
+
+def test_config_files_with_a_byte_order_mark_are_read(tmp_path):
+    from swellgrow.analysis.config import read_toml
+
+    path = tmp_path / "c.toml"
+    path.write_bytes(b"\xef\xbb\xbfmodel = 'uniform'\n")
+    assert read_toml(path, "sweep") == {"model": "uniform"}

@@ -247,7 +247,8 @@ def read_toml(path: str | Path, what: str) -> dict[str, Any]:
     """Read a TOML file; one-line :class:`ConfigError` when it cannot be read or parsed."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        # utf-8-sig: a byte order mark (Windows editors) is not TOML, but it is harmless
+        text = path.read_bytes().decode("utf-8-sig")
     except FileNotFoundError:
         raise ConfigError(f"{path}: {what} file not found") from None
     except IsADirectoryError:
