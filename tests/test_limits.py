@@ -363,3 +363,11 @@ def test_out_of_range_fractions_are_refused():
         L.fg_bar_uniform(0.5, 0.6, 0.0, 0.0, 10.0)
     with pytest.raises(ParameterError, match="K/G"):
         L.phi_eq(0.0, 0.6, 4e-5, 1.0)
+
+
+def test_a_critical_swelling_beyond_double_precision_is_dry_not_an_overflow():
+    # dmu0_bar of order 1e307: the root of eq:exact_uniform sits at logit s ~ dmu0_bar (the
+    # ln(1 - phi) term balances it), where the bracket's grid count overflowed int()
+    s = L.phi_crit_logit(0.55, 4.5e307, 4e-5, math.inf)
+    assert s == pytest.approx(4.5e307, rel=1e-12)
+    assert L.phi_crit(0.55, 4.5e307, 4e-5) == 1.0

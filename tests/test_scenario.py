@@ -322,3 +322,15 @@ def test_messages_stay_short_for_huge_values(section, key, value):
         parse_scenario(data)
     assert str(exc.value).startswith(f"{section}.{key}")
     assert len(str(exc.value)) < 400
+
+
+@pytest.mark.parametrize(
+    ("material", "key"),
+    [({"eta": -1e308}, "material.eta"), ({"dmu0_bar": 1e5}, "material.dmu0_bar")],
+)
+def test_a_conversion_energy_beyond_the_validated_range_names_its_key(material, key):
+    from swellgrow.scenario.load import DMU0_MAX
+
+    base = {"chi": 0.55, "G_over_mustar": 4e-5, "K_over_G": "inf", **material}
+    with pytest.raises(ScenarioError, match=rf"^{key}: .*{DMU0_MAX:g}"):
+        parse_scenario({"model": "uniform", "material": base, "time": {"t_end": 1, "output": [0]}})

@@ -192,13 +192,18 @@ def largest_root_logit(
     """
     s_hi = max(s_top, 1.0)
     for _ in range(60):
+        if not math.isfinite(s_hi):
+            # the crossing lies beyond the largest double (a conversion energy of order
+            # 1e308): there phi = 1 to double precision, as for an infinite one
+            return INF
         if h(np.array([s_hi]))[0] < 0:
             break
         s_hi = 2.0 * s_hi + 10.0
     else:  # pragma: no cover - h is not decreasing to -inf: a programming error
         raise RuntimeError("no upper bracket found")
-    # at most ~20000 points: beyond that the grid coarsens (extreme pressures only)
-    n = min(int((s_hi - s_start) * _GRID_PER_UNIT_S) + 2, 20000)
+    # at most ~20000 points: beyond that the grid coarsens (extreme pressures only); the
+    # count is capped before int() since the span may be of order 1e308
+    n = int(min((s_hi - s_start) * _GRID_PER_UNIT_S, 20000.0)) + 2
     grid = np.linspace(s_start, s_hi, n)
     vals = h(grid)
     crossing = np.nonzero((vals[:-1] >= 0) & (vals[1:] < 0))[0]

@@ -184,6 +184,14 @@ def _real(value: Any) -> bool:
     return isinstance(value, Real) and not isinstance(value, bool)
 
 
+#: Largest finite conversion energy Delta mu_0/mu* validated.  The critical swelling then
+#: has 1 - phi_c ~ exp(-dmu0_bar) (eq:exact_uniform), dry to double precision long
+#: before: beyond, the root searches of the limits lose their bracket in overflow, and
+#: P_h exceeds 1e30 G.  The paper's materials have |dmu0_bar| < 10; ``inf`` stays
+#: available for an infinitely favourable conversion.
+DMU0_MAX = 1e3
+
+
 def validate_material(
     chi: float,
     g: float,
@@ -201,6 +209,7 @@ def validate_material(
     allowed) and ``dmu0_bar > dmu0_bar^c(chi, g)`` (``+inf`` allowed), the
     conversion energy ratio ``eta = dmu0_bar/dmu0_bar^c`` of section 5.1 with the
     exact critical energy of eq:exact_uniform: ``eta >= 1`` makes growth impossible.
+    A finite conversion energy must not exceed :data:`DMU0_MAX`.
 
     Parameters
     ----------
@@ -244,9 +253,18 @@ def validate_material(
                 f"{name['eta']}: {eta!r} means growth is never feasible (eta >= 1: f_g < 0 at "
                 "every swelling); allowed: eta < 1 (-inf: an infinitely favourable conversion)"
             )
-        return (math.inf if eta == -math.inf else float(eta) * crit), float(eta)
+        dmu0 = math.inf if eta == -math.inf else float(eta) * crit
+        if math.isfinite(dmu0) and dmu0 > DMU0_MAX:
+            raise ScenarioError(
+                f"{name['eta']}: {_short(eta)} gives dmu0_bar = eta dmu0_crit = {dmu0:.3g}, "
+                f"beyond the validated range dmu0_bar <= {DMU0_MAX:g}; allowed: "
+                f"eta >= {DMU0_MAX / crit:.6g}, or -inf for an infinitely favourable conversion"
+            )
+        return dmu0, float(eta)
     if not _real(dmu0_bar) or math.isnan(dmu0_bar) or dmu0_bar == -math.inf:
         raise bad("dmu0_bar", dmu0_bar, "a number (inf: an infinitely favourable conversion)")
+    if math.isfinite(dmu0_bar) and dmu0_bar > DMU0_MAX:
+        raise bad("dmu0_bar", dmu0_bar, f"dmu0_bar <= {DMU0_MAX:g} (validated range), or inf")
     if dmu0_bar <= crit:
         raise ScenarioError(
             f"{name['dmu0_bar']}: {dmu0_bar!r} implies eta = dmu0_bar/dmu0_crit = "
