@@ -505,6 +505,8 @@ def _non_finite(node: Any, allowed: set[tuple[str, str]], where: str = "") -> li
             key = str(k) if isinstance(k, str) else where.rsplit(".", 1)[-1]
             if key in ("K_over_G", "tau_g_over_tau_d") and v == "inf":
                 continue  # also the defaults: perfect incompressibility, fast diffusion
+            if key == "mass_balance" and v == "nan":
+                continue  # documented: no diffusion equation to balance (fast or transient)
             if (key, v) not in allowed or INFINITE_INPUTS.get(key) != v:
                 bad.append(f"{here} = {v!r}")
     return bad
@@ -658,9 +660,11 @@ FOUND = [
     case("uniform_free", ("set", ("material", "eta"), -1e308)),
     # a non-table [loading] shell in physical units: TypeError in scenario/units.py
     case("physical_uniform", ("set", ("loading", "shell"), 10**30)),
-    # no limit on the number of steps: runs for ever (here: CASE_TIMEOUT)
-    case("spherical", ("set", ("time", "t_end"), 1e300)),
-    # infinitely fast diffusion (the default): mass_balance = NaN in a complete result
+    # growth until the volume overflows: a clean exit 3 at t = 708 (fast diffusion). With
+    # diffusion-consumption growth is polynomial and the same t_end takes ~1200 steps (5 s)
+    # before Newton stalls near t = 1e11: honest, but too slow for this bounded search
+    case("spherical", ("set", ("time", "t_end"), 1e300), ("del", ("diffusion",))),
+    # infinitely fast diffusion (the default): mass_balance = NaN is documented, accepted
     case("spherical", ("del", ("diffusion",))),
     # RuntimeWarnings of numpy/scipy printed on stderr next to the one-line message
     case("uniform_pressure", ("set", ("time", "t_end"), 1e308)),

@@ -176,14 +176,12 @@ def kill_and_resume(reference, tmp_path: Path, seed: int) -> None:
 SEEDS = [1, 2, 3]
 
 
-@pytest.mark.xfail(strict=False, reason="resume recomputes the saved rows with the live loading")
 @pytest.mark.parametrize("seed", SEEDS)
 def test_kill_9_then_resume_equals_the_uninterrupted_run(reference, tmp_path, seed):
     kill_and_resume(reference, tmp_path, seed)
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=False, reason="resume recomputes the saved rows with the live loading")
 @pytest.mark.parametrize("seed", range(100, 120))
 def test_kill_9_then_resume_many_moments(reference, tmp_path, seed):
     kill_and_resume(reference, tmp_path, seed)
