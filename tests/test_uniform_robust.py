@@ -265,3 +265,16 @@ def test_before_contact_the_state_is_exactly_the_free_state():
     res = solve(scenario(loading=shell(BA=1.05, Jc=2.0), t_end=0.6, output=[0, 0.2, 0.4, 0.6]))
     assert np.all(res.growth_rate_mean == 1.0) and np.all(res.pressure == 0.0)
     assert np.all(res.Js_mean == res.Js_mean[0])
+
+
+def test_an_overflowing_homeostatic_pressure_is_never_reported():
+    """Before: exit 0 with P_homeostatic = inf (eta = -1e308) or shell_rigid_above_Gc_over_G
+    = inf (G/mu* = 4e-305) in the result, found by the CLI fuzzer."""
+    with pytest.raises(ParameterError, match=r"^material.eta"):  # here or at parse time
+        solve(scenario(material=dict(FIG6_MATERIAL, eta=-1e308)))
+    assert U._rigid_limit(parse_shell(250.0), 1e308) == (False, math.inf)
+    material = dict(FIG6_MATERIAL, G_over_mustar=4e-305)
+    res, _ = solve_quietly(scenario(loading=shell(), material=material, t_end=1.0, output=[0, 1]))
+    assert res.complete and "shell_rigid_above_Gc_over_G" not in res.parameters
+    finite_expected = {k: v for k, v in res.parameters.items() if k != "K_over_G"}
+    assert all(math.isfinite(v) for v in finite_expected.values() if isinstance(v, float))

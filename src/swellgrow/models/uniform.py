@@ -356,11 +356,21 @@ def _derived(scn: Scenario) -> dict[str, float]:
         )
     par = growth_groups(m)
     chi, g, k, dmu0 = par["chi"], par["G_over_mustar"], par["K_over_G"], par["dmu0_bar"]
+    with np.errstate(over="ignore"):
+        ph = L.p_homeostatic(chi, dmu0, g, k)
+    if not math.isfinite(ph) and math.isfinite(dmu0):
+        # a finite conversion energy so favourable that P_h ~ dmu0_bar / g overflows: an
+        # output beyond the largest double, refused like any overflow (issue 13)
+        raise ParameterError(
+            f"material.eta = {par['eta']:.6g}: the homeostatic pressure P_h/G exceeds the "
+            f"largest double (1.8e308) (Delta mu_0/mu* = {dmu0:.3g}, G/mu* = {g:g}); "
+            "give a smaller |eta|"
+        )
     return dict(
         par,
         phi_free=L.phi_free(chi, g, k),
         phi_crit=L.phi_crit(chi, dmu0, g, k),
-        P_homeostatic=L.p_homeostatic(chi, dmu0, g, k),
+        P_homeostatic=ph,
         P_homeostatic_definition="uniform body with this K/G (eq:Th_sol)",
     )
 
@@ -405,7 +415,8 @@ def solve_uniform(scn: Scenario) -> UniformResult:
     rigid = False
     if shell is not None and shell.Gc_over_G > 0:
         rigid, gc_rigid = _rigid_limit(shell, par["P_homeostatic"])
-        par.update(shell_rigid_above_Gc_over_G=gc_rigid)
+        if math.isfinite(gc_rigid):  # else (P_h near the largest double) no shell is rigid
+            par.update(shell_rigid_above_Gc_over_G=gc_rigid)
         if rigid:
             notes.append(
                 f"loading.shell.Gc_over_G = {shell.Gc_over_G:.6g} is above {gc_rigid:.3g}, "
@@ -578,7 +589,8 @@ def _rigid_limit(shell, p_homeostatic: float) -> tuple[bool, float]:
     """
     kappa = confinement.contact_stiffness(shell.B_over_A)
     scale = abs(p_homeostatic) if math.isfinite(p_homeostatic) else 1.0
-    gc_rigid = max(scale, 1.0) / (kappa * SQRT_EPS)
+    with np.errstate(over="ignore"):
+        gc_rigid = float(np.float64(max(scale, 1.0)) / (kappa * SQRT_EPS))
     return shell.Gc_over_G > gc_rigid, gc_rigid
 
 
