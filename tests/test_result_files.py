@@ -251,3 +251,15 @@ def test_a_sweep_file_cut_short_leaves_no_file(tmp_path, monkeypatch):
     with pytest.raises(KeyboardInterrupt):
         write_dataset(xr.Dataset({"a": ("x", [1.0])}), tmp_path / "sweep.nc")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_too_short_a_checkpoint_interval_is_refused_in_the_users_unit(tmp_path, capsys):
+    # a scenario in physical units (days): the message speaks of the flag and days,
+    # and the refusal comes before the folder is made
+    out = tmp_path / "out"
+    example = Path(__file__).resolve().parents[1] / "examples" / "tumor_free_physical.toml"
+    assert _run(str(example), "--out", str(out), "--checkpoint-every", "1e-7") == 2
+    err = _stderr_lines(capsys)
+    assert len(err) == 1 and err[0].startswith("swellgrow: error: --checkpoint-every 1e-07")
+    assert "day" in err[0] and "at most 1000" in err[0]
+    assert not out.exists()

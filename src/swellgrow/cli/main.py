@@ -360,6 +360,17 @@ def _checkpoint_interval(args: argparse.Namespace, scenario) -> float | None:
     if scenario.units is not None:
         scale = scenario.units.seconds_per_unit() / scenario.units.tau_g_seconds
     every_bar = every * scale
+    from swellgrow.models.spherical import MAX_CHECKPOINTS
+
+    t_end = scenario.time.t_end / scale  # in the user's unit, as --checkpoint-every is
+    unit = scenario.units.time_unit if scenario.units is not None else "tau_g"
+    if every < t_end / MAX_CHECKPOINTS:
+        raise ParameterError(
+            f"--checkpoint-every {every:g}: would write about {t_end / every:.3g} checkpoints "
+            f"before t_end = {t_end:g} {unit}; at most {MAX_CHECKPOINTS} are allowed (each "
+            "rewrites the result files, so more would spend the run writing): the smallest "
+            f"interval here is {t_end / MAX_CHECKPOINTS:.6g} {unit}"
+        )
     if every_bar >= scenario.time.t_end:
         _warn(
             f"--checkpoint-every {every:g} is not shorter than time.t_end: the run ends "
