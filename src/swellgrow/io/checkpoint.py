@@ -18,7 +18,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import os
 import struct
 import tokenize
 import zipfile
@@ -29,6 +28,7 @@ from typing import Any
 import numpy as np
 
 from swellgrow.errors import ParameterError
+from swellgrow.io.atomic import atomic_path
 from swellgrow.io.jsonout import dumps
 
 NAME = "checkpoint.npz"
@@ -103,7 +103,6 @@ def write_checkpoint(
     """Write ``state`` (from the model's ``on_checkpoint``) atomically; returns the path."""
     out_dir.mkdir(parents=True, exist_ok=True)
     path = out_dir / NAME
-    tmp = out_dir / (NAME + ".tmp.npz")
     n_out = len(state["out_t"])
     members: dict[str, np.ndarray] = dict(
         hist_t=np.asarray(state["hist_t"], dtype=float),
@@ -124,8 +123,9 @@ def write_checkpoint(
         scenario=np.asarray(dumps(scenario_source)),
         checkpoint_every=np.asarray(float(checkpoint_every)),
     )
-    np.savez(tmp, checksum=np.asarray(checksum(members)), **members)
-    os.replace(tmp, path)
+    # fsynced before the rename: after a power cut the old checkpoint or the new one
+    with atomic_path(path) as tmp:
+        np.savez(tmp, checksum=np.asarray(checksum(members)), **members)
     return path
 
 
