@@ -376,3 +376,24 @@ def test_k_g_of_an_arrested_free_state_is_named():
     data["material"]["eta"] = 0.5
     with pytest.raises(ScenarioError, match=r"^growth\.k_g: free growth is arrested"):
         parse_scenario(data)
+
+
+@pytest.mark.parametrize("R0", ["5.633e-299 um", "5.633e299 um"])
+def test_a_diffusion_time_out_of_double_range_is_refused_naming_r0_and_d(R0):
+    scn = {
+        "model": "spherical",
+        "material": {
+            "G": "1 kPa",
+            "K": "1 GPa",
+            "chi": 0.6,
+            "dmu0": "-10.15 MPa",
+            "temperature": "300 K",
+            "omega_f": "1.66e-28 m^3",
+        },
+        "geometry": {"R0": R0},
+        "diffusion": {"D": "3.6e-7 cm^2/s"},
+        "growth": {"tau_g": "1.0317 day"},
+        "time": {"t_end": "1 day", "output": ["0 day", "1 day"]},
+    }
+    with pytest.raises(ScenarioError, match=r"^geometry\.R0, diffusion\.D: tau_d = R0\^2/D"):
+        parse_scenario(scn)

@@ -64,6 +64,21 @@ class DimensionlessGroups:
         return asdict(self)
 
 
+def _representable(name: str, value: float, inputs: str) -> None:
+    """Refuse a derived scale that over- or underflowed double precision.
+
+    A zero or infinite time scale from finite inputs is round-off, not physics: for
+    the limits themselves the scenario keys take ``"inf"`` explicitly.
+    """
+    if not (math.isfinite(value) and value > 0):
+        raise ParameterError(
+            f"{name} = {value:g} is not representable in double precision ({inputs}); "
+            "for infinitely fast diffusion give tau_g_over_tau_d = 'inf' instead"
+            if "tau_d" in name
+            else f"{name} = {value:g} is not representable in double precision ({inputs})"
+        )
+
+
 def dimensionless_groups(
     *,
     G: float,
@@ -110,8 +125,14 @@ def dimensionless_groups(
     if (D is None) != (R0 is None):
         raise ParameterError("tau_d = R0^2/D needs both D and R0")
     if D is not None:
-        tau_d = _positive("R0", R0) ** 2 / _positive("D", D)
+        R0, D = _positive("R0", R0), _positive("D", D)
+        tau_d = R0 / D * R0  # R0^2 alone underflows first
+        _representable("tau_d = R0^2/D", tau_d, f"R0 = {R0:g} m, D = {D:g} m^2/s")
     ratio = tau_g / tau_d if (tau_g is not None and tau_d is not None) else None
+    if ratio is not None:
+        _representable("tau_g/tau_d", ratio, f"tau_g = {tau_g:g} s, tau_d = {tau_d:g} s")
+    if tau_g is not None:
+        _representable("tau_g", tau_g, f"k_g = {k_g:g} 1/(Pa s)" if k_g else "")
     return DimensionlessGroups(
         mu_star=ms,
         G_over_mustar=g,

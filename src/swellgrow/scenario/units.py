@@ -434,8 +434,17 @@ def to_dimensionless(data: dict[str, Any]) -> tuple[dict[str, Any], UnitsInfo]:
         raise UnitsError("diffusion: give D or tau_g_over_tau_d, not both")
     try:
         gr = dimensionless_groups(**si, D=D, R0=R0 if D is not None else None, **growth)
-    except ParameterError as exc:  # pragma: no cover - every input is checked above
-        raise UnitsError(f"material: {exc}") from None
+    except ParameterError as exc:
+        # every input is checked above; what is left is a time scale out of double range
+        text = str(exc)
+        where = (
+            "geometry.R0, diffusion.D"
+            if "tau_d" in text
+            else "growth.tau_g"
+            if "tau_g" in text
+            else "material"
+        )
+        raise UnitsError(f"{where}: {text}") from None
     tau = gr.tau_g
     # the conversion energy is passed on as given (dmu0 or eta): no round trip
     energy = {"dmu0_bar": gr.dmu0_bar} if si["dmu0"] is not None else {"eta": gr.eta}
