@@ -263,3 +263,22 @@ def test_too_short_a_checkpoint_interval_is_refused_in_the_users_unit(tmp_path, 
     assert len(err) == 1 and err[0].startswith("swellgrow: error: --checkpoint-every 1e-07")
     assert "day" in err[0] and "at most 1000" in err[0]
     assert not out.exists()
+
+
+def test_an_overflowing_run_writes_plots_without_a_warning(tmp_path, capsys):
+    # J/J0 up to 1e304 on a log axis: matplotlib's margins overflowed and warned on stderr
+    out = tmp_path / "out"
+    text = UNIFORM.replace("t_end = 1.0", "t_end = 1000.0").replace(
+        "output = [0, 1]", "output = [0, 100, 700, 1000]"
+    )
+    assert _run(str(_file(tmp_path, text)), "--out", str(out)) == 3
+    err = _stderr_lines(capsys)
+    assert len(err) == 1 and "largest double" in err[0], err
+    assert (out / "timeseries.png").exists() and atomic.check_manifest(out) == []
+
+
+def test_a_complete_run_prints_its_note(tmp_path, capsys):
+    example = Path(__file__).resolve().parents[1] / "examples" / "fig6a_medium_Gc250.toml"
+    text = example.read_text().replace("Gc_over_G = 250.0", "Gc_over_G = 1e20")
+    assert _run(str(_file(tmp_path, text))) == 0
+    assert "  note: loading.shell.Gc_over_G = 1e+20" in capsys.readouterr().out

@@ -478,10 +478,13 @@ def _run(args: argparse.Namespace) -> int:
     par = d["parameters"]
     print(
         f"{d['model']} model: chi = {par['chi']:g}, G/mu* = {par['G_over_mustar']:g}, "
-        f"K/G = {par['K_over_G']:g}, eta = {par['eta']:.6g}, P_h/G = {par['P_homeostatic']:.6g}"
+        f"K/G = {par['K_over_G']:g}, eta = {par['eta']:.6g}, "
+        f"P_h/G = {_number(par.get('P_homeostatic'))}"
         + (f", tau_g/tau_d = {par['tau_g_over_tau_d']:g}" if "tau_g_over_tau_d" in par else "")
-        + f", J0 = {par['J0']:.6g}"
+        + f", J0 = {_number(par.get('J0'))}"
     )
+    if d.get("message"):  # a complete run may still carry a note (e.g. a rigid shell)
+        print(f"  note: {_one_line(d['message'])}")
     tlabel = "t/tau_g" if d["t_unit"] == "tau_g" else f"t [{d['t_unit']}]"
     print(f"  {tlabel:>10} {'J/J0':>14} {'Js':>12} {'Jg':>14} {'P_b/G':>12} {'Gamma':>12}")
     for i, t in enumerate(d["t"]):
@@ -518,6 +521,11 @@ def build_parser() -> argparse.ArgumentParser:
     add_fit_parser(sub)
     add_sweep_parser(sub)
     return parser
+
+
+def _number(value: float | None) -> str:
+    """A derived number for the summary line; ``n/a`` where the model has none."""
+    return "n/a" if value is None else f"{value:.6g}"
 
 
 def _one_line(exc: BaseException) -> str:

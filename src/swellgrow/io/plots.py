@@ -8,6 +8,7 @@ reference radius at every output time.
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 from typing import Any
 
@@ -49,6 +50,23 @@ def _floats(values):
     return float(values)
 
 
+#: Above this a log axis is drawn as log10 on a linear one: matplotlib's log ticks and
+#: margins reach past the largest double (a run stopped by overflow gets there).
+_LOG_AXIS_MAX = 1e250
+
+
+def _log_panel(a, x, y, label: str, **style) -> None:
+    """Plot ``y`` against ``x`` on a log axis, or as ``log10 y`` when it nears overflow."""
+    finite = [v for v in y if math.isfinite(v)]
+    if finite and max(finite) > _LOG_AXIS_MAX:
+        a.plot(x, [math.log10(v) if v > 0 else math.nan for v in y], **style)
+        a.set_ylabel(f"log10 of {label}")
+        return
+    a.plot(x, y, **style)
+    a.set_ylabel(label)
+    a.set_yscale("log")
+
+
 def _save(fig, out_dir: Path, name: str, files: ResultSet | None) -> Path:
     """Save ``fig`` as ``out_dir/name`` atomically (and into ``files``' manifest if given)."""
     target = files.path(name) if files is not None else atomic_path(Path(out_dir) / name)
@@ -81,11 +99,12 @@ def plot_summary(
         ("growth_rate_mean", "growth rate Gamma_bar", "linear"),
     ]
     for a, (key, label, scale) in zip(ax.flat, panels, strict=False):
-        a.plot(t, summary[key], marker="o", ms=3)
-        a.set_xlabel(tl)
-        a.set_ylabel(label)
         if scale == "log" and min(summary[key]) > 0:
-            a.set_yscale("log")
+            _log_panel(a, t, summary[key], label, marker="o", ms=3)
+        else:
+            a.plot(t, summary[key], marker="o", ms=3)
+            a.set_ylabel(label)
+        a.set_xlabel(tl)
         a.grid(alpha=0.3)
     ax.flat[-1].axis("off")
     title = f"swellgrow {summary['model']} model"
@@ -113,7 +132,8 @@ def plot_summary(
             a.grid(alpha=0.3)
         ax.flat[0].legend(title=tl, fontsize=7)
         if min(min(row) for row in summary["profiles"]["Jg"]) > 0:
-            ax.flat[0].set_yscale("log")
+            if max(max(row) for row in summary["profiles"]["Jg"]) <= _LOG_AXIS_MAX:
+                ax.flat[0].set_yscale("log")
         fig.suptitle(title + " - profiles")
         fig.tight_layout()
         paths.append(_save(fig, out_dir, "profiles.png", files))
