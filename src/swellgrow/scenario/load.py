@@ -8,8 +8,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import re
-import tomllib
 from collections.abc import Mapping
 from numbers import Real
 from pathlib import Path
@@ -18,6 +16,7 @@ from typing import Any
 from swellgrow.errors import ParameterError
 from swellgrow.physics.constitutive import MOBILITY_LAWS
 from swellgrow.physics.limits import CHI_RANGE, K_MIN, dmu0_crit
+from swellgrow.scenario.reader import TomlTable, read_toml
 from swellgrow.scenario.schema import (
     DiffusionSpec,
     LoadingSpec,
@@ -38,122 +37,20 @@ from swellgrow.scenario.units import (
 from swellgrow.scenario.units import short_repr as _short
 
 MODELS = ("uniform", "spherical")
-_PLAIN_KEY = re.compile(r"[A-Za-z0-9_]+")
 
 
 class ScenarioError(ParameterError):
     """A scenario file is unreadable or has a missing, unknown or invalid entry."""
 
 
-class _Section:
-    """Typed access to one table of the file, remembering which keys were used."""
+class _Section(TomlTable):
+    """Typed access to one table of a scenario file, remembering which keys were used."""
 
-    def __init__(self, name: str, table: Any) -> None:
-        if not isinstance(table, Mapping):
-            raise ScenarioError(f"{name}: expected a table ([{name}]), got {_short(table)}")
-        self.name = name
-        self.table = dict(table)
-        self.used: set[str] = set()
-
-    def _key(self, key: str) -> str:
-        shown = key if _PLAIN_KEY.fullmatch(str(key)) else repr(key)
-        return f"{self.name}.{shown}" if self.name else shown
-
-    def has(self, key: str) -> bool:
-        return key in self.table
-
-    def raw(self, key: str) -> Any:
-        self.used.add(key)
-        return self.table[key]
-
-    def number(
-        self,
-        key: str,
-        *,
-        default: Any = ...,
-        allow_inf: bool = False,
-        low: float | None = None,
-        high: float | None = None,
-        low_open: bool = False,
-        high_open: bool = False,
-        allowed: str | None = None,
-    ) -> float | None:
-        if key not in self.table:
-            if default is ...:
-                raise ScenarioError(f"{self._key(key)}: missing (required{_hint(allowed)})")
-            return default
-        value = self.raw(key)
-        if isinstance(value, str) and value.strip().lower() in ("inf", "+inf", "infinity"):
-            if not allow_inf:
-                raise ScenarioError(f"{self._key(key)}: 'inf' is not allowed here{_hint(allowed)}")
-            return math.inf
-        if isinstance(value, str):
-            raise ScenarioError(
-                f"{self._key(key)}: expected a number, got the string {_short(value)}"
-                f"{_hint(allowed)} (for physical quantities use the physical keys, e.g. "
-                f"material.G = '1 kPa', loading.pressure = '2 kPa': see swellgrow.scenario.units)"
-            )
-        if isinstance(value, bool) or not isinstance(value, int | float):
-            raise ScenarioError(
-                f"{self._key(key)}: expected a number, got {_short(value)}{_hint(allowed)}"
-            )
-        as_float = float_or_none(value)
-        if as_float is None:  # an integer beyond the float range (TOML allows any size)
-            raise ScenarioError(
-                f"{self._key(key)}: an integer of {len(str(abs(value)))} digits is beyond the "
-                f"range of a float{_hint(allowed)}"
-            )
-        value = as_float
-        if math.isnan(value) or (math.isinf(value) and not allow_inf) or value == -math.inf:
-            raise ScenarioError(f"{self._key(key)}: {_short(value)} is not allowed{_hint(allowed)}")
-        bad_low = low is not None and (value < low or (low_open and value == low))
-        bad_high = high is not None and (value > high or (high_open and value == high))
-        if bad_low or bad_high:
-            raise ScenarioError(
-                f"{self._key(key)}: {_short(value)} is out of range{_hint(allowed)}"
-            )
-        return value
-
-    def boolean(self, key: str, default: bool) -> bool:
-        if key not in self.table:
-            return default
-        value = self.raw(key)
-        if not isinstance(value, bool):
-            raise ScenarioError(f"{self._key(key)}: expected true or false, got {_short(value)}")
-        return value
-
-    def integer(self, key: str, default: int | None, low: int, high: int) -> int | None:
-        if key not in self.table:
-            return default
-        value = self.raw(key)
-        if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
-            raise ScenarioError(
-                f"{self._key(key)}: expected an integer from {low} to {high}, got {_short(value)}"
-            )
-        return value
-
-    def string(self, key: str, choices: tuple[str, ...], default: Any = ...) -> str:
-        if key not in self.table:
-            if default is ...:
-                raise ScenarioError(f"{self._key(key)}: missing (one of {', '.join(choices)})")
-            return default
-        value = self.raw(key)
-        if value not in choices:
-            raise ScenarioError(
-                f"{self._key(key)}: {_short(value)} is not one of "
-                + ", ".join(repr(c) for c in choices)
-            )
-        return value
-
-    def finish(self) -> None:
-        unknown = sorted(set(self.table) - self.used)
-        if unknown:
-            known = ", ".join(sorted(self.used)) or "none"
-            raise ScenarioError(f"{self._key(unknown[0])}: unknown key (keys used here: {known})")
-
-
-def _hint(allowed: str | None) -> str:
-    return f"; allowed: {allowed}" if allowed else ""
+    error_type = ScenarioError
+    string_number_note = (
+        " (for physical quantities use the physical keys, e.g. material.G = '1 kPa', "
+        "loading.pressure = '2 kPa': see swellgrow.scenario.units)"
+    )
 
 
 def _finite(value: Any) -> bool:
@@ -498,19 +395,4 @@ def _parse_dimensionless(data: Mapping[str, Any]) -> Scenario:
 
 def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a scenario TOML file."""
-    path = Path(path)
-    try:
-        raw = path.read_bytes()
-    except OSError as exc:
-        raise ScenarioError(f"{path}: cannot read the scenario file ({exc.strerror})") from None
-    try:
-        # utf-8-sig: editors on Windows start UTF-8 files with a byte order mark, which
-        # TOML does not allow; the data CSVs accept it too
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError:
-        raise ScenarioError(f"{path}: not a UTF-8 text file") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ScenarioError(f"{path}: invalid TOML ({exc})") from None
-    return parse_scenario(data)
+    return parse_scenario(read_toml(path, "scenario", ScenarioError))
