@@ -39,11 +39,12 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Any, NamedTuple
+from typing import Any
 
 import numpy as np
 
-from swellgrow.analysis.config import SWEEP_SERIES, SweepConfig
+from swellgrow.analysis.outputs import OutputSpec, parse_output_spec
+from swellgrow.analysis.sweep_config import SweepConfig
 from swellgrow.errors import ParameterError
 
 SENSITIVITY_INSTALL = 'pip install "swellgrow[analysis]"'
@@ -58,40 +59,6 @@ CONSTANT_RTOL = 1e-12
 MAX_CONF = 0.5
 #: An index outside this range (Sobol indices lie in [0, 1]) is flagged as noise.
 PLAUSIBLE = (-0.1, 1.1)
-
-
-class OutputSpec(NamedTuple):
-    """A scalar output: ``kind`` ``"series"`` (``series`` at ``time``) or ``"arrest_time"``."""
-
-    spec: str
-    kind: str
-    series: str | None
-    time: float | None
-
-
-def parse_output_spec(spec: str, *, model: str, t_end: float) -> OutputSpec:
-    """Parse ``SERIES@TIME``, ``SERIES@end`` or ``arrest_time`` (``ValueError`` if invalid)."""
-    if spec == "arrest_time":
-        if model != "uniform":
-            raise ValueError("arrest_time is recorded by the uniform model only")
-        return OutputSpec(spec, "arrest_time", None, None)
-    if "@" not in spec:
-        raise ValueError(
-            f"{spec!r}: expected SERIES@TIME, SERIES@end or arrest_time "
-            f"(SERIES one of {', '.join(SWEEP_SERIES)})"
-        )
-    series, _, when = spec.partition("@")
-    if series not in SWEEP_SERIES:
-        raise ValueError(f"{spec!r}: {series!r} is not one of {', '.join(SWEEP_SERIES)}")
-    if when == "end":
-        return OutputSpec(spec, "series", series, float(t_end))
-    try:
-        t = float(when)
-    except ValueError:
-        raise ValueError(f"{spec!r}: {when!r} is not a time (a number or 'end')") from None
-    if not 0 <= t <= t_end:
-        raise ValueError(f"{spec!r}: time {t:g} is outside [0, t_end = {t_end:g}]")
-    return OutputSpec(spec, "series", series, t)
 
 
 def _salib(module: str):
