@@ -2,6 +2,14 @@
 
 Every ``import`` in ``src/swellgrow``, including those inside functions, is checked
 against the layer order below; a new module that breaks it fails here with the line.
+
+No import cycle either, inside a package too: the graph of ``swellgrow.*`` modules
+has an edge for every import, the lazy ones inside functions included (a cycle
+through a function-level import works at run time, but it still ties two modules
+into one).  ``from swellgrow.a import b`` is an edge to the module ``swellgrow.a.b``
+if there is one, else to ``swellgrow.a``; importing ``swellgrow.a.b`` is not counted
+as importing the package ``swellgrow.a`` too (every package ``__init__`` that
+gathers its modules' names would otherwise close a cycle with each of them).
 """
 
 from __future__ import annotations
@@ -143,3 +151,98 @@ def test_a_module_level_try_import_counts_as_import_time(tmp_path: Path) -> None
     mod.write_text("try:\n    import pint\nexcept ImportError:\n    pint = None\n")
     assert list(_imports(mod)) == [(2, "pint", True)]
     assert {"pint", "matplotlib", "h5py", "xarray", "emcee", "SALib"} <= EXTRAS
+
+
+# ---------------------------------------------------------------------------
+# import cycles
+# ---------------------------------------------------------------------------
+
+
+def _module_name(path: Path, root: Path) -> str:
+    parts = list(path.relative_to(root.parent).with_suffix("").parts)
+    if parts[-1] == "__init__":
+        parts.pop()
+    return ".".join(parts)
+
+
+def _imported_names(path: Path):
+    """Every name an import in ``path`` reaches, at any depth: ``from a.b import c`` gives
+    ``a.b.c`` (a module, or a name in ``a.b``)."""
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            yield from (alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.module:
+            yield from (f"{node.module}.{alias.name}" for alias in node.names)
+
+
+def import_graph(root: Path = SRC) -> dict[str, set[str]]:
+    """Module -> the modules of the package ``root`` it imports (every import, lazy too)."""
+    modules = {_module_name(p, root) for p in root.rglob("*.py")}
+    graph: dict[str, set[str]] = {}
+    for path in sorted(root.rglob("*.py")):
+        name = _module_name(path, root)
+        targets = set()
+        for module in _imported_names(path):
+            while module and module not in modules:  # a name in a module: the module
+                module = module.rpartition(".")[0]
+            if module and module != name:
+                targets.add(module)
+        graph[name] = targets
+    return graph
+
+
+def import_cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """The strongly connected components of more than one module (Tarjan), sorted."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on_stack: set[str] = set()
+    found: list[list[str]] = []
+
+    def visit(v: str) -> None:
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on_stack.add(v)
+        for w in sorted(graph.get(v, ())):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on_stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            component = []
+            while True:
+                w = stack.pop()
+                on_stack.discard(w)
+                component.append(w)
+                if w == v:
+                    break
+            if len(component) > 1:
+                found.append(sorted(component))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return sorted(found)
+
+
+def test_no_import_cycle_between_modules() -> None:
+    graph = import_graph()
+    assert "swellgrow.analysis.config" in graph  # the graph sees the modules
+    assert import_cycles(graph) == []
+
+
+def test_the_cycle_detector_sees_a_constructed_cycle(tmp_path: Path) -> None:
+    pkg = tmp_path / "swellgrow"
+    (pkg / "sub").mkdir(parents=True)
+    (pkg / "__init__.py").write_text("")
+    (pkg / "sub" / "__init__.py").write_text("from swellgrow.sub.a import f\n")
+    # a -> b at import time, b -> a lazily: still a cycle
+    (pkg / "sub" / "a.py").write_text("from swellgrow.sub.b import g\n\ndef f():\n    g()\n")
+    (pkg / "sub" / "b.py").write_text("def g():\n    from swellgrow.sub import a\n")
+    (pkg / "c.py").write_text("import swellgrow.sub.a\n")  # into the cycle, not part of it
+    graph = import_graph(pkg)
+    assert graph["swellgrow.sub"] == {"swellgrow.sub.a"}
+    assert import_cycles(graph) == [["swellgrow.sub.a", "swellgrow.sub.b"]]
+    (pkg / "sub" / "b.py").write_text("def g():\n    pass\n")
+    assert import_cycles(import_graph(pkg)) == []
