@@ -16,8 +16,7 @@ import pytest
 import swellgrow
 from figure_csv import read_csv, sample
 from swellgrow.errors import ParameterError, SwellgrowError
-from swellgrow.figures import FIGURES, Figure, reproduce
-from swellgrow.figures import limits_figures as lf
+from swellgrow.figures import FIGURES, Figure, fig3_fig4, fig5, reproduce
 from swellgrow.figures.output import Column, Table, write_figure
 from swellgrow.physics.limits import (
     conversion_energy,
@@ -31,7 +30,7 @@ from swellgrow.physics.limits import (
     phi_free,
 )
 
-G5 = lf.FIG5_PARAMETERS["g"]
+G5 = fig5.FIG5_PARAMETERS["g"]
 
 EXPECTED = {
     "fig3": ["fig3a.csv", "fig3a_maxima.csv", "fig3b.csv", "fig3.png"],
@@ -121,7 +120,7 @@ def test_csv_reports_skipped_markers(tables) -> None:
 
 def test_fig3a_values(tables) -> None:
     _, c = tables["fig3a"]
-    assert set(c["chi"]) == set(lf.FIG3_PARAMETERS["chi_a"])
+    assert set(c["chi"]) == set(fig3_fig4.FIG3_PARAMETERS["chi_a"])
     assert c["Js"].min() < 1.01 and c["Js"].max() == pytest.approx(30.0, rel=1e-12)
     np.testing.assert_allclose(c["Js"] * c["phi"], 1.0, rtol=1e-14)
     for i in sample(c["chi"].size, 25):
@@ -143,8 +142,8 @@ def test_fig3a_maxima(tables) -> None:
 
 def test_fig3b_values(tables) -> None:
     _, c = tables["fig3b"]
-    chi = lf.FIG3_PARAMETERS["chi_b"]
-    assert set(c["eta"]) == set(lf.FIG3_PARAMETERS["eta_b"])
+    chi = fig3_fig4.FIG3_PARAMETERS["chi_b"]
+    assert set(c["eta"]) == set(fig3_fig4.FIG3_PARAMETERS["eta_b"])
     for i in sample(c["eta"].size, 25):
         dmu0, _ = conversion_energy(chi, 0.0, eta=c["eta"][i])
         assert c["dmu0_bar"][i] == pytest.approx(dmu0, abs=1e-15)
@@ -156,7 +155,7 @@ def test_fig3b_values(tables) -> None:
 
 def test_fig4a_equals_minus_max_fg_mix(tables) -> None:
     _, c = tables["fig4a"]
-    lo, hi = lf.FIG4_PARAMETERS["chi_range"]
+    lo, hi = fig3_fig4.FIG4_PARAMETERS["chi_range"]
     assert c["chi"][0] == pytest.approx(lo) and c["chi"][-1] == pytest.approx(hi)
     expected = np.array([-max_fg_mix(float(x)) for x in c["chi"]])
     np.testing.assert_allclose(c["dmu0c_bar"], expected, rtol=0, atol=1e-12)
@@ -165,7 +164,7 @@ def test_fig4a_equals_minus_max_fg_mix(tables) -> None:
 
 def test_fig4b_values(tables) -> None:
     _, c = tables["fig4b"]
-    assert set(c["eta"]) == set(lf.FIG4_PARAMETERS["eta_b"])
+    assert set(c["eta"]) == set(fig3_fig4.FIG4_PARAMETERS["eta_b"])
     for i in sample(c["eta"].size, 25):
         chi, eta = float(c["chi"][i]), float(c["eta"][i])
         dmu0, _ = conversion_energy(chi, 0.0, eta=eta)
@@ -177,8 +176,8 @@ def test_fig4b_values(tables) -> None:
 
 def test_fig5a_values(tables) -> None:
     _, c = tables["fig5a"]
-    lo, hi = lf.FIG5_PARAMETERS["Pb_over_G_range"]
-    for chi in lf.FIG5_PARAMETERS["chi"]:
+    lo, hi = fig5.FIG5_PARAMETERS["Pb_over_G_range"]
+    for chi in fig5.FIG5_PARAMETERS["chi"]:
         sel = c["chi"] == chi
         pb, phi = c["Pb_over_G"][sel], c["phi_eq"][sel]
         assert pb[0] == lo and pb[-1] == hi
@@ -190,7 +189,7 @@ def test_fig5a_values(tables) -> None:
 
 def test_fig5b_values(tables) -> None:
     _, c = tables["fig5b"]
-    assert set(c["chi"]) == set(lf.FIG5_PARAMETERS["chi"])
+    assert set(c["chi"]) == set(fig5.FIG5_PARAMETERS["chi"])
     assert c["eta"].min() == -1.0 and c["eta"].max() == pytest.approx(0.99)
     for i in sample(c["chi"].size, 12):
         chi, eta = float(c["chi"][i]), float(c["eta"][i])
@@ -218,7 +217,7 @@ def test_fig5c_values(tables) -> None:
 def test_fig5d_growth_rate(tables) -> None:
     header, c = tables["fig5d"]
     assert "skipped: none" in "\n".join(header)
-    pairs = lf.FIG5_PARAMETERS["chi_eta_d"]
+    pairs = fig5.FIG5_PARAMETERS["chi_eta_d"]
     for chi, eta in pairs:
         sel = (c["chi"] == chi) & (c["eta"] == eta)
         x, gamma = c["Pb_over_Ph"][sel], c["Gamma_bar"][sel]
@@ -241,7 +240,7 @@ def test_fig5d_growth_rate(tables) -> None:
 
 
 def test_infeasible_points_are_skipped_and_reported(tmp_path: Path) -> None:
-    params = dict(lf.FIG5_PARAMETERS)
+    params = dict(fig5.FIG5_PARAMETERS)
     params.update(
         chi=(0.6,),
         Pb_over_G_range=(-100.0, 100.0),  # no equilibrium under a large tension
@@ -254,7 +253,7 @@ def test_infeasible_points_are_skipped_and_reported(tmp_path: Path) -> None:
         n_ratio=5,
         Pb_over_Ph_near_0=(1e-3, 1e-2, 2),
     )
-    figure = lf.build_fig5(params)
+    figure = fig5.build_fig5(params)
     paths = write_figure(figure, tmp_path)
     t = {p.stem: read_csv(p) for p in paths if p.suffix == ".csv"}
     for _, cols in t.values():

@@ -15,8 +15,7 @@ import pytest
 import swellgrow
 from figure_csv import read_csv, select
 from swellgrow.errors import ConvergenceError
-from swellgrow.figures import FIGURES, reproduce
-from swellgrow.figures import spherical_figures as sf
+from swellgrow.figures import FIGURES, builders, fig7_fig10, fig8_fig9, reproduce, tumor
 from swellgrow.figures.output import write_figure
 from swellgrow.physics.limits import (
     conversion_energy,
@@ -33,17 +32,17 @@ SMALL_MESH = {"n_cells": 40, "grading": 300.0}
 
 REDUCED = {
     "fig7": {
-        **sf.FIG7_PARAMETERS,
+        **fig7_fig10.FIG7_PARAMETERS,
         **SMALL_MESH,
         "tau_g_over_tau_d": (100.0, 1000.0, 1e4),
         "t_end": 8.0,
         "n_out": 17,
         "n_limit_marks": 9,
     },
-    "fig8": {**sf.FIG8_PARAMETERS, **SMALL_MESH, "times": (0.0, 4.0, 12.0)},
-    "fig9": {**sf.FIG9_PARAMETERS, **SMALL_MESH, "times": (0.0, 4.0, 12.0)},
+    "fig8": {**fig8_fig9.FIG8_PARAMETERS, **SMALL_MESH, "times": (0.0, 4.0, 12.0)},
+    "fig9": {**fig8_fig9.FIG9_PARAMETERS, **SMALL_MESH, "times": (0.0, 4.0, 12.0)},
     "fig10": {
-        **sf.FIG10_PARAMETERS,
+        **fig7_fig10.FIG10_PARAMETERS,
         **SMALL_MESH,
         "eta": (0.0, 0.9),
         "tau_g_over_tau_d": (100.0,),
@@ -52,14 +51,14 @@ REDUCED = {
         "n_out": 13,
         "n_limit_marks": 7,
     },
-    "tumor": {**sf.TUMOR_PARAMETERS, **SMALL_MESH, "t_end_days": 14.0, "n_out": 57},
+    "tumor": {**tumor.TUMOR_PARAMETERS, **SMALL_MESH, "t_end_days": 14.0, "n_out": 57},
 }
 BUILDERS = {
-    "fig7": sf.build_fig7,
-    "fig8": sf.build_fig8,
-    "fig9": sf.build_fig9,
-    "fig10": sf.build_fig10,
-    "tumor": sf.build_tumor,
+    "fig7": fig7_fig10.build_fig7,
+    "fig8": fig8_fig9.build_fig8,
+    "fig9": fig8_fig9.build_fig9,
+    "fig10": fig7_fig10.build_fig10,
+    "tumor": tumor.build_tumor,
 }
 EXPECTED = {
     "fig7": ["fig7a.csv", "fig7a_limit.csv", "fig7b.csv", "fig7b_limit.csv", "fig7.png"],
@@ -136,7 +135,7 @@ def test_registry_entries() -> None:
         fig = FIGURES[name]
         assert fig.accepts_data is False
         assert fig.description and "\n" not in fig.description
-        assert fig.produce is getattr(sf, name)
+        assert fig.build is BUILDERS[name]
 
 
 @pytest.mark.parametrize("name", NAMES)
@@ -150,16 +149,16 @@ def test_reduced_files_written(outputs, name: str) -> None:
 
 
 def test_failed_run_is_recorded_as_skipped(monkeypatch, tmp_path: Path) -> None:
-    real = sf.solve
+    real = builders.solve
 
     def failing(scn, *args, **kwargs):
         if scn.diffusion.tau_g_over_tau_d == 1000.0:
             raise ConvergenceError("Newton did not converge (test)", time=1.5)
         return real(scn, *args, **kwargs)
 
-    monkeypatch.setattr(sf, "solve", failing)
+    monkeypatch.setattr(builders, "solve", failing)
     params = {**REDUCED["fig7"], "eta": (0.9,), "tau_g_over_tau_d": (100.0, 1000.0)}
-    paths = write_figure(sf.build_fig7(params), tmp_path)
+    paths = write_figure(fig7_fig10.build_fig7(params), tmp_path)
     header, cols = read_csv(tmp_path / "fig7a.csv")
     assert header[-1] == (
         "# skipped curve tau_g/tau_d = 1000: ConvergenceError: Newton did not converge (test)"
@@ -345,7 +344,7 @@ def _case(tables, case: str) -> dict[str, np.ndarray]:
 
 
 def test_tumor_headers(tables) -> None:
-    _, groups = sf.tumor_groups()
+    _, groups = tumor.tumor_groups()
     for case in "ABCD":
         text = "\n".join(tables[f"tumor_case{case}"][0])
         assert "Alessandri" in text and "not distributed with swellgrow" in text
@@ -361,7 +360,7 @@ def test_tumor_headers(tables) -> None:
 
 
 def test_tumor_time_in_days_and_initial_volume(tables) -> None:
-    _, groups = sf.tumor_groups()
+    _, groups = tumor.tumor_groups()
     tau_day = groups.tau_g / 86400.0
     for case in "ABCD":
         c = _case(tables, case)
@@ -413,10 +412,10 @@ def test_tumor_case_d_grows_faster_after_the_burst(tables) -> None:
 
 
 def test_tumor_burst_after_end_is_left_out(tmp_path: Path) -> None:
-    scn = sf.tumor_scenario("D", [0.0, 1.0, 2.0])
+    scn = tumor.tumor_scenario("D", [0.0, 1.0, 2.0])
     assert "burst_time" not in scn["loading"]["shell"]
-    scn = sf.tumor_scenario("D", [0.0, 11.0])
-    _, groups = sf.tumor_groups()
+    scn = tumor.tumor_scenario("D", [0.0, 11.0])
+    _, groups = tumor.tumor_groups()
     assert scn["loading"]["shell"]["burst_time"] == pytest.approx(
         10.35 * 86400.0 / groups.tau_g, rel=1e-12
     )

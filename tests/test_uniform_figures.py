@@ -16,8 +16,7 @@ import swellgrow
 from figure_csv import read_csv, sample, select
 from swellgrow.cli.main import main
 from swellgrow.errors import ParameterError
-from swellgrow.figures import FIGURES, reproduce
-from swellgrow.figures import uniform_figures as uf
+from swellgrow.figures import FIGURES, fig6, fig11, reproduce
 from swellgrow.physics.confinement import shell_pressure, stretch_at_pressure
 from swellgrow.physics.limits import (
     conversion_energy,
@@ -28,11 +27,11 @@ from swellgrow.physics.limits import (
     phi_free,
 )
 
-P6 = uf.FIG6_PARAMETERS
-P11 = uf.FIG11_PARAMETERS
+P6 = fig6.FIG6_PARAMETERS
+P11 = fig11.FIG11_PARAMETERS
 CHI6, G6, ETA6, N6 = P6["chi"], P6["G_over_mustar"], P6["eta"], P6["n"]
 DMU06, _ = conversion_energy(CHI6, G6, eta=ETA6)
-_, BIOFILM = uf.biofilm_groups()
+_, BIOFILM = fig11.biofilm_groups()
 TAU_H = BIOFILM.tau_g / 3600.0
 
 EXPECTED = {
@@ -294,11 +293,11 @@ def test_fig11_overlays_panel_b_data_with_empty_cells(tmp_path: Path, small_fig1
         "\ufeffGc_over_G,Gamma_per_h,phi\r\n1,0.45,0.23\r\n10,,0.26\r\n100,0.44,\r\n",
         encoding="utf-8",
     )
-    parsed = uf.read_fig11_data(data)
+    parsed = fig11.read_fig11_data(data)
     assert parsed.panel == "b"
     np.testing.assert_array_equal(parsed.points["phi"][0], [1.0, 10.0])
     np.testing.assert_array_equal(parsed.points["Gamma_per_h"][1], [0.45, 0.44])
-    fig = uf.build_fig11(data=parsed)
+    fig = fig11.build_fig11(data=parsed)
     stems = [t.stem for t in fig.tables]
     assert stems == ["fig11a", "fig11b", "fig11b_data_phi", "fig11b_data_Gamma"]
     phi_t = fig.tables[2]
@@ -311,7 +310,7 @@ def test_fig11_overlays_panel_b_data_with_empty_cells(tmp_path: Path, small_fig1
 def test_fig11_data_with_phi_only(tmp_path: Path) -> None:
     data = tmp_path / "phi.csv"
     data.write_text("phi,Gc_over_G\n0.3,50\n", encoding="utf-8")
-    parsed = uf.read_fig11_data(data)
+    parsed = fig11.read_fig11_data(data)
     assert parsed.panel == "b" and set(parsed.points) == {"phi"}
 
 
@@ -341,7 +340,7 @@ def test_bad_data_files_raise_parameter_error(tmp_path: Path, case: str) -> None
     path = tmp_path / "bad.csv"
     path.write_text(content, encoding="utf-8")
     with pytest.raises(ParameterError) as err:
-        uf.read_fig11_data(path)
+        fig11.read_fig11_data(path)
     text = str(err.value)
     assert message in text and str(path) in text and "\n" not in text
 
@@ -351,11 +350,11 @@ def test_missing_unreadable_and_binary_data_files(tmp_path: Path) -> None:
         reproduce("fig11", tmp_path / "out", data=tmp_path / "nope.csv")
     assert not (tmp_path / "out" / "fig11.png").exists()
     with pytest.raises(ParameterError, match="is a directory"):
-        uf.read_fig11_data(tmp_path)
+        fig11.read_fig11_data(tmp_path)
     binary = tmp_path / "data.xlsx"
     binary.write_bytes(b"PK\x03\x04\xff\xfe\x00")
     with pytest.raises(ParameterError, match="not a UTF-8 text file"):
-        uf.read_fig11_data(binary)
+        fig11.read_fig11_data(binary)
 
 
 @pytest.mark.parametrize("name", ["fig3", "fig6"])

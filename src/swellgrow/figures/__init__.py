@@ -5,9 +5,16 @@ figure name to a :class:`Figure`, which knows a one-line description and a
 function writing the figure's files into a directory; :func:`reproduce` looks a
 figure up and runs it.  A figure with ``accepts_data`` may overlay a user's data
 file (``--data`` on the command line).  No physics lives here: the figure modules only call
-:mod:`swellgrow.physics` and write files with :mod:`swellgrow.figures.output`.
+:mod:`swellgrow.physics` and the models, and write files with
+:mod:`swellgrow.figures.output`.
 
-Adding a figure is one more entry in ``_REGISTERED`` below.
+The figure modules are named after the figures they build (``fig3_fig4``,
+``fig5``, ``fig6``, ``fig7_fig10``, ``fig8_fig9``, ``fig11``, ``tumor``); what
+several share lives in :mod:`~swellgrow.figures.builders`,
+:mod:`~swellgrow.figures.uniform_runs` and :mod:`~swellgrow.figures.spherical_runs`.
+
+Adding a figure is a builder ``build_x(params=X_PARAMETERS) -> FigureData`` in a
+figure module and one :meth:`Figure.of` entry in ``_REGISTERED`` below.
 """
 
 from __future__ import annotations
@@ -15,10 +22,13 @@ from __future__ import annotations
 import os
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
+from typing import Any
 
 from swellgrow.errors import ParameterError
-from swellgrow.figures import limits_figures, spherical_figures, uniform_figures
+from swellgrow.figures import fig3_fig4, fig5, fig6, fig7_fig10, fig8_fig9, fig11, tumor
+from swellgrow.figures.output import FigureData, write_figure
 
 __all__ = ["FIGURES", "Figure", "reproduce"]
 
@@ -40,65 +50,106 @@ class Figure:
         ``path`` a user's data file (:class:`pathlib.Path`) or ``None``.
     accepts_data
         Whether the figure can overlay a user's data file.
+    build
+        For a figure made by :meth:`of`: the function computing its
+        :class:`~swellgrow.figures.output.FigureData` (``produce`` writes it).
     """
 
     name: str
     description: str
     produce: Callable[..., list[Path]]
     accepts_data: bool = False
+    build: Callable[..., FigureData] | None = None
+
+    @classmethod
+    def of(
+        cls,
+        name: str,
+        description: str,
+        build: Callable[..., FigureData],
+        *,
+        read_data: Callable[[Path], Any] | None = None,
+    ) -> Figure:
+        """The figure that writes ``build()`` (CSV files, then the PNG) into a directory.
+
+        Parameters
+        ----------
+        name, description
+            As for :class:`Figure`.
+        build
+            Computes the figure from its default parameters: ``build()``, or with
+            ``read_data`` ``build(data=read_data(path))`` (``data=None`` without a
+            file).
+        read_data
+            Reads and checks a user's data file before anything is computed; giving
+            it makes the figure accept data.
+        """
+        produce = partial(_write_built, build, read_data)
+        return cls(name, description, produce, accepts_data=read_data is not None, build=build)
+
+
+def _write_built(
+    build: Callable[..., FigureData],
+    read_data: Callable[[Path], Any] | None,
+    out_dir: Path,
+    data: Path | None = None,
+) -> list[Path]:
+    if read_data is None:
+        return write_figure(build(), out_dir)
+    return write_figure(build(data=None if data is None else read_data(data)), out_dir)
 
 
 _REGISTERED: tuple[Figure, ...] = (
-    Figure(
+    Figure.of(
         "fig3",
         "driving stress f_g against swelling ratio J^s for several chi and eta (G/mu* -> 0)",
-        limits_figures.fig3,
+        fig3_fig4.build_fig3,
     ),
-    Figure(
+    Figure.of(
         "fig4",
         "critical conversion energy and critical solid fraction against chi (G/mu* -> 0)",
-        limits_figures.fig4,
+        fig3_fig4.build_fig4,
     ),
-    Figure(
+    Figure.of(
         "fig5",
         "uniform growth at G/mu* = 4e-5: phi_eq(P_b), homeostatic pressure, growth rate",
-        limits_figures.fig5,
+        fig5.build_fig5,
     ),
-    Figure(
+    Figure.of(
         "fig6",
         "uniform growth against a stiffening confinement (n = 0.9): J/J0, J^s, J^g over time",
-        uniform_figures.fig6,
+        fig6.build_fig6,
     ),
-    Figure(
+    Figure.of(
         "fig7",
         "free growth with diffusion-consumption, eta = 0 and 0.9: J/J0, J^s, J^g over time",
-        spherical_figures.fig7,
+        fig7_fig10.build_fig7,
     ),
-    Figure(
+    Figure.of(
         "fig8",
         "profiles of free growth (eta = 0.9, tau_g/tau_d = 1000): J^g, J^s, stresses, J^e",
-        spherical_figures.fig8,
+        fig8_fig9.build_fig8,
     ),
-    Figure(
+    Figure.of(
         "fig9",
         "swelling profiles for eta = 0.9, tau_g/tau_d = 100: free and at P_b = P_h/2",
-        spherical_figures.fig9,
+        fig8_fig9.build_fig9,
     ),
-    Figure(
+    Figure.of(
         "fig10",
         "growth under constant pressure P_b/P_h with diffusion-consumption: J/J0 over time",
-        spherical_figures.fig10,
+        fig7_fig10.build_fig10,
     ),
-    Figure(
+    Figure.of(
         "fig11",
         "biofilms in a neo-Hookean medium (Table 3): J^g over hours; phi and Gamma vs G_c/G",
-        uniform_figures.fig11,
-        accepts_data=True,
+        fig11.build_fig11,
+        read_data=fig11.read_fig11_data,
     ),
-    Figure(
+    Figure.of(
         "tumor",
         "tumor spheroids in capsules, cases A-D (Fig. 1b, Tables 2 and 4): volume ratio over days",
-        spherical_figures.tumor,
+        tumor.build_tumor,
     ),
 )
 

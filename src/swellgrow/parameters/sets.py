@@ -7,8 +7,10 @@ confinements of Table 4).  Nothing here computes physics.
 
 from __future__ import annotations
 
+import copy
 import math
 import tomllib
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from importlib import resources
 from typing import Any
@@ -64,6 +66,83 @@ class ParameterSet:
                 f"parameter set {self.name!r} has no parameter {name!r}; "
                 f"it has {', '.join(sorted(self.parameters))}"
             ) from None
+
+    def case_scenario(
+        self,
+        case: str,
+        *,
+        material: Mapping[str, Any],
+        diffusion: Mapping[str, Any],
+        time: Mapping[str, Any],
+        mesh: Mapping[str, Any] | None = None,
+        solver: Mapping[str, Any] | None = None,
+        model: str = "spherical",
+    ) -> dict[str, Any]:
+        """The scenario mapping of the named case ``case`` (e.g. tumor case ``'B'`` of Table 4).
+
+        The case's confinement becomes a ``[loading.shell]`` table in the scenario's
+        dimensionless units: ``Gc_over_G = G_c/G`` and ``n`` from the set (Table 2),
+        ``B_over_A`` and ``Jc_over_J0`` from the case (Table 4), ``burst_time`` in
+        units of ``tau_g``.  A case without ``Jc_over_J0`` (tumor case A) is free growth,
+        with no ``loading``.  A burst after ``time["t_end"]`` is left out (the capsule
+        then stays intact over the whole run), since a scenario refuses one.
+
+        ``parameters`` imports no physics, so the material and diffusion groups are
+        the caller's (e.g. :func:`swellgrow.physics.groups.groups_from_values` of
+        :meth:`values`, or the rounded groups the paper quotes).  The result is a plain
+        mapping for :func:`swellgrow.scenario.parse_scenario`, not a ``Scenario``.
+
+        Parameters
+        ----------
+        case
+            A key of :attr:`cases`.
+        material, diffusion, time, mesh, solver
+            The scenario's tables of those names (copied); ``time`` must hold
+            ``t_end`` in units of ``tau_g``; ``mesh`` and ``solver`` are left out when
+            ``None``.
+        model
+            The scenario's model (``'spherical'`` or ``'uniform'``).
+
+        Returns
+        -------
+        dict
+            ``{"model", "material", "diffusion", "time"[, "mesh", "solver", "loading"]}``.
+
+        Raises
+        ------
+        ParameterError
+            If ``case`` is not a case of this set.
+        """
+        try:
+            spec = self.cases[case]
+        except (KeyError, TypeError):
+            known = ", ".join(sorted(self.cases)) or "none"
+            raise ParameterError(
+                f"parameter set {self.name!r} has no case {case!r}; its cases: {known}"
+            ) from None
+        data: dict[str, Any] = {
+            "model": model,
+            "material": dict(material),
+            "diffusion": dict(diffusion),
+            "time": copy.deepcopy(dict(time)),
+        }
+        if mesh is not None:
+            data["mesh"] = dict(mesh)
+        if solver is not None:
+            data["solver"] = dict(solver)
+        if "Jc_over_J0" in spec:
+            shell: dict[str, float] = {
+                "Gc_over_G": self["Gc"] / self["G"],
+                "B_over_A": float(spec["B_over_A"]),
+                "n": self["n"],
+                "Jc_over_J0": float(spec["Jc_over_J0"]),
+            }
+            if "burst_time" in spec:
+                burst = float(spec["burst_time"]) / self["tau_g"]
+                if burst <= float(time["t_end"]):
+                    shell["burst_time"] = burst
+            data["loading"] = {"shell": shell}
+        return data
 
 
 def available() -> list[str]:
