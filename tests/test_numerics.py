@@ -10,7 +10,7 @@ from scipy.optimize import brentq
 
 from swellgrow.errors import ConvergenceError, ParameterError
 from swellgrow.numerics import bdf
-from swellgrow.numerics.bdf import BDF, BDFOptions
+from swellgrow.numerics.bdf import BDF, BDFOptions, IntegratorState
 from swellgrow.numerics.jacobian import banded_jacobian, dense_from_banded
 from swellgrow.numerics.mesh import RadialMesh
 
@@ -86,7 +86,7 @@ def _integrate_linear_dae(options, resume=None, t0=0.0):
         5.0,
         np.array([2.0, 5.0]),
         record=lambda t, x: rec.__setitem__(t, x.copy()),
-        resume=resume,
+        start=None if resume is None else IntegratorState.from_dict(resume, 2),
     )
     return abs(rec[5.0][0] - _exact(5.0)[0]), solver.stats
 

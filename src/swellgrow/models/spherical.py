@@ -2,27 +2,28 @@
 
 The body is a sphere of dry reference radius ``R0`` (the length scale, so
 ``0 <= R <= 1``) in a bath at the reference chemical potential, under a uniform
-pressure on its surface: free, constant, a history, a fraction of the homeostatic
-pressure ``P_h`` of the fast-diffusion incompressible limit (section 5.5) or a
-confining Mooney-Rivlin shell with contact and burst (eq:Tb_shell,
-eq:lama_confine).  Time is in units of ``tau_g``.
+pressure on its surface (a :mod:`swellgrow.models.loading`): free, constant, a
+history, a fraction of the homeostatic pressure ``P_h`` of the fast-diffusion
+incompressible limit (section 5.5) or a confining Mooney-Rivlin shell with contact
+and burst (eq:Tb_shell, eq:lama_confine).  Time is in units of ``tau_g``.
 
 The discretisation is :mod:`swellgrow.numerics.spherical_fv` (finite volumes on a
 mesh graded towards the surface, mixed form for near incompressibility) and the
 time integration :class:`swellgrow.numerics.bdf.BDF` (implicit, adaptive,
 error-controlled, exact Jacobians).  The equilibrated diffusion-consumption
 equation (eq:reacdiff_spherical) is the default; ``transient = true`` keeps the
-time derivative of eq:reacdiff_dimlss.
+time derivative of eq:reacdiff_dimlss.  :class:`SphericalDriver` runs one
+scenario: the initial state, the events of the loading, the recorded rows and the
+checkpoints with their restart.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
-import numbers
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -31,14 +32,26 @@ from swellgrow.errors import (
     ParameterError,
     RunInterrupted,
 )
+from swellgrow.models.base import MAX_CHECKPOINTS, Result, checkpoint_times
+from swellgrow.models.loading import ConstantPressure, Loading, PressureHistory, build_loading
 from swellgrow.models.material_groups import growth_groups
 from swellgrow.numerics import spherical_fv as fv
-from swellgrow.numerics.bdf import BDF, BDFOptions
+from swellgrow.numerics.bdf import BDF, BDFOptions, IntegratorState
 from swellgrow.numerics.mesh import RadialMesh
-from swellgrow.physics import confinement
 from swellgrow.physics import limits as L
 from swellgrow.physics.mixing import mu_mix_bar
 from swellgrow.scenario.schema import Scenario
+
+__all__ = [
+    "MAX_CHECKPOINTS",
+    "SphericalDriver",
+    "SphericalModel",
+    "SphericalResult",
+    "checkpoint_times",
+    "consistent_state",
+    "solve_spherical",
+    "uniform_guess",
+]
 
 #: Default local error tolerances of the spherical model.  The differential unknowns
 #: are logarithms (``ln lambda^g``, and ``ln Js`` for transient diffusion), whose
@@ -46,18 +59,45 @@ from swellgrow.scenario.schema import Scenario
 RTOL, ATOL = 1e-6, 1e-5
 #: Highest BDF order (variable order 1 -> 3 after each start; see numerics.bdf).
 ORDER = 3
+#: ``solver.rtol`` of a fit (the model's default is tighter than the data need).
+FIT_RTOL = 1e-6
 
 PROFILE_FIELDS = ("Jg", "Js", "Je", "T_r", "T_theta", "anisotropy", "mu", "Gamma", "r")
 #: The scalars recorded at each output time (with the profiles, all a result needs).
 ROW_SCALARS = ("J_bar", "Js_bar", "Jg_bar", "pressure", "mass_balance")
 
-#: Most checkpoints one run may write: each rewrites the result files, so more would
-#: spend the run writing files instead of integrating.
-MAX_CHECKPOINTS = 1000
+#: What each time-series column means (all dimensionless).
+SERIES_COLUMNS: dict[str, str] = {
+    "t": "time / tau_g",
+    "J_bar": "volume averaged J = body volume / dry reference volume (eq:spatialaverage)",
+    "J_over_J0": "J_bar / J_bar(t = 0)",
+    "Js_mean": "volume averaged swelling ratio Js over the dry reference sphere",
+    "Jg_mean": "volume averaged growth volume ratio Jg",
+    "pressure": "applied pressure P_b / G",
+    "growth_rate_mean": "growth rate of the total grown volume, tau_g dln(Jg_bar)/dt",
+    "mass_balance": "|surface influx - consumption| / consumption at Gamma_bar = 1, "
+    "the algebraic residual of the conservative scheme "
+    "(nan for transient or infinitely fast diffusion)",
+}
+
+#: What each profile column means (all dimensionless).
+PROFILE_COLUMNS: dict[str, str] = {
+    "t": "time / tau_g",
+    "R": "dry reference radius / R0 (cell centre)",
+    "r": "current radius / R0",
+    "Jg": "growth volume ratio",
+    "Js": "swelling ratio",
+    "Je": "elastic volume ratio",
+    "T_r": "radial Cauchy stress / G",
+    "T_theta": "hoop Cauchy stress / G",
+    "anisotropy": "lambda_r^g / lambda_theta^g - 1",
+    "mu": "(mu - mu_0^f) / mu*",
+    "Gamma": "growth rate Gamma_bar",
+}
 
 
 @dataclass
-class SphericalResult:
+class SphericalResult(Result):
     """Time series (volume averages, eq:spatialaverage) and profiles at the output times.
 
     ``t`` in units of ``tau_g``; ``J_bar``, ``Js_mean``, ``Jg_mean`` the volume
@@ -90,7 +130,8 @@ class SphericalResult:
     message: str = ""
     last_state: np.ndarray | None = None
 
-    SERIES = (
+    MODEL: ClassVar[str] = "spherical"
+    SERIES: ClassVar[tuple[str, ...]] = (
         "J_bar",
         "J_over_J0",
         "Js_mean",
@@ -99,41 +140,33 @@ class SphericalResult:
         "growth_rate_mean",
         "mass_balance",
     )
+    COLUMNS: ClassVar[dict[str, str]] = SERIES_COLUMNS
+    PROFILE_COLUMNS: ClassVar[dict[str, str]] = PROFILE_COLUMNS
 
-    def to_dict(self, profiles: bool = True) -> dict[str, Any]:
-        out: dict[str, Any] = {"model": "spherical", "t": self.t.tolist()}
-        for key in self.SERIES:
-            out[key] = getattr(self, key).tolist()
-        if profiles:
-            out["R"] = self.R.tolist()
-            out["profiles"] = {k: v.tolist() for k, v in self.profiles.items()}
-        out.update(
+    def _profile_dict(self) -> dict[str, Any]:
+        return {
+            "R": self.R.tolist(),
+            "profiles": {k: v.tolist() for k, v in self.profiles.items()},
+        }
+
+    def _meta(self) -> dict[str, Any]:
+        return dict(
             parameters=self.parameters,
             stats=self.stats,
             events=self.events,
             complete=self.complete,
             message=self.message,
         )
-        return out
 
 
-class _Pressure:
-    """``P_b/G`` as a function of time and ``Jbar`` (complex-safe in ``Jbar``)."""
+def _Pressure(kind: str = "constant", value: float = 0.0, history=None):
+    """``P_b/G(t, Jbar)`` of a prescribed pressure, as the benchmark built it before loadings.
 
-    def __init__(self, kind: str, value: float = 0.0, history=None, shell=None, Jc: float = 1.0):
-        self.kind, self.value, self.history, self.shell, self.Jc = kind, value, history, shell, Jc
-        self.burst = False
-
-    def __call__(self, t: float, jbar):
-        if self.kind == "constant":
-            return self.value + 0.0 * jbar
-        if self.kind == "history":
-            ts, ps = self.history
-            return float(np.interp(t, ts, ps)) + 0.0 * jbar
-        if self.burst:
-            return 0.0 * jbar
-        s = self.shell
-        return confinement.confinement_pressure(jbar / self.Jc, s.Gc_over_G, s.B_over_A, s.n)
+    Kept for ``benchmarks/run.py``; new code uses :mod:`swellgrow.models.loading`.
+    """
+    if kind == "history":
+        return PressureHistory(*history).pressure
+    return ConstantPressure(value).pressure
 
 
 def _parameters(scn: Scenario) -> tuple[fv.SphericalParameters, dict[str, Any]]:
@@ -182,36 +215,26 @@ class _Row:
     profiles: np.ndarray  # (len(PROFILE_FIELDS), n_cells)
 
 
-def checkpoint_times(checkpoint_every: float | None, t_end: float) -> tuple[float, ...]:
-    """The checkpoint times of a run to ``t_end`` (units of ``tau_g``): ``every, 2 every, ...``.
+def _with_eps(model: fv.SphericalFV, eps: float) -> fv.SphericalFV:
+    """The discretisation of ``model`` with ``tau_d/tau_g = eps``: a new one, ``model`` kept.
 
-    Empty for ``None`` and for an interval not shorter than the run (no checkpoint is
-    written: the result's ``stats["checkpoints"]`` is then 0).
-
-    Raises
-    ------
-    ParameterError
-        For a non-finite or non-positive interval, or one so short that the run would
-        write more than ``MAX_CHECKPOINTS`` checkpoints.
+    The consumption continuation of :func:`consistent_state` solves a sequence of such
+    problems; building each keeps the run's discretisation untouched (its parameters
+    are those of the scenario throughout).
     """
-    if checkpoint_every is None:
-        return ()
-    real = isinstance(checkpoint_every, numbers.Real) and not isinstance(checkpoint_every, bool)
-    every = float(checkpoint_every) if real else math.nan
-    if not (math.isfinite(every) and every > 0):
-        raise ParameterError(
-            "checkpoint_every: must be a finite positive time (units of tau_g), "
-            f"got {checkpoint_every!r}"
-        )
-    smallest = t_end / MAX_CHECKPOINTS
-    if every < smallest:
-        raise ParameterError(
-            f"checkpoint_every: {every:g} would write about {t_end / every:.3g} checkpoints "
-            f"before t_end = {t_end:g} tau_g; at most {MAX_CHECKPOINTS} are allowed (each "
-            f"rewrites the result files, so more would spend the run writing): the smallest "
-            f"interval for this t_end is {smallest:.6g} tau_g"
-        )
-    return tuple(float(t) for t in np.arange(every, t_end, every) if 0.0 < t < t_end)
+    other = fv.SphericalFV(dataclasses.replace(model.p, eps=eps), model.mesh, model.pressure)
+    other.mu_init, other.initialising = model.mu_init, model.initialising
+    return other
+
+
+def _initialising(model: fv.SphericalFV, mu_init: float) -> fv.SphericalFV:
+    """The discretisation of the initial transient state: ``mu = mu_init`` in every cell.
+
+    A separate object, so that the run's discretisation never carries the flag.
+    """
+    other = fv.SphericalFV(model.p, model.mesh, model.pressure)
+    other.mu_init, other.initialising = mu_init, True
+    return other
 
 
 def consistent_state(
@@ -228,7 +251,8 @@ def consistent_state(
     """Solve the algebraic equations at time ``t`` with the growth state ``fixed`` held.
 
     If Newton fails from ``x_guess``, the consumption is switched on gradually
-    (continuation in ``tau_d/tau_g`` from the uniform fast-diffusion state).
+    (continuation in ``tau_d/tau_g`` from the uniform fast-diffusion state, on
+    discretisations built for each value: ``model`` is not modified).
     ``reuse_jacobian`` keeps the solver's last factorisation as a start (for many
     nearby solves, as in the benchmark of the paper's explicit scheme).
     ``hold_swelling`` also keeps ``ln Js`` (a differential state of the transient
@@ -253,15 +277,312 @@ def consistent_state(
         eps = model.p.eps
         if depth >= 12 or eps == 0.0:
             raise
-    model.p = dataclasses.replace(model.p, eps=0.5 * eps)
-    try:
-        x_half = consistent_state(
-            model, bdf, x_guess, t, fixed, depth + 1, hold_swelling=hold_swelling
-        )
-    finally:
-        model.p = dataclasses.replace(model.p, eps=eps)
+    x_half = consistent_state(
+        _with_eps(model, 0.5 * eps), bdf, x_guess, t, fixed, depth + 1, hold_swelling=hold_swelling
+    )
     bdf.invalidate()
     return bdf.solve_newton(fun, x_half, t)
+
+
+def uniform_guess(model: fv.SphericalFV, p: fv.SphericalParameters, pb: float = 0.0) -> np.ndarray:
+    """The uniform incompressible equilibrium at pressure ``pb`` with ``Fg = I``.
+
+    ``phi_eq(pb)`` (eq:eqb_sol_incomp) and the volumetric stress ``q`` that puts
+    ``mu = 0`` there; a starting point for :func:`consistent_state`.
+    """
+    phi0 = L.phi_eq(pb, p.chi, p.g)
+    return model.uniform_state(1.0 / phi0, float(mu_mix_bar(phi0, p.chi)) / (p.g * phi0))
+
+
+class SphericalDriver:
+    """One run of a spherical scenario, its state in named fields.
+
+    Built from the scenario: the discretisation ``model`` (never modified), the
+    integrator ``bdf``, the ``loading`` (with its state: a shell's contact volume,
+    burst and contact time), the output and checkpoint times.  :meth:`run` finds the
+    initial state (or restores a checkpoint), integrates, and fills ``rows`` (what
+    each output time recorded, as the result reports it), ``saved`` (the states
+    there) and ``J0``.
+
+    ``checkpoint_every`` (units of ``tau_g``) makes the integrator stop at those
+    times (:func:`checkpoint_times`) and hands ``on_checkpoint`` a snapshot: ``state``
+    (plain arrays and numbers: the integrator's history, the loading's state and the
+    rows recorded so far) and ``partial`` (the result so far).
+    """
+
+    def __init__(
+        self,
+        scn: Scenario,
+        progress: Callable[[float], None] | None = None,
+        *,
+        checkpoint_every: float | None = None,
+        on_checkpoint: Callable[[dict[str, Any]], None] | None = None,
+    ) -> None:
+        if scn.model != SphericalModel.name:
+            raise ParameterError(
+                f"model: solve_spherical needs model = 'spherical', got {scn.model!r}"
+            )
+        self.scn = scn
+        self.progress = progress
+        self.on_checkpoint = on_checkpoint
+        self.p, self.derived = _parameters(scn)
+        self.mesh = RadialMesh.graded(scn.mesh.n_cells, scn.mesh.grading)
+        self.loading: Loading = build_loading(scn.loading, self.derived["P_homeostatic"])
+        self.model = fv.SphericalFV(self.p, self.mesh, self.loading.pressure)
+        opt = BDFOptions(
+            order=scn.solver.order or ORDER,
+            rtol=scn.solver.rtol or RTOL,
+            atol=scn.solver.atol or ATOL,
+            fixed_step=scn.solver.fixed_step,
+        )
+        # equilibrated diffusion: xdot enters the growth rows only, with coefficient one
+        self.bdf = BDF(
+            self.model.residual,
+            self.model.n,
+            self.model.differential,
+            fv.LOWER,
+            fv.UPPER,
+            opt,
+            batched=True,
+            constant_mass=not self.p.transient,
+        )
+        # what a checkpoint must share with the run that resumes it (see _check_resume)
+        self.numerics = dict(
+            n_cells=self.mesh.n_cells,
+            grading=float(scn.mesh.grading),
+            order=opt.order,
+            rtol=opt.rtol,
+            atol=opt.atol,
+            fixed_step=opt.fixed_step,
+        )
+        self.t_out = np.asarray(scn.time.output, dtype=float)
+        self.checkpoints = checkpoint_times(checkpoint_every, scn.time.t_end)
+        # planned checkpoints, reported in the result's stats (0 when the interval is not
+        # shorter than the run: the caller can warn that nothing will be saved)
+        self.n_checkpoints = None if checkpoint_every is None else len(self.checkpoints)
+        # what was recorded at each output time, exactly as the result reports it: a
+        # resumed run restores these rows verbatim instead of recomputing them (the
+        # loading's state, e.g. the shell's contact volume or its burst, is that of the
+        # checkpoint, not of the output time)
+        self.rows: list[_Row] = []
+        self.saved: list[tuple[float, np.ndarray]] = []
+        self.last_x: np.ndarray | None = None
+        self.J0: float | None = None
+        # the last accepted step before contact (t, Jbar): contact is located between steps
+        self.prev_t, self.prev_J = 0.0, math.nan
+        shell = scn.loading.shell
+        self.burst_time = shell.burst_time if shell is not None else None
+
+    # ------------------------------------------------------------------ the run
+    def run(self, resume: dict[str, Any] | None = None) -> SphericalResult:
+        """Integrate to ``t_end`` (from the checkpoint state ``resume`` when given).
+
+        Raises as :func:`solve_spherical` documents.
+        """
+        if self.burst_time is not None and self.burst_time <= 0:
+            self.loading.burst = True  # the shell is gone before anything happens
+        self.derived["J0"] = None  # until the initial state is known
+        if resume is None:
+            x0, start = self._initial(), None
+        else:
+            x0, start = self._restore(resume)
+        self.derived["J0"] = self.J0
+        restarts: tuple[float, ...] = ()
+        if self.burst_time is not None and 0 < self.burst_time < self.scn.time.t_end:
+            restarts = (self.burst_time,)
+        try:
+            self.bdf.integrate(
+                0.0,
+                x0,
+                self.scn.time.t_end,
+                self.t_out,
+                restarts=restarts,
+                on_restart=self._on_restart,
+                record=self._record,
+                progress=self.progress,
+                on_step=self._on_step,
+                stops=self.checkpoints,
+                on_stop=self._on_stop,
+                start=start,
+            )
+        except ConvergenceError as exc:
+            msg = (
+                f"spherical model failed at t = {exc.time:.6g} tau_g: {exc}. Hints: a finer "
+                "mesh ([mesh] n_cells), tighter or looser [solver] rtol, or parameters outside "
+                "the validated range"
+            )
+            partial = self.result(complete=False, message=msg)
+            raise ConvergenceError(
+                msg, time=exc.time, residual=exc.residual, partial=partial
+            ) from exc
+        except KeyboardInterrupt:
+            t_last = self.rows[-1].t if self.rows else 0.0
+            msg = f"interrupted after the output at t = {t_last:.6g} tau_g"
+            raise RunInterrupted(msg, time=t_last, partial=self.result(False, msg)) from None
+        return self.result(complete=True, message="")
+
+    def _initial(self) -> np.ndarray:
+        """Consistent state at t = 0: Fg = I, diffusion equilibrated (or at the initial mu).
+
+        The initial conditions eq:initialconds with ``F^g_0 = I``.  Sets ``J0`` and the
+        shell's contact volume ``Jc = Jc_over_J0 J0``.
+        """
+        model, p, loading = self.model, self.p, self.loading
+        p0 = float(np.real(loading.pressure(0.0, 1.0))) if loading.shell is None else 0.0
+        guess = uniform_guess(model, p, p0)
+        # a shell does not load the body at t = 0 (J_c >= J0): its contact volume stays
+        # out of reach (inf) until J0 is known
+        init = _initialising(model, self.scn.diffusion.initial_mu_bar) if p.transient else model
+        try:
+            x0 = consistent_state(init, self.bdf, guess, 0.0, np.zeros(model.n))
+        except ConvergenceError as exc:
+            msg = f"spherical model: no consistent initial state ({exc})"
+            # nothing computed, but the caller can still write the scenario and the reason
+            partial = self.result(complete=False, message=msg)
+            raise ConvergenceError(msg, time=0.0, residual=exc.residual, partial=partial) from exc
+        self.J0 = float(model.fields(0.0, x0)["J_bar"])
+        self._place_shell()
+        if loading.shell is not None and loading.shell.Jc_over_J0 == 1.0:
+            loading.contact_time = 0.0
+        self.prev_t, self.prev_J = 0.0, self.J0
+        return x0
+
+    def _place_shell(self) -> None:
+        if self.loading.shell is not None:
+            self.loading.set_contact_volume(self.J0)
+
+    def _restore(self, resume: dict[str, Any]) -> tuple[np.ndarray, IntegratorState]:
+        """The state of a checkpoint: rows, loading, ``J0`` and the integrator's history."""
+        _check_resume(resume, self.model.n, self.numerics, self.t_out, self.scn.time.t_end)
+        x0 = np.array(resume["hist_x"][-1], dtype=float)
+        self.J0 = float(resume["J0"])
+        self.loading.restore(resume)
+        series, profiles = np.asarray(resume["out_series"]), np.asarray(resume["out_profiles"])
+        for i, (t, x) in enumerate(zip(resume["out_t"], resume["out_x"], strict=True)):
+            self.rows.append(_Row(float(t), series[i].copy(), profiles[i].copy()))
+            self.saved.append((float(t), np.array(x, dtype=float)))
+            self.last_x = self.saved[-1][1]
+        self._place_shell()
+        self.prev_t, self.prev_J = float(resume["hist_t"][-1]), float(x0[fv.R - fv.NVAR] ** 3)
+        return x0, IntegratorState.from_dict(resume, self.model.n)
+
+    # ------------------------------------------------------------------ integrator hooks
+    def _record(self, t: float, x: np.ndarray) -> None:
+        model, p = self.model, self.p
+        f = model.fields(t, x)
+        if p.transient or p.eps == 0:
+            mb = math.nan
+        else:
+            # relative to the consumption at the free growth rate, which, unlike the
+            # consumption itself, does not vanish when growth is arrested (P_b >= P_h)
+            influx, used = model.surface_influx(x), model.consumption(x, f)
+            mb = abs(influx - used) / model.consumption(x, f, free_rate=True)
+        scalars = np.array([float(np.real(f[k])) for k in ROW_SCALARS[:-1]] + [mb])
+        profiles = np.array([np.real(f[k]) for k in PROFILE_FIELDS], dtype=float)
+        n_cells = self.mesh.n_cells
+        self.rows.append(_Row(t, scalars, profiles.reshape(len(PROFILE_FIELDS), n_cells)))
+        self.saved.append((t, x.copy()))
+        self.last_x = x
+
+    def _on_restart(self, t: float, x: np.ndarray) -> np.ndarray:
+        # the shell bursts: mechanics re-equilibrates at once; so does the swelling
+        # unless the diffusion is transient (then Js is continuous in time)
+        self.loading.burst = True
+        return consistent_state(self.model, self.bdf, x, t, x, hold_swelling=self.p.transient)
+
+    def _on_step(self, t: float, x: np.ndarray) -> None:
+        # contact with the shell (eq:lama_confine): located by linear interpolation of
+        # Jbar between accepted steps; the integrator's error control handles the kink
+        loading = self.loading
+        if loading.shell is None or loading.contact_time is not None:
+            return
+        jbar = float(x[fv.R - fv.NVAR] ** 3)
+        if jbar >= loading.Jc and not loading.burst:
+            j0, t0 = self.prev_J, self.prev_t
+            frac = (loading.Jc - j0) / (jbar - j0) if jbar > j0 else 1.0
+            loading.contact_time = t0 + min(max(frac, 0.0), 1.0) * (t - t0)
+        self.prev_t, self.prev_J = t, jbar
+
+    def _on_stop(self, t: float, integrator: IntegratorState) -> None:
+        if self.on_checkpoint is None:
+            return
+        n_out, n, n_cells = len(self.saved), self.model.n, self.mesh.n_cells
+        state = dict(
+            integrator.as_dict(),
+            numerics=dict(self.numerics),  # the caller may keep or edit it
+            **self.loading.state(),
+            J0=self.J0,
+            out_t=[t for t, _ in self.saved],
+            out_x=np.array([x for _, x in self.saved]).reshape(n_out, n),
+            out_fields=dict(series=list(ROW_SCALARS), profiles=list(PROFILE_FIELDS)),
+            out_series=np.array([r.scalars for r in self.rows]).reshape(
+                len(self.rows), len(ROW_SCALARS)
+            ),
+            out_profiles=np.array([r.profiles for r in self.rows]).reshape(
+                len(self.rows), len(PROFILE_FIELDS), n_cells
+            ),
+        )
+        partial = self.result(
+            complete=False,
+            message=f"checkpoint at t = {state['hist_t'][-1]:.6g} tau_g",
+            last_state=state["hist_x"][-1],
+        )
+        self.on_checkpoint(dict(state=state, partial=partial))
+
+    # ------------------------------------------------------------------ the result
+    def result(
+        self, complete: bool, message: str, *, last_state: np.ndarray | None = None
+    ) -> SphericalResult:
+        """The result from the rows recorded so far (any number, zero included).
+
+        The growth rate of the total grown volume is ``sum 3 V Jg Gamma / Jg_bar``
+        (eq:spatialaverage of ``Jg Gamma``).  ``last_state``: the state to report
+        (default: the last recorded one).
+        """
+        mesh, rows = self.mesh, self.rows
+        n, nc = len(rows), mesh.n_cells
+        t = np.array([r.t for r in rows], dtype=float)
+        scalars = np.array([r.scalars for r in rows], dtype=float).reshape(n, len(ROW_SCALARS))
+        prof = np.array([r.profiles for r in rows], dtype=float)
+        prof = prof.reshape(n, len(PROFILE_FIELDS), nc)
+
+        def series(key: str) -> np.ndarray:
+            return scalars[:, ROW_SCALARS.index(key)].copy()
+
+        jbar = series("J_bar")
+        jg_bar = series("Jg_bar")
+        profiles = {k: prof[:, i, :].copy() for i, k in enumerate(PROFILE_FIELDS)}
+        growth = np.array(
+            [
+                float(
+                    np.sum(3 * mesh.volume * profiles["Jg"][i] * profiles["Gamma"][i]) / jg_bar[i]
+                )
+                for i in range(n)
+            ],
+            dtype=float,
+        )
+        stats = dict(self.bdf.stats.as_dict(), n_cells=nc, unknowns=fv.NVAR * nc)
+        if self.n_checkpoints is not None:
+            stats["checkpoints"] = self.n_checkpoints
+        J0 = self.J0
+        return SphericalResult(
+            t=t,
+            J_bar=jbar,
+            J_over_J0=jbar / J0 if J0 is not None else np.full(n, math.nan),
+            Js_mean=series("Js_bar"),
+            Jg_mean=jg_bar,
+            pressure=series("pressure"),
+            growth_rate_mean=growth,
+            mass_balance=series("mass_balance"),
+            R=mesh.centre,
+            profiles=profiles,
+            parameters=self.derived,
+            stats=stats,
+            events=self.loading.events(),
+            complete=complete,
+            message=message,
+            last_state=self.last_x if last_state is None else last_state,
+        )
 
 
 def solve_spherical(
@@ -272,17 +593,16 @@ def solve_spherical(
     on_checkpoint: Callable[[dict[str, Any]], None] | None = None,
     resume: dict[str, Any] | None = None,
 ) -> SphericalResult:
-    """Run a ``model = "spherical"`` scenario.
+    """Run a ``model = "spherical"`` scenario (see :class:`SphericalDriver`).
 
-    ``checkpoint_every`` (units of ``tau_g``) makes the integrator stop at those
-    times (:func:`checkpoint_times`) and hand ``on_checkpoint`` a snapshot: ``state``
-    (plain arrays and numbers: the integrator's history, the states and the rows
-    recorded at the output times so far) and ``partial`` (the result so far).  Passing
-    a ``state`` as ``resume`` continues the run and gives, bit for bit, the result of a
-    run that was never stopped (with the same checkpoint times): the rows before the
-    checkpoint are restored as recorded, not recomputed.  With ``checkpoint_every``
-    the result's ``stats["checkpoints"]`` is the number of checkpoint times (0 when
-    the interval is not shorter than ``t_end``).
+    ``progress(t)`` is called after each accepted step.  ``checkpoint_every`` (units
+    of ``tau_g``) makes the integrator stop at those times and hand ``on_checkpoint``
+    a snapshot (``state`` and ``partial``).  Passing a ``state`` as ``resume``
+    continues the run and gives, bit for bit, the result of a run that was never
+    stopped (with the same checkpoint times): the rows before the checkpoint are
+    restored as recorded, not recomputed.  With ``checkpoint_every`` the result's
+    ``stats["checkpoints"]`` is the number of checkpoint times (0 when the interval is
+    not shorter than ``t_end``).
 
     Raises
     ------
@@ -297,235 +617,10 @@ def solve_spherical(
         On ``KeyboardInterrupt`` (Ctrl-C, or SIGTERM turned into one by the CLI), with
         the partial result.
     """
-    if scn.model != "spherical":
-        raise ParameterError(f"model: solve_spherical needs model = 'spherical', got {scn.model!r}")
-    p, derived = _parameters(scn)
-    mesh = RadialMesh.graded(scn.mesh.n_cells, scn.mesh.grading)
-    ld = scn.loading
-    if ld.shell is not None:
-        pressure = _Pressure("shell", shell=ld.shell)
-    elif ld.pressure_history is not None:
-        ts, ps = zip(*ld.pressure_history, strict=True)
-        pressure = _Pressure("history", history=(np.array(ts), np.array(ps)))
-    else:
-        value = (
-            ld.pressure_over_Ph * derived["P_homeostatic"]
-            if ld.pressure_over_Ph is not None
-            else (ld.pressure_over_G or 0.0)
-        )
-        pressure = _Pressure("constant", value=value)
-    model = fv.SphericalFV(p, mesh, pressure)
-    opt = BDFOptions(
-        order=scn.solver.order or ORDER,
-        rtol=scn.solver.rtol or RTOL,
-        atol=scn.solver.atol or ATOL,
-        fixed_step=scn.solver.fixed_step,
+    driver = SphericalDriver(
+        scn, progress, checkpoint_every=checkpoint_every, on_checkpoint=on_checkpoint
     )
-    # equilibrated diffusion: xdot enters the growth rows only, with coefficient one
-    bdf = BDF(
-        model.residual,
-        model.n,
-        model.differential,
-        fv.LOWER,
-        fv.UPPER,
-        opt,
-        batched=True,
-        constant_mass=not p.transient,
-    )
-    # what a checkpoint must share with the run that resumes it (see _check_resume)
-    numerics = dict(
-        n_cells=mesh.n_cells,
-        grading=float(scn.mesh.grading),
-        order=opt.order,
-        rtol=opt.rtol,
-        atol=opt.atol,
-        fixed_step=opt.fixed_step,
-    )
-    t_out = np.asarray(scn.time.output, dtype=float)
-    checkpoints = checkpoint_times(checkpoint_every, scn.time.t_end)
-    # planned checkpoints, reported in the result's stats (0 when the interval is not
-    # shorter than the run: the caller can warn that nothing will be saved)
-    n_checkpoints = None if checkpoint_every is None else len(checkpoints)
-    # what was recorded at each output time, exactly as the result reports it: a resumed
-    # run restores these rows verbatim instead of recomputing them (the loading's state,
-    # e.g. the shell's contact volume or its burst, is that of the checkpoint, not of the
-    # output time)
-    rows: list[_Row] = []
-    saved: list[tuple[float, np.ndarray]] = []
-    last: dict[str, np.ndarray | None] = {"x": None}
-
-    def record(t: float, x: np.ndarray) -> None:
-        f = model.fields(t, x)
-        if p.transient or p.eps == 0:
-            mb = math.nan
-        else:
-            # relative to the consumption at the free growth rate, which, unlike the
-            # consumption itself, does not vanish when growth is arrested (P_b >= P_h)
-            influx, used = model.surface_influx(x), model.consumption(x, f)
-            mb = abs(influx - used) / model.consumption(x, f, free_rate=True)
-        scalars = np.array([float(np.real(f[k])) for k in ROW_SCALARS[:-1]] + [mb])
-        profiles = np.array([np.real(f[k]) for k in PROFILE_FIELDS], dtype=float)
-        rows.append(_Row(t, scalars, profiles.reshape(len(PROFILE_FIELDS), mesh.n_cells)))
-        saved.append((t, x.copy()))
-        last["x"] = x
-
-    burst = ld.shell.burst_time if ld.shell is not None else None
-    if burst is not None and burst <= 0:
-        pressure.burst = True  # the shell is gone before anything happens
-    if resume is None:
-        try:
-            x0 = _initial_state(model, bdf, scn, pressure, p)
-        except ConvergenceError as exc:
-            # nothing computed, but the caller can still write the scenario and the reason
-            partial = _assemble(
-                rows,
-                mesh,
-                dict(derived, J0=None),
-                bdf,
-                {"burst_time": burst, "contact_time": None},
-                complete=False,
-                message=str(exc),
-                last_state=None,
-                checkpoints=n_checkpoints,
-            )
-            raise ConvergenceError(
-                str(exc), time=exc.time, residual=exc.residual, partial=partial
-            ) from exc
-        J0 = float(model.fields(0.0, x0)["J_bar"])
-    else:
-        _check_resume(resume, model.n, numerics, t_out, scn.time.t_end)
-        x0 = np.array(resume["hist_x"][-1], dtype=float)
-        J0 = float(resume["J0"])
-        pressure.burst = bool(resume["burst"])
-        contact_resumed = resume.get("contact_time")
-        series, profiles = np.asarray(resume["out_series"]), np.asarray(resume["out_profiles"])
-        for i, (t, x) in enumerate(zip(resume["out_t"], resume["out_x"], strict=True)):
-            rows.append(_Row(float(t), series[i].copy(), profiles[i].copy()))
-            saved.append((float(t), np.array(x, dtype=float)))
-            last["x"] = saved[-1][1]
-    if ld.shell is not None:
-        pressure.Jc = ld.shell.Jc_over_J0 * J0
-    derived["J0"] = J0
-
-    def on_restart(t: float, x: np.ndarray) -> np.ndarray:
-        # the shell bursts: mechanics re-equilibrates at once; so does the swelling
-        # unless the diffusion is transient (then Js is continuous in time)
-        pressure.burst = True
-        return consistent_state(model, bdf, x, t, x, hold_swelling=p.transient)
-
-    restarts: tuple[float, ...] = ()
-    if burst is not None and 0 < burst < scn.time.t_end:
-        restarts = (burst,)
-    events: dict[str, float | None] = {"burst_time": burst, "contact_time": None}
-    prev = {"t": 0.0, "J": J0}
-
-    def on_step(t: float, x: np.ndarray) -> None:
-        # contact with the shell (eq:lama_confine): located by linear interpolation of
-        # Jbar between accepted steps; the integrator's error control handles the kink
-        if ld.shell is None or events["contact_time"] is not None:
-            return
-        jbar = float(x[fv.R - fv.NVAR] ** 3)
-        if jbar >= pressure.Jc and not pressure.burst:
-            j0, t0 = prev["J"], prev["t"]
-            frac = (pressure.Jc - j0) / (jbar - j0) if jbar > j0 else 1.0
-            events["contact_time"] = t0 + min(max(frac, 0.0), 1.0) * (t - t0)
-        prev.update(t=t, J=jbar)
-
-    if ld.shell is not None and ld.shell.Jc_over_J0 == 1.0:
-        events["contact_time"] = 0.0
-    if resume is not None:
-        events["contact_time"] = contact_resumed
-        prev.update(t=float(resume["hist_t"][-1]), J=float(x0[fv.R - fv.NVAR] ** 3))
-
-    def checkpoint(state: dict[str, Any]) -> None:
-        if on_checkpoint is None:
-            return
-        state = dict(
-            state,
-            numerics=dict(numerics),  # the caller may keep or edit it
-            contact_time=events["contact_time"],
-            J0=J0,
-            burst=pressure.burst,
-            out_t=[t for t, _ in saved],
-            out_x=np.array([x for _, x in saved]).reshape(len(saved), model.n),
-            out_fields=dict(series=list(ROW_SCALARS), profiles=list(PROFILE_FIELDS)),
-            out_series=np.array([r.scalars for r in rows]).reshape(len(rows), len(ROW_SCALARS)),
-            out_profiles=np.array([r.profiles for r in rows]).reshape(
-                len(rows), len(PROFILE_FIELDS), mesh.n_cells
-            ),
-        )
-        partial = _assemble(
-            rows,
-            mesh,
-            derived,
-            bdf,
-            events,
-            complete=False,
-            message=f"checkpoint at t = {state['hist_t'][-1]:.6g} tau_g",
-            last_state=state["hist_x"][-1],
-            checkpoints=n_checkpoints,
-        )
-        on_checkpoint(dict(state=state, partial=partial))
-
-    try:
-        bdf.integrate(
-            0.0,
-            x0,
-            scn.time.t_end,
-            t_out,
-            restarts=restarts,
-            on_restart=on_restart,
-            record=record,
-            progress=progress,
-            on_step=on_step,
-            checkpoints=checkpoints,
-            on_checkpoint=checkpoint,
-            resume=resume,
-        )
-    except ConvergenceError as exc:
-        msg = (
-            f"spherical model failed at t = {exc.time:.6g} tau_g: {exc}. Hints: a finer mesh "
-            "([mesh] n_cells), tighter or looser [solver] rtol, or parameters outside the "
-            "validated range"
-        )
-        partial = _assemble(
-            rows,
-            mesh,
-            derived,
-            bdf,
-            events,
-            complete=False,
-            message=msg,
-            last_state=last["x"],
-            checkpoints=n_checkpoints,
-        )
-        raise ConvergenceError(msg, time=exc.time, residual=exc.residual, partial=partial) from exc
-    except KeyboardInterrupt:
-        t_last = rows[-1].t if rows else 0.0
-        msg = f"interrupted after the output at t = {t_last:.6g} tau_g"
-        partial = _assemble(
-            rows,
-            mesh,
-            derived,
-            bdf,
-            events,
-            complete=False,
-            message=msg,
-            last_state=last["x"],
-            checkpoints=n_checkpoints,
-        )
-        raise RunInterrupted(msg, time=t_last, partial=partial) from None
-    return _assemble(
-        rows,
-        mesh,
-        derived,
-        bdf,
-        events,
-        complete=True,
-        message="",
-        last_state=last["x"],
-        checkpoints=n_checkpoints,
-    )
+    return driver.run(resume)
 
 
 def _check_resume(
@@ -596,95 +691,33 @@ def _check_resume(
             raise ParameterError(f"resume: the checkpoint's {key} has shape {got}, not {shape}")
 
 
-def uniform_guess(model: fv.SphericalFV, p: fv.SphericalParameters, pb: float = 0.0) -> np.ndarray:
-    """The uniform incompressible equilibrium at pressure ``pb`` with ``Fg = I``.
+class SphericalModel:
+    """The spherical model as a plug-in (see :mod:`swellgrow.models.registry`)."""
 
-    ``phi_eq(pb)`` (eq:eqb_sol_incomp) and the volumetric stress ``q`` that puts
-    ``mu = 0`` there; a starting point for :func:`consistent_state`.
-    """
-    phi0 = L.phi_eq(pb, p.chi, p.g)
-    return model.uniform_state(1.0 / phi0, float(mu_mix_bar(phi0, p.chi)) / (p.g * phi0))
-
-
-def _initial_state(model, bdf, scn, pressure, p) -> np.ndarray:
-    """Consistent state at t = 0: Fg = I, diffusion equilibrated (or at the initial mu).
-
-    The initial conditions eq:initialconds with ``F^g_0 = I``.
-    """
-    p0 = float(np.real(pressure(0.0, 1.0))) if pressure.kind != "shell" else 0.0
-    guess = uniform_guess(model, p, p0)
-    try:
-        if p.transient:
-            model.mu_init = scn.diffusion.initial_mu_bar
-            model.initialising = True
-        # a shell does not load the body at t = 0 (J_c >= J0): keep it out of reach
-        pressure.Jc = math.inf
-        return consistent_state(model, bdf, guess, 0.0, np.zeros(model.n))
-    except ConvergenceError as exc:
-        raise ConvergenceError(
-            f"spherical model: no consistent initial state ({exc})",
-            time=0.0,
-            residual=exc.residual,
-        ) from exc
-    finally:
-        model.initialising = False
-
-
-def _assemble(
-    rows: list[_Row],
-    mesh: RadialMesh,
-    derived: dict[str, Any],
-    bdf: BDF,
-    events: dict[str, float | None],
-    *,
-    complete: bool,
-    message: str,
-    last_state: np.ndarray | None,
-    checkpoints: int | None = None,
-) -> SphericalResult:
-    """The result from the recorded rows (any number, zero included).
-
-    The growth rate of the total grown volume is ``sum 3 V Jg Gamma / Jg_bar``
-    (eq:spatialaverage of ``Jg Gamma``).  ``checkpoints``: how many checkpoint times
-    the run has (reported in ``stats``; ``None`` when it was not checkpointed).
-    """
-    n, nc = len(rows), mesh.n_cells
-    t = np.array([r.t for r in rows], dtype=float)
-    scalars = np.array([r.scalars for r in rows], dtype=float).reshape(n, len(ROW_SCALARS))
-    prof = np.array([r.profiles for r in rows], dtype=float).reshape(n, len(PROFILE_FIELDS), nc)
-
-    def series(key: str) -> np.ndarray:
-        return scalars[:, ROW_SCALARS.index(key)].copy()
-
-    jbar = series("J_bar")
-    jg_bar = series("Jg_bar")
-    profiles = {k: prof[:, i, :].copy() for i, k in enumerate(PROFILE_FIELDS)}
-    growth = np.array(
-        [
-            float(np.sum(3 * mesh.volume * profiles["Jg"][i] * profiles["Gamma"][i]) / jg_bar[i])
-            for i in range(n)
-        ],
-        dtype=float,
+    name = "spherical"
+    has_profiles = True
+    supports_checkpoint = True
+    reports_progress = True
+    resolves_diffusion = True
+    uses_mesh = True
+    scenario_keys = frozenset(
+        {
+            "mesh",
+            "loading.pressure_history",
+            "diffusion.transient",
+            "solver.fixed_step",
+            "solver.order",
+        }
     )
-    stats = dict(bdf.stats.as_dict(), n_cells=nc, unknowns=fv.NVAR * nc)
-    if checkpoints is not None:
-        stats["checkpoints"] = checkpoints
-    J0 = derived.get("J0")
-    return SphericalResult(
-        t=t,
-        J_bar=jbar,
-        J_over_J0=jbar / J0 if J0 is not None else np.full(n, math.nan),
-        Js_mean=series("Js_bar"),
-        Jg_mean=jg_bar,
-        pressure=series("pressure"),
-        growth_rate_mean=growth,
-        mass_balance=series("mass_balance"),
-        R=mesh.centre,
-        profiles=profiles,
-        parameters=derived,
-        stats=stats,
-        events=events,
-        complete=complete,
-        message=message,
-        last_state=last_state,
-    )
+    event_names = ("burst_time", "contact_time")
+    default_fit_rtol: float | None = FIT_RTOL
+    fit_atol_follows_rtol = True
+    series_columns = SERIES_COLUMNS
+    profile_columns = PROFILE_COLUMNS
+    result_type = SphericalResult
+
+    def solve(
+        self, scenario: Scenario, progress: Callable[[float], None] | None = None, **options: Any
+    ) -> SphericalResult:
+        """:func:`solve_spherical` (options ``checkpoint_every``, ``on_checkpoint``, ``resume``)."""
+        return solve_spherical(scenario, progress, **options)

@@ -20,13 +20,16 @@ from __future__ import annotations
 
 import math
 import sys
-from dataclasses import dataclass
-from typing import Any
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any, ClassVar
 
 import numpy as np
 from scipy.optimize import brentq
 
 from swellgrow.errors import ConvergenceError, NoEquilibriumError, ParameterError, RunInterrupted
+from swellgrow.models.base import Result
+from swellgrow.models.loading import ConstantPressure, Loading, ShellLoading, constant_pressure
 from swellgrow.models.material_groups import growth_groups
 from swellgrow.numerics import ode
 from swellgrow.physics import confinement
@@ -50,8 +53,21 @@ MAX_RATE_NOISE = 1e-6
 SQRT_EPS = math.sqrt(np.finfo(float).eps)
 
 
+#: What each time-series column means (all dimensionless).
+SERIES_COLUMNS: dict[str, str] = {
+    "t": "time / tau_g",
+    "J_over_J0": "body volume / initial volume",
+    "Js_mean": "swelling ratio Js",
+    "Jg_mean": "growth volume ratio Jg",
+    "Je": "elastic volume ratio Je",
+    "phi": "solid volume fraction 1/Js",
+    "pressure": "applied pressure P_b / G",
+    "growth_rate_mean": "growth rate Gamma_bar = tau_g dlnJg/dt",
+}
+
+
 @dataclass
-class UniformResult:
+class UniformResult(Result):
     """Time series of a uniform simulation at the requested output times.
 
     All arrays are dimensionless: ``t`` in units of ``tau_g``, ``J_over_J0`` the
@@ -80,13 +96,25 @@ class UniformResult:
     complete: bool = True
     message: str = ""
 
-    SERIES = ("J_over_J0", "Js_mean", "Jg_mean", "Je", "phi", "pressure", "growth_rate_mean")
+    MODEL: ClassVar[str] = "uniform"
+    SERIES: ClassVar[tuple[str, ...]] = (
+        "J_over_J0",
+        "Js_mean",
+        "Jg_mean",
+        "Je",
+        "phi",
+        "pressure",
+        "growth_rate_mean",
+    )
+    COLUMNS: ClassVar[dict[str, str]] = SERIES_COLUMNS
 
-    def to_dict(self) -> dict[str, Any]:
-        out: dict[str, Any] = {"model": "uniform", "t": self.t.tolist()}
-        for key in self.SERIES:
-            out[key] = getattr(self, key).tolist()
-        out.update(
+    @property
+    def profiles(self) -> dict[str, np.ndarray]:
+        """None: all fields are uniform (an empty dict, as for every result without)."""
+        return {}
+
+    def _meta(self) -> dict[str, Any]:
+        return dict(
             events=self.events,
             homeostatic=self.homeostatic,
             parameters=self.parameters,
@@ -94,35 +122,6 @@ class UniformResult:
             complete=self.complete,
             message=self.message,
         )
-        return out
-
-
-class _Loading:
-    """Pressure ``P_b/G`` as a function of the body volume ratio ``J`` (all of them).
-
-    ``rigid``: the shell is so stiff that its pressure cannot be resolved as a function
-    of ``J`` in double precision; the body volume is then held at ``Jc`` while in
-    contact and the pressure follows from the equilibrium (see ``_rigid_limit``).
-    """
-
-    def __init__(
-        self, pressure: float = 0.0, shell=None, Jc: float = 1.0, rigid: bool = False
-    ) -> None:
-        self.constant = pressure
-        self.shell = shell
-        self.Jc = Jc
-        self.ln_jc = math.log(Jc)
-        self.rigid = rigid and shell is not None
-
-    def pressure_ln(self, ln_j: np.ndarray) -> np.ndarray:
-        """``P_b/G`` at ``ln J`` (a finite shell; the rigid one has no ``P(J)``)."""
-        if self.shell is None:
-            return np.full_like(ln_j, self.constant)
-        s = self.shell
-        # J/Jc from logarithms: no overflow of J itself; inf only if J/Jc is not a double
-        with np.errstate(over="ignore"):
-            ratio = np.exp(ln_j - self.ln_jc)
-        return confinement.confinement_pressure(ratio, s.Gc_over_G, s.B_over_A, s.n)
 
 
 #: Convergence of the swelling root in logit ``s``, as for Brent's method.
@@ -163,7 +162,7 @@ class _Equilibrium:
         with np.errstate(over="ignore"):
             return np.exp(self.ln_volume(s, ln_jg))
 
-    def residual(self, s, ln_jg: float, loading: _Loading) -> np.ndarray:
+    def residual(self, s, ln_jg: float, loading: Loading) -> np.ndarray:
         x, ln_je, ln_j = self._state(np.asarray(s, dtype=float), ln_jg)
         pb = loading.pressure_ln(ln_j)
         # exp(ln Je) may overflow in the search far from the root: an inf residual there
@@ -171,7 +170,7 @@ class _Equilibrium:
         with np.errstate(over="ignore", invalid="ignore"):
             return L.equilibrium_residual_logit(x, pb, self.chi, self.g, self.k, ln_je=ln_je)
 
-    def pressure(self, s: float, ln_jg: float, loading: _Loading) -> float:
+    def pressure(self, s: float, ln_jg: float, loading: Loading) -> float:
         """``P_b/G`` on the body in the state ``(s, ln Jg)``."""
         if loading.rigid:
             # in contact the pressure is what holds this phi in equilibrium (eq:eqb_sol_incomp
@@ -182,7 +181,7 @@ class _Equilibrium:
             return max(float(L.pressure_logit(x, self.chi, self.g, self.k)[0]), 0.0)
         return float(loading.pressure_ln(self.ln_volume(np.array([s]), ln_jg))[0])
 
-    def solve(self, ln_jg: float, loading: _Loading, guess: float | None) -> float:
+    def solve(self, ln_jg: float, loading: Loading, guess: float | None) -> float:
         """Logit of the stable equilibrium; local bracketing from ``guess`` when given."""
         self.solves += 1
         if loading.rigid:
@@ -199,7 +198,7 @@ class _Equilibrium:
             return self.free_logit()
         return self._solve(ln_jg, loading, guess)
 
-    def _solve(self, ln_jg: float, loading: _Loading, guess: float | None) -> float:
+    def _solve(self, ln_jg: float, loading: Loading, guess: float | None) -> float:
 
         def h(s: float) -> float:
             self.residual_evaluations += 1
@@ -229,7 +228,7 @@ class _Equilibrium:
         return root
 
     def largest_root(
-        self, ln_jg: float, loading: _Loading, s_start: float | None = None
+        self, ln_jg: float, loading: Loading, s_start: float | None = None
     ) -> float | None:
         """The stable equilibrium by a global search, or ``None`` if there is none.
 
@@ -243,7 +242,7 @@ class _Equilibrium:
             return L.largest_root_logit(h, 40.0)
         return L.largest_root_logit(h, 40.0, s_start)
 
-    def _solve_rigid(self, ln_jg: float, loading: _Loading, guess: float | None) -> float:
+    def _solve_rigid(self, ln_jg: float, loading: Loading, guess: float | None) -> float:
         """Equilibrium against a rigid shell: the free state, or ``J = Jc`` in contact.
 
         With the volume held at ``Jc`` the shell takes whatever pressure equilibrium
@@ -260,10 +259,10 @@ class _Equilibrium:
     def free_logit(self) -> float:
         """Logit of the free state (no pressure), which does not depend on ``ln Jg``."""
         if self._s_free is None:
-            self._s_free = self.solve(0.0, _Loading(0.0), None)
+            self._s_free = self.solve(0.0, ConstantPressure(0.0), None)
         return self._s_free
 
-    def contact_gap(self, ln_jg: float, loading: _Loading, s: float) -> float:
+    def contact_gap(self, ln_jg: float, loading: Loading, s: float) -> float:
         """``ln(J/Jc)`` at the state ``(s, ln Jg)``: negative before contact.
 
         Against a rigid shell the body volume sticks at ``Jc`` (a gap of 0 up to
@@ -274,7 +273,7 @@ class _Equilibrium:
             s = self.free_logit()
         return float(self.ln_volume(np.array([s]), ln_jg)[0]) - loading.ln_jc
 
-    def _contact_logit(self, ln_jg: float, loading: _Loading, guess: float | None):
+    def _contact_logit(self, ln_jg: float, loading: Loading, guess: float | None):
         """Logit at which ``J = Jc`` (eq:lama_confine with ``lambda_a = 1``), or ``None``.
 
         ``None`` when no such state exists: the growth volume alone exceeds ``Jc``.
@@ -389,7 +388,7 @@ def solve_uniform(scn: Scenario) -> UniformResult:
         If the integrator fails, or a volume ratio exceeds the largest double; ``partial``
         always holds the result up to the failure (possibly no rows, ``complete = False``).
     """
-    if scn.model != "uniform":
+    if scn.model != UniformModel.name:
         raise ParameterError(f"model: solve_uniform needs model = 'uniform', got {scn.model!r}")
     par = _derived(scn)
     chi, g, k = par["chi"], par["G_over_mustar"], par["K_over_G"]
@@ -398,11 +397,10 @@ def solve_uniform(scn: Scenario) -> UniformResult:
     rtol = scn.solver.rtol if scn.solver.rtol is not None else RTOL
     atol = scn.solver.atol if scn.solver.atol is not None else ATOL
     shell = scn.loading.shell
+    pressure = constant_pressure(scn.loading, par["P_homeostatic"])
     if scn.loading.pressure_over_Ph is not None:
-        pressure = scn.loading.pressure_over_Ph * par["P_homeostatic"]
         key, value = "loading.pressure_over_Ph", scn.loading.pressure_over_Ph
     else:
-        pressure = scn.loading.pressure_over_G or 0.0
         key, value = "loading.pressure_over_G", pressure
     par.update(pressure_over_G=pressure)
     # J0 = J(t = 0) of the equilibrated body; a shell does not load it yet (Jc >= J0)
@@ -423,62 +421,54 @@ def solve_uniform(scn: Scenario) -> UniformResult:
                 "beyond which the shell's pressure is not resolved in double precision: "
                 "the shell is treated as rigid (the body volume is held at contact)"
             )
-    loaded = _Loading(pressure, shell, Jc=shell.Jc_over_J0 * J0 if shell else 1.0, rigid=rigid)
+    if shell is not None:
+        loaded: Loading = ShellLoading(shell, rigid=rigid)
+        loaded.set_contact_volume(J0)
+    else:
+        loaded = ConstantPressure(pressure)
     par.update(J0=J0, ln_J0=ln_j0)
     burst = shell.burst_time if shell is not None else None
     t_end = scn.time.t_end
-    phases = [(0.0, t_end, loaded)]
+    phases = [_Phase(0.0, t_end, loaded)]
     if burst is not None:
-        phases = [(0.0, burst, loaded), (burst, t_end, _Loading(0.0))]
-
-    t_out = np.asarray(scn.time.output, dtype=float)
-    rows: dict[float, tuple[float, float, float]] = {}  # output time -> (ln Jg, logit phi, P_b/G)
-    events_at: dict[str, float | None] = dict(contact_time=None, burst_time=burst, arrest_time=None)
-    stats = dict(
-        steps=0, rhs_evaluations=0, equilibrium_solves=0, equilibrium_residuals=0, segments=0
+        phases = [_Phase(0.0, burst, loaded), _Phase(burst, t_end, ConstantPressure(0.0))]
+    run = _UniformRun(
+        eq=eq,
+        phases=phases,
+        t_out=np.asarray(scn.time.output, dtype=float),
+        rtol=rtol,
+        atol=atol,
+        par=par,
+        shell=shell,
+        ln_j0=ln_j0,
+        f_star=fstar,
+        s_last=s0,
+        events=dict(contact_time=None, burst_time=burst, arrest_time=None),
     )
-    last = {"s": s0}
-
-    def s_at(ln_jg: float, ld: _Loading) -> float:
-        last["s"] = eq.solve(ln_jg, ld, last["s"])
-        return last["s"]
-
-    def gamma(s: float) -> float:
-        fg = float(L.fg_uniform_logit(L.LogitState.at(np.array([s])), chi, dmu0, g, k)[0])
-        return max(fg, 0.0) / fstar
-
-    if gamma(s0) <= ARREST_RATE:  # e.g. a constant pressure above P_h: no growth at all
-        events_at["arrest_time"] = 0.0
+    if run.gamma(s0) <= ARREST_RATE:  # e.g. a constant pressure above P_h: no growth at all
+        run.events["arrest_time"] = 0.0
     if (
         shell is not None
         and shell.Gc_over_G > 0
         and loaded.Jc <= J0
         and (burst is None or burst > 0)
     ):
-        events_at["contact_time"] = 0.0  # the shell touches the body from the start
-
-    def result(msg: str, *, complete: bool = False) -> UniformResult:
-        stats["equilibrium_solves"] = eq.solves
-        stats["equilibrium_residuals"] = eq.residual_evaluations
-        return _assemble(rows, par, events_at, stats, shell, complete=complete, message=msg)
-
+        run.events["contact_time"] = 0.0  # the shell touches the body from the start
     try:
-        _integrate_phases(
-            phases, t_out, rtol, atol, rows, events_at, stats, eq, gamma, s_at, ln_j0, result
-        )
+        run.integrate()
     except KeyboardInterrupt:
-        done = max(rows) if rows else 0.0
+        done = max(run.rows) if run.rows else 0.0
         msg = f"interrupted after the output at t = {done:.6g} tau_g"
-        raise RunInterrupted(msg, time=done, partial=result(msg)) from None
+        raise RunInterrupted(msg, time=done, partial=run.result(msg)) from None
     except ConvergenceError as exc:
         if exc.partial is not None:
             raise
         # a failure outside the time integration proper (e.g. an equilibrium at an output)
-        done = max(rows) if rows else 0.0
+        done = max(run.rows) if run.rows else 0.0
         t_fail = exc.time if exc.time is not None else done
         msg = f"uniform model failed at t = {t_fail:g}: {exc}"
-        raise ConvergenceError(msg, time=t_fail, partial=result(msg)) from exc
-    return _checked(result("; ".join(notes), complete=True))
+        raise ConvergenceError(msg, time=t_fail, partial=run.result(msg)) from exc
+    return _checked(run.result("; ".join(notes), complete=True))
 
 
 def _free_rate_scale(eq: _Equilibrium, dmu0: float, par, rtol: float, atol: float, notes):
@@ -492,7 +482,7 @@ def _free_rate_scale(eq: _Equilibrium, dmu0: float, par, rtol: float, atol: floa
     floor, and the result says so.
     """
     chi, g, k = eq.chi, eq.g, eq.k
-    x = L.LogitState.at(np.array([eq.solve(0.0, _Loading(0.0), None)]))
+    x = L.LogitState.at(np.array([eq.solve(0.0, ConstantPressure(0.0), None)]))
     fstar = float(L.fg_uniform_logit(x, chi, dmu0, g, k)[0])
     if not fstar > 0.0:  # the material check passed on the same state: round-off only
         fstar = par["f_star"]
@@ -523,7 +513,7 @@ def _initial_swelling(eq: _Equilibrium, pressure: float, key: str, value: float,
     A loading with no equilibrium at t = 0 is a property of the input, not a numerical
     failure: :class:`NoEquilibriumError` naming the key, the value and the limit.
     """
-    ld = _Loading(pressure)
+    ld = ConstantPressure(pressure)
     g = par["G_over_mustar"]
     if float(eq.residual(np.array([S_DRY]), 0.0, ld)[0]) >= 0.0:
         # the residual only turns negative beyond logit phi = S_DRY: for an incompressible
@@ -594,7 +584,7 @@ def _rigid_limit(shell, p_homeostatic: float) -> tuple[bool, float]:
     return shell.Gc_over_G > gc_rigid, gc_rigid
 
 
-def _big_logs(eq: _Equilibrium, s: float, ln_jg: float, ln_j0: float, ld: _Loading):
+def _big_logs(eq: _Equilibrium, s: float, ln_jg: float, ln_j0: float, ld: Loading):
     """``ln`` of the volume ratios the model forms: Jg, J/J0, Je and J/Jc."""
     x = L.LogitState.at(np.array([s]))
     ln_je = float(L.ln_je_logit(x, eq.chi, eq.g, eq.k)[0])
@@ -605,102 +595,163 @@ def _big_logs(eq: _Equilibrium, s: float, ln_jg: float, ln_j0: float, ld: _Loadi
     return out
 
 
-def _integrate_phases(
-    phases, t_out, rtol, atol, rows, events_at, stats, eq, gamma, s_at, ln_j0, partial
-) -> None:
-    """Integrate ``ln Jg`` through the loading phases, splitting at contact.
+@dataclass(frozen=True)
+class _Phase:
+    """A time interval ``[t_a, t_b]`` under one loading (before and after a burst)."""
 
-    A terminal ``overflow`` event stops the run where a volume ratio would exceed the
-    largest double: a :class:`ConvergenceError` with the rows so far, never an inf.
+    t_a: float
+    t_b: float
+    loading: Loading
+
+
+def _no_stats() -> dict[str, int]:
+    return dict(
+        steps=0, rhs_evaluations=0, equilibrium_solves=0, equilibrium_residuals=0, segments=0
+    )
+
+
+@dataclass
+class _UniformRun:
+    """The time integration of ``ln Jg`` through the loading phases, splitting at contact.
+
+    ``rows`` maps each output time to ``(ln Jg, logit phi, P_b/G)``; ``events`` the
+    contact, burst and arrest times; ``s_last`` the last swelling root (the next
+    solve's guess).  A terminal ``overflow`` event stops the run where a volume ratio
+    would exceed the largest double: a :class:`ConvergenceError` with the rows so
+    far, never an inf.
     """
-    y = np.zeros(1)  # ln Jg(0) = 0: Fg = I at t = 0
-    inner: dict[str, ConvergenceError | None] = {"error": None}
 
-    def record(seg: ode.Segment, ld: _Loading) -> None:
+    eq: _Equilibrium
+    phases: list[_Phase]
+    t_out: np.ndarray
+    rtol: float
+    atol: float
+    par: dict[str, Any]
+    shell: Any
+    ln_j0: float
+    f_star: float
+    s_last: float
+    events: dict[str, float | None]
+    rows: dict[float, tuple[float, float, float]] = field(default_factory=dict)
+    stats: dict[str, int] = field(default_factory=_no_stats)
+    #: the last failure of the swelling equilibrium inside a trial stage (for the message)
+    inner_error: ConvergenceError | None = None
+
+    def s_at(self, ln_jg: float, ld: Loading) -> float:
+        """The equilibrium swelling at ``ln Jg``, from the last root."""
+        self.s_last = self.eq.solve(ln_jg, ld, self.s_last)
+        return self.s_last
+
+    def gamma(self, s: float) -> float:
+        """``Gamma_bar = max(f_g, 0)/f_g^*`` at logit ``s`` (eq:gammabar_dimlss)."""
+        eq = self.eq
+        x = L.LogitState.at(np.array([s]))
+        fg = float(L.fg_uniform_logit(x, eq.chi, self.par["dmu0_bar"], eq.g, eq.k)[0])
+        return max(fg, 0.0) / self.f_star
+
+    def result(self, msg: str, *, complete: bool = False) -> UniformResult:
+        """The result from the rows so far."""
+        self.stats["equilibrium_solves"] = self.eq.solves
+        self.stats["equilibrium_residuals"] = self.eq.residual_evaluations
+        return _assemble(
+            self.rows, self.par, self.events, self.stats, self.shell, complete=complete, message=msg
+        )
+
+    def _record(self, seg: ode.Segment, ld: Loading) -> None:
         for ti, yi in zip(seg.t, seg.y, strict=True):
             ln_jg = float(yi[0])
-            s = s_at(ln_jg, ld)
-            rows[ti] = (ln_jg, s, eq.pressure(s, ln_jg, ld))
+            s = self.s_at(ln_jg, ld)
+            self.rows[ti] = (ln_jg, s, self.eq.pressure(s, ln_jg, ld))
 
-    for t_a, t_b, ld in phases:
-        t_start = t_a
-        while True:
-            stats["segments"] += 1
+    def integrate(self) -> None:
+        """Integrate every phase, from ``ln Jg(0) = 0`` (``Fg = I`` at t = 0)."""
+        y = np.zeros(1)
+        for phase in self.phases:
+            t_start = phase.t_a
+            while True:
+                seg = self._segment(t_start, y, phase)
+                y = seg.y_final
+                if seg.event_time is None:
+                    break
+                t_start = seg.event_time
 
-            def rhs(t, yy, ld=ld):
-                try:
-                    return np.array([gamma(s_at(float(yy[0]), ld))])
-                except ConvergenceError as exc:
-                    # a trial stage of a long step can land far outside the solution (ln Jg
-                    # ~ 6000 for a shell out of reach for 500 tau_g, where no equilibrium is
-                    # resolved): NaN makes DOP853 reject the step and retry a shorter one;
-                    # if it cannot, its failure below says why
-                    inner["error"] = exc
-                    return np.array([np.nan])
+    def _events(self, ld: Loading) -> tuple[ode.Event, ...]:
+        eq, ln_j0 = self.eq, self.ln_j0
 
-            def overflow(t, yy, ld=ld):
+        def overflow(t, yy):
+            ln_jg = float(yy[0])
+            return max(_big_logs(eq, self.s_at(ln_jg, ld), ln_jg, ln_j0, ld).values()) - LN_DBL_MAX
+
+        events: list[ode.Event] = [ode.Event("overflow", overflow, terminal=True)]
+        if ld.shell is not None and self.events["contact_time"] is None and ld.Jc > math.exp(ln_j0):
+
+            def contact(t, yy):
                 ln_jg = float(yy[0])
-                return max(_big_logs(eq, s_at(ln_jg, ld), ln_jg, ln_j0, ld).values()) - LN_DBL_MAX
+                return eq.contact_gap(ln_jg, ld, self.s_at(ln_jg, ld))
 
-            events: list[ode.Event] = [ode.Event("overflow", overflow, terminal=True)]
-            if (
-                ld.shell is not None
-                and events_at["contact_time"] is None
-                and ld.Jc > math.exp(ln_j0)
-            ):
-
-                def contact(t, yy, ld=ld):
-                    ln_jg = float(yy[0])
-                    return eq.contact_gap(ln_jg, ld, s_at(ln_jg, ld))
-
-                events.append(ode.Event("contact_time", contact, terminal=True))
-            if events_at["arrest_time"] is None:
-                events.append(
-                    ode.Event(
-                        "arrest_time",
-                        lambda t, yy, ld=ld: ARREST_RATE - gamma(s_at(float(yy[0]), ld)),
-                    )
+            events.append(ode.Event("contact_time", contact, terminal=True))
+        if self.events["arrest_time"] is None:
+            events.append(
+                ode.Event(
+                    "arrest_time",
+                    lambda t, yy: ARREST_RATE - self.gamma(self.s_at(float(yy[0]), ld)),
                 )
+            )
+        return tuple(events)
+
+    def _segment(self, t_start: float, y: np.ndarray, phase: _Phase) -> ode.Segment:
+        """One integration from ``t_start`` to the end of ``phase`` or a terminal event."""
+        ld = phase.loading
+        self.stats["segments"] += 1
+
+        def rhs(t, yy):
             try:
-                seg = ode.integrate(
-                    rhs,
-                    t_start,
-                    y,
-                    t_b,
-                    rtol=rtol,
-                    atol=atol,
-                    t_out=t_out,
-                    events=tuple(events),
-                )
+                return np.array([self.gamma(self.s_at(float(yy[0]), ld))])
             except ConvergenceError as exc:
-                if isinstance(exc.partial, ode.Segment):  # its outputs before the failure
-                    record(exc.partial, ld)
-                msg = f"uniform model failed at t = {exc.time:g}: {exc}"
-                if inner["error"] is not None:
-                    msg += f" (the swelling equilibrium failed in trial steps: {inner['error']})"
-                raise ConvergenceError(msg, time=exc.time, partial=partial(msg)) from exc
-            stats["steps"] += seg.steps
-            stats["rhs_evaluations"] += seg.nfev
-            record(seg, ld)
-            y = seg.y_final
-            over = seg.event_times.pop("overflow", None)
-            events_at.update(seg.event_times)
-            if over is not None:
-                ln_jg = float(y[0])
-                logs = _big_logs(eq, s_at(ln_jg, ld), ln_jg, ln_j0, ld)
-                # the first (J/J0 before Jg) of those at the limit: in free growth they
-                # are equal up to round-off
-                name = next(
-                    (n for n, v in logs.items() if v >= LN_DBL_MAX - 1e-6), max(logs, key=logs.get)
-                )
-                msg = (
-                    f"{name} exceeds the largest double ({sys.float_info.max:.2g}) at "
-                    f"t = {over:.6g}; the run stops there"
-                )
-                raise ConvergenceError(msg, time=over, partial=partial(msg))
-            if seg.event_time is None:
-                break
-            t_start = seg.event_time
+                # a trial stage of a long step can land far outside the solution (ln Jg
+                # ~ 6000 for a shell out of reach for 500 tau_g, where no equilibrium is
+                # resolved): NaN makes DOP853 reject the step and retry a shorter one;
+                # if it cannot, its failure below says why
+                self.inner_error = exc
+                return np.array([np.nan])
+
+        try:
+            seg = ode.integrate(
+                rhs,
+                t_start,
+                y,
+                phase.t_b,
+                rtol=self.rtol,
+                atol=self.atol,
+                t_out=self.t_out,
+                events=self._events(ld),
+            )
+        except ConvergenceError as exc:
+            if isinstance(exc.partial, ode.Segment):  # its outputs before the failure
+                self._record(exc.partial, ld)
+            msg = f"uniform model failed at t = {exc.time:g}: {exc}"
+            if self.inner_error is not None:
+                msg += f" (the swelling equilibrium failed in trial steps: {self.inner_error})"
+            raise ConvergenceError(msg, time=exc.time, partial=self.result(msg)) from exc
+        self.stats["steps"] += seg.steps
+        self.stats["rhs_evaluations"] += seg.nfev
+        self._record(seg, ld)
+        over = seg.event_times.pop("overflow", None)
+        self.events.update(seg.event_times)
+        if over is not None:
+            ln_jg = float(seg.y_final[0])
+            logs = _big_logs(self.eq, self.s_at(ln_jg, ld), ln_jg, self.ln_j0, ld)
+            # the first (J/J0 before Jg) of those at the limit: in free growth they
+            # are equal up to round-off
+            name = next(
+                (n for n, v in logs.items() if v >= LN_DBL_MAX - 1e-6), max(logs, key=logs.get)
+            )
+            msg = (
+                f"{name} exceeds the largest double ({sys.float_info.max:.2g}) at "
+                f"t = {over:.6g}; the run stops there"
+            )
+            raise ConvergenceError(msg, time=over, partial=self.result(msg))
+        return seg
 
 
 def _assemble(rows, par, events, stats, shell, *, complete: bool, message: str) -> UniformResult:
@@ -764,3 +815,31 @@ def _homeostatic(par: dict[str, float], shell) -> dict[str, float | None]:
         )
         out["J_over_J0"] = None if lam is None else lam**3 * shell.Jc_over_J0
     return out
+
+
+class UniformModel:
+    """The uniform model as a plug-in (see :mod:`swellgrow.models.registry`)."""
+
+    name = "uniform"
+    has_profiles = False
+    supports_checkpoint = False
+    reports_progress = False
+    resolves_diffusion = False
+    uses_mesh = False
+    scenario_keys: frozenset[str] = frozenset()
+    event_names = ("contact_time", "burst_time", "arrest_time")
+    default_fit_rtol: float | None = None
+    fit_atol_follows_rtol = False
+    series_columns = SERIES_COLUMNS
+    profile_columns: dict[str, str] = {}
+    result_type = UniformResult
+
+    def solve(
+        self, scenario: Scenario, progress: Callable[[float], None] | None = None, **options: Any
+    ) -> UniformResult:
+        """:func:`solve_uniform`; it takes no ``progress`` calls and no options (it is fast)."""
+        if options:
+            raise ParameterError(
+                f"{', '.join(sorted(options))}: not available for the uniform model (it is fast)"
+            )
+        return solve_uniform(scenario)

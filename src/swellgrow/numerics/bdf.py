@@ -72,7 +72,7 @@ class BDFOptions:
     ``order`` is the highest BDF order used (1, 2 or 3).  The first ``order`` steps
     after a start run at lower order (BDF1, BDF1, BDF2 for order 3), so the global
     error of a fixed-step run is of order ``min(order, 2)`` unless it starts from
-    an exact history (``resume``).
+    an exact history (``start``).
     """
 
     order: int = 2
@@ -428,41 +428,40 @@ class BDF:
         on_restart: Callable[[float, np.ndarray], np.ndarray] | None = None,
         progress: Callable[[float], None] | None = None,
         on_step: Callable[[float, np.ndarray], None] | None = None,
-        checkpoints: tuple[float, ...] = (),
-        on_checkpoint: Callable[[dict], None] | None = None,
-        resume: dict | None = None,
+        stops: tuple[float, ...] = (),
+        on_stop: Callable[[float, IntegratorState], None] | None = None,
+        start: IntegratorState | None = None,
     ) -> np.ndarray:
         """Integrate from a consistent ``x0`` to ``t_end``, calling ``record`` at ``t_out``.
 
         At each time in ``restarts`` the history is reset and ``on_restart(t, x)``
         returns the consistent state to continue from.  ``on_step(t, x)`` sees every
-        accepted step, ``progress(t)`` its time.  At each time in
-        ``checkpoints`` the integrator lands exactly, forgets its Jacobian and passes
-        its complete state to ``on_checkpoint``; giving that state back as ``resume``
-        continues the run exactly as if it had not stopped.  Raises
-        :class:`ConvergenceError` with the time of failure.
+        accepted step, ``progress(t)`` its time.  At each time in ``stops`` the
+        integrator lands exactly, forgets its Jacobian and hands ``on_stop(t, state)``
+        its :class:`IntegratorState`; integrating with that state as ``start`` (``x0``
+        and ``t0`` are then its last point) continues exactly as if it had not stopped.
+        Raises :class:`ConvergenceError` with the time of failure.
         """
         opt = self.opt
         outputs = {float(t) for t in t_out}
         restart_set = {float(t) for t in restarts if t0 < t < t_end}
-        check_set = {float(t) for t in checkpoints if t0 < t < t_end}
+        stop_set = {float(t) for t in stops if t0 < t < t_end}
         size = opt.order + 1
         hist = _History(size)
-        if resume is None:
+        if start is None:
             hist.push(t0, x0.copy())
             if t0 in outputs:
                 record(t0, x0)
             h = opt.fixed_step or opt.h0
             t, x = t0, x0
         else:
-            hist_t, hist_x, h_saved, stats = _check_resume(resume, self.n)
-            for ti, xi in zip(hist_t, hist_x, strict=True):
+            for ti, xi in zip(start.hist_t, start.hist_x, strict=True):
                 hist.push(ti, xi.copy())
-            t, x, h = hist.t[-1], hist.x[-1].copy(), opt.fixed_step or h_saved
-            self.stats = stats
+            t, x, h = hist.t[-1], hist.x[-1].copy(), opt.fixed_step or start.h
+            self.stats = BDFStats(**start.stats.as_dict())
             self.invalidate()
             self._jd_const = None
-        marks = sorted({m for m in outputs | restart_set | check_set | {t_end} if t < m <= t_end})
+        marks = sorted({m for m in outputs | restart_set | stop_set | {t_end} if t < m <= t_end})
         while marks:
             target = marks[0]
             h = min(h, opt.h_max)
@@ -523,21 +522,47 @@ class BDF:
                 self.invalidate()
             if t in outputs:
                 record(t, x)
-            if t in check_set:
-                # the resumed run starts without any Jacobian (its constant mass part
-                # included, whose evaluation is counted): so do we, for equal statistics
+            if t in stop_set:
+                # a run started from this state has no Jacobian (its constant mass part
+                # included, whose evaluation is counted): neither have we, for equal statistics
                 self.invalidate()
                 self._jd_const = None
-                if on_checkpoint is not None:
-                    on_checkpoint(
-                        dict(
-                            hist_t=list(hist.t),
-                            hist_x=np.array(hist.x),
-                            h=h,
-                            stats=self.stats.as_dict(),
-                        )
-                    )
+                if on_stop is not None:
+                    state = IntegratorState(list(hist.t), list(hist.x), h, self.stats)
+                    on_stop(t, state)
         return x
+
+
+@dataclass(frozen=True)
+class IntegratorState:
+    """All :meth:`BDF.integrate` needs to continue a run: history, next step, statistics.
+
+    ``hist_t``/``hist_x``: the last accepted points, oldest first; ``h``: the next step
+    size; ``stats``: the statistics so far (copied in and out: a state is a value).
+    """
+
+    hist_t: list[float]
+    hist_x: list[np.ndarray]
+    h: float
+    stats: BDFStats
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "stats", BDFStats(**self.stats.as_dict()))
+
+    def as_dict(self) -> dict:
+        """Plain lists, arrays and numbers (``hist_t``, ``hist_x``, ``h``, ``stats``)."""
+        return dict(
+            hist_t=list(self.hist_t),
+            hist_x=np.array(self.hist_x),
+            h=self.h,
+            stats=self.stats.as_dict(),
+        )
+
+    @classmethod
+    def from_dict(cls, state: dict, n: int) -> IntegratorState:
+        """The state of :meth:`as_dict` for ``n`` unknowns, checked (``ParameterError``)."""
+        hist_t, hist_x, h, stats = _check_resume(state, n)
+        return cls(hist_t, hist_x, h, stats)
 
 
 def _check_resume(resume: dict, n: int) -> tuple[list[float], list[np.ndarray], float, BDFStats]:
