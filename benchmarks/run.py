@@ -24,7 +24,6 @@ baseline runs in the same process and ratios are reported):
 from __future__ import annotations
 
 import argparse
-import copy
 import json
 import sys
 import time
@@ -40,45 +39,22 @@ from swellgrow.scenario import parse_scenario
 from swellgrow.solve import solve
 
 TUMOR = {"chi": 0.6, "G_over_mustar": 4e-5, "K_over_G": 1e6, "eta": 0.972}  # section 5.6
+#: Cases A-D (Tables 2 and 4); their confinements come from the stored parameter set.
+TUMOR_SET = parameter_sets.load("tumor")
 
 
-def _tumor_cases() -> dict[str, dict | None]:
-    """The loadings of cases A-D from the parameter set (Tables 2 and 4), times in tau_g."""
-    ps = parameter_sets.load("tumor")
-    cases: dict[str, dict | None] = {}
-    for name, case in ps.cases.items():
-        if "Jc_over_J0" not in case:
-            cases[name] = None
-            continue
-        shell = {
-            "Gc_over_G": ps["Gc"] / ps["G"],
-            "B_over_A": case["B_over_A"],
-            "n": ps["n"],
-            "Jc_over_J0": case["Jc_over_J0"],
-        }
-        if "burst_time" in case:
-            shell["burst_time"] = case["burst_time"] / ps["tau_g"]
-        cases[name] = {"shell": shell}
-    return cases
-
-
-CASES = _tumor_cases()
-
-
-def scenario(t_end=20.0, loading=None, mesh=None, solver=None, diffusion=None):
-    d = {
-        "model": "spherical",
-        "material": dict(TUMOR),
-        "diffusion": {"tau_g_over_tau_d": 1000.0, **(diffusion or {})},
-        "time": {"t_end": t_end, "output": [0.0, t_end]},
-    }
-    if loading:
-        d["loading"] = copy.deepcopy(loading)
-    if mesh:
-        d["mesh"] = mesh
-    if solver:
-        d["solver"] = solver
-    return parse_scenario(d)
+def scenario(t_end=20.0, case="A", mesh=None, solver=None, diffusion=None):
+    """Tumor ``case`` with the groups as quoted in section 5.6, output at 0 and ``t_end``."""
+    return parse_scenario(
+        TUMOR_SET.case_scenario(
+            case,
+            material=TUMOR,
+            diffusion={"tau_g_over_tau_d": 1000.0, **(diffusion or {})},
+            time={"t_end": t_end, "output": [0.0, t_end]},
+            mesh=mesh,
+            solver=solver,
+        )
+    )
 
 
 def timings(fn, repeat=1):
@@ -211,7 +187,7 @@ def main(argv=None) -> int:
 
     # 2. all four tumor cases
     def four():
-        return {k: solve(scenario(loading=ld)).J_over_J0[-1] for k, ld in CASES.items()}
+        return {k: solve(scenario(case=k)).J_over_J0[-1] for k in TUMOR_SET.cases}
 
     t4, finals = timed(four, repeat=2)
     out["cases_ABCD"] = dict(seconds=t4, J_over_J0={k: float(v) for k, v in finals.items()})

@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from swellgrow.figures.builders import CHI, DMU0, ETA, JS, attempt
+from swellgrow.figures.builders import CHI, DMU0, ETA, JS, attempt, scaled
 from swellgrow.figures.output import (
     Column,
     FigureData,
@@ -75,12 +75,7 @@ FIG4_PARAMETERS: dict[str, Any] = {
 """Fig. 4: ``G/mu* -> 0``; ``chi`` grid, and the ``eta`` values of panel (b)."""
 
 _PHI = Column("phi", "solid volume fraction phi = 1/J^s", symbol=r"\phi")
-_FG = Column(
-    "fg_bar",
-    "growth driving stress f_g/mu*",
-    unit="dimensionless (units of mu*)",
-    symbol=r"\bar{f}_g",
-)
+_FG = scaled("fg_bar", "growth driving stress f_g/mu*", "mu*", r"\bar{f}_g")
 
 
 def _js_grid(p: Mapping[str, Any]) -> np.ndarray:
@@ -142,11 +137,7 @@ def build_fig3(params: Mapping[str, Any] = FIG3_PARAMETERS) -> FigureData:
         columns=(
             CHI,
             Column("Js_max", "swelling ratio J^s_max maximising f_g^mix", symbol="J^s_{max}"),
-            Column(
-                "fg_bar_max",
-                "maximum of f_g/mu* = Delta mu_0/mu* + max f_g^mix/mu*",
-                unit="dimensionless (units of mu*)",
-            ),
+            scaled("fg_bar_max", "maximum of f_g/mu* = Delta mu_0/mu* + max f_g^mix/mu*", "mu*"),
         ),
         parameters=a.parameters,
         equations=("eq:maxfg",),
@@ -266,10 +257,10 @@ def build_fig4(params: Mapping[str, Any] = FIG4_PARAMETERS) -> FigureData:
         title="critical conversion energy Delta mu_0^c/mu* against chi in the limit G/mu* -> 0",
         columns=(
             CHI,
-            Column(
+            scaled(
                 "dmu0c_bar",
                 "critical conversion energy Delta mu_0^c/mu* (growth impossible below it)",
-                unit="dimensionless (units of mu*)",
+                "mu*",
             ),
         ),
         parameters=("G/mu* -> 0 (limit)", grid),

@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from swellgrow.errors import NoEquilibriumError
-from swellgrow.figures.builders import CHI, DMU0, ETA, attempt, math_number
+from swellgrow.figures.builders import CHI, DMU0, ETA, attempt, math_number, scaled
 from swellgrow.figures.output import (
     Column,
     FigureData,
@@ -144,12 +144,7 @@ def build_fig5(params: Mapping[str, Any] = FIG5_PARAMETERS) -> FigureData:
         "uniform state, infinitely fast diffusion, perfect incompressibility",
         columns=(
             CHI,
-            Column(
-                "Pb_over_G",
-                "applied pressure P_b/G",
-                unit="dimensionless (units of G)",
-                symbol=r"\bar{P}_b",
-            ),
+            scaled("Pb_over_G", "applied pressure P_b/G", "G", r"\bar{P}_b"),
             Column("phi_eq", "equilibrium solid volume fraction phi_eq", symbol=r"\phi_{eq}"),
         ),
         parameters=(
@@ -167,12 +162,7 @@ def build_fig5(params: Mapping[str, Any] = FIG5_PARAMETERS) -> FigureData:
         _trace_phi_eq(a, chi, g, float(pb_lo), float(pb_hi), int(p["n_Pb"]))
 
     # (b) homeostatic pressure and (c) phi_f / phi_c against eta
-    ph_col = Column(
-        "Ph_over_G",
-        "homeostatic pressure P_h/G",
-        unit="dimensionless (units of G)",
-        symbol=r"\bar{P}_h",
-    )
+    ph_col = scaled("Ph_over_G", "homeostatic pressure P_h/G", "G", r"\bar{P}_h")
     b = Table(
         stem="fig5b",
         figure="fig5",
@@ -234,7 +224,7 @@ def build_fig5(params: Mapping[str, Any] = FIG5_PARAMETERS) -> FigureData:
             DMU0,
             ph_col,
             Column("Pb_over_Ph", "applied over homeostatic pressure P_b/P_h"),
-            Column("Pb_over_G", "applied pressure P_b/G", unit="dimensionless (units of G)"),
+            scaled("Pb_over_G", "applied pressure P_b/G", "G"),
             Column("Gamma_bar", "dimensionless volumetric growth rate Gamma_bar"),
         ),
         parameters=(

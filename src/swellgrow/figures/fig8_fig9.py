@@ -27,7 +27,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from swellgrow.figures.builders import add_finite, row_tag, solve_or_skip
+from swellgrow.figures.builders import add_finite, row_tag, scaled, solve_or_skip
 from swellgrow.figures.output import Column, FigureData, Layer, Panel, Table, format_values
 from swellgrow.figures.spherical_runs import (
     MATERIAL_NAMED,
@@ -95,12 +95,8 @@ FIG9_PARAMETERS: dict[str, Any] = {
 _PROFILE_COLUMNS: dict[str, Column] = {
     "Jg": Column("Jg", "growth volume ratio J^g", symbol="J^g"),
     "Js": Column("Js", "swelling ratio J^s", symbol="J^s"),
-    "T_r": Column("T_r_over_G", "radial Cauchy stress T_r/G", unit="dimensionless (units of G)"),
-    "T_theta": Column(
-        "T_theta_over_G",
-        "circumferential Cauchy stress T_theta/G",
-        unit="dimensionless (units of G)",
-    ),
+    "T_r": scaled("T_r_over_G", "radial Cauchy stress T_r/G", "G"),
+    "T_theta": scaled("T_theta_over_G", "circumferential Cauchy stress T_theta/G", "G"),
     "Je": Column("Je_minus_1", "elastic volume ratio minus one, J^e - 1"),
     "anisotropy": Column(
         "anisotropy", "growth anisotropy lambda_r^g/lambda_theta^g - 1 (0 = isotropic)"

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from swellgrow.figures.builders import TBAR, scenario
+from swellgrow.figures.builders import TBAR, scaled, scenario
 from swellgrow.figures.output import Column
 from swellgrow.models.spherical import ATOL, ORDER, RTOL, SphericalResult
 
@@ -89,12 +89,7 @@ PBPH = Column(
     "applied over homeostatic pressure P_b/P_h (P_h of eq:Th_sol)",
     symbol="P_b/P_h",
 )
-PBG = Column(
-    "Pb_over_G",
-    "pressure P_b/G on the surface of the body",
-    unit="dimensionless (units of G)",
-    symbol=r"\bar{P}_b",
-)
+PBG = scaled("Pb_over_G", "pressure P_b/G on the surface of the body", "G", r"\bar{P}_b")
 R = Column("R", "dry reference radius R/R0 (cell centre of the mesh)", symbol=r"\bar{R}")
 RCUR = Column("r", "current radius r/R0 of the cell centre", symbol=r"\bar{r}")
 TDAY = Column("t_days", "time t = t_bar tau_g", unit="day", symbol="t")

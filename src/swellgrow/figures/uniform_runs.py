@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from swellgrow.figures.builders import JS, TBAR, scenario
+from swellgrow.figures.builders import JS, TBAR, scaled, scenario
 from swellgrow.figures.output import Column
 
 __all__ = [
@@ -40,18 +40,11 @@ AB = Column(
 JJ0 = Column("J_over_J0", "volume ratio over its initial value J/J_0", symbol="J/J_0")
 JG = Column("Jg", "growth volume ratio J^g", symbol="J^g")
 PHI = Column("phi", "solid volume fraction phi", symbol=r"\phi")
-PB = Column(
-    "Pb_over_G",
-    "pressure P_b/G exerted by the confinement",
-    unit="dimensionless (units of G)",
-    symbol=r"\bar{P}_b",
-)
+PB = scaled("Pb_over_G", "pressure P_b/G exerted by the confinement", "G", r"\bar{P}_b")
 GAMMA = Column(
     "Gamma_bar", "dimensionless volumetric growth rate Gamma_bar", symbol=r"\bar{\Gamma}"
 )
-PH = Column(
-    "Ph_over_G", "homeostatic pressure P_h/G (eq:Th_sol)", unit="dimensionless (units of G)"
-)
+PH = scaled("Ph_over_G", "homeostatic pressure P_h/G (eq:Th_sol)", "G")
 JH = Column(
     "J_over_J0_h",
     "analytic homeostatic volume ratio J/J_0 at which the confinement pressure equals P_h",
