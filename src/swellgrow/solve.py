@@ -5,27 +5,19 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
-from swellgrow.errors import ParameterError
-from swellgrow.models.spherical import SphericalResult, solve_spherical
-from swellgrow.models.uniform import UniformResult, solve_uniform
+from swellgrow.models.base import Result
+from swellgrow.models.registry import get_model
 from swellgrow.scenario.schema import Scenario
 
 
 def solve(
     scenario: Scenario, progress: Callable[[float], None] | None = None, **options: Any
-) -> UniformResult | SphericalResult:
-    """Run ``scenario`` with the model it names (``"uniform"`` or ``"spherical"``).
+) -> Result:
+    """Run ``scenario`` with the model it names (looked up in :mod:`swellgrow.models.registry`).
 
-    ``progress(t)`` is called after each accepted time step of the spherical model;
-    ``options`` (``checkpoint_every``, ``on_checkpoint``, ``resume``) are passed to
-    :func:`swellgrow.models.spherical.solve_spherical`.
+    ``progress(t)`` is called after each accepted time step by a model that
+    ``reports_progress``; ``options`` (e.g. ``checkpoint_every``, ``on_checkpoint``,
+    ``resume`` of a model that ``supports_checkpoint``) go to the model's ``solve``,
+    which refuses those it does not take.
     """
-    if scenario.model == "uniform":
-        if options:
-            raise ParameterError(
-                f"{', '.join(sorted(options))}: not available for the uniform model (it is fast)"
-            )
-        return solve_uniform(scenario)
-    if scenario.model == "spherical":
-        return solve_spherical(scenario, progress=progress, **options)
-    raise ParameterError(f"model: unknown model {scenario.model!r}")
+    return get_model(scenario.model).solve(scenario, progress, **options)

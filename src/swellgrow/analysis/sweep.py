@@ -171,11 +171,12 @@ def run_point(task: dict[str, Any]) -> dict[str, Any]:
         ok = (idx < times.size) & np.isclose(
             times[np.minimum(idx, times.size - 1)], t, rtol=1e-12, atol=1e-14
         )
+        by_name = result.series  # the time series of any model (Result protocol)
         for name in task["outputs"]:
-            values = np.asarray(getattr(result, name), dtype=float)
+            values = np.asarray(by_name[name], dtype=float)
             series[name][idx[ok]] = values[ok]
         par = result.parameters
-        events = getattr(result, "events", {}) or {}
+        events = result.events or {}
         for key in ("J0", "P_homeostatic", "eta", "dmu0_bar"):
             scalars[key] = _num(par.get(key))
         for key in ("contact_time", "arrest_time"):

@@ -352,7 +352,9 @@ def _checkpoint_interval(args: argparse.Namespace, scenario) -> float | None:
         raise ParameterError("--checkpoint-every needs --out DIR for the checkpoint file")
     if not (math.isfinite(every) and every > 0):
         raise ParameterError(f"--checkpoint-every: {every!r}; must be a positive finite time")
-    if scenario.model != "spherical":
+    from swellgrow.models.registry import get_model
+
+    if not get_model(scenario.model).supports_checkpoint:
         raise ParameterError(
             f"--checkpoint-every: not available for the {scenario.model} model (it is fast)"
         )
@@ -360,7 +362,7 @@ def _checkpoint_interval(args: argparse.Namespace, scenario) -> float | None:
     if scenario.units is not None:
         scale = scenario.units.seconds_per_unit() / scenario.units.tau_g_seconds
     every_bar = every * scale
-    from swellgrow.models.spherical import MAX_CHECKPOINTS
+    from swellgrow.models.base import MAX_CHECKPOINTS
 
     t_end = scenario.time.t_end / scale  # in the user's unit, as --checkpoint-every is
     unit = scenario.units.time_unit if scenario.units is not None else "tau_g"
@@ -408,6 +410,7 @@ def _run(args: argparse.Namespace) -> int:
     from swellgrow.io.jsonout import dumps
     from swellgrow.io.present import result_dict
     from swellgrow.io.results import write_failure, write_results
+    from swellgrow.models.registry import get_model
     from swellgrow.scenario import load_scenario, parse_scenario
     from swellgrow.solve import solve
 
@@ -433,7 +436,7 @@ def _run(args: argparse.Namespace) -> int:
         unit = scenario.units.time_unit
         scale = scenario.units.tau_g_seconds / scenario.units.seconds_per_unit()
     progress = None
-    if not args.json and not args.no_progress and scenario.model == "spherical":
+    if not args.json and not args.no_progress and get_model(scenario.model).reports_progress:
         progress = ProgressLine(scenario.time.t_end, unit, scale)
     try:
         result = solve(scenario, progress=progress, **options)

@@ -113,7 +113,7 @@ def plot_summary(
     fig.suptitle(title)
     fig.tight_layout()
     paths = [_save(fig, out_dir, "timeseries.png", files)]
-    if summary["model"] == "spherical" and "profiles" in summary:
+    if "profiles" in summary:  # only a model with profiles writes them
         R = summary["R"]
         fields = [
             ("Jg", "Jg"),

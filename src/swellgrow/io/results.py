@@ -25,7 +25,12 @@ from typing import Any
 from swellgrow import __version__
 from swellgrow.io.atomic import MANIFEST, ResultSet, atomic_open, is_temporary
 from swellgrow.io.checkpoint import NAME as CHECKPOINT
-from swellgrow.io.columns import PROFILE_COLUMNS, TIMESERIES_COLUMNS
+from swellgrow.io.columns import (
+    PROFILE_COLUMNS,
+    TIMESERIES_COLUMNS,
+    profile_columns,
+    series_columns,
+)
 from swellgrow.io.jsonout import dumps
 from swellgrow.io.present import result_dict
 
@@ -92,7 +97,7 @@ def write_profiles_csv(path: Path, result: Any, scenario: Any) -> Path:
 
 
 def _timeseries(fh, d: dict[str, Any], source: dict) -> None:
-    columns = TIMESERIES_COLUMNS[d["model"]]
+    columns = series_columns(d["model"])
     _header(fh, d, "time series", columns, source)
     writer = csv.writer(fh)
     writer.writerow(list(columns))
@@ -101,10 +106,11 @@ def _timeseries(fh, d: dict[str, Any], source: dict) -> None:
 
 
 def _profiles(fh, d: dict[str, Any], source: dict) -> None:
-    _header(fh, d, "profiles", PROFILE_COLUMNS, source)
+    columns = profile_columns(d["model"])
+    _header(fh, d, "profiles", columns, source)
     writer = csv.writer(fh)
-    writer.writerow(list(PROFILE_COLUMNS))
-    fields = [c for c in PROFILE_COLUMNS if c not in ("t", "R")]
+    writer.writerow(list(columns))
+    fields = [c for c in columns if c not in ("t", "R")]
     for i, t in enumerate(d["t"]):
         for j, R in enumerate(d["R"]):
             row = [_fmt(t), _fmt(R)] + [_fmt(d["profiles"][f][i][j]) for f in fields]
@@ -162,7 +168,7 @@ def write_results(
     )
     with guard():
         files.write("timeseries.csv", lambda fh: _timeseries(fh, d, scenario.source))
-        if d["model"] == "spherical":
+        if "profiles" in d:  # a model with profiles (Model.has_profiles)
             files.write("profiles.csv", lambda fh: _profiles(fh, d, scenario.source))
         files.write("summary.json", lambda fh: fh.write(dumps(summary, indent=1) + "\n"))
         written = {p.name for p in files.files}
