@@ -200,6 +200,23 @@ def test_bad_fit_config_gives_one_line(tmp_path, day_data, change, expected):
     assert "\n" not in msg and expected in msg, msg
 
 
+def test_empty_option_tables_give_the_dataclass_defaults(tmp_path, day_data):
+    # the defaults are written once, in FitOptions and BayesOptions
+    from swellgrow.analysis.config import BayesOptions, FitOptions
+
+    cfg = parse_fit_config(config(day_data, fit={}, bayes={}), where="c", base_dir=tmp_path)
+    assert cfg.options == FitOptions() and cfg.bayes == BayesOptions()
+    assert parse_fit_config(config(day_data), where="c", base_dir=tmp_path).options == cfg.options
+
+
+def test_fit_config_numbers_are_read_like_scenario_numbers(tmp_path, day_data):
+    # the one reader of swellgrow's TOML files: beyond the float range or "inf", one line
+    for value, expected in ((10**400, "an integer of 401 digits"), ("inf", "'inf' is not")):
+        cfg = config(day_data, parameters={"eta": {"bounds": [0.5, value]}})
+        with pytest.raises(ConfigError, match=r"^c: parameters\.eta\.bounds\[1\]: " + expected):
+            parse_fit_config(cfg, where="c", base_dir=tmp_path)
+
+
 def test_time_scale_and_free_parameters_are_required(tmp_path, day_data):
     cfg = config(day_data)
     cfg["parameters"] = {"eta": {"bounds": [0.5, 0.9]}}

@@ -92,6 +92,21 @@ def test_bad_sweep_config_gives_one_line(data, expected):
     assert "\n" not in msg and expected in msg, msg
 
 
+def test_empty_option_tables_give_the_dataclass_defaults():
+    # the defaults are written once, in SweepConfig and SensitivityOptions
+    from swellgrow.analysis.config import SensitivityOptions, SweepConfig
+
+    raw = {"scenario": FREE, "sweep": {}, "parameters": {"eta": {"values": [0.9]}}}
+    got = parse_sweep_config(raw, where="s")
+    default = SweepConfig(where="s", base=got.base, parameters=got.parameters)
+    assert got == default
+    raw["sweep"] = {"method": "sobol_sensitivity", "points": 8}
+    raw["parameters"] = {"eta": {"bounds": [0.5, 0.9]}}
+    raw["sensitivity"] = {"outputs": ["J_over_J0@end"]}
+    got = parse_sweep_config(raw, where="s").sensitivity
+    assert got == SensitivityOptions(outputs=("J_over_J0@end",))
+
+
 @pytest.mark.parametrize(
     ("spec", "expected"),
     [
