@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from swellgrow.errors import GrowthInfeasibleError, NoEquilibriumError
-from swellgrow.figures.output import SOLVER_ERRORS, Column, Table, scenario_number
+from swellgrow.figures.output import SOLVER_ERRORS, Column, Layer, Panel, Table, scenario_number
 from swellgrow.scenario import parse_scenario
 from swellgrow.solve import solve
 
@@ -44,6 +44,7 @@ __all__ = [
     "scaled",
     "scenario",
     "solve_or_skip",
+    "time_panel",
     "time_table",
 ]
 
@@ -138,6 +139,19 @@ def solve_or_skip(tables: Sequence[Table], what: str, data: Mapping[str, Any]) -
         for table in tables:
             table.skip(what, reason)
         return None
+
+
+TIME_LABEL = r"time $\bar{t} = t/\tau_g$"
+"""Axis label of the dimensionless time."""
+
+
+def time_panel(
+    tag: str, title: str, layers: Sequence[Layer], ylabel: str, yscale: str = "linear"
+) -> Panel:
+    """A panel of curves against the dimensionless time ``t_bar``."""
+    return Panel(
+        tag=tag, title=title, layers=tuple(layers), xlabel=TIME_LABEL, ylabel=ylabel, yscale=yscale
+    )
 
 
 def math_number(x: float) -> str:

@@ -33,14 +33,7 @@ import numpy as np
 from swellgrow import parameters as parameter_sets
 from swellgrow.errors import ParameterError
 from swellgrow.figures.builders import PHYSICS_ERRORS, add_series, solve_or_skip
-from swellgrow.figures.output import (
-    Column,
-    FigureData,
-    Layer,
-    Panel,
-    Table,
-    format_values,
-)
+from swellgrow.figures.output import Column, FigureData, Layer, Panel, Table, format_values
 from swellgrow.figures.uniform_runs import (
     GAMMA,
     GAMMA_H,

@@ -25,14 +25,7 @@ from typing import Any
 import numpy as np
 
 from swellgrow.figures.builders import CHI, DMU0, ETA, JS, attempt, scaled
-from swellgrow.figures.output import (
-    Column,
-    FigureData,
-    Layer,
-    Panel,
-    Table,
-    format_values,
-)
+from swellgrow.figures.output import Column, FigureData, Layer, Panel, Table, format_values
 from swellgrow.physics.limits import (
     conversion_energy,
     dmu0_crit,

@@ -23,14 +23,7 @@ import numpy as np
 
 from swellgrow.errors import NoEquilibriumError
 from swellgrow.figures.builders import CHI, DMU0, ETA, attempt, math_number, scaled
-from swellgrow.figures.output import (
-    Column,
-    FigureData,
-    Layer,
-    Panel,
-    Table,
-    format_values,
-)
+from swellgrow.figures.output import Column, FigureData, Layer, Panel, Table, format_values
 from swellgrow.physics.limits import (
     conversion_energy,
     growth_rate,

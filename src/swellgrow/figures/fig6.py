@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from swellgrow.figures.builders import add_series
+from swellgrow.figures.builders import add_series, time_panel
 from swellgrow.figures.output import (
     SOLVER_ERRORS,
     Column,
@@ -192,12 +192,11 @@ def _fig6_tables(
 
 
 def _fig6_panels(panel: str, runs: Table, homeo: Table, key: str, what: str) -> list[Panel]:
-    tbar = r"time $\bar{t} = t/\tau_g$"
     return [
-        Panel(
-            tag=f"{panel}1",
-            title=what,
-            layers=(
+        time_panel(
+            f"{panel}1",
+            what,
+            (
                 Layer(runs, x="t_bar", y="J_over_J0", group_by=(key,)),
                 Layer(
                     homeo,
@@ -207,24 +206,21 @@ def _fig6_panels(panel: str, runs: Table, homeo: Table, key: str, what: str) -> 
                     label="analytic homeostatic limit",
                 ),
             ),
-            xlabel=tbar,
-            ylabel=r"volume ratio $J/J_0$",
-            yscale="log",
+            r"volume ratio $J/J_0$",
+            "log",
         ),
-        Panel(
-            tag=f"{panel}2",
-            title=what,
-            layers=(Layer(runs, x="t_bar", y="Js", group_by=(key,)),),
-            xlabel=tbar,
-            ylabel=r"swelling ratio $J^s$",
+        time_panel(
+            f"{panel}2",
+            what,
+            (Layer(runs, x="t_bar", y="Js", group_by=(key,)),),
+            r"swelling ratio $J^s$",
         ),
-        Panel(
-            tag=f"{panel}3",
-            title=what,
-            layers=(Layer(runs, x="t_bar", y="Jg", group_by=(key,)),),
-            xlabel=tbar,
-            ylabel=r"growth volume ratio $J^g$",
-            yscale="log",
+        time_panel(
+            f"{panel}3",
+            what,
+            (Layer(runs, x="t_bar", y="Jg", group_by=(key,)),),
+            r"growth volume ratio $J^g$",
+            "log",
         ),
     ]
 

@@ -17,11 +17,9 @@ describes the panels.
   (columns 1, 2), with the fast-diffusion lines ``exp(Gamma_bar(P_b) t)``.
 
 The parameter values are module-level data (:data:`FIG7_PARAMETERS`,
-:data:`FIG10_PARAMETERS`), each with a ``provenance`` entry saying which
-values the paper names and which are our choices; every builder takes such a
-mapping, so that reduced versions can be computed.  A run that fails (no
-convergence, no equilibrium) is left out and listed in the CSV header with the
-solver's message.
+:data:`FIG10_PARAMETERS`) (with their ``provenance``); every builder takes
+such a mapping, so that reduced versions can be computed.  A failed run is left
+out and listed in the CSV header with the solver's message.
 """
 
 from __future__ import annotations
@@ -30,14 +28,7 @@ import math
 from collections.abc import Mapping
 from typing import Any
 
-from swellgrow.figures.builders import (
-    PHYSICS_ERRORS,
-    add_finite,
-    add_series,
-    math_number,
-    row_tag,
-    solve_or_skip,
-)
+from swellgrow.figures.builders import PHYSICS_ERRORS, add_finite, math_number, row_tag, time_panel
 from swellgrow.figures.output import Column, FigureData, Layer, Panel, Table, format_values
 from swellgrow.figures.spherical_runs import (
     GAMMA,
@@ -55,17 +46,11 @@ from swellgrow.figures.spherical_runs import (
     base_lines,
     limit_marks,
     material_table,
-    run_note,
+    run_averages,
     spherical_scenario,
     time_grid,
 )
-from swellgrow.physics.limits import (
-    conversion_energy,
-    growth_rate,
-    p_homeostatic,
-    phi_eq,
-    phi_free,
-)
+from swellgrow.physics.limits import conversion_energy, growth_rate, p_homeostatic, phi_eq, phi_free
 from swellgrow.scenario.schema import MeshSpec
 
 __all__ = ["FIG7_PARAMETERS", "FIG10_PARAMETERS", "build_fig7", "build_fig10"]
@@ -205,60 +190,40 @@ def build_fig7(params: Mapping[str, Any] = FIG7_PARAMETERS) -> FigureData:
             add_finite(limit, f"t_bar = {t:g}", t, e, js_f, e, rate)
         for tau in taus:
             what = f"curve tau_g/tau_d = {tau:g}"
-            res = solve_or_skip(
-                (runs,), what, spherical_scenario(material_table(p, eta), tau, t_out, p)
-            )
-            if res is None:
-                continue
-            add_series(
-                runs,
-                what,
-                res.t,
-                tau,
-                res.t,
-                res.J_over_J0,
-                res.J_bar,
-                res.Js_mean,
-                res.Jg_mean,
-                res.growth_rate_mean,
-            )
-            runs.notes.append(run_note(what, res))
+            data = spherical_scenario(material_table(p, eta), tau, t_out, p)
+            run_averages(runs, what, data, tau)
 
         lim_label = r"$\tau_g/\tau_d \to \infty$, $K/G \to \infty$"
         title = rf"$\eta = {eta:g}$"
-        tbar = r"time $\bar{t} = t/\tau_g$"
         panels += [
-            Panel(
-                tag=f"{tag}1",
-                title=title,
-                layers=(
+            time_panel(
+                f"{tag}1",
+                title,
+                (
                     Layer(runs, x="t_bar", y="J_over_J0", group_by=("tau_g_over_tau_d",)),
                     Layer(limit, x="t_bar", y="J_over_J0", style="points", label=lim_label),
                 ),
-                xlabel=tbar,
-                ylabel=r"volume ratio $\bar{J}/\bar{J}_0$",
-                yscale="log",
+                r"volume ratio $\bar{J}/\bar{J}_0$",
+                "log",
             ),
-            Panel(
-                tag=f"{tag}2",
-                title=title,
-                layers=(
+            time_panel(
+                f"{tag}2",
+                title,
+                (
                     Layer(runs, x="t_bar", y="Js_mean", group_by=("tau_g_over_tau_d",)),
                     Layer(limit, x="t_bar", y="Js", style="points", label=lim_label),
                 ),
-                xlabel=tbar,
-                ylabel=r"mean swelling ratio $\bar{J}^s$",
+                r"mean swelling ratio $\bar{J}^s$",
             ),
-            Panel(
-                tag=f"{tag}3",
-                title=title,
-                layers=(
+            time_panel(
+                f"{tag}3",
+                title,
+                (
                     Layer(runs, x="t_bar", y="Jg_mean", group_by=("tau_g_over_tau_d",)),
                     Layer(limit, x="t_bar", y="Jg", style="points", label=lim_label),
                 ),
-                xlabel=tbar,
-                ylabel=r"mean growth volume ratio $\bar{J}^g$",
-                yscale="log",
+                r"mean growth volume ratio $\bar{J}^g$",
+                "log",
             ),
         ]
     return FigureData(
@@ -391,34 +356,14 @@ def build_fig10(params: Mapping[str, Any] = FIG10_PARAMETERS) -> FigureData:
             )
             for ratio in ratios:
                 what = f"curve P_b/P_h = {ratio:g}"
-                res = solve_or_skip(
-                    (runs,),
-                    what,
-                    spherical_scenario(
-                        material_table(p, eta), tau, t_out, p, {"pressure_over_Ph": ratio}
-                    ),
-                )
-                if res is None:
-                    continue
-                add_series(
-                    runs,
-                    what,
-                    res.t,
-                    ratio,
-                    res.pressure,
-                    res.t,
-                    res.J_over_J0,
-                    res.J_bar,
-                    res.Js_mean,
-                    res.Jg_mean,
-                    res.growth_rate_mean,
-                )
-                runs.notes.append(run_note(what, res))
+                loading = {"pressure_over_Ph": ratio}
+                data = spherical_scenario(material_table(p, eta), tau, t_out, p, loading)
+                run_averages(runs, what, data, ratio, with_pressure=True)
             panels.append(
-                Panel(
-                    tag=f"{tag}{j + 1}",
-                    title=rf"$\eta = {eta:g}$, $\tau_g/\tau_d = {tau:g}$",
-                    layers=(
+                time_panel(
+                    f"{tag}{j + 1}",
+                    rf"$\eta = {eta:g}$, $\tau_g/\tau_d = {tau:g}$",
+                    (
                         Layer(runs, x="t_bar", y="J_over_J0", group_by=("Pb_over_Ph",)),
                         Layer(
                             limit,
@@ -428,9 +373,8 @@ def build_fig10(params: Mapping[str, Any] = FIG10_PARAMETERS) -> FigureData:
                             style="points",
                         ),
                     ),
-                    xlabel=r"time $\bar{t} = t/\tau_g$",
-                    ylabel=r"volume ratio $\bar{J}/\bar{J}_0$",
-                    yscale="log",
+                    r"volume ratio $\bar{J}/\bar{J}_0$",
+                    "log",
                 )
             )
     return FigureData(

@@ -15,11 +15,9 @@ describes the panels.
   (a) free growth, (b) a constant pressure ``P_b = P_h/2``.
 
 The parameter values are module-level data (:data:`FIG8_PARAMETERS`,
-:data:`FIG9_PARAMETERS`), each with a ``provenance`` entry saying which
-values the paper names and which are our choices; every builder takes such a
-mapping, so that reduced versions can be computed.  A run that fails (no
-convergence, no equilibrium) is left out and listed in the CSV header with the
-solver's message.
+:data:`FIG9_PARAMETERS`) (with their ``provenance``); every builder takes
+such a mapping, so that reduced versions can be computed.  A failed run is left
+out and listed in the CSV header with the solver's message.
 """
 
 from __future__ import annotations
@@ -42,13 +40,7 @@ from swellgrow.figures.spherical_runs import (
     spherical_scenario,
 )
 from swellgrow.models.spherical import SphericalResult
-from swellgrow.physics.limits import (
-    conversion_energy,
-    p_homeostatic,
-    phi_crit,
-    phi_eq,
-    phi_free,
-)
+from swellgrow.physics.limits import conversion_energy, p_homeostatic, phi_crit, phi_eq, phi_free
 from swellgrow.scenario.schema import MeshSpec
 
 __all__ = ["FIG8_PARAMETERS", "FIG9_PARAMETERS", "build_fig8", "build_fig9"]

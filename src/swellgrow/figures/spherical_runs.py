@@ -13,8 +13,8 @@ from typing import Any
 
 import numpy as np
 
-from swellgrow.figures.builders import TBAR, scaled, scenario
-from swellgrow.figures.output import Column
+from swellgrow.figures.builders import TBAR, add_series, scaled, scenario, solve_or_skip
+from swellgrow.figures.output import Column, Table
 from swellgrow.models.spherical import ATOL, ORDER, RTOL, SphericalResult
 
 __all__ = [
@@ -39,6 +39,7 @@ __all__ = [
     "limit_marks",
     "material_table",
     "numerics_line",
+    "run_averages",
     "run_note",
     "spherical_scenario",
     "time_grid",
@@ -166,3 +167,37 @@ def time_grid(p: Mapping[str, Any]) -> np.ndarray:
 def limit_marks(p: Mapping[str, Any]) -> np.ndarray:
     """Times of the markers drawing a limit line."""
     return np.linspace(0.0, float(p["t_end"]), int(p["n_limit_marks"]))
+
+
+def run_averages(
+    table: Table,
+    what: str,
+    data: Mapping[str, Any],
+    *keys: float,
+    with_pressure: bool = False,
+) -> SphericalResult | None:
+    """Run ``data`` and add its volume averages to ``table``, one row per output time.
+
+    The row is ``(*keys[, P_b/G], t_bar, J_bar/J_bar0, J_bar, Js_mean, Jg_mean,
+    growth_rate_mean)``; a note summarises the run (:func:`run_note`).  A failed
+    run is recorded as ``what`` skipped and gives ``None``.
+    """
+    res = solve_or_skip((table,), what, data)
+    if res is None:
+        return None
+    pressure = (res.pressure,) if with_pressure else ()
+    add_series(
+        table,
+        what,
+        res.t,
+        *keys,
+        *pressure,
+        res.t,
+        res.J_over_J0,
+        res.J_bar,
+        res.Js_mean,
+        res.Jg_mean,
+        res.growth_rate_mean,
+    )
+    table.notes.append(run_note(what, res))
+    return res

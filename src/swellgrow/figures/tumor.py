@@ -10,11 +10,10 @@ Fig. 1(b) (fig:tumor, subsec:tumorresults, Tables 2 and 4): the tumor volume rat
 of cases A-D against time in days.  The experimental points of Alessandri et
 al. (2013) are not distributed with swellgrow.
 
-The parameter values are module-level data (:data:`TUMOR_PARAMETERS`), each with a ``provenance``
-entry saying which values the paper names and which are our choices; every
-builder takes such a mapping, so that reduced versions can be computed.  A run
-that fails (no convergence, no equilibrium) is left out and listed in the CSV
-header with the solver's message.
+The parameter values are module-level data (:data:`TUMOR_PARAMETERS`, with its
+``provenance``); :func:`build_tumor` takes such a mapping, so that reduced versions
+can be computed.  A failed run is left out and listed in the CSV header with the
+solver's message.
 """
 
 from __future__ import annotations
