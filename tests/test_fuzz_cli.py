@@ -801,14 +801,21 @@ def test_assert_consistent_out_itself(tmp_path):
 # the long search
 # ---------------------------------------------------------------------------
 
-TRIED: dict[str, Any] = {"cases": 0, "exit": {}}
+TRIED: dict[str, Any] = {"cases": 0, "exit": {}, "failures": []}
 
 
 @settings(FUZZ, max_examples=3000)
 @given(mutated_case(list(BASES)))
 def _long_search(c):
+    # failures are collected, not raised: a case that fails by its time limit would fail
+    # differently when hypothesis replays it to shrink (FlakyStrategyDefinition), and the
+    # whole list is worth more than one shrunk example
     TRIED["cases"] += 1
-    o = check_case(c)
+    try:
+        o = check_case(c)
+    except Exception as exc:  # an escaping exception is a traceback for the user: a failure
+        TRIED["failures"].append(f"{c.base} {c.what} {c.args}: {exc!r}"[:400])
+        return
     TRIED["exit"][o.code] = TRIED["exit"].get(o.code, 0) + 1
 
 
@@ -818,4 +825,8 @@ def test_fuzz_cli_long(capsys):
         _long_search()
     finally:
         with capsys.disabled():
-            print(f"\nfuzz: {TRIED['cases']} cases tried, exit status counts {TRIED['exit']}")
+            print(
+                f"\nfuzz: {TRIED['cases']} cases tried, exit status counts {TRIED['exit']}, "
+                f"{len(TRIED['failures'])} failed"
+            )
+    assert not TRIED["failures"], "\n".join(TRIED["failures"])
