@@ -29,7 +29,7 @@ from scipy.optimize import brentq
 
 from swellgrow.errors import ConvergenceError, NoEquilibriumError, ParameterError, RunInterrupted
 from swellgrow.models.base import Result
-from swellgrow.models.loading import ConstantPressure, Loading, ShellLoading, constant_pressure
+from swellgrow.models.loading import ConstantPressure, Loading, build_loading, constant_pressure
 from swellgrow.models.material_groups import growth_groups
 from swellgrow.numerics import ode
 from swellgrow.physics import confinement
@@ -421,11 +421,10 @@ def solve_uniform(scn: Scenario) -> UniformResult:
                 "beyond which the shell's pressure is not resolved in double precision: "
                 "the shell is treated as rigid (the body volume is held at contact)"
             )
+    # the pressure a constant loading exerts is ``pressure`` (its root is cached above)
+    loaded = build_loading(scn.loading, par["P_homeostatic"], rigid=rigid)
     if shell is not None:
-        loaded: Loading = ShellLoading(shell, rigid=rigid)
         loaded.set_contact_volume(J0)
-    else:
-        loaded = ConstantPressure(pressure)
     par.update(J0=J0, ln_J0=ln_j0)
     burst = shell.burst_time if shell is not None else None
     t_end = scn.time.t_end
