@@ -36,7 +36,9 @@ import numpy as np
 
 from swellgrow.numerics.mesh import RadialMesh
 from swellgrow.physics import spherical as sph
-from swellgrow.physics.constitutive import mobility_swelling_factor
+from swellgrow.physics.law import Law, mobility_law
+from swellgrow.physics.ops import DIAGONAL
+from swellgrow.physics.solids import NEO_HOOKEAN, SolidEnergy
 
 NVAR = 5
 A, B, S, Q, R = range(NVAR)
@@ -56,6 +58,21 @@ class SphericalParameters:
     alpha: float = 1.0
     mobility: str = "one"
     transient: bool = False
+    solid: SolidEnergy = NEO_HOOKEAN  # the solid free energy (physics.law.SOLIDS)
+
+    @property
+    def law(self) -> Law:
+        """The constitutive law of these parameters (:class:`~swellgrow.physics.law.Law`)."""
+        return Law(
+            chi=self.chi,
+            g=self.g,
+            k=self.k,
+            dmu0=self.dmu0,
+            f_star=self.f_star,
+            alpha=self.alpha,
+            solid=self.solid,
+            mobility=mobility_law(self.mobility),
+        )
 
 
 class SphericalFV:
@@ -72,6 +89,7 @@ class SphericalFV:
         pressure: Callable[[float, complex | float], complex | float],
     ) -> None:
         self.p = p
+        self.law = p.law  # built once: the residual evaluates it at every call
         self.mesh = mesh
         self.pressure = pressure
         self.n = NVAR * mesh.n_cells
@@ -133,7 +151,7 @@ class SphericalFV:
             out[..., Q::NVAR] = mu - self.mu_init
         else:
             js = np.exp(s)
-            hjs = mobility_swelling_factor(js, p.mobility)
+            hjs = self.law.mobility_factor(js)
             lt_face = r[..., 1:-1] / self._R_faces
             lr_face = 0.5 * (lr[..., :-1] + lr[..., 1:])
             m_face = sph.radial_mobility(0.5 * (hjs[..., :-1] + hjs[..., 1:]), lt_face, lr_face)
@@ -166,9 +184,7 @@ class SphericalFV:
 
     def _laws(self, lr, lt, lrg, ltg, s, q) -> sph.CellLaws:
         """The constitutive laws of every cell with this problem's material."""
-        p = self.p
-        material = dict(chi=p.chi, g=p.g, k=p.k, dmu0=p.dmu0, f_star=p.f_star, alpha=p.alpha)
-        return sph.cell_laws(lr, lt, lrg, ltg, s, q, **material)
+        return sph.law_cells(self.law, lr, lt, lrg, ltg, s, q)
 
     # -------------------------------------------------------------- fields
     def fields(self, t: float, x: np.ndarray) -> dict[str, np.ndarray]:
@@ -200,11 +216,10 @@ class SphericalFV:
 
     def surface_influx(self, x: np.ndarray) -> float:
         """Diffusive volume influx through the surface per unit solid angle (``R^2 M dmu/dR``)."""
-        p = self.p
         a, b, s, q, r = self.split(x)
         lr = self.kinematics(r)[0]
-        mu = sph.chemical_potential(s, q, p.chi, p.g)
-        hjs = mobility_swelling_factor(np.exp(s), p.mobility)
+        mu = self.law.chemical_potential(DIAGONAL, np.exp(-s), q)
+        hjs = self.law.mobility_factor(np.exp(s))
         return float(sph.radial_mobility(hjs[-1], r[-1], lr[-1]) * (0.0 - mu[-1]) / self._dRs)
 
     def consumption(

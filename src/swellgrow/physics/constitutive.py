@@ -4,6 +4,10 @@ Every function takes a :class:`~swellgrow.physics.kinematics.Kinematics` state a
 a :class:`~swellgrow.physics.material.Material`, and is vectorised over material
 points.  Units follow the material (see :mod:`swellgrow.physics.material`).
 
+These are the tensor form of the one law :class:`swellgrow.physics.law.Law`,
+evaluated with the numpy tensor namespace :data:`swellgrow.physics.ops.TENSOR` and
+rescaled to the material's units; the solid energy is ``mat.solid``.
+
 For the perfectly incompressible material (``K = inf``, appendix B) the stresses
 depend on the Lagrange multiplier ``P`` of the constraint ``Je = 1``, which must
 be passed; the compressible laws are recovered from the incompressible ones by
@@ -17,17 +21,34 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from swellgrow.errors import ParameterError
+from swellgrow.physics.growth_laws import MOBILITY, PositivePartGrowth
 from swellgrow.physics.kinematics import Kinematics
+from swellgrow.physics.law import Law, mobility_law
 from swellgrow.physics.material import Material
-from swellgrow.physics.mixing import fg_mix_bar, mu_mix_bar, psi_mix_bar
-from swellgrow.physics.tensors import (
-    IDENTITY,
-    dev,
-    inv,
-    scalar_times_identity,
-    trace,
-    transpose,
-)
+from swellgrow.physics.ops import TENSOR
+from swellgrow.physics.tensors import inv, transpose
+
+
+def _law(mat: Material) -> Law:
+    """The dimensionless law of ``mat`` (stresses over ``G``, the rest over ``mu*``)."""
+    return Law(
+        chi=mat.chi,
+        g=mat.G / mat.mu_star,
+        k=mat.K / mat.G,
+        dmu0=mat.dmu0_nis / mat.mu_star,
+        alpha=mat.alpha,
+        solid=mat.solid,
+    )
+
+
+def _q_bar(kin: Kinematics, mat: Material, P: ArrayLike | None) -> NDArray:
+    return volumetric_stress(kin, mat, P) / mat.G
+
+
+def _ln_jes(kin: Kinematics, mat: Material) -> NDArray:
+    # K = inf: the constraint Je = 1 is built in, ln Jes = ln Js (eq:app_freeenergyspec)
+    return np.log(kin.Js) if mat.incompressible else np.log(kin.Jes)
+
 
 # ---------------------------------------------------------------------------
 # Free energies
@@ -37,19 +58,20 @@ from swellgrow.physics.tensors import (
 def psi_mech(kin: Kinematics, mat: Material) -> NDArray:
     """Mechanical free energy per unit grown reference volume (eq:freeenergyspec).
 
-    ``G/2 (Js^(2/3) tr Ce - 3 - 2 ln Jes) + K/2 (ln Je)^2``; for ``K = inf`` the
-    constrained form eq:app_freeenergyspec, ``G/2 (tr Ces - 3 - 2 ln Js)``.
+    ``G/2 (Js^(2/3) tr Ce - 3 - 2 ln Jes) + K/2 (ln Je)^2`` for the neo-Hookean
+    solid; for ``K = inf`` the constrained form eq:app_freeenergyspec,
+    ``G/2 (tr Ces - 3 - 2 ln Js)``.
     """
-    tr_ces = trace(kin.Ces)
+    w = mat.G * mat.solid.energy(TENSOR, kin.Ces, _ln_jes(kin, mat))
     if mat.incompressible:
-        return 0.5 * mat.G * (tr_ces - 3.0 - 2.0 * np.log(kin.Js))
+        return w
     ln_je = np.log(kin.Je)
-    return 0.5 * mat.G * (tr_ces - 3.0 - 2.0 * np.log(kin.Jes)) + 0.5 * mat.K * ln_je**2
+    return w + 0.5 * mat.K * ln_je**2
 
 
 def psi_mix(kin: Kinematics, mat: Material) -> NDArray:
     """Flory-Huggins mixing free energy per unit grown reference volume (eq:psig_mix)."""
-    return mat.mu_star * psi_mix_bar(kin.phi, mat.chi)
+    return mat.mu_star * _law(mat).mixing.psi(TENSOR, np.asarray(kin.phi), mat.chi)
 
 
 def psi_g(kin: Kinematics, mat: Material) -> NDArray:
@@ -78,26 +100,28 @@ def volumetric_stress(kin: Kinematics, mat: Material, P: ArrayLike | None = None
 
     ``q = K ln Je`` for a compressible material (eq:cauchy_stress_spec) and
     ``q = G - P`` for the perfectly incompressible one (appendix B), where ``P`` is
-    the Lagrange multiplier of ``Je = 1``.
+    the Lagrange multiplier of ``Je = 1``; ``w G - P`` for a solid whose energy has
+    ``-w ln Jes`` (``SolidEnergy.ln_jes_weight``).
     """
     if mat.incompressible:
         if P is None:
             raise ParameterError(
                 "the perfectly incompressible material (K = inf) needs the Lagrange multiplier P"
             )
-        return mat.G - np.asarray(P)
+        w = mat.solid.ln_jes_weight
+        return (mat.G if w == 1.0 else w * mat.G) - np.asarray(P)
     if P is not None:
         raise ParameterError("the Lagrange multiplier P applies only to K = inf")
     return mat.K * np.log(kin.Je)
 
 
 def cauchy_stress(kin: Kinematics, mat: Material, P: ArrayLike | None = None) -> NDArray:
-    """Cauchy stress ``T = (G (Bes - I) + q I) / Jes``.
+    """Cauchy stress ``T = (G (Bes - I) + q I) / Jes`` for the neo-Hookean solid.
 
-    eq:cauchy_stress_spec; eq:app_cauchy_stress_spec for ``K = inf``.
+    eq:cauchy_stress_spec; eq:app_cauchy_stress_spec for ``K = inf``.  In general
+    ``T = (G mandel_W(Bes) + q I) / Jes`` (:meth:`swellgrow.physics.law.Law.cauchy`).
     """
-    q = volumetric_stress(kin, mat, P)
-    return (mat.G * (kin.Bes - IDENTITY) + scalar_times_identity(q)) / kin.Jes[..., None, None]
+    return mat.G * _law(mat).cauchy(TENSOR, kin.Bes, _q_bar(kin, mat, P), kin.Jes)
 
 
 def piola_stress(kin: Kinematics, mat: Material, P: ArrayLike | None = None) -> NDArray:
@@ -109,10 +133,10 @@ def piola_stress(kin: Kinematics, mat: Material, P: ArrayLike | None = None) -> 
 def mandel_stress(kin: Kinematics, mat: Material, P: ArrayLike | None = None) -> NDArray:
     """Mandel stress ``Mes = G (Ces - I) + q I`` (eq:cauchy_stress_spec, eq:stressdefs).
 
-    The specialisation of ``Mes = 2 Ce d psi_g/d Ce`` (eq:energetic_constit).
+    The specialisation of ``Mes = 2 Ce d psi_g/d Ce`` (eq:energetic_constit), in general
+    ``G mandel_W(Ces) + q I`` (:meth:`swellgrow.physics.law.Law.mandel`).
     """
-    q = volumetric_stress(kin, mat, P)
-    return mat.G * (kin.Ces - IDENTITY) + scalar_times_identity(q)
+    return mat.G * _law(mat).mandel(TENSOR, kin.Ces, _q_bar(kin, mat, P))
 
 
 def elastic_second_piola(kin: Kinematics, mat: Material, P: ArrayLike | None = None) -> NDArray:
@@ -127,8 +151,9 @@ def elastic_second_piola(kin: Kinematics, mat: Material, P: ArrayLike | None = N
 
 def chemical_potential(kin: Kinematics, mat: Material, P: ArrayLike | None = None) -> NDArray:
     """Chemical potential ``mu = mu_0^f + mu^mix(phi) - q phi`` (eq:mu_spec, eq:app_mu_spec)."""
-    q = volumetric_stress(kin, mat, P)
-    return mat.mu0f + mat.mu_star * mu_mix_bar(kin.phi, mat.chi) - q * kin.phi
+    law = _law(mat)
+    mu = law.chemical_potential(TENSOR, np.asarray(kin.phi), _q_bar(kin, mat, P))
+    return mat.mu0f + mat.mu_star * mu
 
 
 # ---------------------------------------------------------------------------
@@ -138,21 +163,21 @@ def chemical_potential(kin: Kinematics, mat: Material, P: ArrayLike | None = Non
 
 def fg_mix(kin: Kinematics, mat: Material) -> NDArray:
     """Mixing part of the volumetric driving stress (eq:fgmixspec, eq:fgbreakup)."""
-    return mat.mu_star * fg_mix_bar(kin.phi, mat.chi)
+    return mat.mu_star * _law(mat).mixing.fg(TENSOR, np.asarray(kin.phi), mat.chi)
 
 
 def fg_mech(kin: Kinematics, mat: Material) -> NDArray:
     """Mechanical part of the volumetric driving stress (eq:fgmechspec, eq:app_fgmechspec).
 
     ``G (ln Jes - (tr Ces - 3)/6) - K/2 (ln Je)^2``; ``G (ln Js - (tr Ces - 3)/6)``
-    for ``K = inf``.  It does not depend on ``P``.  From eq:fgbreakup with
-    eq:dpsigmechdJs.
+    for ``K = inf`` (neo-Hookean).  It does not depend on ``P``.  From eq:fgbreakup with
+    eq:dpsigmechdJs; in general ``G fg_W(Ces) - K/2 (ln Je)^2``.
     """
-    tr_ces = trace(kin.Ces)
+    mech = mat.G * mat.solid.fg_mech(TENSOR, kin.Ces, _ln_jes(kin, mat))
     if mat.incompressible:
-        return mat.G * (np.log(kin.Js) - (tr_ces - 3.0) / 6.0)
+        return mech
     ln_je = np.log(kin.Je)
-    return mat.G * (np.log(kin.Jes) - (tr_ces - 3.0) / 6.0) - 0.5 * mat.K * ln_je**2
+    return mech - 0.5 * mat.K * ln_je**2
 
 
 def driving_stress(kin: Kinematics, mat: Material, P: ArrayLike | None = None) -> NDArray:
@@ -163,18 +188,16 @@ def driving_stress(kin: Kinematics, mat: Material, P: ArrayLike | None = None) -
     ``Delta mu_0 + f_g^mix + f_g^mech``.  ``P`` is needed only for ``alpha != 1``
     with ``K = inf``.
     """
-    fg = mat.dmu0_nis + fg_mix(kin, mat) + fg_mech(kin, mat)
-    if mat.alpha == 1.0:
-        return fg
-    # f_mix + (alpha - 1) mu_mix combines the two ln(1 - phi) into alpha ln(1 - phi): added
-    # separately they give inf - inf = nan in the dry state phi = 1, where f_g -> -inf
-    phi, a = kin.phi, mat.alpha
-    lg = np.log1p(-phi) if not np.iscomplexobj(phi) else np.log(1 - phi)
-    mix = mat.mu_star * (
-        1.0 + a * lg + mat.chi * (2.0 * phi - 1.0) + (a - 1.0) * phi * (1.0 + mat.chi * phi)
+    law = _law(mat)
+    # for K = inf, q = G - P enters only through mu (alpha != 1); without P it is unused
+    need_q = mat.alpha != 1.0 or not mat.incompressible
+    q = _q_bar(kin, mat, P) if need_q else 0.0
+    # dry_safe: f_mix + (alpha - 1) mu_mix as one alpha ln(1 - phi); added separately
+    # they give inf - inf = nan in the dry state phi = 1, where f_g -> -inf
+    fg = law.driving_stress(
+        TENSOR, kin.Ces, _ln_jes(kin, mat), np.asarray(kin.phi), q, dry_safe=True
     )
-    q = volumetric_stress(kin, mat, P)
-    return mat.dmu0_nis + mix + fg_mech(kin, mat) - (a - 1.0) * q * phi
+    return mat.mu_star * fg
 
 
 def growth_driving_stress_tensor(
@@ -188,7 +211,7 @@ def growth_driving_stress_tensor(
     """
     mu_rel = chemical_potential(kin, mat, P) - mat.mu0f
     scalar = mat.dmu0_nis + (kin.Js + mat.alpha - 1.0) * mu_rel - psi_g(kin, mat)
-    return mandel_stress(kin, mat, P) + scalar_times_identity(scalar)
+    return mandel_stress(kin, mat, P) + TENSOR.scaled_identity(scalar)
 
 
 # ---------------------------------------------------------------------------
@@ -199,11 +222,12 @@ def growth_driving_stress_tensor(
 def volumetric_growth_rate(fg: ArrayLike, k_g: float) -> NDArray:
     """Irreversible piecewise-linear growth law ``Gamma = k_g max(f_g, 0)`` (eq:volgrowthlaw).
 
-    An admissible law in the sense of eq:vol_ev: ``Gamma f_g >= 0``.
+    An admissible law in the sense of eq:vol_ev: ``Gamma f_g >= 0``
+    (:class:`~swellgrow.physics.growth_laws.PositivePartGrowth`).
     """
     if not k_g >= 0:
         raise ParameterError(f"the growth constant k_g must be non-negative, got {k_g!r}")
-    return k_g * np.maximum(np.asarray(fg), 0.0)
+    return k_g * PositivePartGrowth().rate(TENSOR, np.asarray(fg), 1.0)
 
 
 def growth_rate_tensor(
@@ -223,30 +247,27 @@ def growth_rate_tensor(
     if not k_dev >= 0:
         raise ParameterError(f"k_dev must be non-negative, got {k_dev!r}")
     gamma = volumetric_growth_rate(driving_stress(kin, mat, P), k_g)
-    return scalar_times_identity(gamma / 3.0) + (k_dev / 3.0) * dev(mandel_stress(kin, mat, P))
+    law = _law(mat)
+    volumetric_stress(kin, mat, P)  # checks P as Mes would; q I has no deviator
+    dev_m = mat.G * mat.solid.dev_mandel(TENSOR, kin.Ces)
+    return TENSOR.scaled_identity(gamma / 3.0) + law.direction.rate(TENSOR, dev_m, k_dev, 1.0)
 
 
 # ---------------------------------------------------------------------------
 # Diffusion
 # ---------------------------------------------------------------------------
 
-MOBILITY_LAWS = ("one", "js_minus_1", "js_minus_1_over_js")
+MOBILITY_LAWS = tuple(MOBILITY)
 
 
 def mobility_swelling_factor(Js: ArrayLike, law: str = "one") -> NDArray:
     """Swelling dependence ``h(Js)`` of the Eulerian mobility (eq:mstardef).
 
     ``"one"``: ``h = 1`` (the paper's choice); ``"js_minus_1"``: ``h = Js - 1``;
-    ``"js_minus_1_over_js"``: ``h = (Js - 1)/Js``.
+    ``"js_minus_1_over_js"``: ``h = (Js - 1)/Js``
+    (:data:`~swellgrow.physics.growth_laws.MOBILITY`).
     """
-    Js = np.asarray(Js)
-    if law == "one":
-        return np.ones_like(Js, dtype=np.result_type(Js, float))
-    if law == "js_minus_1":
-        return Js - 1.0
-    if law == "js_minus_1_over_js":
-        return (Js - 1.0) / Js
-    raise ParameterError(f"unknown mobility law {law!r}; choose one of {', '.join(MOBILITY_LAWS)}")
+    return mobility_law(law).factor(np.asarray(Js))
 
 
 def mobility_tensor(kin: Kinematics, m_star: float, law: str = "one") -> NDArray:

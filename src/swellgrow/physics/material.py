@@ -13,9 +13,10 @@ section 4.5 of the paper).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from swellgrow.errors import ParameterError
+from swellgrow.physics.solids import NEO_HOOKEAN, SolidEnergy
 
 
 def _check_finite(name: str, value: float) -> None:
@@ -48,6 +49,9 @@ class Material:
     alpha
         Ratio ``Omega^f / Omega^m`` of referential specific volumes (appendix A,
         eq:app_Tg2); ``1`` is the isochoric conversion used in the paper.
+    solid
+        The solid free energy (:data:`swellgrow.physics.law.SOLIDS`); the paper's
+        neo-Hookean one by default.
     """
 
     G: float
@@ -57,6 +61,7 @@ class Material:
     dmu0: float
     mu0f: float = 0.0
     alpha: float = 1.0
+    solid: SolidEnergy = field(default=NEO_HOOKEAN)
 
     def __post_init__(self) -> None:
         for name in ("G", "mu_star", "chi", "dmu0", "mu0f", "alpha"):

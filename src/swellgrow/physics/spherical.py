@@ -15,28 +15,37 @@ constraint ``ln J = ln Jg + ln Js + q/(K/G)`` closes the system.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from swellgrow.physics.mixing import fg_mix_bar, mu_mix_bar
+from swellgrow.physics.law import Law
+from swellgrow.physics.ops import DIAGONAL, Diag
 
 
-def _stresses_es(lres, ltes, lr, lt, q):
-    jes = lres * ltes * ltes
-    tr = (lres * lres - 1.0 + q) / jes
-    tt = (ltes * ltes - 1.0 + q) / jes
-    return tr, tt, lt * lt * tr, lr * lt * tt
+def _law(chi, g, k, dmu0, f_star=1.0, alpha=1.0) -> Law:
+    return Law(chi=chi, g=g, k=k, dmu0=dmu0, f_star=f_star, alpha=alpha)
 
 
-def stresses(lr, lt, lrg, ltg, q):
+def _elastic(lr, lt, lrg, ltg):
+    # Ces = Bes = diag(lres^2, ltes^2, ltes^2) and Jes of the spherical state
+    lres, ltes = lr / lrg, lt / ltg
+    return Diag(lres * lres, ltes * ltes), lres * ltes * ltes
+
+
+def stresses(lr, lt, lrg, ltg, q, *, law: Law | None = None):
     """Dimensionless Cauchy and Piola stresses ``(T_r, T_t, S_R, S_T)``.
 
     ``T_i = ((l_i^es)^2 - 1 + q) / Jes`` with ``l_i^es = l_i / l_i^g`` and
-    ``Jes = J / Jg`` (section 5.3, eq:stress_spec_dimless); ``S_R = lt^2 T_r``,
-    ``S_T = lr lt T_t`` (eq:Piola_dimless).
+    ``Jes = J / Jg`` (section 5.3, eq:stress_spec_dimless) for the neo-Hookean solid:
+    :meth:`Law.cauchy <swellgrow.physics.law.Law.cauchy>` on ``diag(lr, lt, lt)``;
+    ``S_R = lt^2 T_r``, ``S_T = lr lt T_t`` (eq:Piola_dimless).
     """
-    return _stresses_es(lr / lrg, lt / ltg, lr, lt, q)
+    law = _law(0.0, 1.0, math.inf, 0.0) if law is None else law
+    X, jes = _elastic(lr, lt, lrg, ltg)
+    T = law.cauchy(DIAGONAL, X, q, jes)
+    return T.r, T.t, lt * lt * T.r, lr * lt * T.t
 
 
 def volume_constraint(lr, lt, lrg, ltg, ln_js, q, k: float):
@@ -45,24 +54,9 @@ def volume_constraint(lr, lt, lrg, ltg, ln_js, q, k: float):
     return res if np.isinf(k) else res - q / k
 
 
-def _mu(phi, q, chi: float, g: float):
-    return mu_mix_bar(phi, chi) - g * q * phi
-
-
 def chemical_potential(ln_js, q, chi: float, g: float):
     """``(mu - mu_0^f)/mu* = mu_mix(phi) - (G/mu*) q phi`` (eq:mu_dimless, eq:app_mu_spec)."""
-    return _mu(np.exp(-ln_js), q, chi, g)
-
-
-def _fg_es(lres, ltes, phi, q, mu, *, chi, g, k, dmu0, alpha):
-    ln_jes = np.log(lres * ltes * ltes)
-    mech = ln_jes - (lres * lres + 2.0 * ltes * ltes - 3.0) / 6.0
-    if not np.isinf(k):
-        mech = mech - q * q / (2.0 * k)
-    fg = dmu0 + fg_mix_bar(phi, chi) + g * mech
-    if alpha != 1.0:
-        fg = fg + (alpha - 1.0) * mu
-    return fg
+    return _law(chi, g, math.inf, 0.0).chemical_potential(DIAGONAL, np.exp(-ln_js), q)
 
 
 def driving_stress(lr, lt, lrg, ltg, ln_js, q, *, chi, g, k, dmu0, alpha=1.0):
@@ -70,7 +64,7 @@ def driving_stress(lr, lt, lrg, ltg, ln_js, q, *, chi, g, k, dmu0, alpha=1.0):
 
     ``dmu0 + f_mix(phi) + g (ln Jes - q^2/(2 k) - (lres^2 + 2 ltes^2 - 3)/6)``, plus
     ``(alpha - 1)(mu - mu_0^f)/mu*`` for non-isochoric conversion (appendix A, taking
-    ``mu_0^f = 0``).
+    ``mu_0^f = 0``): :meth:`Law.driving_stress <swellgrow.physics.law.Law.driving_stress>`.
 
     For ``alpha = 1`` the value of ``mu_0^f`` only shifts ``mu`` (section 5.3). For
     ``alpha != 1`` it does not drop out, and ``dmu0`` here is the paper's
@@ -78,29 +72,25 @@ def driving_stress(lr, lt, lrg, ltg, ln_js, q, *, chi, g, k, dmu0, alpha=1.0):
     Converting ``eta`` with the isochoric ``Delta mu_0^c`` stays valid, since
     ``mu = mu_0^f`` in the fast-diffusion limit.
     """
-    phi = np.exp(-ln_js)
-    mu = _mu(phi, q, chi, g) if alpha != 1.0 else None
-    return _fg_es(lr / lrg, lt / ltg, phi, q, mu, chi=chi, g=g, k=k, dmu0=dmu0, alpha=alpha)
+    law = _law(chi, g, k, dmu0, alpha=alpha)
+    X, jes = _elastic(lr, lt, lrg, ltg)
+    return law.driving_stress(DIAGONAL, X, np.log(jes), np.exp(-ln_js), q)
 
 
 def growth_rate(fg, f_star: float):
     """``Gamma_bar = max(f_g, 0)/f_g^*`` (eq:gammabar_dimlss), complex-step safe."""
-    fg = np.asarray(fg)
-    return np.where(np.real(fg) > 0, fg, 0.0 * fg) / f_star
-
-
-def _dev_es(lres, ltes, g: float, f_star: float):
-    d = (g / (9.0 * f_star)) * (ltes * ltes - lres * lres)
-    return -2.0 * d, d
+    return _law(0.0, 1.0, math.inf, 0.0, f_star).growth_rate(DIAGONAL, np.asarray(fg))
 
 
 def growth_directionality(lr, lt, lrg, ltg, *, g: float, f_star: float):
     """Deviatoric growth rates ``(d ln lrg/dt, d ln ltg/dt) - Gamma/3`` (eq:growthlawspher).
 
     ``-2 c (ltes^2 - lres^2)`` and ``c (ltes^2 - lres^2)`` with ``c = g / (9 f*)``:
-    eq:devLg_dimlss in the spherical basis.
+    eq:devLg_dimlss in the spherical basis (neo-Hookean solid).
     """
-    return _dev_es(lr / lrg, lt / ltg, g, f_star)
+    X, _ = _elastic(lr, lt, lrg, ltg)
+    d = _law(0.0, g, math.inf, 0.0, f_star).deviatoric_growth_rate(DIAGONAL, X)
+    return d.r, d.t
 
 
 @dataclass(frozen=True)
@@ -118,20 +108,30 @@ class CellLaws:
     dev_t: np.ndarray
 
 
+def law_cells(law: Law, lr, lt, lrg, ltg, ln_js, q) -> CellLaws:
+    """Every constitutive quantity of cell states under ``law``, in one pass.
+
+    The law of :class:`~swellgrow.physics.law.Law` evaluated on the diagonal tensors
+    ``Ces = Bes = diag(lres^2, ltes^2, ltes^2)`` (eq:Fsph), sharing ``l^es`` and
+    ``phi``: the solver evaluates it for every cell at every Newton iteration.
+    """
+    X, jes = _elastic(lr, lt, lrg, ltg)
+    phi = np.exp(-ln_js)
+    mu = law.chemical_potential(DIAGONAL, phi, q)
+    T = law.cauchy(DIAGONAL, X, q, jes)
+    fg = law.driving_stress(DIAGONAL, X, np.log(jes), phi, q, mu)
+    dev = law.deviatoric_growth_rate(DIAGONAL, X)
+    gamma = law.growth_rate(DIAGONAL, fg)
+    return CellLaws(T.r, T.t, lt * lt * T.r, lr * lt * T.t, mu, fg, gamma, dev.r, dev.t)
+
+
 def cell_laws(lr, lt, lrg, ltg, ln_js, q, *, chi, g, k, dmu0, f_star, alpha=1.0) -> CellLaws:
     """:func:`stresses`, :func:`chemical_potential`, :func:`driving_stress`,
     :func:`growth_rate` and :func:`growth_directionality` in one pass.
 
-    The same laws, sharing ``l^es`` and ``phi``: the solver evaluates them for every
-    cell at every Newton iteration.
+    :func:`law_cells` with the neo-Hookean law of these parameters.
     """
-    lres, ltes = lr / lrg, lt / ltg
-    phi = np.exp(-ln_js)
-    mu = _mu(phi, q, chi, g)
-    tr, tt, sr, st = _stresses_es(lres, ltes, lr, lt, q)
-    fg = _fg_es(lres, ltes, phi, q, mu, chi=chi, g=g, k=k, dmu0=dmu0, alpha=alpha)
-    dev_r, dev_t = _dev_es(lres, ltes, g, f_star)
-    return CellLaws(tr, tt, sr, st, mu, fg, growth_rate(fg, f_star), dev_r, dev_t)
+    return law_cells(_law(chi, g, k, dmu0, f_star, alpha), lr, lt, lrg, ltg, ln_js, q)
 
 
 def radial_mobility(h, lt, lr):
