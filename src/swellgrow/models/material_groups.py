@@ -4,23 +4,47 @@ from __future__ import annotations
 
 from swellgrow.errors import GrowthInfeasibleError
 from swellgrow.physics import limits as L
+from swellgrow.physics.law import NEO_HOOKEAN, Law, free_driving_stress, solid_energy
+from swellgrow.physics.solids import SolidEnergy
+from swellgrow.scenario.load import ScenarioError
 from swellgrow.scenario.schema import MaterialSpec
 
 
-def growth_groups(m: MaterialSpec) -> dict[str, float]:
+def material_solid(m: MaterialSpec) -> SolidEnergy:
+    """The solid free energy of a scenario's material (``solid``, ``solid_n``)."""
+    return solid_energy(m.solid, m.solid_n)
+
+
+def growth_groups(m: MaterialSpec, *, any_solid: bool = False) -> dict[str, float]:
     """``chi, G_over_mustar, K_over_G, dmu0_bar, eta, f_star`` of a scenario's material.
 
     Raises :class:`GrowthInfeasibleError` for ``eta >= 1`` (growth never feasible) and
     when free growth is itself arrested (``f_g(phi_f) <= 0``), where the growth law,
     normalised by ``f_g^* = f_g(phi_f)`` (eq:gammabar_dimlss), is undefined.
+
+    ``eta`` is measured against the neo-Hookean critical energy of eq:exact_uniform
+    for every solid; ``f_star`` is the free-swelling driving stress of the material's
+    own solid (:func:`swellgrow.physics.law.free_driving_stress`).  A model built on
+    the neo-Hookean closed forms (the default, ``any_solid = False``) refuses any other
+    solid with a :class:`ScenarioError` naming ``material.solid``.
     """
     g, chi = m.G_over_mustar, m.chi
+    solid = material_solid(m)
+    if solid != NEO_HOOKEAN and not any_solid:
+        raise ScenarioError(
+            f'material.solid: "{m.solid}" is not available for this model, whose closed '
+            'forms (physics.limits) are neo-Hookean; use solid = "neo_hookean" or '
+            'model = "spherical"'
+        )
     dmu0, eta = L.conversion_energy(chi, g, eta=m.eta, dmu0_bar=m.dmu0_bar)
     if eta >= 1:
         raise GrowthInfeasibleError(
             f"material: eta = {eta:.6g} >= 1, growth is never feasible for chi = {chi:g}"
         )
-    fstar = L.f_star(chi, dmu0, g)
+    if solid == NEO_HOOKEAN:
+        fstar = L.f_star(chi, dmu0, g)
+    else:
+        fstar = free_driving_stress(Law(chi=chi, g=g, dmu0=dmu0, solid=solid))
     if not fstar > 0:
         raise GrowthInfeasibleError(
             f"material: free growth is arrested for chi = {chi:g}, eta = {eta:.6g} (f_g(phi_f) "

@@ -170,9 +170,11 @@ def _Pressure(kind: str = "constant", value: float = 0.0, history=None):
 
 
 def _parameters(scn: Scenario) -> tuple[fv.SphericalParameters, dict[str, Any]]:
+    from swellgrow.models.material_groups import material_solid  # material.solid -> law
+
     m = scn.material
     g, k, chi = m.G_over_mustar, m.K_over_G, m.chi
-    groups = growth_groups(m)
+    groups = growth_groups(m, any_solid=True)
     dmu0, fstar = groups["dmu0_bar"], groups["f_star"]
     if math.isinf(dmu0):
         raise ParameterError("material: the spherical model needs a finite conversion energy")
@@ -190,6 +192,7 @@ def _parameters(scn: Scenario) -> tuple[fv.SphericalParameters, dict[str, Any]]:
         alpha=m.alpha,
         mobility=m.mobility,
         transient=scn.diffusion.transient,
+        solid=material_solid(m),
     )
     derived = dict(
         groups,

@@ -184,9 +184,24 @@ def _material(sec: _Section) -> MaterialSpec:
     validate_material(chi, g, k, eta=eta, dmu0_bar=dmu0)
     alpha = sec.number("alpha", default=1.0, low=0, low_open=True, allowed="alpha > 0")
     mobility = sec.string("mobility", MOBILITY_LAWS, default="one")
+    from swellgrow.physics.law import SOLIDS, solid_takes_n  # the registered solid energies
+
+    solid = sec.string("solid", tuple(SOLIDS), default="neo_hookean")
+    if sec.has("solid_n") and not solid_takes_n(solid):
+        with_n = ", ".join(name for name in SOLIDS if solid_takes_n(name))
+        raise ScenarioError(f"material.solid_n: applies only to solid = {with_n}, not {solid}")
+    n = sec.number("solid_n", default=0.0, low=0, high=1, high_open=True, allowed="0 <= n < 1")
     sec.finish()
     return MaterialSpec(
-        chi=chi, G_over_mustar=g, K_over_G=k, eta=eta, dmu0_bar=dmu0, alpha=alpha, mobility=mobility
+        chi=chi,
+        G_over_mustar=g,
+        K_over_G=k,
+        eta=eta,
+        dmu0_bar=dmu0,
+        alpha=alpha,
+        mobility=mobility,
+        solid=solid,
+        solid_n=n,
     )
 
 

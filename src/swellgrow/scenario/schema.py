@@ -20,6 +20,10 @@ class MaterialSpec:
     ``Delta mu_0^nis/mu* = (Delta mu_0 + (alpha - 1) mu_0^f)/mu*`` (eq:app_Tg2), as mu
     is measured from ``mu_0^f``
     (see :func:`swellgrow.physics.spherical.driving_stress`).
+
+    ``solid`` names the solid free energy (:data:`swellgrow.physics.law.SOLIDS`:
+    ``"neo_hookean"``, the paper's eq:freeenergyspec, or ``"mooney_rivlin"``) and
+    ``solid_n`` its parameter (the Mooney-Rivlin weight ``0 <= n < 1`` of ``I2``).
     """
 
     chi: float
@@ -29,6 +33,8 @@ class MaterialSpec:
     dmu0_bar: float | None = None
     alpha: float = 1.0
     mobility: str = "one"
+    solid: str = "neo_hookean"
+    solid_n: float = 0.0
 
 
 @dataclass(frozen=True)
