@@ -61,7 +61,10 @@ from hypothesis import strategies as st
 from swellgrow.cli.main import main
 
 #: Seconds one case may take before it counts as hanging (the slowest base takes ~1 s).
-CASE_TIMEOUT = 20
+#: Some extreme but valid inputs run long before an honest exit 3: a sphere growing by
+#: diffusion-consumption to t_end = 1e30 takes ~1200 steps (5 s alone, over 20 s on a
+#: loaded machine) until Newton stalls near t = 1e11 tau_g.
+CASE_TIMEOUT = 60
 
 # ---------------------------------------------------------------------------
 # base inputs: valid, and fast (each well under a second)
