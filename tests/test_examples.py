@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from swellgrow.cli.main import main
-from swellgrow.figures.uniform_figures import biofilm_groups
+from swellgrow.figures.fig11 import biofilm_groups
 from swellgrow.physics.confinement import cavitation_pressure
 from swellgrow.physics.limits import growth_rate, phi_eq, phi_free
 from swellgrow.scenario import load_scenario
@@ -204,7 +204,7 @@ def test_spherical_example_runs(path: Path, capsys) -> None:
 
 
 def test_tumor_examples_are_tables_2_and_4() -> None:
-    from swellgrow.figures.spherical_figures import tumor_groups
+    from swellgrow.figures.tumor import tumor_groups
 
     ps, groups = tumor_groups()
     tau_day = groups.tau_g / 86400.0
