@@ -32,6 +32,7 @@ import numpy as np
 
 from swellgrow import parameters as parameter_sets
 from swellgrow.models import spherical as S
+from swellgrow.models.loading import ConstantPressure
 from swellgrow.numerics import spherical_fv as fv
 from swellgrow.numerics.bdf import BDF, BDFOptions
 from swellgrow.numerics.mesh import RadialMesh
@@ -85,7 +86,7 @@ def paper_baseline(t_end: float, n_cells: int = 200, dt: float = 1e-3) -> float:
     stretches, equilibrium solved to convergence at every stage."""
     scn = scenario(t_end=t_end)
     p, _ = S._parameters(scn)
-    model = fv.SphericalFV(p, RadialMesh.uniform(n_cells), S._Pressure("constant"))
+    model = fv.SphericalFV(p, RadialMesh.uniform(n_cells), ConstantPressure(0.0).pressure)
     solver = BDF(
         model.residual,
         model.n,

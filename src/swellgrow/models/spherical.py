@@ -33,7 +33,7 @@ from swellgrow.errors import (
     RunInterrupted,
 )
 from swellgrow.models.base import MAX_CHECKPOINTS, Result, checkpoint_times
-from swellgrow.models.loading import ConstantPressure, Loading, PressureHistory, build_loading
+from swellgrow.models.loading import Loading, build_loading
 from swellgrow.models.material_groups import growth_groups
 from swellgrow.numerics import spherical_fv as fv
 from swellgrow.numerics.bdf import BDF, BDFOptions, IntegratorState
@@ -157,16 +157,6 @@ class SphericalResult(Result):
             complete=self.complete,
             message=self.message,
         )
-
-
-def _Pressure(kind: str = "constant", value: float = 0.0, history=None):
-    """``P_b/G(t, Jbar)`` of a prescribed pressure, as the benchmark built it before loadings.
-
-    Kept for ``benchmarks/run.py``; new code uses :mod:`swellgrow.models.loading`.
-    """
-    if kind == "history":
-        return PressureHistory(*history).pressure
-    return ConstantPressure(value).pressure
 
 
 def _parameters(scn: Scenario) -> tuple[fv.SphericalParameters, dict[str, Any]]:
