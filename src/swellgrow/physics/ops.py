@@ -17,10 +17,9 @@ and no ``abs``/``maximum`` touches a complex value.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from functools import lru_cache
 from types import SimpleNamespace
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -100,27 +99,29 @@ TENSOR = SimpleNamespace(
 # ---------------------------------------------------------------------------
 
 
-@dataclass(frozen=True, slots=True)
-class Diag:
-    """The tensor ``diag(r, t, t)`` (radial and hoop components, spherical basis)."""
+class Diag(NamedTuple):
+    """The tensor ``diag(r, t, t)`` (radial and hoop components, spherical basis).
+
+    A named tuple rather than a dataclass: the solver builds several per residual call,
+    and tuple construction is the cheapest.
+    """
 
     r: Any
     t: Any
 
-    def __add__(self, other: Diag) -> Diag:
+    def __add__(self, other: Diag) -> Diag:  # type: ignore[override]
         return Diag(self.r + other.r, self.t + other.t)
 
     def __sub__(self, other: Diag) -> Diag:
         return Diag(self.r - other.r, self.t - other.t)
 
-    def __mul__(self, s) -> Diag:
+    def __mul__(self, s) -> Diag:  # type: ignore[override]
         return Diag(self.r * s, self.t * s)
 
-    __rmul__ = __mul__
+    __rmul__ = __mul__  # type: ignore[assignment]
 
 
-@dataclass(frozen=True, slots=True)
-class DiagDev:
+class DiagDev(NamedTuple):
     """The deviator of ``diag(r, t, t)``: ``gap/3 diag(-2, 1, 1)`` with ``gap = t - r``."""
 
     gap: Any
