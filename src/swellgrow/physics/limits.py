@@ -39,12 +39,15 @@ from scipy.optimize import brentq
 from scipy.special import expit
 
 from swellgrow.errors import GrowthInfeasibleError, NoEquilibriumError, ParameterError
+from swellgrow.physics.growth_laws import PositivePartGrowth
 from swellgrow.physics.mixing import fg_mix_bar, log1m_plus_x
+from swellgrow.physics.ops import TENSOR
 
 INF = math.inf
 _S_MIN = -80.0  # phi = 1.8e-35: far more swollen than any physical gel
 _GRID_PER_UNIT_S = 6
 _EPS = np.finfo(float).eps
+_GROWTH = PositivePartGrowth()  # the volumetric growth law of the paper
 
 # ---------------------------------------------------------------------------
 # argument checks
@@ -524,7 +527,7 @@ def growth_rate(pb: float, chi: float, dmu0_bar: float, g: float, k: float = INF
             "by f_g(phi_f) is undefined"
         )
     fg = float(fg_uniform_logit(LogitState.at(np.array([s])), chi, dmu0_bar, g, k)[0])
-    return max(fg, 0.0) / fstar
+    return float(_GROWTH.rate(TENSOR, np.asarray(fg), fstar))  # eq:volgrowthlaw
 
 
 # ---------------------------------------------------------------------------
