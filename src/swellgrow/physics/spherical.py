@@ -1,15 +1,18 @@
 """The constitutive laws of section 4 specialised to spherical symmetry (section 5.3).
 
 All deformation tensors are diagonal in the spherical basis, ``F = diag(lr, lt, lt)``
-(eq:Fsph, eq:F_lam_connect), so the tensorial laws of
-:mod:`swellgrow.physics.constitutive` reduce to functions of principal stretches.
-Everything is dimensionless (stresses over ``G``, chemical potentials and driving
-stresses over ``mu*``) and written with complex-safe operations so that a solver
-may differentiate it by the complex-step method.
+(eq:Fsph, eq:F_lam_connect), so the one law :class:`~swellgrow.physics.law.Law` is
+evaluated here on diagonal tensors ``diag(r, t, t)`` (the namespace
+:data:`~swellgrow.physics.ops.DIAGONAL`): the spherical form is derived from the same
+definition as the tensor form of :mod:`swellgrow.physics.constitutive`, for any
+registered solid energy.  Everything is dimensionless (stresses over ``G``, chemical
+potentials and driving stresses over ``mu*``) and written with complex-safe
+operations so that a solver may differentiate it by the complex-step method.
 
 The volumetric stress ``q = K ln(Je) / G`` is carried as its own variable (the
 mixed form): it stays ``O(pressure)`` as ``K/G -> inf``, where it becomes
-``1 - P/G`` of the perfectly incompressible theory (appendix B), and the
+``1 - P/G`` of the perfectly incompressible theory (appendix B; ``w - P/G`` for a
+solid whose energy has ``-w ln Jes``), and the
 constraint ``ln J = ln Jg + ln Js + q/(K/G)`` closes the system.
 """
 
