@@ -49,8 +49,10 @@ def test_unknown_models_and_duplicates_are_refused():
         registry.register(object())
 
 
-def test_a_new_model_is_one_registration():
-    """A toy model registered at run time is solved by ``solve`` with no other change."""
+def test_a_new_model_is_its_scenario_rules_and_one_registration():
+    """A toy model registered at run time is parsed and solved with no other change."""
+    from swellgrow.scenario.model_rules import MODEL_RULES, ModelRules, add_model_rules
+
     base = registry.get_model("uniform")
 
     class Doubled:
@@ -69,13 +71,17 @@ def test_a_new_model_is_one_registration():
             self.calls.append(scenario.model)
             return base.solve(dataclasses.replace(scenario, model="uniform"))
 
-    toy = registry.register(Doubled())
+    with pytest.raises(ValueError, match="no scenario rules"):
+        registry.register(Doubled())
+    add_model_rules(ModelRules("doubled", frozenset(), resolves_diffusion=False))
     try:
-        scn = dataclasses.replace(parse_scenario(UNIFORM), model="doubled")
+        toy = registry.register(Doubled())
+        scn = parse_scenario({**UNIFORM, "model": "doubled"})
         res = solve(scn)
         assert toy.calls == ["doubled"] and res.complete
     finally:
-        del registry.MODELS["doubled"]
+        registry.MODELS.pop("doubled", None)
+        del MODEL_RULES["doubled"]
 
 
 def test_results_share_one_interface():

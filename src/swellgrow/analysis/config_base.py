@@ -67,8 +67,10 @@ def read_toml(path: str | Path, what: str) -> dict[str, Any]:
 
 
 def _has_mesh(model: str) -> bool:
-    # the one model-name comparison of this module (a model registry will answer it)
-    return model == "spherical"
+    # asked of the model (an unknown name is reported where the model is checked)
+    from swellgrow.models.registry import MODELS
+
+    return model in MODELS and MODELS[model].uses_mesh
 
 
 # ---------------------------------------------------------------------------

@@ -65,8 +65,10 @@ RESIDUALS = ("linear", "log")
 
 
 def _infinitely_fast_diffusion(model: str) -> bool:
-    # the one model-name comparison of this module (a model registry will answer it)
-    return model == "uniform"
+    # asked of the model (an unknown name is reported where the model is checked)
+    from swellgrow.models.registry import MODELS
+
+    return model in MODELS and not MODELS[model].resolves_diffusion
 
 
 @dataclass(frozen=True)

@@ -18,8 +18,10 @@ SWEEP_SERIES = ("J_over_J0", "Js_mean", "Jg_mean", "pressure", "growth_rate_mean
 
 
 def _records_arrest(model: str) -> bool:
-    # the one model-name comparison of this module (a model registry will answer it)
-    return model == "uniform"
+    # asked of the model (an unknown name is reported where the model is checked)
+    from swellgrow.models.registry import MODELS
+
+    return model in MODELS and "arrest_time" in MODELS[model].event_names
 
 
 class OutputSpec(NamedTuple):

@@ -20,6 +20,7 @@ from typing import Any, ClassVar, Protocol, runtime_checkable
 import numpy as np
 
 from swellgrow.errors import ParameterError, SwellgrowError
+from swellgrow.scenario.model_rules import OPTIONAL_SCENARIO_KEYS  # noqa: F401 (re-export)
 
 __all__ = [
     "MAX_CHECKPOINTS",
@@ -75,16 +76,6 @@ class Model(Protocol):
     ) -> Result:
         """Run ``scenario``; ``options`` as the model documents (refused if unknown)."""
         ...
-
-
-#: Scenario keys only some models honour (see ``Model.scenario_keys``).
-OPTIONAL_SCENARIO_KEYS = (
-    "mesh",
-    "loading.pressure_history",
-    "diffusion.transient",
-    "solver.fixed_step",
-    "solver.order",
-)
 
 
 class Result:

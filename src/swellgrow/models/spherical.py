@@ -40,6 +40,7 @@ from swellgrow.numerics.bdf import BDF, BDFOptions, IntegratorState
 from swellgrow.numerics.mesh import RadialMesh
 from swellgrow.physics import limits as L
 from swellgrow.physics.mixing import mu_mix_bar
+from swellgrow.scenario.model_rules import MODEL_RULES
 from swellgrow.scenario.schema import Scenario
 
 __all__ = [
@@ -691,17 +692,9 @@ class SphericalModel:
     has_profiles = True
     supports_checkpoint = True
     reports_progress = True
-    resolves_diffusion = True
+    resolves_diffusion = MODEL_RULES["spherical"].resolves_diffusion
     uses_mesh = True
-    scenario_keys = frozenset(
-        {
-            "mesh",
-            "loading.pressure_history",
-            "diffusion.transient",
-            "solver.fixed_step",
-            "solver.order",
-        }
-    )
+    scenario_keys = MODEL_RULES["spherical"].optional_keys
     event_names = ("burst_time", "contact_time")
     default_fit_rtol: float | None = FIT_RTOL
     fit_atol_follows_rtol = True

@@ -34,6 +34,7 @@ from swellgrow.models.material_groups import growth_groups
 from swellgrow.numerics import ode
 from swellgrow.physics import confinement
 from swellgrow.physics import limits as L
+from swellgrow.scenario.model_rules import MODEL_RULES
 from swellgrow.scenario.schema import Scenario
 
 #: Growth counts as arrested once ``Gamma_bar`` falls to this value.
@@ -823,9 +824,9 @@ class UniformModel:
     has_profiles = False
     supports_checkpoint = False
     reports_progress = False
-    resolves_diffusion = False
+    resolves_diffusion = MODEL_RULES["uniform"].resolves_diffusion
     uses_mesh = False
-    scenario_keys: frozenset[str] = frozenset()
+    scenario_keys: frozenset[str] = MODEL_RULES["uniform"].optional_keys
     event_names = ("contact_time", "burst_time", "arrest_time")
     default_fit_rtol: float | None = None
     fit_atol_follows_rtol = False

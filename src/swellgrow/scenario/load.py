@@ -16,6 +16,7 @@ from typing import Any
 from swellgrow.errors import ParameterError
 from swellgrow.physics.constitutive import MOBILITY_LAWS
 from swellgrow.physics.limits import CHI_RANGE, K_MIN, dmu0_crit
+from swellgrow.scenario.model_rules import MODEL_RULES, OPTIONAL_SCENARIO_KEYS
 from swellgrow.scenario.reader import TomlTable, read_toml
 from swellgrow.scenario.schema import (
     DiffusionSpec,
@@ -36,7 +37,8 @@ from swellgrow.scenario.units import (
 )
 from swellgrow.scenario.units import short_repr as _short
 
-MODELS = ("uniform", "spherical")
+#: The models a scenario may name (see :mod:`swellgrow.scenario.model_rules`).
+MODELS = tuple(MODEL_RULES)
 
 
 class ScenarioError(ParameterError):
@@ -350,7 +352,7 @@ def parse_scenario(data: Mapping[str, Any]) -> Scenario:
 
 def _parse_dimensionless(data: Mapping[str, Any]) -> Scenario:
     top = _Section("", data)
-    model = top.string("model", MODELS)
+    model = top.string("model", tuple(MODEL_RULES))
     time = _time(_Section("time", top.raw("time"))) if top.has("time") else None
     if time is None:
         raise ScenarioError("time: missing table [time] (t_end and output)")
@@ -379,22 +381,24 @@ def _parse_dimensionless(data: Mapping[str, Any]) -> Scenario:
     solver = _solver(_Section("solver", top.raw("solver")) if top.has("solver") else None)
     mesh = _mesh(_Section("mesh", top.raw("mesh")) if top.has("mesh") else None)
     top.finish()
-    if model == "uniform":
-        spherical_only = (
-            ("mesh", top.has("mesh")),
-            ("loading.pressure_history", loading.pressure_history is not None),
-            ("diffusion.transient", diffusion.transient),
-            ("solver.fixed_step", solver.fixed_step is not None),
-            ("solver.order", solver.order is not None),
-        )
-        for name, used in spherical_only:
-            if used:
-                raise ScenarioError(f"{name}: applies to the spherical model only")
-    if model == "uniform" and not math.isinf(diffusion.tau_g_over_tau_d):
+    rules = MODEL_RULES[model]
+    used = {
+        "mesh": top.has("mesh"),
+        "loading.pressure_history": loading.pressure_history is not None,
+        "diffusion.transient": diffusion.transient,
+        "solver.fixed_step": solver.fixed_step is not None,
+        "solver.order": solver.order is not None,
+    }
+    for name in OPTIONAL_SCENARIO_KEYS:
+        if used[name] and name not in rules.optional_keys:
+            honour = [r.name for r in MODEL_RULES.values() if name in r.optional_keys]
+            raise ScenarioError(f"{name}: applies to the {' and '.join(honour)} model only")
+    if not rules.resolves_diffusion and not math.isinf(diffusion.tau_g_over_tau_d):
+        finite = [r.name for r in MODEL_RULES.values() if r.resolves_diffusion]
         raise ScenarioError(
-            "diffusion.tau_g_over_tau_d: the uniform model is the limit of infinitely fast "
+            f"diffusion.tau_g_over_tau_d: the {model} model is the limit of infinitely fast "
             f'diffusion and needs "inf", got {diffusion.tau_g_over_tau_d!r}; '
-            'use model = "spherical" for finite values'
+            f'use model = "{finite[0]}" for finite values'
         )
     return Scenario(
         model=model,

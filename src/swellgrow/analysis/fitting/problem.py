@@ -22,20 +22,30 @@ from swellgrow.analysis.config_base import TIME_SCALE, ConfigError, set_paramete
 from swellgrow.analysis.data import TIME_UNITS
 from swellgrow.analysis.fit_config import FitConfig, FreeParameter
 from swellgrow.errors import ConvergenceError, SwellgrowError
+from swellgrow.models.spherical import FIT_RTOL as SPHERICAL_FIT_RTOL_MODEL
 
 #: Solver tolerance of the spherical model during a fit (rtol and atol; default atol 1e-5).
-SPHERICAL_FIT_RTOL = 1e-6
+#: The spherical model's fit tolerance (one source: the model).
+SPHERICAL_FIT_RTOL = SPHERICAL_FIT_RTOL_MODEL
 
 
 class FitError(SwellgrowError):
     """A fit cannot be carried out (e.g. the model fails at the initial guess)."""
 
 
+def _default_fit_rtol(model: str) -> float | None:
+    """The model's solver tolerance for fits (``None``: its own default is tight enough)."""
+    from swellgrow.models.registry import MODELS
+
+    return MODELS[model].default_fit_rtol if model in MODELS else None
+
+
 def _solver_tightened(model: str) -> bool:
-    # the one model-name comparison of this module (a model registry will answer it):
-    # the spherical model's default tolerance is too loose for finite differences, and its
-    # differential unknowns are logarithms, so atol is their relative error
-    return model == "spherical"
+    # asked of the model: a default tolerance too loose for finite differences (the
+    # spherical model's), whose atol is a relative error (logarithmic unknowns)
+    from swellgrow.models.registry import MODELS
+
+    return model in MODELS and MODELS[model].fit_atol_follows_rtol
 
 
 def _fd_step(rtol: float | None) -> float:
@@ -69,7 +79,7 @@ class FitProblem:
         elif base_rtol is not None:
             self.rtol = float(base_rtol)
         else:
-            self.rtol = SPHERICAL_FIT_RTOL if _solver_tightened(config.model) else None
+            self.rtol = _default_fit_rtol(config.model)
         self.diff_step = opts.diff_step if opts.diff_step is not None else _fd_step(self.rtol)
         if self.rtol is not None and self.diff_step < 10 * self.rtol:
             raise ConfigError(
