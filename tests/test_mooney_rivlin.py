@@ -123,3 +123,33 @@ def test_spherical_run_with_mooney_rivlin():
     assert np.all(mr.J_bar < 0.8 * nh.J_bar)
     assert np.allclose(mr.Jg_mean, nh.Jg_mean, rtol=0.05)
     assert mr.parameters["f_star"] < nh.parameters["f_star"]
+
+
+def test_derived_parameters_of_a_mooney_rivlin_run_are_its_own():
+    # phi_f is the law's own free state (the neo-Hookean closed form would be wrong), and
+    # P_h, a neo-Hookean closed form (eq:Th_sol), is not reported as a number
+    from swellgrow.physics import limits as L
+
+    nh = solve(_scenario()).parameters
+    mr = solve(_scenario(solid="mooney_rivlin", solid_n=0.3)).parameters
+    assert nh["phi_free"] == L.phi_free(0.4, 1e-2) and nh["P_homeostatic"] > 0
+    assert mr["P_homeostatic"] is None and "mooney_rivlin" in mr["P_homeostatic_definition"]
+    assert mr["phi_free"] > 1.2 * nh["phi_free"]  # stiffer against swelling: drier
+    assert mr["solid"] == "mooney_rivlin" and mr["solid_n"] == 0.3
+    # with infinitely fast diffusion the body at t = 0 is that free-swollen state
+    free = parse_scenario(
+        {
+            "model": "spherical",
+            "material": _material(solid="mooney_rivlin", solid_n=0.3, K_over_G="inf"),
+            "mesh": {"n_cells": 20},
+            "time": {"t_end": 0.1, "output": [0.0]},
+        }
+    )
+    assert solve(free).Js_mean[0] == pytest.approx(1.0 / mr["phi_free"], rel=1e-9)
+
+
+def test_a_fraction_of_p_h_needs_the_neo_hookean_solid():
+    scn = _scenario(solid="mooney_rivlin", solid_n=0.3)
+    scn = dataclasses.replace(scn, loading=dataclasses.replace(scn.loading, pressure_over_Ph=0.5))
+    with pytest.raises(ParameterError, match=r"^loading\.pressure_over_Ph: .*mooney_rivlin"):
+        solve(scn)

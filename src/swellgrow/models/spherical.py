@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
 import numpy as np
+from scipy.special import expit
 
 from swellgrow.errors import (
     ConvergenceError,
@@ -39,6 +40,7 @@ from swellgrow.numerics import spherical_fv as fv
 from swellgrow.numerics.bdf import BDF, BDFOptions, IntegratorState
 from swellgrow.numerics.mesh import RadialMesh
 from swellgrow.physics import limits as L
+from swellgrow.physics.law import NEO_HOOKEAN, free_swelling_logit
 from swellgrow.physics.mixing import mu_mix_bar
 from swellgrow.scenario.model_rules import MODEL_RULES
 from swellgrow.scenario.schema import Scenario
@@ -185,15 +187,31 @@ def _parameters(scn: Scenario) -> tuple[fv.SphericalParameters, dict[str, Any]]:
         transient=scn.diffusion.transient,
         solid=material_solid(m),
     )
+    if p.solid is NEO_HOOKEAN:
+        phi_f = L.phi_free(chi, g)
+        p_h: float | None = L.p_homeostatic(chi, dmu0, g)
+        p_h_definition = "fast-diffusion limit, perfectly incompressible (sec. 5.5)"
+    else:  # the closed forms of sec. 5 are neo-Hookean: the law's own free state instead
+        phi_f = float(expit(free_swelling_logit(p.law.with_(k=math.inf))))
+        p_h = None
+        p_h_definition = f"not available: no closed form for the {m.solid} solid"
+        if scn.loading.pressure_over_Ph is not None:
+            raise ParameterError(
+                f"loading.pressure_over_Ph: needs the homeostatic pressure P_h, a closed form "
+                f"of the neo-Hookean solid only (material.solid = {m.solid!r}); give "
+                "loading.pressure_over_G instead"
+            )
     derived = dict(
         groups,
         tau_g_over_tau_d=ratio,
         alpha=m.alpha,
         mobility=m.mobility,
         transient=scn.diffusion.transient,
-        phi_free=L.phi_free(chi, g),
-        P_homeostatic=L.p_homeostatic(chi, dmu0, g),
-        P_homeostatic_definition="fast-diffusion limit, perfectly incompressible (sec. 5.5)",
+        solid=m.solid,
+        solid_n=m.solid_n,
+        phi_free=phi_f,
+        P_homeostatic=p_h,
+        P_homeostatic_definition=p_h_definition,
         n_cells=scn.mesh.n_cells,
         grading=scn.mesh.grading,
     )

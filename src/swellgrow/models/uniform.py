@@ -34,9 +34,13 @@ from swellgrow.models.material_groups import growth_groups
 from swellgrow.numerics import ode
 from swellgrow.physics import confinement
 from swellgrow.physics import limits as L
+from swellgrow.physics.growth_laws import PositivePartGrowth
+from swellgrow.physics.ops import TENSOR
 from swellgrow.scenario.model_rules import MODEL_RULES
 from swellgrow.scenario.schema import Scenario
 
+#: The volumetric growth law (eq:volgrowthlaw), the one object every model uses.
+_GROWTH = PositivePartGrowth()
 #: Growth counts as arrested once ``Gamma_bar`` falls to this value.
 ARREST_RATE = 1e-6
 #: Default tolerances of the time integration of ``ln Jg``.
@@ -646,8 +650,8 @@ class _UniformRun:
         """``Gamma_bar = max(f_g, 0)/f_g^*`` at logit ``s`` (eq:gammabar_dimlss)."""
         eq = self.eq
         x = L.LogitState.at(np.array([s]))
-        fg = float(L.fg_uniform_logit(x, eq.chi, self.par["dmu0_bar"], eq.g, eq.k)[0])
-        return max(fg, 0.0) / self.f_star
+        fg = L.fg_uniform_logit(x, eq.chi, self.par["dmu0_bar"], eq.g, eq.k)[0]
+        return float(_GROWTH.rate(TENSOR, fg, self.f_star))
 
     def result(self, msg: str, *, complete: bool = False) -> UniformResult:
         """The result from the rows so far."""
@@ -760,7 +764,7 @@ def _assemble(rows, par, events, stats, shell, *, complete: bool, message: str) 
     x = L.LogitState.at(np.array([rows[ti][1] for ti in t], dtype=float))
     chi, g, k = par["chi"], par["G_over_mustar"], par["K_over_G"]
     ln_je = L.ln_je_logit(x, chi, g, k)
-    rate = np.maximum(L.fg_uniform_logit(x, chi, par["dmu0_bar"], g, k), 0.0) / par["f_star"]
+    rate = _GROWTH.rate(TENSOR, L.fg_uniform_logit(x, chi, par["dmu0_bar"], g, k), par["f_star"])
     # the same expression as ln J0 in solve_uniform, so that J/J0 = 1 exactly at t = 0;
     # the overflow event keeps every ratio finite, errstate only keeps a miss from warning
     # (_checked then refuses it)
