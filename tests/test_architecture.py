@@ -48,9 +48,11 @@ def _extras() -> set[str]:
         for req in requirements:
             name = re.split(r"[\[<>=!~ ;]", req, maxsplit=1)[0]
             if name != "swellgrow":
-                names.add(name)  # the import names equal the distribution names here
+                names.add(name)  # the import names equal the distribution names (but ufl)
     if "dask" in names:
         names.add("distributed")  # dask[distributed]
+    if "fenics-ufl" in names:
+        names.add("ufl")  # the one distribution whose import name differs
     return names
 
 
