@@ -14,64 +14,9 @@ scenario is converted to its dimensionless form first.
 Every problem is a :class:`ConfigError` whose one-line message names the file and
 the key (``fit.toml: parameters.eta.bounds: ...``).
 
-Fit configuration (``swellgrow fit``)::
-
-    scenario = "uniform_shell.toml"      # or an inline [scenario] table
-    [[datasets]]                         # one or several
-    name = "C"                           # default: the file name without extension
-    file = "data/case_C.csv"             # relative to the configuration file
-    loading = { shell = { ... } }        # optional: replaces the base [loading] ({}: free)
-    burst_time = 10.35                   # optional: shell burst, in the data's time unit
-    relative_error = 0.05                # optional, if the file has no error column
-    # error = 0.1                        #   (or an absolute 1-sigma error)
-    [parameters.eta]                     # free: initial value and bounds
-    initial = 0.95
-    bounds = [0.9, 0.99]
-    [parameters.tau_g_over_tau_d]
-    bounds = [100.0, 10000.0]
-    log = true                           # fit log10 of the parameter
-    [parameters.tau_g]                   # the growth time scale, for physical data times
-    initial = 1.0
-    bounds = [0.5, 2.0]
-    unit = "day"                         # s | hour | day (default: the data's unit)
-    [parameters.chi]
-    value = 0.6                          # fixed: overrides the base scenario
-    [fit]                                # all optional
-    rtol = 1e-6            # solver tolerance during the fit (default per model)
-    diff_step = 1e-4       # relative finite-difference step (default 100 x rtol)
-    residuals = "linear"   # or "log" (log of the data and model values)
-    absolute_sigma = false # true: errors are absolute, no rescaling by chi2_red
-    max_nfev = 100
-    xtol = 1e-6            # least_squares tolerances (ftol 1e-6, gtol 1e-8)
-    confidence = 0.95
-    curve_points = 200
-    workers = 1            # processes for the solves of a Jacobian (--workers overrides)
-    [bayes]                              # optional, used by --bayes
-    walkers = 16
-    steps = 300
-    burn = 100
-    seed = 0
-
-Sweep configuration (``swellgrow sweep``)::
-
-    scenario = "uniform_shell.toml"
-    [sweep]
-    method = "grid"        # grid | latin_hypercube | sobol | sobol_sensitivity
-    points = 64            # sample size (sampled methods; base size N for Sobol indices)
-    seed = 0
-    outputs = ["J_over_J0", "Jg_mean"]   # time series to keep (default: all common ones)
-    workers = 2            # default number of local processes (--workers overrides)
-    [parameters.eta]
-    values = [0.9, 0.95]   # grid: explicit values ...
-    [parameters.chi]
-    bounds = [0.5, 0.6]    # ... or bounds with steps (grid) / bounds (sampled methods)
-    steps = 3
-    log = false
-    [sensitivity]          # method = "sobol_sensitivity" only
-    outputs = ["J_over_J0@2.0", "J_over_J0@end", "arrest_time"]
-    second_order = false
-    resamples = 100
-    confidence = 0.95
+The file formats, key by key, are in the docstrings of
+:mod:`~swellgrow.analysis.fit_config` (``swellgrow fit``) and
+:mod:`~swellgrow.analysis.sweep_config` (``swellgrow sweep``).
 """
 
 from swellgrow.analysis.config_base import (
