@@ -73,14 +73,19 @@ def _t_scale_dev(D, num, den):
     return (num / (3.0 * den)) * D
 
 
-TENSOR = SimpleNamespace(
-    name="numpy-tensor",
+#: The scalar functions both numpy namespaces share (complex-step safe).
+_NUMPY_SCALAR = dict(
     exp=np.exp,
     log=np.log,
     sqrt=np.sqrt,
     log1m=_log1m,
     log1m_plus_x=log1m_plus_x,
     xlog1m=_one_minus_log_one_minus,
+)
+
+TENSOR = SimpleNamespace(
+    name="numpy-tensor",
+    **_NUMPY_SCALAR,
     positive_part=_positive_part_tensor,
     tr=trace,
     dot=lambda X, Y: X @ Y,
@@ -135,12 +140,7 @@ def _d_scale_dev(D: DiagDev, num, den) -> Diag:
 
 DIAGONAL = SimpleNamespace(
     name="numpy-diagonal",
-    exp=np.exp,
-    log=np.log,
-    sqrt=np.sqrt,
-    log1m=_log1m,
-    log1m_plus_x=log1m_plus_x,
-    xlog1m=_one_minus_log_one_minus,
+    **_NUMPY_SCALAR,
     positive_part=_positive_part,
     tr=lambda X: X.r + 2.0 * X.t,
     dot=lambda X, Y: Diag(X.r * Y.r, X.t * Y.t),
