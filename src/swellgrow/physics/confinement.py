@@ -31,6 +31,10 @@ def _as_array(x: ArrayLike) -> NDArray:
     return x if np.iscomplexobj(x) else x.astype(float)
 
 
+#: Largest B/A whose cube is a finite double.
+_CUBE_MAX = 5.6e102
+
+
 def outer_stretch(lam_a: ArrayLike, B_over_A: float) -> NDArray:
     """Circumferential stretch of the outer surface (eq:lamb_confine).
 
@@ -39,9 +43,13 @@ def outer_stretch(lam_a: ArrayLike, B_over_A: float) -> NDArray:
     lam_a = _as_array(lam_a)
     if math.isinf(B_over_A):
         return np.ones_like(lam_a)
-    # a power rather than cbrt: the base is positive and the power accepts complex steps;
-    # (A/B)^3 rather than / B^3, which overflows (OverflowError) for B/A > 5.6e102
-    return (1.0 + (lam_a**3 - 1.0) * (1.0 / B_over_A) ** 3) ** (1.0 / 3.0)
+    # a power rather than cbrt: the base is positive and the power accepts complex steps.
+    # Divided by (B/A)^3, which rounds as the published results were computed (the
+    # product with (A/B)^3 differs in the last bit and moves long shell runs by 5e-5
+    # through the step control); B/A^3 beyond the double range is infinite, not an
+    # OverflowError, and the shell then acts as a medium
+    b3 = B_over_A**3 if B_over_A < _CUBE_MAX else math.inf
+    return (1.0 + (lam_a**3 - 1.0) / b3) ** (1.0 / 3.0)
 
 
 def shell_pressure(lam_a: ArrayLike, B_over_A: float, n: float) -> NDArray:
