@@ -282,3 +282,75 @@ def test_a_complete_run_prints_its_note(tmp_path, capsys):
     text = example.read_text().replace("Gc_over_G = 250.0", "Gc_over_G = 1e20")
     assert _run(str(_file(tmp_path, text))) == 0
     assert "  note: loading.shell.Gc_over_G = 1e+20" in capsys.readouterr().out
+
+
+SWEEP = textwrap.dedent("""
+    [scenario]
+    model = "uniform"
+    [scenario.material]
+    chi = 0.55
+    G_over_mustar = 4e-5
+    K_over_G = "inf"
+    eta = 0.95
+    [scenario.loading]
+    pressure_over_G = 10.0
+    [scenario.time]
+    t_end = 1.0
+    output = [0, 1]
+    [sweep]
+    method = "grid"
+    outputs = ["J_over_J0"]
+    [parameters.eta]
+    values = [0.9, 0.95]
+""")
+
+
+def test_a_sweep_folder_has_a_manifest(tmp_path):
+    out = tmp_path / "out"
+    cfg = _file(tmp_path, SWEEP, "sweep.toml")
+    assert cli.main(["sweep", str(cfg), "--out", str(out), "--quiet", "--workers", "1"]) == 0
+    assert atomic.check_manifest(out) == []
+    assert "sweep.nc" in json.loads((out / "manifest.json").read_text())["files"]
+
+
+def test_sigterm_stops_any_command_like_ctrl_c(tmp_path, capsys, monkeypatch):
+    # fit and sweep used to die with status 143 and no word; every command now stops
+    # as on Ctrl-C (exit 130, one line), and the handler is put back afterwards
+    import swellgrow.analysis.sweep as sweep_module
+
+    def terminated(*args, **kwargs):
+        os.kill(os.getpid(), signal.SIGTERM)
+
+    monkeypatch.setattr(sweep_module, "run_sweep", terminated)
+    before = signal.getsignal(signal.SIGTERM)
+    cfg = _file(tmp_path, SWEEP, "sweep.toml")
+    assert cli.main(["sweep", str(cfg), "--out", str(tmp_path / "o"), "--quiet"]) == 130
+    assert _stderr_lines(capsys) == ["swellgrow: interrupted"]
+    assert signal.getsignal(signal.SIGTERM) is before
+
+
+def test_a_refused_resume_leaves_its_folder_as_it_was(tmp_path, capsys, monkeypatch):
+    # a checkpoint of other numerics is refused (exit 2) without replacing the partial
+    # results of the run it belongs to by a failure record
+    from swellgrow.io import checkpoint as ck
+
+    out = tmp_path / "out"
+    scen = _file(tmp_path, SPHERICAL.replace("t_end = 1.0", "t_end = 2.0"))
+    real = ck.write_checkpoint
+
+    def write_then_die(*args, **kwargs):
+        real(*args, **kwargs)
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(ck, "write_checkpoint", write_then_die)
+    assert _run(str(scen), "--out", str(out), "--checkpoint-every", "0.5") == 130
+    monkeypatch.setattr(ck, "write_checkpoint", real)
+    state, source, every = ck.read_checkpoint(out)
+    state["numerics"] = dict(state["numerics"], atol=1e-9)
+    ck.write_checkpoint(out, state, source, every)
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    capsys.readouterr()
+    assert cli.main(["run", "--resume", str(out)]) == 2
+    err = _stderr_lines(capsys)
+    assert len(err) == 1 and "other numerics" in err[0] and "from the start" in err[0]
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before

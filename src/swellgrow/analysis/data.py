@@ -327,7 +327,9 @@ def write_data(path: str | Path, data: ExperimentalData, comments: Sequence[str]
     """Write ``data`` to ``path`` in the format :func:`read_data` reads; returns the path."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(format_data(data, comments), encoding="utf-8")
+    from swellgrow.io.atomic import atomic_write_text
+
+    atomic_write_text(path, format_data(data, comments))
     return path
 
 

@@ -263,7 +263,9 @@ def write_indices_csv(ds, path: str | Path) -> Path:
     import csv
 
     path = Path(path)
-    with path.open("w", newline="", encoding="utf-8") as fh:
+    from swellgrow.io.atomic import atomic_open
+
+    with atomic_open(path, "w", newline="", encoding="utf-8") as fh:
         fh.write("# Sobol indices (SALib); conf = bootstrap confidence half-width\n")
         w = csv.writer(fh)
         w.writerow(["output", "parameter", "S1", "S1_conf", "ST", "ST_conf"])
@@ -308,5 +310,8 @@ def plot_indices(ds, path: str | Path) -> Path:
     )
     fig.tight_layout()
     path = Path(path)
-    fig.savefig(path, dpi=110)
+    from swellgrow.io.atomic import atomic_path
+
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
     return path

@@ -13,7 +13,9 @@ import sys
 import time
 from pathlib import Path
 
+from swellgrow import __version__
 from swellgrow.errors import SwellgrowError
+from swellgrow.io.atomic import ResultSet
 
 
 def _positive_int(text: str) -> int:
@@ -97,11 +99,16 @@ def cmd_fit(args: argparse.Namespace) -> int:
             log("sampling the posterior with emcee ...")
         sample_posterior(config, result, log=log)
     if args.out:
+        files = ResultSet(Path(args.out), meta={"swellgrow_version": __version__})
+        files.begin()
         paths = write_fit_outputs(result, Path(args.out), plots=False)
         try:
             paths += plot_fit(result, Path(args.out))
         except SwellgrowError as exc:  # matplotlib missing: the data files are written
             _stderr(f"swellgrow: warning: {exc}")
+        for path in paths:
+            files.add(path)
+        files.commit()  # last: the folder's files are one fit's
         for path in paths:
             if log:
                 log(f"wrote {path}")
@@ -190,18 +197,24 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         scheduler=args.scheduler,
         progress=None if args.quiet else _Progress(),
     )
+    files = ResultSet(out, meta={"swellgrow_version": __version__})
+    files.begin()
     path = write_dataset(ds, out / "sweep.nc")
+    files.add(path)
     print(summary(ds))
     print(f"  wrote {path}")
     if config.method == "sobol_sensitivity":
         from swellgrow.analysis.sensitivity import format_indices, plot_indices, write_indices_csv
 
         print(format_indices(ds))
-        print(f"  wrote {write_indices_csv(ds, out / 'sobol_indices.csv')}")
+        files.add(write_indices_csv(ds, out / "sobol_indices.csv"))
+        print(f"  wrote {files.files[-1]}")
         try:
-            print(f"  wrote {plot_indices(ds, out / 'sobol_indices.png')}")
+            files.add(plot_indices(ds, out / "sobol_indices.png"))
+            print(f"  wrote {files.files[-1]}")
         except SwellgrowError as exc:
             _stderr(f"swellgrow: warning: {exc}")
+    files.commit()  # last: the folder's files are one sweep's
     if int(ds.attrs["n_ok"]) == 0:
         first = str(ds["message"].values[0])
         raise SwellgrowError(

@@ -306,11 +306,15 @@ def _deferred_signals() -> Iterator[None]:
         return
     try:
         yield
-    finally:
+    except BaseException:
+        # a real failure inside (a full disk, say) is the news, not a signal held meanwhile
         for s, handler in old.items():
             signal.signal(s, handler)
-        if caught:
-            raise KeyboardInterrupt
+        raise
+    for s, handler in old.items():
+        signal.signal(s, handler)
+    if caught:
+        raise KeyboardInterrupt
 
 
 def _out_folder(args: argparse.Namespace, resume_dir: str | None) -> Path | None:
@@ -390,14 +394,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
             raise ParameterError("--resume DIR takes no scenario file and no --checkpoint-every")
     elif not args.scenario:
         raise ParameterError("run: give a scenario file (or --resume DIR)")
-    previous = signal.signal(signal.SIGTERM, _on_term)
     try:
         return _run(args)
     except RunInterrupted as exc:
         _warn(str(exc))
         return EXIT_INTERRUPTED
-    finally:
-        signal.signal(signal.SIGTERM, previous)
 
 
 def _on_term(signum, frame):  # SIGTERM: stop like Ctrl-C, keeping partial results
@@ -459,7 +460,9 @@ def _run(args: argparse.Namespace) -> int:
     except SwellgrowError as exc:  # bad input found by the model: keep the record
         if progress is not None:
             progress.close()
-        if out_dir is not None:
+        # a resume that is refused leaves its folder as it was: the partial results there
+        # are all the user has of that run
+        if out_dir is not None and not args.resume:
             with _deferred_signals():
                 write_failure(out_dir, scenario, _one_line(exc))
         raise
@@ -540,6 +543,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    try:  # SIGTERM (a batch system's kill) stops any command like Ctrl-C, keeping results
+        previous = signal.signal(signal.SIGTERM, _on_term)
+    except ValueError:  # not the main thread: leave signals alone
+        previous = None
     try:
         return args.func(args)
     except ConvergenceError as exc:
@@ -558,6 +565,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         where = f" ({exc.filename})" if exc.filename else ""
         print(f"swellgrow: error: {exc.strerror or exc}{where}", file=sys.stderr)
         return EXIT_USAGE
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -162,6 +162,15 @@ class ResultSet:
         self.files.append(target)
         return target
 
+    def begin(self) -> None:
+        """Mark the folder's set as being replaced (its old manifest goes)."""
+        self._open()
+
+    def add(self, path: Path) -> None:
+        """Count a file of the folder written (atomically) by other code into the set."""
+        self._open()
+        self.files.append(Path(path))
+
     def commit(self) -> Path:
         """Write ``manifest.json`` listing every file written so far; returns its path."""
         self._open()

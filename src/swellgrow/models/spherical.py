@@ -669,8 +669,9 @@ def _check_resume(
     ]
     if diff:
         raise ParameterError(
-            "resume: the checkpoint was written with other numerics (" + ", ".join(diff) + "); "
-            "set them in the scenario's [mesh] and [solver] to continue it"
+            "resume: the checkpoint was written with other numerics (" + ", ".join(diff) + "), "
+            "e.g. by a swellgrow with other defaults: continuing would not give that run's "
+            "result; run the scenario again from the start"
         )
     hist_t = np.asarray(resume["hist_t"], dtype=float)
     t_ck = float(hist_t[-1]) if hist_t.ndim == 1 and hist_t.size else math.nan
