@@ -391,3 +391,18 @@ def test_law_builds_ufl_expressions(solid):
     assert np.allclose(
         val(D), MandelDirection().rate(TENSOR, dev(val(M)), law.g, 0.2), rtol=1e-12, atol=1e-14
     )
+
+
+@pytest.mark.parametrize("solid", LAWS)
+def test_the_unstrained_solid_is_stress_free_with_shear_modulus_g(solid):
+    # X = Ces = I: no elastic energy and no Mandel stress; a small shear gamma gives the
+    # shear stress G gamma (the solid's G is the paper's G whatever the law)
+    from swellgrow.physics.ops import TENSOR
+
+    eye = np.eye(3)
+    assert solid.energy(TENSOR, eye, 0.0) == pytest.approx(0.0, abs=1e-15)
+    assert np.allclose(solid.mandel(TENSOR, eye), 0.0, atol=1e-15)
+    gamma = 1e-6
+    F = eye + gamma * np.outer([1.0, 0, 0], [0, 1.0, 0])
+    M = solid.mandel(TENSOR, F.T @ F)  # Ces of a simple shear, Mandel ~ Cauchy to O(gamma)
+    assert M[0, 1] == pytest.approx(gamma, rel=1e-5)

@@ -37,6 +37,7 @@ from swellgrow.errors import ParameterError, SwellgrowError
 from swellgrow.physics import limits
 from swellgrow.physics.groups import BOLTZMANN, dimensionless_groups
 from swellgrow.physics.limits import CHI_RANGE, K_MIN
+from swellgrow.scenario.model_rules import MODEL_RULES
 
 #: pint dimensionality strings of the physical keys
 DIMENSIONS = {
@@ -483,7 +484,8 @@ def to_dimensionless(data: dict[str, Any]) -> tuple[dict[str, Any], UnitsInfo]:
         key = sorted(src, key=str)[0]
         raise UnitsError(f"{_shown(key)}: unknown table or key in a physical scenario")
     if model is None:
-        raise UnitsError("model: missing (one of 'uniform', 'spherical')")
+        known = ", ".join(repr(name) for name in MODEL_RULES)
+        raise UnitsError(f"model: missing (one of {known})")
     groups = dict(
         G_over_mustar=gr.G_over_mustar,
         K_over_G=gr.K_over_G,
