@@ -91,7 +91,8 @@ def _imports(path: Path):
 
 
 def _sources():
-    return sorted(p for p in SRC.rglob("*.py") if _part(p) not in ("__init__", "cli"))
+    # the CLI and ``python -m swellgrow`` (which only calls it) are the top: they may import all
+    return sorted(p for p in SRC.rglob("*.py") if _part(p) not in ("__init__", "cli", "__main__"))
 
 
 def violations(path: Path, part: str) -> list[str]:

@@ -197,3 +197,14 @@ def test_resume_without_a_checkpoint_is_a_clean_refusal(tmp_path):
     assert proc.returncode == 2
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and "no checkpoint" in lines[0], proc.stderr
+
+
+def test_python_m_swellgrow_runs_the_command_line():
+    proc = subprocess.run(
+        [sys.executable, "-m", "swellgrow", "--version"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        check=False,
+    )
+    assert proc.returncode == 0 and proc.stdout.startswith("swellgrow "), proc.stderr
