@@ -446,7 +446,8 @@ def _run(args: argparse.Namespace) -> int:
         if progress is not None:
             progress.close()
         where = ""
-        if out_dir is not None:
+        # a resume's folder keeps what it has unless there is a partial result to write
+        if out_dir is not None and (exc.partial is not None or not args.resume):
             with _deferred_signals():
                 if exc.partial is not None:
                     write_results(out_dir, exc.partial, scenario)
