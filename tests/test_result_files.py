@@ -56,6 +56,24 @@ def _stderr_lines(capsys) -> list[str]:
     return [line for line in capsys.readouterr().err.splitlines() if line.strip()]
 
 
+def _killed_after_first_checkpoint(tmp_path: Path, monkeypatch) -> tuple[Path, Path]:
+    """A spherical run to t = 2 stopped (as by Ctrl-C) right after its first checkpoint."""
+    from swellgrow.io import checkpoint as ck
+
+    out = tmp_path / "out"
+    scen = _file(tmp_path, SPHERICAL.replace("t_end = 1.0", "t_end = 2.0"))
+    real = ck.write_checkpoint
+
+    def write_then_die(*args, **kwargs):
+        real(*args, **kwargs)
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(ck, "write_checkpoint", write_then_die)
+    assert _run(str(scen), "--out", str(out), "--checkpoint-every", "0.5") == 130
+    monkeypatch.setattr(ck, "write_checkpoint", real)
+    return out, scen
+
+
 # --- the atomic layer -------------------------------------------------------------
 
 
@@ -127,19 +145,7 @@ def test_a_plain_run_over_a_checkpointed_folder_removes_the_old_checkpoint(
 ):
     # checkpointed run, then a plain run, then --resume: must not resume the old checkpoint
     # over the newer results
-    from swellgrow.io import checkpoint as ck
-
-    out = tmp_path / "out"
-    scen = _file(tmp_path, SPHERICAL.replace("t_end = 1.0", "t_end = 2.0"))
-    real = ck.write_checkpoint
-
-    def write_then_die(*args, **kwargs):
-        real(*args, **kwargs)
-        raise KeyboardInterrupt
-
-    monkeypatch.setattr(ck, "write_checkpoint", write_then_die)
-    assert _run(str(scen), "--out", str(out), "--checkpoint-every", "0.5") == 130
-    monkeypatch.setattr(ck, "write_checkpoint", real)
+    out, scen = _killed_after_first_checkpoint(tmp_path, monkeypatch)
     assert (out / "checkpoint.npz").exists()
     assert _run(str(scen), "--out", str(out), "--overwrite") == 0
     assert not (out / "checkpoint.npz").exists()
@@ -334,17 +340,7 @@ def test_a_refused_resume_leaves_its_folder_as_it_was(tmp_path, capsys, monkeypa
     # results of the run it belongs to by a failure record
     from swellgrow.io import checkpoint as ck
 
-    out = tmp_path / "out"
-    scen = _file(tmp_path, SPHERICAL.replace("t_end = 1.0", "t_end = 2.0"))
-    real = ck.write_checkpoint
-
-    def write_then_die(*args, **kwargs):
-        real(*args, **kwargs)
-        raise KeyboardInterrupt
-
-    monkeypatch.setattr(ck, "write_checkpoint", write_then_die)
-    assert _run(str(scen), "--out", str(out), "--checkpoint-every", "0.5") == 130
-    monkeypatch.setattr(ck, "write_checkpoint", real)
+    out, scen = _killed_after_first_checkpoint(tmp_path, monkeypatch)
     state, source, every = ck.read_checkpoint(out)
     state["numerics"] = dict(state["numerics"], atol=1e-9)
     ck.write_checkpoint(out, state, source, every)

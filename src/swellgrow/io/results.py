@@ -134,6 +134,18 @@ def clear_owned(out_dir: Path) -> list[Path]:
     return removed
 
 
+def _remove_stale(out_dir: Path, files: ResultSet) -> None:
+    """Remove the result files of an earlier run that ``files`` has not (re)written.
+
+    The manifest and the checkpoint are not results: the set's commit and the run
+    manage them.
+    """
+    written = {p.name for p in files.files}
+    for name in OWNED:
+        if name not in written and name not in (MANIFEST, CHECKPOINT):
+            (Path(out_dir) / name).unlink(missing_ok=True)
+
+
 def write_results(
     out_dir: Path,
     result: Any,
@@ -171,10 +183,7 @@ def write_results(
         if "profiles" in d:  # a model with profiles (Model.has_profiles)
             files.write("profiles.csv", lambda fh: _profiles(fh, d, scenario.source))
         files.write("summary.json", lambda fh: fh.write(dumps(summary, indent=1) + "\n"))
-        written = {p.name for p in files.files}
-        stale = [n for n in OWNED if n not in written and n not in (MANIFEST, CHECKPOINT)]
-        for name in stale:  # the extras come back below if they are written again
-            (Path(out_dir) / name).unlink(missing_ok=True)
+        _remove_stale(out_dir, files)  # the extras come back below if they are written again
         files.commit()
     if not extras or not d["t"]:
         return list(files.files)
@@ -209,8 +218,6 @@ def write_failure(out_dir: Path, scenario: Any, message: str) -> list[Path]:
         "version": __version__,
     }
     files.write("summary.json", lambda fh: fh.write(dumps(body, indent=1) + "\n"))
-    for name in OWNED:
-        if name not in ("summary.json", MANIFEST, CHECKPOINT):
-            (Path(out_dir) / name).unlink(missing_ok=True)
+    _remove_stale(out_dir, files)
     files.commit()
     return list(files.files)
