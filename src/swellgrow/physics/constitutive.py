@@ -209,9 +209,9 @@ def growth_driving_stress_tensor(
     using ``mu - mu_0^f = d psi_g/d Js - Je tr(T)/3`` (eq:Constit_energetic); the
     form of eq:Fg1 before substituting ``mu``.
     """
-    mu_rel = chemical_potential(kin, mat, P) - mat.mu0f
-    scalar = mat.dmu0_nis + (kin.Js + mat.alpha - 1.0) * mu_rel - psi_g(kin, mat)
-    return mandel_stress(kin, mat, P) + TENSOR.scaled_identity(scalar)
+    law = _law(mat)
+    args = (kin.Ces, _ln_jes(kin, mat), np.asarray(kin.phi), _q_bar(kin, mat, P), kin.Js)
+    return mat.mu_star * law.growth_stress_tensor(TENSOR, *args)
 
 
 # ---------------------------------------------------------------------------
