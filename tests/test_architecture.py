@@ -29,10 +29,12 @@ ALLOWED: dict[str, set[str]] = {
     "parameters": {"errors"},
     "physics": {"errors", "parameters"},
     "numerics": {"errors", "physics"},
+    # finite elements: imports DOLFINx at module level, so it is not part of the light core
+    "fem": {"errors", "parameters", "physics", "numerics"},
     "scenario": {"errors", "parameters", "physics"},
-    "models": {"errors", "parameters", "physics", "numerics", "scenario"},
+    "models": {"errors", "parameters", "physics", "numerics", "scenario", "fem"},
     "solve": {"errors", "models", "scenario"},
-    "io": {"", "errors", "parameters", "physics", "scenario", "models", "solve"},
+    "io": {"", "errors", "parameters", "physics", "scenario", "models", "solve", "fem"},
     "analysis": {"", "errors", "parameters", "physics", "scenario", "models", "solve", "io"},
     "figures": {"", "errors", "parameters", "physics", "scenario", "models", "solve", "io"},
 }
@@ -52,7 +54,9 @@ def _extras() -> set[str]:
     if "dask" in names:
         names.add("distributed")  # dask[distributed]
     if "fenics-ufl" in names:
-        names.add("ufl")  # the one distribution whose import name differs
+        names.add("ufl")  # a distribution whose import name differs
+    if "dolfinx-solver-real" in names:  # the DOLFINx wheel and what it brings
+        names |= {"dolfinx_solver", "dolfinx", "basix", "ffcx", "petsc4py", "slepc4py", "mpi4py"}
     return names
 
 
