@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from swellgrow.errors import ParameterError
 from swellgrow.models.base import Model
+from swellgrow.models.fem import FemModel
 from swellgrow.models.spherical import SphericalModel
 from swellgrow.models.uniform import UniformModel
 from swellgrow.scenario.model_rules import MODEL_RULES
@@ -48,3 +49,4 @@ def get_model(name: str) -> Model:
 
 register(UniformModel())
 register(SphericalModel())
+register(FemModel())  # imports DOLFINx only when it runs (the fem extra)

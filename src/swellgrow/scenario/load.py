@@ -16,6 +16,7 @@ from typing import Any
 from swellgrow.errors import ParameterError
 from swellgrow.physics.constitutive import MOBILITY_LAWS
 from swellgrow.physics.limits import CHI_RANGE, K_MIN, dmu0_crit
+from swellgrow.scenario.geometry import parse_geometry
 from swellgrow.scenario.model_rules import MODEL_RULES, OPTIONAL_SCENARIO_KEYS
 from swellgrow.scenario.reader import TomlTable, read_toml
 from swellgrow.scenario.schema import (
@@ -331,12 +332,14 @@ def _solver(sec: _Section | None) -> SolverSpec:
     return spec
 
 
-def parse_scenario(data: Mapping[str, Any]) -> Scenario:
+def parse_scenario(data: Mapping[str, Any], *, base_dir: str | Path | None = None) -> Scenario:
     """Validate a scenario given as a mapping (the parsed TOML).
 
     A physical scenario (``[material] G = "1 kPa"`` ...) is first converted to its
     dimensionless form (:mod:`swellgrow.scenario.units`); the result keeps the
-    conversion in ``Scenario.units``.
+    conversion in ``Scenario.units``.  ``base_dir`` is the folder that files named
+    in the scenario (``geometry.path``) are relative to (``None``: the working
+    directory).
     """
     if not isinstance(data, Mapping):
         raise ScenarioError(f"a scenario must be a table of keys, got {type(data).__name__}")
@@ -345,12 +348,12 @@ def parse_scenario(data: Mapping[str, Any]) -> Scenario:
             dimensionless, info = to_dimensionless(dict(data))
         except UnitsError as exc:
             raise ScenarioError(str(exc)) from None
-        scn = _parse_dimensionless(dimensionless)
+        scn = _parse_dimensionless(dimensionless, base_dir)
         return dataclasses.replace(scn, units=info, source=dict(data))
-    return _parse_dimensionless(data)
+    return _parse_dimensionless(data, base_dir)
 
 
-def _parse_dimensionless(data: Mapping[str, Any]) -> Scenario:
+def _parse_dimensionless(data: Mapping[str, Any], base_dir: str | Path | None = None) -> Scenario:
     top = _Section("", data)
     model = top.string("model", tuple(MODEL_RULES))
     time = _time(_Section("time", top.raw("time"))) if top.has("time") else None
@@ -380,10 +383,14 @@ def _parse_dimensionless(data: Mapping[str, Any]) -> Scenario:
     )
     solver = _solver(_Section("solver", top.raw("solver")) if top.has("solver") else None)
     mesh = _mesh(_Section("mesh", top.raw("mesh")) if top.has("mesh") else None)
+    geometry = None
+    if top.has("geometry"):
+        geometry = parse_geometry(_Section("geometry", top.raw("geometry")), base_dir)
     top.finish()
     rules = MODEL_RULES[model]
     used = {
         "mesh": top.has("mesh"),
+        "geometry": geometry is not None,
         "loading.pressure_history": loading.pressure_history is not None,
         "diffusion.transient": diffusion.transient,
         "solver.fixed_step": solver.fixed_step is not None,
@@ -393,6 +400,9 @@ def _parse_dimensionless(data: Mapping[str, Any]) -> Scenario:
         if used[name] and name not in rules.optional_keys:
             honour = [r.name for r in MODEL_RULES.values() if name in r.optional_keys]
             raise ScenarioError(f"{name}: applies to the {' and '.join(honour)} model only")
+    for name in sorted(rules.required_keys):
+        if not used[name]:
+            raise ScenarioError(f"{name}: missing table [{name}] (required by the {model} model)")
     if not rules.resolves_diffusion and not math.isinf(diffusion.tau_g_over_tau_d):
         finite = [r.name for r in MODEL_RULES.values() if r.resolves_diffusion]
         raise ScenarioError(
@@ -408,10 +418,11 @@ def _parse_dimensionless(data: Mapping[str, Any]) -> Scenario:
         time=time,
         solver=solver,
         mesh=mesh,
+        geometry=geometry,
         source=dict(data),
     )
 
 
 def load_scenario(path: str | Path) -> Scenario:
-    """Read and validate a scenario TOML file."""
-    return parse_scenario(read_toml(path, "scenario", ScenarioError))
+    """Read and validate a scenario TOML file (its folder is the ``base_dir`` of files it names)."""
+    return parse_scenario(read_toml(path, "scenario", ScenarioError), base_dir=Path(path).parent)

@@ -16,6 +16,7 @@ __all__ = ["MODEL_RULES", "OPTIONAL_SCENARIO_KEYS", "ModelRules", "add_model_rul
 #: Scenario keys only some models honour; a model that does not is given an error.
 OPTIONAL_SCENARIO_KEYS = (
     "mesh",
+    "geometry",
     "loading.pressure_history",
     "diffusion.transient",
     "solver.fixed_step",
@@ -29,12 +30,15 @@ class ModelRules:
 
     ``optional_keys`` are those of :data:`OPTIONAL_SCENARIO_KEYS` it honours;
     ``resolves_diffusion`` says whether a finite ``diffusion.tau_g_over_tau_d``
-    means anything to it (``False``: infinitely fast diffusion only).
+    means anything to it (``False``: infinitely fast diffusion only);
+    ``required_keys`` are those of its ``optional_keys`` a scenario must give (the
+    ``[geometry]`` of the finite-element model: it has no default body).
     """
 
     name: str
     optional_keys: frozenset[str]
     resolves_diffusion: bool
+    required_keys: frozenset[str] = frozenset()
 
 
 #: The rules by model name, in registration order.
@@ -46,6 +50,9 @@ def add_model_rules(rules: ModelRules) -> ModelRules:
     unknown = set(rules.optional_keys) - set(OPTIONAL_SCENARIO_KEYS)
     if unknown:
         raise ValueError(f"{rules.name}: not optional scenario keys: {sorted(unknown)}")
+    if not set(rules.required_keys) <= set(rules.optional_keys):
+        extra = sorted(set(rules.required_keys) - set(rules.optional_keys))
+        raise ValueError(f"{rules.name}: required keys it does not honour: {extra}")
     if rules.name in MODEL_RULES:
         raise ValueError(f"scenario rules for a model named {rules.name!r} already exist")
     MODEL_RULES[rules.name] = rules
@@ -53,4 +60,20 @@ def add_model_rules(rules: ModelRules) -> ModelRules:
 
 
 add_model_rules(ModelRules("uniform", frozenset(), resolves_diffusion=False))
-add_model_rules(ModelRules("spherical", frozenset(OPTIONAL_SCENARIO_KEYS), resolves_diffusion=True))
+add_model_rules(
+    ModelRules(
+        "spherical",
+        frozenset(OPTIONAL_SCENARIO_KEYS) - {"geometry"},  # its body is the sphere
+        resolves_diffusion=True,
+    )
+)
+# finite elements (swellgrow.models.fem): any body of [geometry], none of the spherical
+# mesh or the BDF order/fixed step of numerics.bdf (its own stepper has neither)
+add_model_rules(
+    ModelRules(
+        "fem",
+        frozenset({"geometry", "loading.pressure_history", "diffusion.transient"}),
+        resolves_diffusion=True,
+        required_keys=frozenset({"geometry"}),
+    )
+)

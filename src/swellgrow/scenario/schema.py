@@ -10,6 +10,8 @@ import math
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
+from swellgrow.scenario.geometry import GeometrySpec
+
 
 @dataclass(frozen=True)
 class MaterialSpec:
@@ -125,7 +127,11 @@ class SolverSpec:
 
 @dataclass(frozen=True)
 class Scenario:
-    """One simulation.  ``source`` is the raw TOML mapping it was read from."""
+    """One simulation.  ``source`` is the raw TOML mapping it was read from.
+
+    ``geometry`` is the body of a finite-element scenario (``None`` for the models
+    whose body is fixed: the uniform and spherical ones).
+    """
 
     model: str
     material: MaterialSpec
@@ -134,6 +140,7 @@ class Scenario:
     time: TimeSpec
     solver: SolverSpec = field(default_factory=SolverSpec)
     mesh: MeshSpec = field(default_factory=MeshSpec)
+    geometry: GeometrySpec | None = None
     source: dict[str, Any] = field(default_factory=dict, compare=False)
     units: Any = None  # swellgrow.scenario.units.UnitsInfo for physical scenarios
 

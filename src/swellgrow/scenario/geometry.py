@@ -1,0 +1,224 @@
+"""The ``[geometry]`` table of a finite-element scenario: which body, which walls.
+
+Only ``model = "fem"`` reads it (:mod:`swellgrow.models.fem`); the other models
+refuse it (:data:`swellgrow.scenario.model_rules.OPTIONAL_SCENARIO_KEYS`).  Lengths
+are in units of the dry reference length ``R0`` (the sphere's dry radius), as every
+length of the dimensionless theory (section 4.5)::
+
+    [geometry]
+    shape = "ellipsoid"          # "sphere", "ellipsoid", "slab" or "mesh"
+    dimension = "axisymmetric"   # "axisymmetric", "plane_strain" or "3d"
+    refinement = 1               # mesh level, integer >= 0
+    grading = 10.0               # optional: size ratio of the inner to the surface cells
+    semi_axes = [1.0, 1.0, 1.5]  # ellipsoid: along x, y, z (axisymmetric: a = b, z the axis)
+
+    [[geometry.walls]]           # a rigid frictionless plane; the body stays on the side
+    point = [0.0, -1.2]          # the normal points to
+    normal = [0.0, 1.0]
+
+``size = [W, D, H]`` gives a slab (width along x, depth along y, height along z,
+the top being its loaded surface); ``path`` a gmsh ``.msh`` file with named
+boundaries (relative to the scenario file's folder).  Points and normals have the
+coordinates of the mesh: ``(r, z)`` axisymmetric, ``(x, y)`` in plane strain,
+``(x, y, z)`` in 3D.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from swellgrow.scenario.units import short_repr
+
+__all__ = ["DIMENSIONS", "SHAPES", "GeometrySpec", "WallSpec", "parse_geometry"]
+
+#: the bodies ``geometry.shape`` may name
+SHAPES = ("sphere", "ellipsoid", "slab", "mesh")
+#: the kinematic settings ``geometry.dimension`` may name
+DIMENSIONS = ("axisymmetric", "plane_strain", "3d")
+#: highest ``geometry.refinement``: each level multiplies the cells (about 2^dim), so
+#: beyond this a run does not fit a workstation's memory
+MAX_REFINEMENT = 8
+#: largest ``geometry.grading`` (the spherical model's ``[mesh] grading`` bound)
+MAX_GRADING = 1e6
+
+
+@dataclass(frozen=True)
+class WallSpec:
+    """``[[geometry.walls]]``: a rigid frictionless plane, ``(x - point) . normal >= 0`` allowed.
+
+    ``normal`` is a unit vector (the reader normalises it), pointing into the side
+    the body may occupy.
+    """
+
+    point: tuple[float, ...]
+    normal: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class GeometrySpec:
+    """``[geometry]``: the body of a finite-element scenario (lengths over ``R0``).
+
+    ``shape`` and ``dimension`` are one of :data:`SHAPES` and :data:`DIMENSIONS`;
+    ``refinement`` the mesh level; ``grading`` the cell size ratio towards the surface
+    (``None``: the mesh builder's default); ``semi_axes`` the ellipsoid's (``None``
+    otherwise); ``size`` the slab's ``(W, D, H)``; ``path`` the absolute path of a
+    ``.msh`` file; ``walls`` the rigid planes.
+    """
+
+    shape: str
+    dimension: str
+    refinement: int = 1
+    grading: float | None = None
+    semi_axes: tuple[float, float, float] | None = None
+    size: tuple[float, float, float] | None = None
+    path: str | None = None
+    walls: tuple[WallSpec, ...] = ()
+
+    @property
+    def coordinates(self) -> int:
+        """Number of coordinates of a point of the mesh (2, or 3 in 3D)."""
+        return 3 if self.dimension == "3d" else 2
+
+    def mesh_arguments(self) -> dict[str, Any]:
+        """The keywords of ``swellgrow.fem.meshes.build_mesh`` for this body."""
+        kwargs: dict[str, Any] = dict(
+            shape=self.shape, dimension=self.dimension, refinement=self.refinement
+        )
+        if self.grading is not None:
+            kwargs["grading"] = self.grading
+        if self.semi_axes is not None:
+            kwargs["semi_axes"] = self.semi_axes
+        if self.size is not None:
+            kwargs["size"] = self.size
+        if self.path is not None:
+            kwargs["path"] = self.path
+        return kwargs
+
+
+def parse_geometry(sec: Any, base_dir: str | Path | None = None) -> GeometrySpec:
+    """Read ``[geometry]`` from ``sec``, a :class:`~swellgrow.scenario.reader.TomlTable`.
+
+    Every problem raises the table's error type (``ScenarioError`` for scenarios),
+    one line naming the key.  ``base_dir``: the folder a relative ``path`` is taken
+    from (the scenario file's; ``None``: the working directory).
+    """
+    shape = sec.string("shape", SHAPES)
+    dimension = sec.string("dimension", DIMENSIONS)
+    refinement = sec.integer("refinement", 1, low=0, high=MAX_REFINEMENT)
+    grading = None
+    if sec.has("grading"):
+        if shape == "mesh":
+            raise sec.error("grading", 'does not apply to shape = "mesh" (the file is the mesh)')
+        grading = sec.number(
+            "grading",
+            low=1,
+            high=MAX_GRADING,
+            allowed=f"1 <= grading <= {MAX_GRADING:g} (inner cell size / surface cell size)",
+        )
+    semi_axes = _semi_axes(sec, shape, dimension)
+    size = _size(sec, shape)
+    path = _path(sec, shape, base_dir)
+    n_coord = 3 if dimension == "3d" else 2
+    walls = _walls(sec, dimension, n_coord) if sec.has("walls") else ()
+    sec.finish()
+    return GeometrySpec(
+        shape=shape,
+        dimension=dimension,
+        refinement=refinement,
+        grading=grading,
+        semi_axes=semi_axes,
+        size=size,
+        path=path,
+        walls=walls,
+    )
+
+
+def _only_for(sec: Any, key: str, shape: str, wanted: str) -> bool:
+    """``key`` is given; refused unless ``shape`` is ``wanted``; required for ``wanted``."""
+    if sec.has(key) and shape != wanted:
+        raise sec.error(key, f'applies to shape = "{wanted}" only, not "{shape}"')
+    if shape == wanted and not sec.has(key):
+        raise sec.error(key, f'missing (required for shape = "{wanted}")')
+    return sec.has(key)
+
+
+def _triple(sec: Any, key: str, what: str) -> tuple[float, float, float]:
+    raw = sec.raw(key)
+    if not isinstance(raw, list) or len(raw) != 3:
+        raise sec.error(key, f"expected a list of three numbers {what}, got {short_repr(raw)}")
+    values = tuple(
+        sec.check_number(key, v, i, low=0, low_open=True, allowed="a length > 0 (units of R0)")
+        for i, v in enumerate(raw)
+    )
+    return values  # type: ignore[return-value]
+
+
+def _semi_axes(sec: Any, shape: str, dimension: str) -> tuple[float, float, float] | None:
+    if not _only_for(sec, "semi_axes", shape, "ellipsoid"):
+        return None
+    a, b, c = _triple(sec, "semi_axes", "[a, b, c] along x, y, z")
+    if dimension == "axisymmetric" and a != b:
+        raise sec.error(
+            "semi_axes",
+            f"an axisymmetric ellipsoid has a = b (z is the axis), got {short_repr([a, b, c])}",
+        )
+    return (a, b, c)
+
+
+def _size(sec: Any, shape: str) -> tuple[float, float, float] | None:
+    if not _only_for(sec, "size", shape, "slab"):
+        return None
+    return _triple(sec, "size", "[W, D, H] along x, y, z")
+
+
+def _path(sec: Any, shape: str, base_dir: str | Path | None) -> str | None:
+    if not _only_for(sec, "path", shape, "mesh"):
+        return None
+    raw = sec.string("path")
+    path = Path(raw).expanduser()
+    if not path.is_absolute():
+        path = Path(base_dir if base_dir is not None else Path.cwd()) / path
+    if path.suffix.lower() != ".msh":
+        raise sec.error("path", f"{short_repr(raw)} is not a gmsh .msh file")
+    if not path.is_file():
+        raise sec.error("path", f"{short_repr(raw)}: file not found (looked for {path})")
+    return str(path.resolve())
+
+
+def _vector(table: Any, key: str, n: int, dimension: str) -> tuple[float, ...]:
+    raw = table.raw(key)
+    names = "[r, z]" if dimension == "axisymmetric" else "[x, y]" if n == 2 else "[x, y, z]"
+    if not isinstance(raw, list) or len(raw) != n:
+        raise table.error(key, f"expected {n} numbers {names} ({dimension}), got {short_repr(raw)}")
+    return tuple(float(table.check_number(key, v, i)) for i, v in enumerate(raw))
+
+
+def _walls(sec: Any, dimension: str, n: int) -> tuple[WallSpec, ...]:
+    raw = sec.raw("walls")
+    if not isinstance(raw, list) or not raw:
+        raise sec.error(
+            "walls", f"expected [[geometry.walls]] tables (point, normal), got {short_repr(raw)}"
+        )
+    walls = []
+    for i, item in enumerate(raw):
+        table = type(sec)(sec.key("walls", i), item, where=sec.where)
+        point = _vector(table, "point", n, dimension)
+        normal = _vector(table, "normal", n, dimension)
+        table.finish()
+        length = math.hypot(*normal)
+        if not length > 0:
+            raise table.error("normal", "must not be zero (it says which side the body is on)")
+        normal = tuple(v / length for v in normal)
+        if dimension == "axisymmetric" and normal[0] != 0.0:
+            # a line of the (r, z) half-plane off the z direction is a cone or a
+            # cylinder about the axis, not a plane
+            raise table.error(
+                "normal",
+                f"{short_repr(list(normal))}: a plane wall of an axisymmetric body is "
+                "perpendicular to the axis, normal = [0, 1] or [0, -1]",
+            )
+        walls.append(WallSpec(point=point, normal=normal))
+    return tuple(walls)
