@@ -5,8 +5,9 @@ also gets ``mpi``. Without the stack every test module here is skipped locally, 
 the reason shown, but fails on CI (``CI`` set, as ``.ci/run`` does): CI must run the
 finite elements, never skip them. The rest of the suite runs either way.
 
-``dolfinx_solver`` is imported here, before any test module imports ``dolfinx``: the
-PyPI wheel must load its MPI and PETSc before DOLFINx's own bindings do.
+``dolfinx_solver`` (the PyPI wheel) is imported here, before any test module imports
+``dolfinx``: the wheel must load its MPI and PETSc before DOLFINx's own bindings do. A
+conda-forge DOLFINx, which has no ``dolfinx_solver``, is used as it is.
 """
 
 from __future__ import annotations
@@ -24,6 +25,12 @@ HERE = Path(__file__).resolve().parent
 
 try:
     import dolfinx_solver  # noqa: F401  (must precede every import of dolfinx)
+except ImportError:
+    # a conda-forge DOLFINx has no dolfinx_solver (nor needs it)
+    pass
+try:
+    import dolfinx  # noqa: F401
+    import gmsh  # noqa: F401
 except ImportError as exc:
     MISSING: str | None = (
         f"the fem extra is not installed ({exc}); pip install -e '.[fem]' "

@@ -8,9 +8,7 @@ from __future__ import annotations
 
 import math
 
-import dolfinx_solver  # noqa: F401  (before dolfinx, as in every FEM module)
-
-# isort: split
+# (conftest.py has imported dolfinx_solver, which must come first)
 import dolfinx
 import dolfinx.fem.petsc
 import numpy as np
@@ -144,7 +142,10 @@ def test_gmsh_meshes_a_disc_that_dolfinx_reads_with_its_boundary():
 
 # a global integral assembled rank by rank and summed; printed with the partition sizes
 _GLOBAL_INTEGRAL = """
-import dolfinx_solver
+try:
+    import dolfinx_solver  # the PyPI wheel: before dolfinx
+except ImportError:
+    pass  # a conda-forge DOLFINx
 import numpy as np
 import ufl
 from dolfinx import fem, mesh
