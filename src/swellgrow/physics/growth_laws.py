@@ -65,19 +65,28 @@ class MobilityLaw:
         return self.h(Js)
 
 
+def _numeric(Js):
+    """``Js`` as an array when it is numbers; a symbolic (UFL) expression as it is."""
+    if isinstance(Js, int | float | complex | list | tuple | np.ndarray | np.generic):
+        return np.asarray(Js)
+    return Js
+
+
 def _one(Js):
-    Js = np.asarray(Js)
-    return np.ones_like(Js, dtype=np.result_type(Js, float))
+    Js = _numeric(Js)
+    if isinstance(Js, np.ndarray):
+        return np.ones_like(Js, dtype=np.result_type(Js, float))
+    return 1.0 + 0.0 * Js  # a UFL expression: the constant 1 on the same domain
 
 
 MOBILITY: dict[str, MobilityLaw] = {
     law.name: law
     for law in (
         MobilityLaw("one", _one, "h = 1 (the paper's choice)"),
-        MobilityLaw("js_minus_1", lambda Js: np.asarray(Js) - 1.0, "h = Js - 1"),
+        MobilityLaw("js_minus_1", lambda Js: _numeric(Js) - 1.0, "h = Js - 1"),
         MobilityLaw(
             "js_minus_1_over_js",
-            lambda Js: (np.asarray(Js) - 1.0) / np.asarray(Js),
+            lambda Js: (_numeric(Js) - 1.0) / _numeric(Js),
             "h = (Js - 1)/Js",
         ),
     )

@@ -1,0 +1,190 @@
+"""The weak form of the swelling-growth theory, built from the one law in UFL (section 3).
+
+Unknowns (one mixed function ``w``), all dimensionless on the dry reference body:
+
+* ``u``: displacement over ``R0`` (P2, or Q2 on quadrilaterals);
+* ``q = K ln(Je)/G``: the volumetric stress (P1: a Taylor-Hood pair with ``u``), so
+  that ``K/G`` up to ``inf`` is well conditioned (appendix B);
+* ``s = ln Js``: the swelling (P1);
+* ``m = (mu - mu_0^f)/G``: the chemical potential over ``G`` (P1), i.e.
+  ``mu_bar / g``, of order one where ``mu_bar = (mu - mu_0^f)/mu*`` is of order ``g``;
+* ``G``: the components of the growth tensor ``F^g`` (P1; see
+  :class:`~swellgrow.fem.kinematics.Kinematics`).
+
+Equations (each tested with its own field's test function):
+
+* equilibrium ``Div S = 0`` with ``S/G = J T F^-T`` (eq:linmombal, eq:Piola_dimless),
+  ``T`` from :meth:`Law.cauchy <swellgrow.physics.law.Law.cauchy>` on ``Bes``, and
+  the follower pressure ``P_b/G`` on the surface (eq:traction_Bc: ``S N = -P J F^-T N``);
+* the volume constraint ``ln J - ln Jg - s - q/k = 0`` (eq:Fdecomp, ``Je = exp(q/k)``);
+* the chemical potential ``g m = mu_bar(phi, q)`` (eq:mu_spec, eq:mu_dimless);
+* the mass balance, transient ``eps (Jg dJs/dt + Js dJg/dt) = Div(M grad mu_bar)``
+  (eq:summ_massbal, eq:reacdiff_dimlss; appendix A for ``alpha != 1``) or equilibrated
+  ``eps (Js - 1 + alpha) Jg Gamma = Div(M grad mu_bar)`` (eq:reac_diff_eqbtd), with
+  ``M = h(Js) J C^-1`` (eq:mobilityspec), ``eps = tau_d/tau_g`` and time over ``tau_g``;
+* growth ``dF^g/dt = L^g F^g`` with ``L^g = Gamma/3 I + dev(L^g)`` (eq:volgrowthlaw,
+  eq:gammabar_dimlss, eq:spec_gr_direc, eq:devLg_dimlss).
+
+Every constitutive quantity is a call of :class:`~swellgrow.physics.law.Law` on the UFL
+namespace :func:`swellgrow.physics.ops.ufl_ops`; nothing here restates the law.  The
+Jacobian is the exact ``ufl.derivative`` of the residual.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import ufl
+
+from swellgrow.fem.kinematics import Kinematics
+from swellgrow.physics.law import Law
+from swellgrow.physics.ops import ufl_ops
+
+__all__ = ["FIELDS", "Constitutive", "constitutive", "residual"]
+
+#: The sub-fields of the mixed unknown, in order.
+FIELDS = ("u", "q", "s", "m", "G")
+
+
+@dataclass
+class Constitutive:
+    """The UFL expressions of a state (see :func:`constitutive`)."""
+
+    F: Any
+    J: Any
+    Fg: Any
+    Jg: Any
+    Js: Any
+    Je: Any
+    phi: Any
+    T: Any  # Cauchy stress / G
+    S: Any  # first Piola stress / G
+    mu_bar: Any  # (mu - mu_0^f)/mu*
+    fg: Any  # f_g / mu*
+    gamma: Any  # Gamma tau_g
+    Lg: Any  # L^g tau_g
+    Ces: Any
+    Fes: Any
+
+
+def constitutive(law: Law, kin: Kinematics, u, q, s, G) -> Constitutive:
+    """Every constitutive quantity of a state, from :class:`Law` on UFL tensors.
+
+    ``Fes = F Fg^-1`` (``F = Fe Fs Fg``, eq:Fdecomp), ``Ces = Fes^T Fes``,
+    ``Bes = Fes Fes^T``, ``Jes = J/Jg``, ``phi = 1/Js`` (eq:solidvolfrac).
+    """
+    ops = ufl_ops()
+    F = kin.deformation_gradient(u)
+    J = ufl.det(F)
+    Fg = kin.tensor(G)
+    Jg = ufl.det(Fg)
+    Fes = F * ufl.inv(Fg)
+    Ces = Fes.T * Fes
+    Bes = Fes * Fes.T
+    ln_jes = ufl.ln(J) - ufl.ln(Jg)
+    Js = ufl.exp(s)
+    phi = ufl.exp(-s)
+    je = ufl.exp(ln_jes - s)
+    T = law.cauchy(ops, Bes, q, J / Jg)
+    S = J * T * ufl.inv(F).T
+    mu_bar = law.chemical_potential(ops, phi, q)
+    fg = law.driving_stress(ops, Ces, ln_jes, phi, q, mu_bar)
+    gamma = law.growth_rate(ops, fg)
+    Lg = gamma / 3.0 * ufl.Identity(3) + law.deviatoric_growth_rate(ops, Ces)
+    return Constitutive(F, J, Fg, Jg, Js, je, phi, T, S, mu_bar, fg, gamma, Lg, Ces, Fes)
+
+
+def residual(
+    law: Law,
+    kin: Kinematics,
+    w,
+    tests,
+    *,
+    G_dot,
+    s_dot,
+    eps_over_g,
+    transient: bool,
+    pressure,
+    ds_surface,
+    dx,
+    static: bool = False,
+    G_fixed=None,
+    m_fixed=None,
+    walls=(),
+    ds_walls=None,
+    wall_penalty=None,
+):
+    """The residual form of the coupled problem (see the module docstring).
+
+    Parameters
+    ----------
+    w
+        The mixed unknown (``u, q, s, m, G`` by ``ufl.split``).
+    tests
+        The mixed test function.
+    G_dot, s_dot
+        UFL expressions of the time derivatives of ``G`` and ``s`` (the BDF formula of
+        the stepper); unused when ``static``.
+    eps_over_g
+        ``(tau_d/tau_g)/(G/mu*)``, a ``Constant`` (the consumption is ramped through it
+        while the initial state is found).
+    pressure
+        ``P_b/G`` on the surface, a ``Constant``.
+    static
+        The consistent state at fixed growth: ``G = G_fixed`` replaces the growth law,
+        and for transient diffusion ``m = m_fixed`` replaces the mass balance (the
+        initial condition eq:initialconds).
+    walls, ds_walls, wall_penalty
+        Rigid frictionless walls ``(point, normal)`` acting on ``ds_walls`` by a penalty
+        ``wall_penalty`` (units of ``G/R0``) on the penetration.
+    """
+    u, q, s, m, G = ufl.split(w)
+    v, dq, ds_, dm, dG = ufl.split(tests)
+    c = constitutive(law, kin, u, q, s, G)
+    wt = kin.weight
+    k = law.k
+
+    # equilibrium with the follower pressure (current area vector J F^-T N)
+    N = kin.vector3(ufl.FacetNormal(w.function_space.mesh))
+    v3 = kin.vector3(v)
+    res = ufl.inner(c.S, kin.grad_vector(v)) * wt * dx
+    res += pressure * ufl.dot(c.J * ufl.inv(c.F).T * N, v3) * wt * ds_surface
+    if walls:
+        x3 = kin.vector3(ufl.SpatialCoordinate(w.function_space.mesh)) + kin.vector3(u)
+        for point, normal in walls:
+            n = ufl.as_vector(normal)
+            gap = ufl.dot(x3 - ufl.as_vector(point), n)
+            push = ufl.conditional(ufl.lt(gap, 0.0), -gap, 0.0)
+            res -= wall_penalty * push * ufl.dot(n, v3) * wt * ds_walls
+
+    # volume constraint
+    constraint = ufl.ln(c.J) - ufl.ln(c.Jg) - s
+    if not math.isinf(k):
+        constraint = constraint - q / k
+    res += constraint * dq * wt * dx
+
+    # chemical potential, over G
+    res += (m - c.mu_bar / law.g) * ds_ * wt * dx
+
+    # mass balance, divided by g (mu_bar = g m)
+    h = law.mobility_factor(c.Js)
+    C_inv = ufl.inv(c.F.T * c.F)
+    flux = h * c.J * ufl.dot(C_inv, kin.grad_scalar(m))
+    if static and transient:
+        res += (m - m_fixed) * dm * wt * dx
+    else:
+        if transient:
+            ln_jg_dot = ufl.tr(kin.tensor(G_dot) * ufl.inv(c.Fg))
+            rate = c.Jg * c.Js * (ln_jg_dot + s_dot) + (law.alpha - 1.0) * c.Jg * ln_jg_dot
+        else:
+            rate = (c.Js - 1.0 + law.alpha) * c.Jg * c.gamma
+        res += (eps_over_g * rate * dm + ufl.dot(flux, kin.grad_scalar(dm))) * wt * dx
+
+    # growth
+    if static:
+        res += ufl.dot(G - G_fixed, dG) * wt * dx
+    else:
+        res += ufl.dot(G_dot - kin.components_of(c.Lg * c.Fg), dG) * wt * dx
+    return res

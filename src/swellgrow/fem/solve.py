@@ -1,0 +1,641 @@
+"""Solve the swelling-growth problem on a mesh: adaptive BDF steps, SNES Newton, MUMPS.
+
+:func:`solve_fem` is the one entry point.  Each time step solves the whole coupled
+residual of :mod:`swellgrow.fem.forms` (equilibrium, volume constraint, chemical
+potential, mass balance, growth) by Newton's method with its exact Jacobian
+(``ufl.derivative``), PETSc SNES with a full step (``linesearch basic``: a feasibility
+prototype found backtracking to stall where the full step converges quadratically)
+and the direct solver MUMPS.
+
+Time stepping: variable-step BDF1 then BDF2 on the differential unknowns (the growth
+tensor, and the swelling for transient diffusion), with local error control by the
+difference between the corrector and a polynomial predictor (Milne's device: the
+local error is ``1/3`` (BDF1) or ``2/11`` (BDF2) of it for equal steps) in the
+weighted RMS norm ``atol + rtol |x|``.  A step is accepted when that norm is at most 1;
+the next step size follows the usual ``0.9 err^(-1/(p+1))`` rule, limited to a factor
+0.2-2.  The first step, without history to estimate its error, is ``dt_first``.
+
+The initial state (eq:initialconds, ``F^g = I``) is the consistent state at ``t = 0``:
+the equilibrated diffusion (or, transient, the given initial chemical potential)
+under the load at ``t = 0``; Newton starts from the uniform free-swelling state and
+the consumption and pressure are ramped (continuation) when it does not converge
+directly.
+"""
+
+from __future__ import annotations
+
+import math
+import time as _time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+try:
+    import dolfinx_solver  # noqa: F401  (the PyPI wheel: must precede dolfinx)
+except ImportError:  # pragma: no cover - a conda-forge DOLFINx needs no such module
+    pass
+
+# isort: split
+import basix.ufl
+import dolfinx
+import dolfinx.fem.petsc
+import numpy as np
+import ufl
+from dolfinx import fem
+from mpi4py import MPI
+from scipy.special import expit
+
+from swellgrow.errors import ConvergenceError, ParameterError
+from swellgrow.fem import forms
+from swellgrow.fem.kinematics import Kinematics
+from swellgrow.physics.law import Law, free_swelling_logit
+
+__all__ = ["SERIES", "FemOptions", "FemOutput", "FemProblem", "FemRun", "Wall", "solve_fem"]
+
+#: The time series of a run, one value per output time (volume averages, eq:spatialaverage).
+SERIES = ("J_over_J0", "Js_mean", "Jg_mean", "pressure", "growth_rate_mean")
+
+#: PETSc options of every Newton solve (``FemOptions.petsc_options`` is merged over them).
+PETSC_DEFAULTS: dict[str, Any] = {
+    "snes_type": "newtonls",
+    "snes_linesearch_type": "basic",
+    "snes_rtol": 1e-9,
+    "snes_atol": 1e-11,
+    "snes_stol": 0.0,
+    "snes_max_it": 25,
+    "ksp_type": "preonly",
+    "pc_type": "lu",
+    "pc_factor_mat_solver_type": "mumps",
+}
+
+
+@dataclass(frozen=True)
+class Wall:
+    """A rigid frictionless plane: the body stays where ``(x - point) . normal >= 0``."""
+
+    point: tuple[float, ...]
+    normal: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class FemProblem:
+    """The material and the diffusion of a finite-element run (all dimensionless).
+
+    Parameters
+    ----------
+    law
+        The constitutive law (:class:`~swellgrow.physics.law.Law`).
+    eps
+        ``tau_d/tau_g``; 0 is infinitely fast diffusion (``mu = mu_surface`` throughout).
+    transient
+        The transient mass balance (eq:summ_massbal) instead of the equilibrated one
+        (eq:reac_diff_eqbtd).
+    mu_surface
+        ``(mu - mu_0^f)/mu*`` held on the surface (eq:mu_Bc; the bath is 0).
+    mu_initial
+        ``(mu - mu_0^f)/mu*`` of the initial state of a transient run (eq:initialconds).
+    walls
+        Rigid frictionless walls acting on the surface.
+    """
+
+    law: Law
+    eps: float
+    transient: bool = False
+    mu_surface: float = 0.0
+    mu_initial: float = 0.0
+    walls: tuple[Wall, ...] = ()
+
+
+@dataclass(frozen=True)
+class FemOptions:
+    """Numerical options of :func:`solve_fem` (times in units of ``tau_g``).
+
+    ``wall_penalty``: the penalty of the walls in units of ``G/R0`` per unit
+    penetration, ``None`` for ``1e3`` over the smallest surface element size, which
+    keeps the penetration below ``1e-3`` of an element at a contact pressure ``G``.
+    """
+
+    rtol: float = 1e-4
+    atol: float = 1e-6
+    dt_first: float = 1e-3
+    dt_max: float = 0.25
+    max_steps: int = 5000
+    petsc_options: Mapping[str, Any] = field(default_factory=dict)
+    check_stability: bool = True
+    wall_penalty: float | None = None
+
+
+@dataclass
+class FemOutput:
+    """The state at one output time (given to ``on_output``; the call is collective)."""
+
+    t: float
+    row: dict[str, float]
+    fields: dict[str, Any]
+    body: Any
+
+
+@dataclass
+class FemRun:
+    """What a run computed: the series at the output times, statistics and events."""
+
+    t: np.ndarray
+    series: dict[str, np.ndarray]
+    stats: dict[str, Any]
+    events: dict[str, float | None]
+    complete: bool
+    message: str
+
+
+def _bdf_weights(order: int, h: float, h_prev: float) -> tuple[float, float, float]:
+    """``(c0, c1, c2)`` of ``xdot = c0 x + c1 x_n + c2 x_{n-1}`` (variable-step BDF)."""
+    if order == 1:
+        return 1.0 / h, -1.0 / h, 0.0
+    w = h / h_prev
+    return (1.0 + 2.0 * w) / ((1.0 + w) * h), -(1.0 + w) / h, w * w / ((1.0 + w) * h)
+
+
+def _extrapolate(ts: Sequence[float], xs: Sequence[np.ndarray], t: float) -> np.ndarray:
+    """The Lagrange polynomial through ``(ts, xs)`` at ``t`` (the predictor)."""
+    out = np.zeros_like(xs[0])
+    for i, (ti, xi) in enumerate(zip(ts, xs, strict=True)):
+        li = 1.0
+        for j, tj in enumerate(ts):
+            if j != i:
+                li *= (t - tj) / (ti - tj)
+        out += li * xi
+    return out
+
+
+#: Local error over (corrector - predictor) of BDF1 and BDF2 at equal steps.
+_MILNE = {1: 1.0 / 3.0, 2: 2.0 / 11.0}
+
+
+class FemSolver:
+    """The discrete problem on one mesh: spaces, forms, Newton solvers and the stepper."""
+
+    def __init__(self, problem: FemProblem, body: Any, loading: Any, options: FemOptions):
+        law = problem.law
+        if problem.transient and problem.eps <= 0.0:
+            raise ParameterError("transient diffusion needs tau_g/tau_d finite (eps > 0)")
+        self.problem, self.body, self.loading, self.options = problem, body, loading, options
+        self.law = law
+        mesh = body.mesh
+        self.comm = mesh.comm
+        self.kin = kin = Kinematics(body.dimension, ufl.SpatialCoordinate(mesh))
+        gdim = mesh.geometry.dim
+        if gdim != kin.gdim:
+            raise ParameterError(f"a {body.dimension} run needs a {kin.gdim}D mesh, got {gdim}D")
+        cell = mesh.basix_cell()
+        P2 = basix.ufl.element("Lagrange", cell, 2, shape=(gdim,))
+        P1 = basix.ufl.element("Lagrange", cell, 1)
+        PG = basix.ufl.element("Lagrange", cell, 1, shape=(len(kin.components),))
+        self.V = V = fem.functionspace(mesh, basix.ufl.mixed_element([P2, P1, P1, P1, PG]))
+        self.w = fem.Function(V, name="state")
+        self.w_n = fem.Function(V)
+        self.w_nm1 = fem.Function(V)
+        self.c = [fem.Constant(mesh, 0.0) for _ in range(3)]
+        self.eps_over_g = fem.Constant(mesh, problem.eps / law.g)
+        self.pressure = fem.Constant(mesh, 0.0)
+        ft = body.facet_tags
+        self.ds = ufl.Measure("ds", domain=mesh, subdomain_data=ft)
+        self.dx = ufl.Measure("dx", domain=mesh, metadata={"quadrature_degree": 4})
+        surface = body.boundaries["surface"]
+        ds_surface = self.ds(surface)
+
+        _, _, s_n, _, G_n = ufl.split(self.w_n)
+        _, _, s_nm1, _, G_nm1 = ufl.split(self.w_nm1)
+        _, _, s, _, G = ufl.split(self.w)
+        c0, c1, c2 = self.c
+        G_dot = c0 * G + c1 * G_n + c2 * G_nm1
+        s_dot = c0 * s + c1 * s_n + c2 * s_nm1
+        tests = ufl.TestFunction(V)
+        walls = tuple((tuple(wl.point), tuple(wl.normal)) for wl in problem.walls)
+        penalty = options.wall_penalty
+        if walls and penalty is None:
+            h = dolfinx.cpp.mesh.h(
+                mesh._cpp_object,
+                mesh.topology.dim,
+                np.arange(mesh.topology.index_map(mesh.topology.dim).size_local, dtype=np.int32),
+            )
+            hmin = self.comm.allreduce(float(h.min()) if h.size else math.inf, op=MPI.MIN)
+            penalty = 1e3 / hmin
+        common = dict(
+            eps_over_g=self.eps_over_g,
+            transient=problem.transient,
+            pressure=self.pressure,
+            ds_surface=ds_surface,
+            dx=self.dx,
+            walls=walls,
+            ds_walls=ds_surface,
+            wall_penalty=penalty,
+        )
+        self.G_fixed = fem.Function(V)  # only its G and m parts are used
+        _, _, _, m_fixed, G_fix = ufl.split(self.G_fixed)
+        F_step = forms.residual(law, kin, self.w, tests, G_dot=G_dot, s_dot=s_dot, **common)
+        F_static = forms.residual(
+            law,
+            kin,
+            self.w,
+            tests,
+            G_dot=None,
+            s_dot=None,
+            static=True,
+            G_fixed=G_fix,
+            m_fixed=m_fixed,
+            **common,
+        )
+        # Dirichlet conditions: the chemical potential on the surface, symmetry planes
+        self.bcs = self._boundary_conditions()
+        opts = dict(PETSC_DEFAULTS, **dict(options.petsc_options))
+        self._petsc = opts
+        du = ufl.TrialFunction(V)
+        self.step_problem = dolfinx.fem.petsc.NonlinearProblem(
+            F_step,
+            self.w,
+            bcs=self.bcs,
+            J=ufl.derivative(F_step, self.w, du),
+            petsc_options_prefix="swellgrow_step_",
+            petsc_options=opts,
+        )
+        self.static_problem = dolfinx.fem.petsc.NonlinearProblem(
+            F_static,
+            self.w,
+            bcs=self.bcs,
+            J=ufl.derivative(F_static, self.w, du),
+            petsc_options_prefix="swellgrow_static_",
+            petsc_options=opts,
+        )
+        # differential dofs (error control) and the owned range of the local array
+        n_owned = V.dofmap.index_map.size_local * V.dofmap.index_map_bs
+        diff = [V.sub(4).collapse()[1]]
+        if problem.transient:
+            diff.append(V.sub(2).collapse()[1])
+        idx = np.sort(np.concatenate(diff))
+        self.diff_dofs = idx[idx < n_owned]
+        self.n_diff = self.comm.allreduce(self.diff_dofs.size, op=MPI.SUM)
+        self.dofs = V.dofmap.index_map.size_global * V.dofmap.index_map_bs
+        # volume averages (eq:spatialaverage): integrals weighted by the reference volume
+        u, q, s_, m, Gf = ufl.split(self.w)
+        cst = forms.constitutive(law, kin, u, q, s_, Gf)
+        self.cst = cst
+        wt = kin.weight
+        self._forms = {
+            "V": fem.form(1.0 * wt * self.dx),
+            "J": fem.form(cst.J * wt * self.dx),
+            "Js": fem.form(cst.Js * wt * self.dx),
+            "Jg": fem.form(cst.Jg * wt * self.dx),
+            "JgGamma": fem.form(cst.Jg * cst.gamma * wt * self.dx),
+        }
+        self.V0 = self._integral("V")
+        self.stats = dict(
+            dofs=self.dofs,
+            ranks=self.comm.size,
+            steps=0,
+            rejected=0,
+            newton_failures=0,
+            newton_iterations=0,
+            solves=0,
+            pressure_iterations=0,
+            wall_time=0.0,
+        )
+
+    # ------------------------------------------------------------------ helpers
+    def _integral(self, key: str) -> float:
+        return self.comm.allreduce(fem.assemble_scalar(self._forms[key]), op=MPI.SUM)
+
+    def _boundary_conditions(self) -> list:
+        V, body, mesh = self.V, self.body, self.body.mesh
+        fdim = mesh.topology.dim - 1
+        ft = body.facet_tags
+        bcs = []
+        m_surf = self.problem.mu_surface / self.law.g
+        facets = ft.find(body.boundaries["surface"])
+        Vm = V.sub(3)
+        dofs = fem.locate_dofs_topological(Vm, fdim, facets)
+        bcs.append(fem.dirichletbc(dolfinx.default_scalar_type(m_surf), dofs, Vm))
+        gdim = mesh.geometry.dim
+        normal_component = {
+            "axis": 0,
+            "symmetry_x": 0,
+            "symmetry_y": 1,
+            "symmetry_z": 2,
+            "bottom": gdim - 1,
+            "left": 0,
+            "right": 0,
+            "front": 1,
+            "back": 1,
+        }
+        for name, tag in body.boundaries.items():
+            comp = normal_component.get(name)
+            if comp is None or comp >= gdim or tag == body.boundaries["surface"]:
+                continue
+            Vc = V.sub(0).sub(comp)
+            dofs = fem.locate_dofs_topological(Vc, fdim, ft.find(tag))
+            bcs.append(fem.dirichletbc(dolfinx.default_scalar_type(0.0), dofs, Vc))
+        return bcs
+
+    def averages(self) -> dict[str, float]:
+        """Volume averages of the current state (reference-volume weighted)."""
+        jbar = self._integral("J") / self.V0
+        jg = self._integral("Jg")
+        return dict(
+            J_bar=jbar,
+            Js_mean=self._integral("Js") / self.V0,
+            Jg_mean=jg / self.V0,
+            growth_rate_mean=self._integral("JgGamma") / jg,
+        )
+
+    def _newton(self, nl) -> bool:
+        self.stats["solves"] += 1
+        try:
+            nl.solve()
+        except RuntimeError:  # pragma: no cover - PETSc errors surface as converged < 0
+            return False
+        snes = nl.solver
+        self.stats["newton_iterations"] += snes.getIterationNumber()
+        ok = snes.getConvergedReason() > 0
+        if ok:
+            ok = bool(self.comm.allreduce(np.all(np.isfinite(self.w.x.array)), op=MPI.LAND))
+        return ok
+
+    def _solve_loaded(self, nl, t: float) -> bool:
+        """Newton at time ``t`` with the loading's pressure, iterated when it follows ``J``."""
+        loading = self.loading
+        if getattr(loading, "shell", None) is None:
+            self.pressure.value = float(np.real(loading.pressure(t, 1.0)))
+            return self._newton(nl)
+        # a shell's pressure depends on the body volume: secant iteration on P
+        start = self.w.x.array.copy()
+        p0 = float(self.pressure.value)
+        self.pressure.value = p0
+        if not self._newton(nl):
+            return False
+        r0 = float(np.real(loading.pressure(t, self.averages()["J_bar"]))) - p0
+        p1 = p0 + r0
+        for _ in range(40):
+            self.stats["pressure_iterations"] += 1
+            if abs(r0) <= 1e-10 * (1.0 + abs(p0)):
+                return True
+            self.pressure.value = p1
+            if not self._newton(nl):
+                self.w.x.array[:] = start
+                return False
+            r1 = float(np.real(loading.pressure(t, self.averages()["J_bar"]))) - p1
+            if r1 == r0:
+                return abs(r1) <= 1e-10 * (1.0 + abs(p1))
+            p0, p1, r0 = p1, p1 - r1 * (p1 - p0) / (r1 - r0), r1
+        return False
+
+    # ------------------------------------------------------------------ initial state
+    def uniform_guess(self) -> None:
+        """The uniform free-swelling state with ``F^g = I`` (exact without consumption/load)."""
+        law, kin = self.law, self.kin
+        phi = float(expit(free_swelling_logit(law)))
+        from swellgrow.physics.ops import DIAGONAL
+
+        q = float(law.mixing.mu(DIAGONAL, np.array(phi), law.chi)) / (law.g * phi)
+        je = 1.0 if law.incompressible else math.exp(q / law.k)
+        stretch = (je / phi) ** (1.0 / 3.0)
+        w = self.w
+        x = self.body.mesh.geometry.x
+        Vu, _ = self.V.sub(0).collapse()
+        u = fem.Function(Vu)
+        u.interpolate(lambda X: (stretch - 1.0) * X[: kin.gdim])
+        w.sub(0).interpolate(u)
+        del x
+        for i, value in ((1, q), (2, -math.log(phi)), (3, self.problem.mu_surface / law.g)):
+            Vi, _ = self.V.sub(i).collapse()
+            f = fem.Function(Vi)
+            f.x.array[:] = value
+            w.sub(i).interpolate(f)
+        VG, _ = self.V.sub(4).collapse()
+        g = fem.Function(VG)
+        eye = np.array(kin.identity_components())
+        g.interpolate(lambda X: np.tile(eye[:, None], (1, X.shape[1])))
+        w.sub(4).interpolate(g)
+        w.x.scatter_forward()
+
+    def initial_state(self) -> None:
+        """Consistent state at ``t = 0`` by continuation in the consumption and the load."""
+        self.uniform_guess()
+        self.G_fixed.x.array[:] = self.w.x.array
+        if self.problem.transient:
+            Vm, dofs = self.V.sub(3).collapse()
+            self.G_fixed.x.array[dofs] = self.problem.mu_initial / self.law.g
+        loading = self.loading
+        shell = getattr(loading, "shell", None) is not None
+        p_target = 0.0 if shell else float(np.real(loading.pressure(0.0, 1.0)))
+        eps_target = self.problem.eps / self.law.g
+        done, step = 0.0, 1.0
+        good = self.w.x.array.copy()
+        while done < 1.0:
+            theta = min(1.0, done + step)
+            self.eps_over_g.value = theta * eps_target
+            self.pressure.value = theta * p_target
+            if self._newton(self.static_problem):
+                done, good = theta, self.w.x.array.copy()
+                step *= 2.0
+            else:
+                self.w.x.array[:] = good
+                step *= 0.25
+                if step < 1e-6:
+                    raise ConvergenceError(
+                        f"fem: no consistent initial state (continuation stopped at "
+                        f"{done:.3g} of the consumption and load)",
+                        time=0.0,
+                    )
+        self.eps_over_g.value = eps_target
+
+
+def solve_fem(
+    problem: FemProblem,
+    body: Any,
+    loading: Any,
+    *,
+    t_end: float,
+    output_times: Sequence[float],
+    options: FemOptions | None = None,
+    progress: Callable[[float], None] | None = None,
+    on_output: Callable[[FemOutput], None] | None = None,
+) -> FemRun:
+    """Integrate a finite-element run from ``t = 0`` to ``t_end`` (units of ``tau_g``).
+
+    Parameters
+    ----------
+    problem
+        Material, diffusion and walls (:class:`FemProblem`).
+    body
+        The mesh (:class:`swellgrow.fem.meshes.BodyMesh`).
+    loading
+        ``pressure(t, J) -> P_b/G`` (:mod:`swellgrow.models.loading`); a confining
+        shell (``loading.shell``) follows the body volume ratio ``J``.
+    t_end, output_times
+        End time and the times at which the series are recorded (``t = 0`` is always
+        recorded first).
+    options
+        :class:`FemOptions`.
+    progress, on_output
+        Called with the time after each accepted step, and with a :class:`FemOutput`
+        at each output time.
+
+    Returns
+    -------
+    FemRun
+
+    Raises
+    ------
+    ConvergenceError
+        When a step cannot be completed; ``partial`` holds the :class:`FemRun` so far.
+    """
+    options = options or FemOptions()
+    if not (math.isfinite(t_end) and t_end > 0):
+        raise ParameterError(f"t_end must be finite and > 0, got {t_end!r}")
+    outs = sorted({float(t) for t in output_times if 0.0 < float(t) <= t_end} | {float(t_end)})
+    wall0 = _time.perf_counter()
+    sol = FemSolver(problem, body, loading, options)
+    stats = sol.stats
+    events: dict[str, float | None] = {"instability_time": None}
+    if getattr(loading, "shell", None) is not None:
+        events.update(contact_time=None, burst_time=None)
+    rows: list[dict[str, float]] = []
+    times: list[float] = []
+    state: dict[str, float] = {}
+
+    def run(complete: bool, message: str) -> FemRun:
+        stats["wall_time"] = _time.perf_counter() - wall0
+        series = {k: np.array([r[k] for r in rows]) for k in SERIES}
+        ev = dict(events)
+        if getattr(loading, "shell", None) is not None:
+            ev.update({k: v for k, v in loading.events().items()})
+        return FemRun(np.array(times), series, dict(stats), ev, complete, message)
+
+    def record(t: float) -> None:
+        avg = sol.averages()
+        row = dict(
+            J_over_J0=avg["J_bar"] / state["J0"],
+            Js_mean=avg["Js_mean"],
+            Jg_mean=avg["Jg_mean"],
+            pressure=float(sol.pressure.value),
+            growth_rate_mean=avg["growth_rate_mean"],
+        )
+        rows.append(row)
+        times.append(t)
+        if on_output is not None:
+            on_output(FemOutput(t, dict(row), output_fields(sol), body))
+
+    try:
+        sol.initial_state()
+    except ConvergenceError as exc:
+        raise ConvergenceError(str(exc), time=0.0, partial=run(False, str(exc))) from exc
+    state["J0"] = sol.averages()["J_bar"]
+    if getattr(loading, "shell", None) is not None:
+        loading.set_contact_volume(state["J0"])
+        sol.pressure.value = float(np.real(loading.pressure(0.0, state["J0"])))
+    record(0.0)
+
+    hist_t = [0.0]
+    hist_x = [sol.w.x.array.copy()]
+    # the first step has no history to estimate its error: keep its BDF1 error
+    # h^2/2 |x''| (|x''| ~ Gamma^2 ~ 1) near rtol/100
+    t, h = 0.0, min(options.dt_first, 0.1 * math.sqrt(options.rtol), outs[0])
+    i_out = 0
+    d = sol.diff_dofs
+    burst_time = getattr(getattr(loading, "shell", None), "burst_time", None)
+    while i_out < len(outs):
+        if stats["steps"] >= options.max_steps:
+            msg = f"fem: {options.max_steps} steps reached at t = {t:.6g} before t_end"
+            raise ConvergenceError(msg, time=t, partial=run(False, msg))
+        target = outs[i_out]
+        if burst_time is not None and not loading.burst and t < burst_time < target:
+            target = burst_time
+        h = min(h, options.dt_max, target - t)
+        if target - t - h < 1e-3 * h:
+            h = target - t
+        order = 1 if len(hist_t) < 3 else 2
+        t_new = t + h
+        h_prev = hist_t[-1] - hist_t[-2] if len(hist_t) > 1 else h
+        for ci, val in zip(sol.c, _bdf_weights(order, h, h_prev), strict=True):
+            ci.value = val
+        sol.w_n.x.array[:] = hist_x[-1]
+        if len(hist_x) > 1:
+            sol.w_nm1.x.array[:] = hist_x[-2]
+        n_pred = min(len(hist_t), order + 1)
+        if n_pred >= 2:
+            pred = _extrapolate(hist_t[-n_pred:], hist_x[-n_pred:], t_new)
+        else:
+            pred = hist_x[-1].copy()
+        sol.w.x.array[:] = pred
+        ok = sol._solve_loaded(sol.step_problem, t_new)
+        err = 0.0
+        if ok and n_pred >= 2:
+            x_new = sol.w.x.array
+            scale = options.atol + options.rtol * np.abs(x_new[d])
+            local = float(np.sum(((x_new[d] - pred[d]) * _MILNE[order] / scale) ** 2))
+            err = math.sqrt(sol.comm.allreduce(local, op=MPI.SUM) / max(sol.n_diff, 1))
+        if not ok or err > 1.0:
+            if not ok:
+                stats["newton_failures"] += 1
+            else:
+                stats["rejected"] += 1
+            sol.w.x.array[:] = hist_x[-1]
+            factor = 0.25 if not ok else max(0.2, 0.9 * err ** (-1.0 / (order + 1)))
+            h *= factor
+            if h < 1e-10 * max(1.0, t):
+                msg = (
+                    f"fem: the step size fell below {h:.3g} at t = {t:.6g} tau_g "
+                    f"({'Newton did not converge' if not ok else 'local error too large'}); "
+                    "the symmetric solution path may have lost stability"
+                )
+                raise ConvergenceError(msg, time=t, partial=run(False, msg))
+            continue
+        stats["steps"] += 1
+        t = t_new
+        hist_t.append(t)
+        hist_x.append(sol.w.x.array.copy())
+        if len(hist_t) > 3:
+            hist_t.pop(0)
+            hist_x.pop(0)
+        shell = getattr(loading, "shell", None)
+        if shell is not None and loading.contact_time is None and not loading.burst:
+            if sol.averages()["J_bar"] >= loading.Jc:
+                loading.contact_time = t
+        if burst_time is not None and not loading.burst and t >= burst_time:
+            loading.burst = True
+            hist_t, hist_x = [t], [sol.w.x.array.copy()]  # the load jumps: restart at BDF1
+        if progress is not None:
+            progress(t)
+        growth = 2.0 if err == 0.0 else min(2.0, 0.9 * err ** (-1.0 / (order + 1)))
+        h_next = h * max(growth, 0.2)
+        if abs(t - outs[i_out]) <= 1e-12 * max(1.0, t):
+            record(t)
+            i_out += 1
+        h = h_next
+    return run(True, "")
+
+
+def output_fields(sol: FemSolver) -> dict[str, Any]:
+    """Fields of the current state for output: P1 scalars, the P2 displacement, DG stress."""
+    mesh = sol.body.mesh
+    cst = sol.cst
+    u = sol.w.sub(0).collapse()
+    u.name = "u"
+    P1 = fem.functionspace(mesh, ("Lagrange", 1))
+    T1 = fem.functionspace(mesh, ("Discontinuous Lagrange", 1, (3, 3)))
+    out: dict[str, Any] = {"u": u}
+    Fg = cst.Fg
+    dev = Fg - ufl.tr(Fg) / 3.0 * ufl.Identity(3)
+    exprs = {
+        "Js": (cst.Js, P1),
+        "Jg": (cst.Jg, P1),
+        "Je": (cst.Je, P1),
+        "mu": (cst.mu_bar, P1),
+        "q": (sol.w.sub(1), P1),
+        "anisotropy": (ufl.sqrt(ufl.inner(dev, dev)) / (ufl.tr(Fg) / 3.0), P1),
+        "stress": (cst.T, T1),
+    }
+    for name, (expr, space) in exprs.items():
+        f = fem.Function(space, name=name)
+        f.interpolate(fem.Expression(expr, space.element.interpolation_points))
+        out[name] = f
+    return out
