@@ -26,8 +26,10 @@ __all__ = [
     "MAX_CHECKPOINTS",
     "Model",
     "Result",
+    "SCENARIO_COORDS",
     "checkpoint_times",
     "presented",
+    "scenario_coordinates",
     "strict_dumps",
 ]
 
@@ -123,34 +125,56 @@ class Result:
         return out
 
     def to_xarray(self, scenario: Any = None):
-        """An :class:`xarray.Dataset` of the result, self-describing (the ``io`` extra).
+        """An :class:`xarray.Dataset` of the result, CF-1.10 conformant (the ``io`` extra).
 
-        A ``time`` coordinate (and ``R``, the dry reference radius of the cell centres,
-        with profiles); every variable carries ``units`` and ``description``; the
-        global attributes hold the scenario (JSON, when given), the derived groups, the
-        solver statistics, the events, whether the run is complete and the version.
-        Times are in the scenario's unit (see :func:`presented`).
+        Coordinates: ``time``; with profiles also ``R`` (the dry reference radius of
+        the cell centres, over ``R0``) and ``r`` (the current radius over ``R0``, over
+        ``time`` and ``R``); and one scalar coordinate per scenario parameter (see
+        :data:`SCENARIO_COORDS`: ``chi``, ``G_over_mustar``, ``eta``,
+        ``tau_g_over_tau_d``, ``K_over_G``, ``pressure_over_G``, ...; ``NaN`` where
+        the scenario leaves it undefined), so that ``xr.concat(runs, dim="run")``
+        keeps each run's scenario.  Every variable and coordinate has ``long_name``
+        and ``units`` (and ``description``, the same text); the global attribute
+        ``Conventions`` is ``"CF-1.10"``.
+
+        Times: a physical scenario reports them in the unit of its ``time.t_end``
+        (pint's name of it, e.g. ``"day"``, ``"hour"``: pint and UDUNITS parse both),
+        with ``tau_g_seconds`` on ``time`` and a coordinate ``time_over_tau_g``.  A
+        dimensionless one (or ``scenario=None``) reports ``t / tau_g`` with units
+        ``"1"`` and the attribute ``time_scale = "tau_g"``.  All other variables are
+        dimensionless (units ``"1"``; stresses and pressures over ``G``, ``mu`` over
+        ``mu*``, as their ``long_name`` says), so ``ds.pint.quantify()`` (pint-xarray)
+        accepts every result.
+
+        The global attributes hold the scenario (JSON, when given), the derived
+        groups, the solver statistics, the events, whether the run is complete and
+        the version.  See :func:`presented` for the time conversion.
         """
         xr = _xarray()
         d = presented(self.to_dict(), scenario)
-        t_unit = d["t_unit"]
-        coords = {"time": ("time", d["t"], {"units": t_unit, "description": "output time"})}
-        data_vars = {}
+        physical = "t_over_tau_g" in d
+        coords: dict[str, Any] = {"time": ("time", d["t"], _time_attrs(d, physical))}
+        if physical:
+            coords["time_over_tau_g"] = ("time", d["t_over_tau_g"], _attrs("time / tau_g"))
+        data_vars: dict[str, Any] = {}
         for name, text in self.COLUMNS.items():
-            if name == "t":
-                continue
-            data_vars[name] = ("time", d[name], {"units": "1", "description": text})
+            if name != "t":
+                data_vars[name] = ("time", d[name], _attrs(text))
         if "profiles" in d:
             cols = self.PROFILE_COLUMNS
-            coords["R"] = ("R", d["R"], {"units": "1", "description": cols["R"]})
+            coords["R"] = ("R", d["R"], _attrs(cols["R"]))
             for name, values in d["profiles"].items():
-                data_vars[f"profile_{name}"] = (
-                    ("time", "R"),
-                    values,
-                    {"units": "1", "description": cols.get(name, name)},
-                )
+                # the current radius is where a profile sits, not a field: a coordinate
+                target, key = (coords, "r") if name == "r" else (data_vars, f"profile_{name}")
+                target[key] = (("time", "R"), values, _attrs(cols.get(name, name)))
+        for name, (value, text) in scenario_coordinates(d, scenario).items():
+            coords[name] = ((), value, _attrs(text, "s" if name == "tau_g_seconds" else "1"))
         attrs = {
+            "Conventions": "CF-1.10",
             "title": f"swellgrow {d['model']} model run",
+            "source": f"swellgrow {sys.modules['swellgrow'].__version__} ({d['model']} model)",
+            "references": "Chockalingam & Cohen, J. Mech. Phys. Solids (2024) 105627, "
+            "doi:10.1016/j.jmps.2024.105627",
             # the package's version: models sit below the package's top level in the layers
             "swellgrow_version": sys.modules["swellgrow"].__version__,
             "scenario": strict_dumps(getattr(scenario, "source", None)),
@@ -159,11 +183,109 @@ class Result:
             "events": strict_dumps(d.get("events", {})),
             "complete": int(bool(d["complete"])),
             "message": d.get("message", ""),
-            "time_unit": t_unit,
+            "time_unit": d["t_unit"],
         }
         if "units" in d:
             attrs["unit_conversion"] = strict_dumps(d["units"])
         return xr.Dataset(data_vars=data_vars, coords=coords, attrs=attrs)
+
+
+#: The scalar coordinates of every run's dataset (``to_xarray``): the scenario
+#: parameters that tell runs apart, with what they mean.  All dimensionless but
+#: ``tau_g_seconds``; ``NaN`` where a run does not define one (every run has all of
+#: them, so ``xr.concat`` over runs of either model keeps them all).
+SCENARIO_COORDS: dict[str, str] = {
+    "chi": "Flory-Huggins mixing parameter chi",
+    "G_over_mustar": "shear modulus over the osmotic modulus, G / mu*",
+    "K_over_G": "bulk over shear modulus, K / G (inf: incompressible)",
+    "eta": "conversion energy ratio eta = Delta mu_0 / Delta mu_0^c",
+    "dmu0_bar": "conversion energy Delta mu_0 / mu*",
+    "alpha": "growth-law exponent alpha",
+    "solid_n": "weight of I2 in the solid's energy (0: neo-Hookean)",
+    "tau_g_over_tau_d": "growth over diffusion time scale, tau_g / tau_d (inf: fast diffusion)",
+    "pressure_over_G": "constant applied pressure P_b / G (NaN: shell or pressure history)",
+    "pressure_over_Ph": "constant applied pressure over the homeostatic pressure, P_b / P_h",
+    "Gc_over_G": "shell shear modulus over G, G_c / G (NaN: no shell)",
+    "B_over_A": "shell outer over inner radius, B / A (NaN: no shell)",
+    "shell_n": "shell Mooney-Rivlin weight n (NaN: no shell)",
+    "Jc_over_J0": "volume ratio at contact with the shell, J_c / J_0 (NaN: no shell)",
+    "tau_g_seconds": "growth time scale tau_g in seconds (NaN: dimensionless scenario)",
+}
+
+
+def _attrs(text: str, units: str = "1") -> dict[str, str]:
+    return {"long_name": text, "units": units, "description": text}
+
+
+def _time_attrs(d: dict[str, Any], physical: bool) -> dict[str, Any]:
+    if physical:
+        out = _attrs("time since the start of the run", d["t_unit"])
+        out["tau_g_seconds"] = float(d["units"]["tau_g_seconds"])
+    else:
+        # "tau_g" is no unit pint or UDUNITS know: time is a pure number, in tau_g
+        out = _attrs("time over tau_g")
+        out["time_scale"] = "tau_g"
+    out["axis"] = "T"
+    return out
+
+
+def _number(value: Any) -> float:
+    """``value`` as a float coordinate: ``"inf"`` spellings and ``None`` (``NaN``) too."""
+    if value is None:
+        return math.nan
+    if isinstance(value, str):
+        try:
+            return float(value)
+        except ValueError:
+            return math.nan
+    if isinstance(value, numbers.Real):
+        return float(value)
+    return math.nan
+
+
+def scenario_coordinates(d: dict[str, Any], scenario: Any) -> dict[str, tuple[float, str]]:
+    """The scalar coordinates of :data:`SCENARIO_COORDS`: ``name -> (value, long_name)``.
+
+    ``d`` is the result's dict (its ``parameters``, the groups the model derived,
+    take precedence); ``scenario`` fills in the loading, which the parameters do not
+    all repeat.  ``scenario=None`` leaves what only it knows at ``NaN``.
+    """
+    par = d.get("parameters", {})
+    mat = getattr(scenario, "material", None)
+    load = getattr(scenario, "loading", None)
+    shell = getattr(load, "shell", None)
+    diff = getattr(scenario, "diffusion", None)
+    units = getattr(scenario, "units", None)
+
+    def pick(key: str, *sources: Any) -> float:
+        if key in par:
+            return _number(par[key])
+        for source in sources:
+            if source is not None and getattr(source, key, None) is not None:
+                return _number(getattr(source, key))
+        return math.nan
+
+    out = {key: pick(key, mat) for key in ("chi", "G_over_mustar", "K_over_G", "eta")}
+    out["dmu0_bar"] = pick("dmu0_bar", mat)
+    out["alpha"] = pick("alpha", mat)
+    out["solid_n"] = pick("solid_n", mat)
+    out["tau_g_over_tau_d"] = pick("tau_g_over_tau_d", diff)
+    pb = pick("pressure_over_G", load)
+    p_ratio = pick("pressure_over_Ph", load)
+    p_h = _number(par.get("P_homeostatic"))
+    if load is not None and load.is_free:
+        pb = 0.0
+    if math.isnan(pb) and math.isfinite(p_ratio) and math.isfinite(p_h):
+        pb = p_ratio * p_h
+    if math.isnan(p_ratio) and math.isfinite(pb) and math.isfinite(p_h) and p_h != 0:
+        p_ratio = pb / p_h
+    out["pressure_over_G"], out["pressure_over_Ph"] = pb, p_ratio
+    out["Gc_over_G"] = _number(getattr(shell, "Gc_over_G", None))
+    out["B_over_A"] = _number(getattr(shell, "B_over_A", None))
+    out["shell_n"] = _number(getattr(shell, "n", None))
+    out["Jc_over_J0"] = _number(getattr(shell, "Jc_over_J0", None))
+    out["tau_g_seconds"] = _number(getattr(units, "tau_g_seconds", None))
+    return {key: (out[key], SCENARIO_COORDS[key]) for key in SCENARIO_COORDS}
 
 
 def _xarray():

@@ -25,23 +25,71 @@ rounds to 1.  Physically admissible roots are bracketed on a grid in ``s`` and
 polished with Brent's method; the stable equilibrium (and the critical fraction of
 eq:Th_sol) is the largest root, where the function crosses from positive to
 negative.
+
+Arrays.  Every closed form below (not :func:`fast_diffusion_limits`, which returns
+one record) takes numpy arrays (or lists) for its parameters and broadcasts them
+against each other with numpy's rules: ``phi_crit(np.array([0.55, 0.6]), dmu0, g)``
+is an array of two values.  Scalars in give a ``float`` out, as before.  An element
+that is out of range raises the scalar call's error, prefixed by the function, the
+element's index in the broadcast shape and its values.
 """
 
 from __future__ import annotations
 
+import functools
+import inspect
 import math
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from functools import lru_cache
 from numbers import Real
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.optimize import brentq
 from scipy.special import expit
 
-from swellgrow.errors import GrowthInfeasibleError, NoEquilibriumError, ParameterError
+from swellgrow.errors import (
+    GrowthInfeasibleError,
+    NoEquilibriumError,
+    ParameterError,
+    SwellgrowError,
+)
 from swellgrow.physics.growth_laws import PositivePartGrowth
 from swellgrow.physics.mixing import fg_mix_bar, log1m_plus_x
 from swellgrow.physics.ops import TENSOR
+
+__all__ = [
+    "CHI_RANGE",
+    "INF",
+    "K_MIN",
+    "FastDiffusionLimits",
+    "LogitState",
+    "conversion_energy",
+    "dmu0_crit",
+    "elastic_volume_ratio_eq",
+    "equilibrium_residual_logit",
+    "f_star",
+    "fast_diffusion_limits",
+    "fg_bar_inf",
+    "fg_bar_uniform",
+    "fg_bar_zero",
+    "fg_uniform_logit",
+    "growth_rate",
+    "js_max",
+    "largest_root_logit",
+    "ln_je_logit",
+    "max_fg_mix",
+    "p_homeostatic",
+    "phi_crit",
+    "phi_crit_logit",
+    "phi_eq",
+    "phi_eq_logit",
+    "phi_free",
+    "pressure_eq",
+    "pressure_logit",
+]
 
 INF = math.inf
 _S_MIN = -80.0  # phi = 1.8e-35: far more swollen than any physical gel
@@ -101,6 +149,79 @@ def _check_dmu0(dmu0_bar: float) -> None:
         raise ParameterError(
             f"the conversion energy Delta mu_0/mu* must be a number or +inf, got {dmu0_bar!r}"
         )
+
+
+# ---------------------------------------------------------------------------
+# arrays: the closed forms are scalar functions, broadcast element by element
+# ---------------------------------------------------------------------------
+
+
+def _is_array(x: object) -> bool:
+    return isinstance(x, np.ndarray | list | tuple)
+
+
+def _scalar(x: Any) -> Any:
+    """A numpy scalar or 0-d array as the Python number it holds (checked as a scalar)."""
+    if isinstance(x, np.ndarray | np.generic) and np.ndim(x) == 0:
+        return x.item()
+    return x
+
+
+def _broadcasts(*names: str, vectorised: tuple[str, ...] = (), outputs: int = 1) -> Callable:
+    """Let a scalar closed form take arrays for its arguments ``names``.
+
+    Array arguments are broadcast together (numpy rules) and the function is called
+    once per element; its float (or tuple of floats) becomes arrays of the broadcast
+    shape.  Arguments in ``vectorised`` (``phi``) the function already takes as
+    arrays: when only they are arrays it is called once, directly.  The roots behind
+    these functions are bracketed one parameter set at a time, so the loop is the
+    computation, not an overhead.  ``outputs``: how many floats the function returns
+    (the arrays of an empty broadcast shape).
+    """
+
+    def wrap(func: Callable) -> Callable:
+        sig = inspect.signature(func)
+        looped = set(names)
+        every = (*names, *vectorised)
+
+        @functools.wraps(func)
+        def wrapper(*args: Any, **kwargs: Any) -> Any:
+            if not any(map(_is_array, args)) and not any(map(_is_array, kwargs.values())):
+                return func(*map(_scalar, args), **{k: _scalar(v) for k, v in kwargs.items()})
+            bound = sig.bind(*args, **kwargs)
+            call = {k: _scalar(v) for k, v in bound.arguments.items()}
+            arrays = [k for k in every if k in call and _is_array(call[k])]
+            if not looped.intersection(arrays):
+                return func(**call)
+            try:
+                values = np.broadcast_arrays(*(np.asarray(call[k]) for k in arrays))
+            except ValueError:
+                shapes = ", ".join(f"{k} {np.shape(call[k])}" for k in arrays)
+                raise ParameterError(
+                    f"{func.__name__}: the array arguments do not broadcast together ({shapes})"
+                ) from None
+            shape = values[0].shape
+            outs: list[np.ndarray] | None = None
+            for idx in np.ndindex(shape):
+                for k, v in zip(arrays, values, strict=True):
+                    call[k] = v[idx].item()
+                try:
+                    res = func(**call)
+                except SwellgrowError as exc:
+                    where = ", ".join(f"{k} = {call[k]!r}" for k in arrays)
+                    raise type(exc)(f"{func.__name__} at index {idx} ({where}): {exc}") from None
+                res = res if isinstance(res, tuple) else (res,)
+                if outs is None:
+                    outs = [np.empty(shape) for _ in res]
+                for out, r in zip(outs, res, strict=True):
+                    out[idx] = r
+            if outs is None:  # an empty broadcast shape: no element to call
+                outs = [np.empty(shape) for _ in range(outputs)]
+            return tuple(outs) if len(outs) > 1 else outs[0]
+
+        return wrapper
+
+    return wrap
 
 
 # ---------------------------------------------------------------------------
@@ -227,7 +348,8 @@ def largest_root_logit(
 # ---------------------------------------------------------------------------
 
 
-def fg_bar_zero(phi, chi: float, dmu0_bar: float):
+@_broadcasts("chi", "dmu0_bar", vectorised=("phi",))
+def fg_bar_zero(phi: ArrayLike, chi: ArrayLike, dmu0_bar: ArrayLike) -> np.ndarray:
     """Driving stress in the limit ``G/mu* -> 0``: ``dmu0_bar + f_g^mix(phi)`` (eq:fgbar_zero).
 
     ``-inf`` in the dry state ``phi = 1``.
@@ -239,13 +361,15 @@ def fg_bar_zero(phi, chi: float, dmu0_bar: float):
         return dmu0_bar + fg_mix_bar(phi, chi)
 
 
-def js_max(chi: float) -> float:
+@_broadcasts("chi")
+def js_max(chi: ArrayLike) -> float | np.ndarray:
     """Swelling ratio maximising ``f_g^mix``: ``2 chi/(2 chi - 1)`` for ``chi > 1/2``, else inf."""
     _check_chi(chi)
     return 2.0 * chi / (2.0 * chi - 1.0) if chi > 0.5 else INF
 
 
-def max_fg_mix(chi: float) -> float:
+@_broadcasts("chi")
+def max_fg_mix(chi: ArrayLike) -> float | np.ndarray:
     """``max over 1 <= Js < inf`` of ``f_g^mix`` (eq:maxfg).
 
     ``chi - ln(2 chi)`` for ``chi > 1/2``; ``1 - chi`` (the supremum as ``Js -> inf``)
@@ -260,7 +384,8 @@ def max_fg_mix(chi: float) -> float:
 # ---------------------------------------------------------------------------
 
 
-def fg_bar_inf(phi, chi: float, dmu0_bar: float, g: float):
+@_broadcasts("chi", "dmu0_bar", "g", vectorised=("phi",))
+def fg_bar_inf(phi: ArrayLike, chi: ArrayLike, dmu0_bar: ArrayLike, g: ArrayLike) -> np.ndarray:
     """Exact uniform incompressible driving stress ``f_g^inf`` (eq:exact_fg).
 
     ``dmu0_bar + f_g^mix(phi) + g (ln(1/phi) - (phi^(-2/3) - 1)/2)``.
@@ -268,7 +393,10 @@ def fg_bar_inf(phi, chi: float, dmu0_bar: float, g: float):
     return fg_bar_uniform(phi, chi, dmu0_bar, g, INF)
 
 
-def fg_bar_uniform(phi, chi: float, dmu0_bar: float, g: float, k: float = INF):
+@_broadcasts("chi", "dmu0_bar", "g", "k", vectorised=("phi",))
+def fg_bar_uniform(
+    phi: ArrayLike, chi: ArrayLike, dmu0_bar: ArrayLike, g: ArrayLike, k: ArrayLike = INF
+) -> np.ndarray:
     """Uniform driving stress at diffusion equilibrium, compressible or not.
 
     For ``k = K/G < inf`` the elastic volume ratio follows from diffusion
@@ -286,7 +414,7 @@ def fg_bar_uniform(phi, chi: float, dmu0_bar: float, g: float, k: float = INF):
     return fg_uniform_logit(LogitState.at(s), chi, dmu0_bar, g, k)
 
 
-def _argmax_fg_inf_s(chi: float, g: float) -> float:
+def _argmax_fg_inf_s(chi: ArrayLike, g: ArrayLike) -> float | np.ndarray:
     """Logit of the ``phi`` maximising ``f_g^inf`` for ``g > 0``."""
 
     def dfds(s):
@@ -313,7 +441,8 @@ def _dmu0_crit_exact(chi: float, g: float) -> float:
     return -float(fg_uniform_logit(LogitState.at(np.array([s])), chi, 0.0, g, INF)[0])
 
 
-def dmu0_crit(chi: float, g: float = 0.0) -> float:
+@_broadcasts("chi", "g")
+def dmu0_crit(chi: ArrayLike, g: ArrayLike = 0.0) -> float | np.ndarray:
     """Critical conversion energy ``Delta mu_0^c / mu*`` below which growth never occurs.
 
     ``g = 0``: ``-max f_g^mix`` (eq:maxcost with eq:maxfg).  ``g > 0``: the exact
@@ -326,9 +455,14 @@ def dmu0_crit(chi: float, g: float = 0.0) -> float:
     return _dmu0_crit_exact(float(chi), float(g))
 
 
+@_broadcasts("chi", "g", "eta", "dmu0_bar", outputs=2)
 def conversion_energy(
-    chi: float, g: float = 0.0, *, eta: float | None = None, dmu0_bar: float | None = None
-) -> tuple[float, float]:
+    chi: ArrayLike,
+    g: ArrayLike = 0.0,
+    *,
+    eta: ArrayLike | None = None,
+    dmu0_bar: ArrayLike | None = None,
+) -> tuple[float, float] | tuple[np.ndarray, np.ndarray]:
     """Return ``(dmu0_bar, eta)`` from exactly one of them, ``eta = dmu0_bar / dmu0_bar^c``.
 
     ``dmu0_bar^c`` is exact for ``g > 0`` and the ``G/mu* -> 0`` limit for ``g = 0``
@@ -407,7 +541,10 @@ def phi_crit_logit(chi: float, dmu0_bar: float, g: float, k: float) -> float:
     return s
 
 
-def phi_crit(chi: float, dmu0_bar: float, g: float = 0.0, k: float = INF) -> float:
+@_broadcasts("chi", "dmu0_bar", "g", "k")
+def phi_crit(
+    chi: ArrayLike, dmu0_bar: ArrayLike, g: ArrayLike = 0.0, k: ArrayLike = INF
+) -> float | np.ndarray:
     """Critical solid volume fraction ``phi_c``: above it ``f_g < 0`` and growth stops.
 
     ``g = 0`` uses eq:fgbar_zero (Fig. 4b); ``g > 0`` the exact uniform driving
@@ -438,7 +575,8 @@ def phi_eq_logit(pb: float, chi: float, g: float, k: float) -> float:
     return s
 
 
-def phi_eq(pb: float, chi: float, g: float, k: float = INF) -> float:
+@_broadcasts("pb", "chi", "g", "k")
+def phi_eq(pb: ArrayLike, chi: ArrayLike, g: ArrayLike, k: ArrayLike = INF) -> float | np.ndarray:
     """Equilibrium solid fraction ``phi_eq(P_b/G)`` of a uniform body (eq:eqb_sol_incomp).
 
     For ``k = inf`` the root of ``(phi^(1/3) - phi) + mu^mix(phi)/g + pb = 0``; for a
@@ -453,7 +591,10 @@ def phi_eq(pb: float, chi: float, g: float, k: float = INF) -> float:
     return float(expit(phi_eq_logit(pb, chi, g, k)))
 
 
-def elastic_volume_ratio_eq(phi, chi: float, g: float, k: float) -> np.ndarray:
+@_broadcasts("chi", "g", "k", vectorised=("phi",))
+def elastic_volume_ratio_eq(
+    phi: ArrayLike, chi: ArrayLike, g: ArrayLike, k: ArrayLike
+) -> np.ndarray:
     """``Je`` of the uniform diffusion equilibrium, ``exp(mu^mix(phi) / (g k phi))``."""
     _check_chi(chi)
     _check_g(g, allow_zero=False)
@@ -463,7 +604,8 @@ def elastic_volume_ratio_eq(phi, chi: float, g: float, k: float) -> np.ndarray:
         return np.exp(ln_je_logit(LogitState.at(np.log(phi) - np.log1p(-phi)), chi, g, k))
 
 
-def pressure_eq(phi, chi: float, g: float, k: float = INF):
+@_broadcasts("chi", "g", "k", vectorised=("phi",))
+def pressure_eq(phi: ArrayLike, chi: ArrayLike, g: ArrayLike, k: ArrayLike = INF) -> np.ndarray:
     """Pressure ``P_b/G`` at which ``phi`` is the uniform equilibrium (inverts :func:`phi_eq`)."""
     _check_chi(chi)
     _check_g(g, allow_zero=False)
@@ -473,12 +615,14 @@ def pressure_eq(phi, chi: float, g: float, k: float = INF):
         return pressure_logit(LogitState.at(np.log(phi) - np.log1p(-phi)), chi, g, k)
 
 
-def phi_free(chi: float, g: float, k: float = INF) -> float:
+@_broadcasts("chi", "g", "k")
+def phi_free(chi: ArrayLike, g: ArrayLike, k: ArrayLike = INF) -> float | np.ndarray:
     """Free solid fraction ``phi_f = phi_eq(0)`` (eq:free_phi)."""
     return phi_eq(0.0, chi, g, k)
 
 
-def f_star(chi: float, dmu0_bar: float, g: float) -> float:
+@_broadcasts("chi", "dmu0_bar", "g")
+def f_star(chi: ArrayLike, dmu0_bar: ArrayLike, g: ArrayLike) -> float | np.ndarray:
     """Normalisation ``f_g^* = f_g^inf(phi_f)`` of the growth law (section 5.2, 5.3).
 
     Always the incompressible uniform value, also when a compressible problem is
@@ -491,7 +635,10 @@ def f_star(chi: float, dmu0_bar: float, g: float) -> float:
     return float(fg_uniform_logit(LogitState.at(np.array([s])), chi, dmu0_bar, g, INF)[0])
 
 
-def p_homeostatic(chi: float, dmu0_bar: float, g: float, k: float = INF) -> float:
+@_broadcasts("chi", "dmu0_bar", "g", "k")
+def p_homeostatic(
+    chi: ArrayLike, dmu0_bar: ArrayLike, g: ArrayLike, k: ArrayLike = INF
+) -> float | np.ndarray:
     """Homeostatic pressure ``P_h/G`` with ``phi_eq(P_h) = phi_c`` (eq:Th_sol).
 
     Closed form given ``phi_c``: the equilibrium relation solved for the pressure.
@@ -507,7 +654,10 @@ def p_homeostatic(chi: float, dmu0_bar: float, g: float, k: float = INF) -> floa
     return float(pressure_logit(LogitState.at(np.array([s])), chi, g, k)[0])
 
 
-def growth_rate(pb: float, chi: float, dmu0_bar: float, g: float, k: float = INF) -> float:
+@_broadcasts("pb", "chi", "dmu0_bar", "g", "k")
+def growth_rate(
+    pb: ArrayLike, chi: ArrayLike, dmu0_bar: ArrayLike, g: ArrayLike, k: ArrayLike = INF
+) -> float | np.ndarray:
     """Dimensionless uniform growth rate ``Gamma_bar`` at pressure ``P_b/G`` (section 5.2).
 
     ``max(f_g(phi_eq(pb)), 0) / f_g^*`` (eq:gammabar_dimlss); equal to 1 at
