@@ -8,6 +8,15 @@ from __future__ import annotations
 
 from typing import Any
 
+__all__ = [
+    "ConvergenceError",
+    "GrowthInfeasibleError",
+    "NoEquilibriumError",
+    "ParameterError",
+    "RunInterrupted",
+    "SwellgrowError",
+]
+
 
 class SwellgrowError(Exception):
     """Base class of all errors raised deliberately by swellgrow."""

@@ -9,6 +9,8 @@ from swellgrow.models.base import Result
 from swellgrow.models.registry import get_model
 from swellgrow.scenario.schema import Scenario
 
+__all__ = ["solve"]
+
 
 def solve(
     scenario: Scenario, progress: Callable[[float], None] | None = None, **options: Any

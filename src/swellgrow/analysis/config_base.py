@@ -19,6 +19,24 @@ from swellgrow.errors import ParameterError
 from swellgrow.scenario.reader import TomlTable
 from swellgrow.scenario.reader import read_toml as _read_toml
 
+__all__ = [
+    "INTEGER_PARAMETERS",
+    "SCENARIO_PARAMETERS",
+    "SECTIONS",
+    "TIME_SCALE",
+    "ConfigError",
+    "Table",
+    "check_parameter_name",
+    "has_shell",
+    "is_shell_parameter",
+    "load_base_scenario",
+    "parameter_path",
+    "read_bounds",
+    "read_toml",
+    "scenario_mapping",
+    "set_parameter",
+]
+
 #: Short parameter names and their place in a (dimensionless) scenario mapping.
 SCENARIO_PARAMETERS: dict[str, tuple[str, ...]] = {
     "chi": ("material", "chi"),

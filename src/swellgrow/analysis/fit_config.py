@@ -60,6 +60,17 @@ from swellgrow.analysis.config_base import (
 )
 from swellgrow.analysis.data import TIME_UNITS
 
+__all__ = [
+    "RESIDUALS",
+    "BayesOptions",
+    "DatasetSpec",
+    "FitConfig",
+    "FitOptions",
+    "FreeParameter",
+    "load_fit_config",
+    "parse_fit_config",
+]
+
 #: How residuals are formed: of the values, or of their logarithms.
 RESIDUALS = ("linear", "log")
 

@@ -11,6 +11,13 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
+__all__ = [
+    "SWEEP_METHODS",
+    "SWEEP_SERIES",
+    "OutputSpec",
+    "parse_output_spec",
+]
+
 #: Sweep methods.
 SWEEP_METHODS = ("grid", "latin_hypercube", "sobol", "sobol_sensitivity")
 #: Time series a sweep can keep (common to both models).

@@ -47,6 +47,24 @@ from swellgrow.analysis.outputs import OutputSpec, parse_output_spec
 from swellgrow.analysis.sweep_config import SweepConfig
 from swellgrow.errors import ParameterError
 
+__all__ = [
+    "CONSTANT_RTOL",
+    "MAX_CONF",
+    "MIN_BASE_SAMPLES",
+    "PLAUSIBLE",
+    "SENSITIVITY_INSTALL",
+    "add_sobol_indices",
+    "check_base_samples",
+    "format_indices",
+    "noise_warnings",
+    "plot_indices",
+    "saltelli_points",
+    "scalar_output",
+    "sobol_indices",
+    "sobol_problem",
+    "write_indices_csv",
+]
+
 SENSITIVITY_INSTALL = 'pip install "swellgrow[analysis]"'
 #: Fewest base samples ``N`` for Sobol indices.  With ``N = 2`` the bootstrap that gives
 #: the confidence half-widths has 3 distinct resamples, so the half-widths (and the flag

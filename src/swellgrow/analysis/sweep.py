@@ -45,6 +45,24 @@ import numpy as np
 from swellgrow.analysis.config import SweepConfig, parameter_path, set_parameter
 from swellgrow.errors import ConvergenceError, SwellgrowError
 
+__all__ = [
+    "ANALYSIS_INSTALL",
+    "SCALARS",
+    "executor_label",
+    "from_unit_cube",
+    "gather_dataset",
+    "local_cluster_options",
+    "output_times",
+    "point_scenarios",
+    "require",
+    "run_point",
+    "run_sweep",
+    "run_tasks",
+    "sample_points",
+    "summary",
+    "write_dataset",
+]
+
 #: Per-point scalars stored in the dataset (``NaN`` when a point does not define them).
 SCALARS = ("J0", "P_homeostatic", "eta", "dmu0_bar", "contact_time", "arrest_time", "steps")
 ANALYSIS_INSTALL = 'pip install "swellgrow[analysis]"'

@@ -40,6 +40,14 @@ from swellgrow.analysis.config_base import (
 )
 from swellgrow.analysis.outputs import SWEEP_METHODS, SWEEP_SERIES, parse_output_spec
 
+__all__ = [
+    "SensitivityOptions",
+    "SweepConfig",
+    "SweepParameter",
+    "load_sweep_config",
+    "parse_sweep_config",
+]
+
 
 @dataclass(frozen=True)
 class SweepParameter:

@@ -31,6 +31,17 @@ from swellgrow.errors import ParameterError
 from swellgrow.io.atomic import atomic_path
 from swellgrow.io.jsonout import dumps
 
+__all__ = [
+    "JSON_MEMBERS",
+    "NAME",
+    "OUT_MEMBERS",
+    "REQUIRED",
+    "checksum",
+    "read_checkpoint",
+    "validate",
+    "write_checkpoint",
+]
+
 NAME = "checkpoint.npz"
 
 #: Members holding JSON text (checksummed as their UTF-8 text, not as numpy bytes).

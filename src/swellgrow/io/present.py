@@ -6,6 +6,8 @@ from typing import Any
 
 from swellgrow.models.base import presented
 
+__all__ = ["result_dict"]
+
 
 def result_dict(result: Any, scenario: Any, *, profiles: bool = True) -> dict[str, Any]:
     """``result.to_dict(profiles)`` with ``t`` in the scenario's time unit (``t_unit``).

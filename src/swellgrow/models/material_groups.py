@@ -9,6 +9,8 @@ from swellgrow.physics.solids import SolidEnergy
 from swellgrow.scenario.load import ScenarioError
 from swellgrow.scenario.schema import MaterialSpec
 
+__all__ = ["growth_groups", "material_solid"]
+
 
 def material_solid(m: MaterialSpec) -> SolidEnergy:
     """The solid free energy of a scenario's material (``solid``, ``solid_n``)."""

@@ -39,6 +39,20 @@ from swellgrow.physics.ops import TENSOR
 from swellgrow.scenario.model_rules import MODEL_RULES
 from swellgrow.scenario.schema import Scenario
 
+__all__ = [
+    "ARREST_RATE",
+    "LN_DBL_MAX",
+    "MAX_RATE_NOISE",
+    "SECANT_STEPS",
+    "SECANT_XTOL",
+    "SERIES_COLUMNS",
+    "SQRT_EPS",
+    "S_DRY",
+    "UniformModel",
+    "UniformResult",
+    "solve_uniform",
+]
+
 #: The volumetric growth law (eq:volgrowthlaw), the one object every model uses.
 _GROWTH = PositivePartGrowth()
 #: Growth counts as arrested once ``Gamma_bar`` falls to this value.

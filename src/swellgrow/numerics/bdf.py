@@ -29,6 +29,17 @@ from scipy.linalg import lapack
 from swellgrow.errors import ConvergenceError, ParameterError
 from swellgrow.numerics.jacobian import banded_jacobian
 
+__all__ = [
+    "BDF",
+    "C0_REFACTOR",
+    "MAX_RATIO",
+    "NEWTON_TOL",
+    "ROUNDOFF_RESIDUAL",
+    "BDFOptions",
+    "BDFStats",
+    "IntegratorState",
+]
+
 #: Refactorise ``dF/dx + c0 dF/dxdot`` when ``c0`` (~1/h) moved by more than this;
 #: a smaller mismatch only slows the simplified Newton iteration slightly.
 C0_REFACTOR = 0.2

@@ -15,6 +15,8 @@ from collections.abc import Callable
 
 import numpy as np
 
+__all__ = ["STEP", "banded_jacobian", "dense_from_banded"]
+
 STEP = 1e-30
 
 

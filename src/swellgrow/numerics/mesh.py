@@ -14,6 +14,8 @@ import numpy as np
 
 from swellgrow.errors import ParameterError
 
+__all__ = ["RadialMesh"]
+
 
 @dataclass(frozen=True)
 class RadialMesh:

@@ -16,6 +16,8 @@ from scipy.optimize import brentq
 
 from swellgrow.errors import ConvergenceError
 
+__all__ = ["Event", "Segment", "integrate"]
+
 
 @dataclass(frozen=True)
 class Event:

@@ -40,6 +40,8 @@ from swellgrow.physics.law import Law, mobility_law
 from swellgrow.physics.ops import DIAGONAL
 from swellgrow.physics.solids import NEO_HOOKEAN, SolidEnergy
 
+__all__ = ["NVAR", "SphericalFV", "SphericalParameters"]
+
 NVAR = 5
 A, B, S, Q, R = range(NVAR)
 LOWER, UPPER = 9, 6  # band of the Jacobian for this ordering (see module docstring)

@@ -17,6 +17,14 @@ from typing import Any
 
 from swellgrow.errors import ParameterError
 
+__all__ = [
+    "SI_UNITS",
+    "Parameter",
+    "ParameterSet",
+    "available",
+    "load",
+]
+
 #: The SI unit each known parameter must be stored in.
 SI_UNITS: dict[str, str] = {
     "R0": "m",

@@ -18,6 +18,16 @@ from scipy.optimize import brentq
 
 from swellgrow.errors import ParameterError
 
+__all__ = [
+    "cavitation_pressure",
+    "confinement_pressure",
+    "contact_stiffness",
+    "contact_stretch",
+    "outer_stretch",
+    "shell_pressure",
+    "stretch_at_pressure",
+]
+
 
 def _check_shell(B_over_A: float, n: float) -> None:
     if not isinstance(B_over_A, int | float) or math.isnan(B_over_A) or B_over_A <= 1:

@@ -28,6 +28,28 @@ from swellgrow.physics.material import Material
 from swellgrow.physics.ops import TENSOR
 from swellgrow.physics.tensors import inv, transpose
 
+__all__ = [
+    "MOBILITY_LAWS",
+    "cauchy_stress",
+    "chemical_potential",
+    "driving_stress",
+    "elastic_second_piola",
+    "fg_mech",
+    "fg_mix",
+    "growth_driving_stress_tensor",
+    "growth_rate_tensor",
+    "mandel_stress",
+    "mobility_swelling_factor",
+    "mobility_tensor",
+    "piola_stress",
+    "psi_R",
+    "psi_g",
+    "psi_mech",
+    "psi_mix",
+    "volumetric_growth_rate",
+    "volumetric_stress",
+]
+
 
 def _law(mat: Material) -> Law:
     """The dimensionless law of ``mat`` (stresses over ``G``, the rest over ``mu*``)."""

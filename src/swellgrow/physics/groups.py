@@ -21,6 +21,15 @@ from dataclasses import asdict, dataclass
 from swellgrow.errors import ParameterError
 from swellgrow.physics import limits
 
+__all__ = [
+    "BOLTZMANN",
+    "GROUP_INPUTS",
+    "DimensionlessGroups",
+    "dimensionless_groups",
+    "groups_from_values",
+    "mu_star",
+]
+
 #: Boltzmann constant, J/K (exact in the 2019 SI).
 BOLTZMANN = 1.380649e-23
 

@@ -17,6 +17,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from swellgrow.physics.tensors import det, inv, transpose
 
+__all__ = ["Kinematics", "decompose"]
+
 
 @dataclass(frozen=True)
 class Kinematics:

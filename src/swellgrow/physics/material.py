@@ -18,6 +18,8 @@ from dataclasses import dataclass, field
 from swellgrow.errors import ParameterError
 from swellgrow.physics.solids import NEO_HOOKEAN, SolidEnergy
 
+__all__ = ["Material"]
+
 
 def _check_finite(name: str, value: float) -> None:
     if not isinstance(value, int | float) or isinstance(value, bool) or not math.isfinite(value):

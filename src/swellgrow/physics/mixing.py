@@ -11,6 +11,13 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+__all__ = [
+    "fg_mix_bar",
+    "log1m_plus_x",
+    "mu_mix_bar",
+    "psi_mix_bar",
+]
+
 _SERIES_BELOW = 0.05
 _SERIES_TERMS = 18  # 0.05**19 / 19 < 1e-26: far below double precision of phi^2
 

@@ -25,6 +25,8 @@ from typing import Any, ClassVar
 
 from swellgrow.errors import ParameterError
 
+__all__ = ["MooneyRivlin"]
+
 
 @dataclass(frozen=True)
 class MooneyRivlin:

@@ -26,6 +26,14 @@ import numpy as np
 from swellgrow.physics.mixing import log1m_plus_x
 from swellgrow.physics.tensors import IDENTITY, trace
 
+__all__ = [
+    "DIAGONAL",
+    "TENSOR",
+    "Diag",
+    "DiagDev",
+    "ufl_ops",
+]
+
 
 def _log1m(x):
     """``ln(1 - x)``; ``log1p`` for real input (accurate near 0), ``log`` for complex."""

@@ -27,6 +27,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, ClassVar, Protocol
 
+__all__ = ["NEO_HOOKEAN", "NeoHookean", "SolidEnergy"]
+
 
 class SolidEnergy(Protocol):
     """What :class:`~swellgrow.physics.law.Law` needs of a solid free energy."""

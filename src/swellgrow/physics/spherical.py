@@ -26,6 +26,19 @@ import numpy as np
 from swellgrow.physics.law import Law
 from swellgrow.physics.ops import DIAGONAL, Diag
 
+__all__ = [
+    "CellLaws",
+    "cell_laws",
+    "chemical_potential",
+    "driving_stress",
+    "growth_directionality",
+    "growth_rate",
+    "law_cells",
+    "radial_mobility",
+    "stresses",
+    "volume_constraint",
+]
+
 
 def _law(chi, g, k, dmu0, f_star=1.0, alpha=1.0) -> Law:
     return Law(chi=chi, g=g, k=k, dmu0=dmu0, f_star=f_star, alpha=alpha)

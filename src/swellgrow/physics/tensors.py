@@ -9,6 +9,18 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+__all__ = [
+    "IDENTITY",
+    "ddot",
+    "det",
+    "dev",
+    "inv",
+    "matmul",
+    "scalar_times_identity",
+    "trace",
+    "transpose",
+]
+
 IDENTITY = np.eye(3)
 
 

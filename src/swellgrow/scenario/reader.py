@@ -22,6 +22,8 @@ from typing import Any, ClassVar
 from swellgrow.errors import ParameterError
 from swellgrow.scenario.units import float_or_none, short_repr
 
+__all__ = ["TomlTable", "read_toml"]
+
 # a key shown as is in a message; others (spaces, dots, quotes) are shown quoted
 _PLAIN_KEY = re.compile(r"[A-Za-z0-9_]+")
 _INF_WORDS = ("inf", "+inf", "infinity")

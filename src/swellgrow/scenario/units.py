@@ -39,6 +39,22 @@ from swellgrow.physics.groups import BOLTZMANN, dimensionless_groups
 from swellgrow.physics.limits import CHI_RANGE, K_MIN
 from swellgrow.scenario.model_rules import MODEL_RULES
 
+__all__ = [
+    "CHI_ALLOWED",
+    "DIMENSIONS",
+    "EXAMPLES",
+    "K_MIN_REASON",
+    "PHYSICAL_MATERIAL_KEYS",
+    "SI",
+    "UnitsError",
+    "UnitsInfo",
+    "float_or_none",
+    "is_physical",
+    "quantity_si",
+    "short_repr",
+    "to_dimensionless",
+]
+
 #: pint dimensionality strings of the physical keys
 DIMENSIONS = {
     "pressure": "[mass] / [length] / [time] ** 2",

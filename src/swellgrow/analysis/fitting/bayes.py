@@ -15,6 +15,8 @@ from swellgrow.analysis.fitting.problem import FitProblem
 from swellgrow.analysis.fitting.result import FitResult
 from swellgrow.errors import SwellgrowError
 
+__all__ = ["sample_posterior"]
+
 
 def sample_posterior(
     config: FitConfig,

@@ -22,6 +22,8 @@ from swellgrow.analysis.fitting.result import FitResult, ParameterEstimate
 from swellgrow.analysis.fitting.uncertainty import uncertainty
 from swellgrow.errors import SwellgrowError
 
+__all__ = ["fit"]
+
 
 class _pool:
     """Context: evaluate the problem's batches of solves in ``workers`` spawned processes."""

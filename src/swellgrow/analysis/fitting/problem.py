@@ -24,6 +24,14 @@ from swellgrow.analysis.fit_config import FitConfig, FreeParameter
 from swellgrow.errors import ConvergenceError, SwellgrowError
 from swellgrow.models.spherical import FIT_RTOL as SPHERICAL_FIT_RTOL_MODEL
 
+__all__ = [
+    "SPHERICAL_FIT_RTOL",
+    "FitError",
+    "FitProblem",
+    "fmt_values",
+    "solve_series",
+]
+
 #: Solver tolerance of the spherical model during a fit (rtol and atol; default atol 1e-5).
 #: The spherical model's fit tolerance (one source: the model).
 SPHERICAL_FIT_RTOL = SPHERICAL_FIT_RTOL_MODEL

@@ -15,6 +15,8 @@ import numpy as np
 
 from swellgrow.analysis.fitting.result import FitResult
 
+__all__ = ["format_report", "plot_fit", "write_fit_outputs"]
+
 
 def _g(v: float, fmt: str = ".6g") -> str:
     if v is None:

@@ -16,6 +16,13 @@ import numpy as np
 
 from swellgrow.analysis.fitting.problem import FitProblem
 
+__all__ = [
+    "NULL_RCOND",
+    "WEAK_RCOND",
+    "Uncertainty",
+    "uncertainty",
+]
+
 #: Relative singular value below which a direction counts as numerically null.
 NULL_RCOND = 1e-7
 #: Relative singular value below which a direction is reported as weakly determined.
