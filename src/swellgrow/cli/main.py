@@ -9,10 +9,12 @@ from __future__ import annotations
 import argparse
 import contextlib
 import math
+import os
 import signal
 import sys
 from collections.abc import Iterator, Sequence
 from pathlib import Path
+from typing import Any, NamedTuple
 
 from swellgrow import __version__
 from swellgrow.cli.analysis_commands import add_fit_parser, add_sweep_parser
@@ -141,26 +143,72 @@ def _add_plot(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "plot",
         help="redraw the standard plots of a result folder written by 'run --out'",
-        description="Redraw timeseries.png (and profiles.png) from DIR/summary.json.",
+        description=(
+            "Redraw timeseries.png (and profiles.png) from DIR/summary.json (and the "
+            "profiles from DIR/profiles.csv)."
+        ),
     )
     p.add_argument("folder", help="a folder written by 'swellgrow run --out'")
     p.set_defaults(func=_cmd_plot)
 
 
 def _cmd_plot(args: argparse.Namespace) -> int:
-    from pathlib import Path
+    from swellgrow.io.atomic import update_manifest
+    from swellgrow.io.plots import plot_summary
+    from swellgrow.io.results import read_summary
 
-    from swellgrow.io.plots import plot_directory
-
-    for path in plot_directory(Path(args.folder)):
+    folder = Path(args.folder)
+    # summary.json no longer holds the profiles: read_summary adds them from profiles.csv
+    paths = plot_summary(read_summary(folder), folder)
+    update_manifest(folder, paths)
+    for path in paths:
         print(path)
     return 0
 
 
-def _add_reproduce(sub: argparse._SubParsersAction) -> None:
+class _FigureNames:
+    """The choices of ``reproduce FIGURE``, looked up only when a figure name is checked.
+
+    Importing :mod:`swellgrow.figures` pulls in the models and scipy (most of a
+    second); every other command would pay for it just to build the parser.
+    """
+
+    def _names(self) -> list[str]:
+        from swellgrow.figures import FIGURES
+
+        return [*FIGURES, "all"]
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._names()
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._names())
+
+
+def _reproduce_epilog() -> str:
     from swellgrow.figures import FIGURES
 
     names = "\n".join(f"  {name:<8} {fig.description}" for name, fig in FIGURES.items())
+    return (
+        f"figures:\n{names}\n  {'all':<8} every figure above, one after the other, into "
+        "the same folder\n\nexamples:\n  swellgrow reproduce fig5 --out figures/\n"
+        "  swellgrow reproduce all --out figures/   # every figure, about 20 s on 2 cores"
+    )
+
+
+class _LazyEpilogHelp(argparse.Action):
+    """``-h/--help`` that fills in the parser's epilog (the figure list) when asked."""
+
+    def __init__(self, option_strings, dest=argparse.SUPPRESS, default=argparse.SUPPRESS, **kw):
+        super().__init__(option_strings, dest=dest, default=default, nargs=0, **kw)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        parser.epilog = _reproduce_epilog()
+        parser.print_help()
+        parser.exit()
+
+
+def _add_reproduce(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "reproduce",
         help="regenerate a figure of the paper (PNG plus the CSV of every curve)",
@@ -169,16 +217,11 @@ def _add_reproduce(sub: argparse._SubParsersAction) -> None:
             "in the caption or text are used as given; other curve parameters are "
             "representative choices, recorded in each CSV header."
         ),
-        epilog=(
-            f"figures:\n{names}\n  {'all':<8} every figure above, one after the other, into "
-            "the same folder\n\nexamples:\n  swellgrow reproduce fig5 --out figures/\n"
-            "  swellgrow reproduce all --out figures/   # every figure, about 20 s on 2 cores"
-        ),
         formatter_class=argparse.RawDescriptionHelpFormatter,
+        add_help=False,
     )
-    p.add_argument(
-        "figure", choices=[*FIGURES, "all"], metavar="FIGURE", help="which figure, or all"
-    )
+    p.add_argument("-h", "--help", action=_LazyEpilogHelp, help="show this help message and exit")
+    p.add_argument("figure", choices=_FigureNames(), metavar="FIGURE", help="which figure, or all")
     p.add_argument("--out", default="out", help="output folder (created if missing; default ./out)")
     p.add_argument(
         "--data",
@@ -235,6 +278,8 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
             "  swellgrow run examples/fig6a_medium_Gc250.toml\n"
             "  swellgrow run scenario.toml --json > result.json\n"
             "  swellgrow run scenario.toml --out results/   (CSV, JSON, NetCDF, PNG)\n"
+            "  swellgrow run scenario.toml --out results/ --no-plots   (no PNG: faster)\n"
+            "  mpirun -np 4 swellgrow run scenario.toml --out results/   (rank 0 writes)\n"
             "  swellgrow run long.toml --out results/ --checkpoint-every 2\n"
             "  swellgrow run --resume results/\n"
             "scenario keys (dimensionless form; see swellgrow.scenario.units for physical):\n"
@@ -282,6 +327,12 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
         "(the scenario's time unit)",
     )
     p.add_argument("--resume", metavar="DIR", help="continue the run checkpointed in DIR")
+    p.add_argument(
+        "--no-plots",
+        action="store_true",
+        help="with --out: no PNG plots (they take most of the writing time; "
+        "'swellgrow plot DIR' draws them later)",
+    )
     p.add_argument("--no-progress", action="store_true", help="no progress bar on a terminal")
     p.set_defaults(func=_cmd_run)
 
@@ -386,6 +437,106 @@ def _checkpoint_interval(args: argparse.Namespace, scenario) -> float | None:
     return every_bar
 
 
+class World(NamedTuple):
+    """The MPI job this process is part of: its ``rank``, the ``size`` and a communicator.
+
+    ``comm`` is mpi4py's ``COMM_WORLD`` when it is available and agrees with the
+    launcher (else ``None``: the rank then comes from the environment and the
+    processes cannot wait for each other).
+    """
+
+    rank: int
+    size: int
+    comm: Any = None
+
+
+#: (rank, size) variables of the MPI launchers: MPICH/Hydra (PMI), PMIx, Open MPI.
+_RANK_VARIABLES = (
+    ("PMI_RANK", "PMI_SIZE"),
+    ("PMIX_RANK", None),
+    ("OMPI_COMM_WORLD_RANK", "OMPI_COMM_WORLD_SIZE"),
+)
+
+
+def _env_int(name: str | None) -> int | None:
+    try:
+        return int(os.environ[name]) if name else None
+    except (KeyError, ValueError):
+        return None
+
+
+def _mpi_module() -> Any:
+    """``mpi4py.MPI`` if it is importable, else ``None`` (imported only under a launcher)."""
+    import importlib.util
+
+    if importlib.util.find_spec("mpi4py") is None:
+        return None
+    try:
+        from mpi4py import MPI
+    except Exception:  # a broken MPI install: fall back to the launcher's variables
+        return None
+    return MPI
+
+
+def mpi_world() -> World:
+    """Which process of an ``mpirun -np N swellgrow ...`` job this is (rank 0 of 1 alone).
+
+    The launcher's variables (``PMI_RANK``/``PMI_SIZE``, ``PMIX_RANK``,
+    ``OMPI_COMM_WORLD_RANK``/``_SIZE``) are read first: they cost nothing, and
+    outside a launcher nothing else is tried, so a serial run never initialises MPI.
+    mpi4py's ``COMM_WORLD`` is used when mpi4py is imported already, or, under a
+    launcher of more than one process, when it is installed (its import, about 0.1 s,
+    is then small against a parallel run); a communicator whose size disagrees with
+    the launcher's (an mpi4py built for another MPI starts as a singleton) is
+    ignored.
+    """
+    rank = size = None
+    for rank_name, size_name in _RANK_VARIABLES:
+        rank = _env_int(rank_name)
+        if rank is not None:
+            size = _env_int(size_name)
+            break
+    mpi = sys.modules.get("mpi4py.MPI")
+    if mpi is None and rank is not None and (size is None or size > 1):
+        mpi = _mpi_module()
+    comm = getattr(mpi, "COMM_WORLD", None) if mpi is not None else None
+    if comm is not None:
+        if rank is None:
+            return World(comm.Get_rank(), comm.Get_size(), comm)
+        if comm.Get_rank() == rank and (size is None or comm.Get_size() == size):
+            return World(rank, comm.Get_size(), comm)
+    if rank is None:
+        return World(0, 1)
+    return World(rank, size if size is not None else rank + 1)
+
+
+def _agreed(world: World, check: Any) -> Any:
+    """``check()`` run on rank 0 only; a user error it raises is raised on every rank.
+
+    Checks of the ``--out`` folder must not run on every rank: rank 0 may already be
+    clearing or writing it.  Other ranks return ``None``; without a communicator
+    they cannot hear of rank 0's error and go on (they write nothing, and the
+    launcher reports rank 0's exit status).
+    """
+    if world.size == 1:
+        return check()
+    value, error = None, None
+    if world.rank == 0:
+        try:
+            value = check()
+        except SwellgrowError as exc:
+            error = exc
+    if world.comm is not None:
+        message = world.comm.bcast(None if error is None else _one_line(error), root=0)
+        if message is not None and world.rank != 0:
+            from swellgrow.errors import ParameterError
+
+            raise ParameterError(message)
+    if error is not None:
+        raise error
+    return value
+
+
 def _cmd_run(args: argparse.Namespace) -> int:
     from swellgrow.errors import ParameterError, RunInterrupted
 
@@ -424,10 +575,16 @@ def _run(args: argparse.Namespace) -> int:
     else:
         scenario = load_scenario(args.scenario)
         every_bar = _checkpoint_interval(args, scenario)
-    out_dir = _out_folder(args, args.resume)
+    world: World = getattr(args, "world", None) or World(0, 1)
+    # under mpirun every rank solves (a model's solve may be collective), rank 0 writes
+    out_dir = _agreed(world, lambda: _out_folder(args, args.resume))
+    if world.rank != 0:
+        out_dir = None
     if every_bar is not None:
 
         def on_checkpoint(snapshot: dict) -> None:
+            if out_dir is None:  # a rank other than 0: the same steps, no files
+                return
             with _deferred_signals():
                 write_checkpoint(out_dir, snapshot["state"], scenario.source, every_bar)
                 write_results(out_dir, snapshot["partial"], scenario, extras=False)
@@ -444,7 +601,7 @@ def _run(args: argparse.Namespace) -> int:
         result = solve(scenario, progress=progress, **options)
     except (ConvergenceError, RunInterrupted) as exc:
         if progress is not None:
-            progress.close()
+            progress.close("interrupted" if isinstance(exc, RunInterrupted) else "failed")
         where = ""
         # a resume's folder keeps what it has unless there is a partial result to write
         if out_dir is not None and (exc.partial is not None or not args.resume):
@@ -460,7 +617,7 @@ def _run(args: argparse.Namespace) -> int:
         return EXIT_SOLVER
     except SwellgrowError as exc:  # bad input found by the model: keep the record
         if progress is not None:
-            progress.close()
+            progress.close("stopped")
         # a resume that is refused leaves its folder as it was: the partial results there
         # are all the user has of that run
         if out_dir is not None and not args.resume:
@@ -471,7 +628,14 @@ def _run(args: argparse.Namespace) -> int:
         progress.close()
     if out_dir is not None:
         try:
-            paths = write_results(out_dir, result, scenario, warn=_warn, guard=_deferred_signals)
+            paths = write_results(
+                out_dir,
+                result,
+                scenario,
+                warn=_warn,
+                plots=not args.no_plots,
+                guard=_deferred_signals,
+            )
         except KeyboardInterrupt:
             raise RunInterrupted(
                 f"interrupted while writing the plots and NetCDF file; the files listed in "
@@ -541,9 +705,28 @@ def _one_line(exc: BaseException) -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; returns the exit status."""
+    """Run the command line; returns the exit status.
+
+    Under ``mpirun -np N`` every process runs the command (a model's solve may be
+    collective); only rank 0 prints, and ``run`` writes result files on rank 0 only
+    (see :func:`mpi_world`).
+    """
+    world = mpi_world()
+    if world.rank == 0:
+        return _main(argv, world)
+    # the other ranks are silent; a traceback (a crash, not a user error) still shows
+    with (
+        open(os.devnull, "w", encoding="utf-8") as null,
+        contextlib.redirect_stdout(null),
+        contextlib.redirect_stderr(null),
+    ):
+        return _main(argv, world)
+
+
+def _main(argv: Sequence[str] | None, world: World) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    args.world = world
     try:  # SIGTERM (a batch system's kill) stops any command like Ctrl-C, keeping results
         previous = signal.signal(signal.SIGTERM, _on_term)
     except ValueError:  # not the main thread: leave signals alone

@@ -3,7 +3,10 @@
 * ``timeseries.csv``: the time series of either model;
 * ``profiles.csv`` (spherical model): the fields at the cell centres at every
   output time, in long format;
-* ``summary.json``: the whole result with the scenario and the package version;
+* ``summary.json``: the time series, derived parameters, events and solver
+  statistics with the scenario and the package version, one line per key; the
+  profiles are not repeated there (they are in ``profiles.csv`` and ``results.nc``,
+  named by its ``profiles_file``), which keeps it small (a few kB for 41 times);
 * ``results.nc`` and the PNG plots, when their extras are installed;
 * ``manifest.json``, written last: every file of the set with its SHA-256
   (:mod:`swellgrow.io.atomic`), so a folder caught in the middle of a write, or
@@ -31,15 +34,19 @@ from swellgrow.io.columns import (
     profile_columns,
     series_columns,
 )
-from swellgrow.io.jsonout import dumps
+from swellgrow.io.jsonout import dumps, dumps_lines
 from swellgrow.io.present import result_dict
 
 __all__ = [
     "OWNED",
     "PROFILE_COLUMNS",
+    "PROFILE_KEYS",
     "TIMESERIES_COLUMNS",
     "clear_owned",
     "owned_files",
+    "read_profiles_csv",
+    "read_summary",
+    "summary_dict",
     "write_failure",
     "write_profiles_csv",
     "write_results",
@@ -146,6 +153,23 @@ def _remove_stale(out_dir: Path, files: ResultSet) -> None:
             (Path(out_dir) / name).unlink(missing_ok=True)
 
 
+#: Keys of a result dict that ``summary.json`` leaves to ``profiles.csv`` and ``results.nc``.
+PROFILE_KEYS = ("R", "profiles")
+
+
+def summary_dict(d: dict[str, Any], source: Any) -> dict[str, Any]:
+    """The content of ``summary.json`` for a presented result dict ``d``.
+
+    Everything but the profiles (:data:`PROFILE_KEYS`), plus the scenario and the
+    version; a result with profiles names the file that holds them
+    (``profiles_file``).
+    """
+    summary = {k: v for k, v in d.items() if k not in PROFILE_KEYS}
+    if "profiles" in d:
+        summary["profiles_file"] = "profiles.csv"
+    return dict(summary, scenario=source, version=__version__)
+
+
 def write_results(
     out_dir: Path,
     result: Any,
@@ -153,27 +177,26 @@ def write_results(
     *,
     warn: Callable[[str], None] | None = None,
     extras: bool = True,
+    plots: bool = True,
     guard: Callable[[], contextlib.AbstractContextManager] = contextlib.nullcontext,
 ) -> list[Path]:
     """Write the result files into ``out_dir`` (created if needed); returns their paths.
 
     CSV and JSON first, then the manifest, so that the data are safe whatever
-    happens next; then, with ``extras``, NetCDF (``io`` extra) and the PNG plots
-    (``plot`` extra), each added to the manifest once it is in place.  A missing
-    extra skips its files with a message to ``warn`` (a callable taking a string)
-    instead of failing.  ``guard()`` is entered around each step that must not be
-    cut short (the command line defers Ctrl-C and SIGTERM there).
+    happens next; then, with ``extras``, NetCDF (``io`` extra) and, with ``plots``
+    too, the PNG plots (``plot`` extra), each added to the manifest once it is in
+    place.  A missing extra skips its files with a message to ``warn`` (a callable
+    taking a string) instead of failing.  ``guard()`` is entered around each step
+    that must not be cut short (the command line defers Ctrl-C and SIGTERM there).
 
     A file of an earlier result that this result does not have (``profiles.*`` of
-    a spherical run in a folder now written by a uniform one) is removed, so the
-    folder holds one result only.
+    a spherical run in a folder now written by a uniform one, or the PNGs of a run
+    written again without plots) is removed, so the folder holds one result only.
     """
     from swellgrow.errors import SwellgrowError
-    from swellgrow.io.netcdf import write_netcdf
-    from swellgrow.io.plots import plot_summary
 
     d = result_dict(result, scenario)
-    summary = dict(d, scenario=scenario.source, version=__version__)
+    summary = summary_dict(d, scenario.source)
     files = ResultSet(
         out_dir,
         meta={"swellgrow_version": __version__, "model": d["model"], "complete": d["complete"]},
@@ -182,15 +205,24 @@ def write_results(
         files.write("timeseries.csv", lambda fh: _timeseries(fh, d, scenario.source))
         if "profiles" in d:  # a model with profiles (Model.has_profiles)
             files.write("profiles.csv", lambda fh: _profiles(fh, d, scenario.source))
-        files.write("summary.json", lambda fh: fh.write(dumps(summary, indent=1) + "\n"))
+        files.write("summary.json", lambda fh: fh.write(dumps_lines(summary) + "\n"))
         _remove_stale(out_dir, files)  # the extras come back below if they are written again
         files.commit()
     if not extras or not d["t"]:
         return list(files.files)
-    for make in (
-        lambda: [write_netcdf(out_dir / "results.nc", result, scenario, files=files)],
-        lambda: plot_summary(summary, out_dir, files=files),
-    ):
+
+    def netcdf() -> None:
+        from swellgrow.io.netcdf import write_netcdf  # xarray only when it is used
+
+        write_netcdf(out_dir / "results.nc", result, scenario, files=files)
+
+    def png() -> None:
+        from swellgrow.io.plots import plot_summary  # matplotlib only when it is used
+
+        # the plots draw the profiles too: from the dict, not from summary.json
+        plot_summary(dict(d, scenario=scenario.source, version=__version__), out_dir, files=files)
+
+    for make in (netcdf, png) if plots else (netcdf,):
         try:
             make()
         except SwellgrowError as exc:
@@ -200,6 +232,81 @@ def write_results(
         with guard():
             files.commit()
     return list(files.files)
+
+
+def read_profiles_csv(path: Path) -> tuple[list[float], dict[str, list[list[float]]]]:
+    """The profiles of a ``profiles.csv``: ``R`` and ``{field: [[value at R] per time]}``.
+
+    The inverse of the long format :func:`write_profiles_csv` writes (rows grouped
+    by output time, the cells in the same order each time); ``inf``/``nan`` are read
+    back as floats.
+
+    Raises
+    ------
+    ParameterError
+        If the file cannot be read or is not a swellgrow profiles file.
+    """
+    from swellgrow.errors import ParameterError
+
+    path = Path(path)
+    try:
+        with open(path, encoding="utf-8", newline="") as fh:
+            rows = list(csv.reader(line for line in fh if not line.startswith("#")))
+    except OSError as exc:
+        raise ParameterError(f"{path}: cannot read the profiles ({exc.strerror})") from None
+    if not rows or rows[0][:2] != ["t", "R"]:
+        raise ParameterError(f"{path}: not a swellgrow profiles file (no 't,R,...' header)")
+    fields = rows[0][2:]
+    times: list[str] = []
+    R: list[float] = []
+    profiles: dict[str, list[list[float]]] = {f: [] for f in fields}
+    try:
+        for row in rows[1:]:
+            if not times or row[0] != times[-1]:
+                times.append(row[0])
+                for f in fields:
+                    profiles[f].append([])
+            if len(times) == 1:
+                R.append(float(row[1]))
+            for f, value in zip(fields, row[2:], strict=True):
+                profiles[f][-1].append(float(value))
+    except (ValueError, IndexError) as exc:
+        raise ParameterError(f"{path}: not a swellgrow profiles file ({exc})") from None
+    if any(len(p) != len(R) for rows_ in profiles.values() for p in rows_):
+        raise ParameterError(f"{path}: the output times do not all have the same cells")
+    return R, profiles
+
+
+def read_summary(out_dir: Path) -> dict[str, Any]:
+    """A result folder's ``summary.json``, with its profiles added back from ``profiles.csv``.
+
+    Folders written before the profiles left ``summary.json`` hold them in it; those
+    are returned as they are.
+
+    Raises
+    ------
+    ParameterError
+        If ``summary.json`` is missing, not JSON or not a run summary, or names a
+        profiles file that cannot be read.
+    """
+    import json
+
+    from swellgrow.errors import ParameterError
+
+    path = Path(out_dir) / "summary.json"
+    try:
+        summary = json.loads(path.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise ParameterError(f"{path}: cannot read the run summary ({exc.strerror})") from None
+    except json.JSONDecodeError as exc:
+        raise ParameterError(f"{path}: not a swellgrow summary ({exc.msg})") from None
+    needed = ("model", "t", "J_over_J0", "Js_mean", "Jg_mean", "pressure", "growth_rate_mean")
+    if not isinstance(summary, dict) or any(k not in summary for k in needed):
+        raise ParameterError(f"{path}: not a swellgrow run summary (needs {', '.join(needed)})")
+    name = summary.get("profiles_file")
+    if isinstance(name, str) and "profiles" not in summary:
+        summary["R"], summary["profiles"] = read_profiles_csv(Path(out_dir) / Path(name).name)
+    return summary
 
 
 def write_failure(out_dir: Path, scenario: Any, message: str) -> list[Path]:
@@ -217,7 +324,7 @@ def write_failure(out_dir: Path, scenario: Any, message: str) -> list[Path]:
         "scenario": getattr(scenario, "source", None),
         "version": __version__,
     }
-    files.write("summary.json", lambda fh: fh.write(dumps(body, indent=1) + "\n"))
+    files.write("summary.json", lambda fh: fh.write(dumps_lines(body) + "\n"))
     _remove_stale(out_dir, files)
     files.commit()
     return list(files.files)
