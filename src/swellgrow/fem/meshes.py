@@ -1,0 +1,392 @@
+"""Reference (dry) bodies for the finite-element model: sphere, ellipsoid, slab or a file.
+
+All lengths are over the dry radius ``R0`` (the reference configuration of the paper's
+section 3). The built-in bodies are block-structured gmsh meshes of quadrilaterals
+(axisymmetric, plane strain) or hexahedra (3D), graded geometrically towards the free
+surface like the 1D :meth:`swellgrow.numerics.mesh.RadialMesh.graded`, so the thin
+late-time rim of the growing body (section 5.4) is resolved. Symmetry is used where the
+body has it: the axisymmetric half-disc, the plane-strain quarter disc and the 3D octant.
+
+The mesh is built on rank 0 of ``comm`` and distributed with
+:func:`dolfinx.io.gmsh.model_to_mesh`, so every rank must call :func:`build_mesh`.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import uuid
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from dataclasses import dataclass
+
+import dolfinx_solver  # noqa: F401  (must precede dolfinx)
+
+# isort: split
+import dolfinx
+import dolfinx.io.gmsh
+import gmsh
+import numpy as np
+from mpi4py import MPI
+
+from swellgrow.errors import ParameterError
+from swellgrow.fem import gmsh_shapes
+
+SHAPES = ("sphere", "ellipsoid", "slab", "mesh")
+DIMENSIONS = ("axisymmetric", "plane_strain", "3d")
+
+#: Default first/last radial cell-size ratio. Lower than the 1D default (30) because the
+#: FEM ring has far fewer radial layers, and a stronger progression would make the
+#: innermost ring cells much larger than the core cells they meet.
+DEFAULT_GRADING = 10.0
+
+#: Largest accepted ``refinement`` (level 6 of the 3D octant has 21 million hexahedra).
+MAX_REFINEMENT = 6
+
+_TDIM = {"axisymmetric": 2, "plane_strain": 2, "3d": 3}
+
+
+@dataclass(frozen=True)
+class BodyMesh:
+    """A meshed dry reference body and its named boundaries.
+
+    Attributes
+    ----------
+    mesh
+        The dry reference body, lengths over the dry radius ``R0``. Axisymmetric:
+        ``x[0] = r >= 0``, ``x[1] = z``.
+    facet_tags
+        Facet markers; the values are those of ``boundaries``.
+    boundaries
+        Boundary name -> facet tag value: ``"surface"`` (always), ``"axis"``,
+        ``"symmetry_x"``, ``"symmetry_y"``, ``"symmetry_z"``; slab ``"top"`` (the same
+        value as ``"surface"``), ``"bottom"``, ``"left"``, ``"right"``, 3D ``"front"``,
+        ``"back"``.
+    dimension
+        ``"axisymmetric"``, ``"plane_strain"`` or ``"3d"``.
+    shape
+        ``"sphere"``, ``"ellipsoid"``, ``"slab"`` or ``"mesh"``.
+    symmetry_fraction
+        The meshed part's share of the whole body's volume (axisymmetric half-disc 1.0:
+        the weight ``2 pi r`` covers the revolution; plane-strain quarter disc 0.25; 3D
+        octant 0.125; slab 1.0).
+    description
+        Human-readable summary, e.g. ``"half-disc, 224 quadrilaterals, ..."``.
+    """
+
+    mesh: dolfinx.mesh.Mesh
+    facet_tags: dolfinx.mesh.MeshTags
+    boundaries: dict[str, int]
+    dimension: str
+    shape: str
+    symmetry_fraction: float
+    description: str
+
+
+def build_mesh(
+    shape: str,
+    dimension: str,
+    refinement: int = 1,
+    *,
+    semi_axes: Sequence[float] = (1.0, 1.0, 1.0),
+    size: Sequence[float] = (1.0, 0.2, 1.0),
+    grading: float | None = None,
+    path: str | os.PathLike[str] | None = None,
+    geometry_degree: int = 2,
+    comm: MPI.Comm = MPI.COMM_WORLD,
+) -> BodyMesh:
+    """Mesh a dry reference body (collective on ``comm``).
+
+    Parameters
+    ----------
+    shape
+        ``"sphere"`` (unit dry radius), ``"ellipsoid"`` (the sphere mesh mapped by
+        ``x -> diag(semi_axes) x``), ``"slab"`` or ``"mesh"`` (a gmsh file ``path``).
+    dimension
+        ``"axisymmetric"``: the half-disc ``r >= 0``, ``r^2 + z^2 <= 1`` in ``(r, z)``,
+        boundaries ``surface`` (the arc) and ``axis``; ``"plane_strain"``: the quarter
+        disc ``x, y >= 0`` (section of a long cylinder), ``surface``, ``symmetry_x``,
+        ``symmetry_y``; ``"3d"``: the octant ``x, y, z >= 0`` of the ball, ``surface``,
+        ``symmetry_x/y/z``.
+    refinement
+        Mesh level, an integer ``0 <= refinement <= 6``; each level halves the cell sizes.
+        At level ``L`` the sphere's central block has ``n = 2^(L+1)`` cells per edge and
+        the graded ring ``3n`` radial layers. Measured cells / vertices / nodes of the
+        degree-2 geometry (= Q2 nodes) per level:
+
+        =====  ===================  ===================  ======================
+        level  half-disc (axisym)   quarter disc (plane)  octant (3d, hexahedra)
+        =====  ===================  ===================  ======================
+        0      56 / 69 / 249        28 / 39 / 133         80 / 141 / 857
+        1      224 / 249 / 945      112 / 133 / 489       640 / 857 / 5937
+        2      896 / 945 / 3681     448 / 489 / 1873      5120 / 5937 / 44129
+        3      3584 / 3681 / 14529  1792 / 1873 / 7329    40960 / 44129 / 340161
+        =====  ===================  ===================  ======================
+
+        Slab: ``3n`` layers through the thickness ``H``, ``ceil(2n W/H)`` cells along
+        ``W`` (3D also ``ceil(2n D/H)`` along ``D``). A ``"mesh"`` file is used as it
+        is, so only the default level 1 is accepted there.
+    semi_axes
+        Ellipsoid semi-axes ``(a, b, c)`` over ``R0``. Axisymmetric uses ``a`` (radial)
+        and ``c`` (axial), plane strain ``a`` and ``b``. Must stay ``(1, 1, 1)`` for a
+        sphere.
+    size
+        Slab ``(W, D, H)``: width along ``x``, depth along ``y`` (3D only) and thickness
+        ``H`` (along ``x[1]`` in 2D, ``x[2]`` in 3D); the top is the free ``surface``.
+    grading
+        First/last cell-size ratio of the geometric layers towards the surface (the 1D
+        :meth:`~swellgrow.numerics.mesh.RadialMesh.graded` meaning), ``>= 1``; ``None``
+        gives :data:`DEFAULT_GRADING` (10). Sphere/ellipsoid: the ring between the
+        central block and the surface; slab: the thickness.
+    path
+        The gmsh ``.msh`` file for ``shape="mesh"``: a single cell type of the
+        dimension's topological dimension (2 or 3; 2D nodes must have ``z = 0``,
+        axisymmetric ones ``r >= 0``), a physical group of cells, and named physical
+        groups of facets that become ``boundaries``, one of them ``"surface"``.
+        ``symmetry_fraction`` is halved for each ``symmetry_x``/``symmetry_y`` (plane
+        strain, 3D) or ``symmetry_z`` (3D, axisymmetric equator) group.
+    geometry_degree
+        1 (straight-sided cells) or 2 (curved, isoparametric with Q2 fields: the polygonal
+        approximation's volume error on the sphere drops from ``O(h^2)`` to ``O(h^4)``).
+        Ignored for the slab (straight) and a file (its own order).
+    comm
+        The communicator the mesh is distributed over.
+
+    Returns
+    -------
+    BodyMesh
+
+    Raises
+    ------
+    ParameterError
+        If an argument is invalid, or a mesh file is missing, unreadable or lacks what is
+        needed (the message names what was found).
+    """
+    shape, dimension = (
+        _check_choice("shape", shape, SHAPES),
+        _check_choice("dimension", dimension, DIMENSIONS),
+    )
+    if isinstance(refinement, bool) or not isinstance(refinement, int | np.integer):
+        raise ParameterError(f"refinement must be an integer, got {refinement!r}")
+    if not 0 <= refinement <= MAX_REFINEMENT:
+        raise ParameterError(f"refinement must be in [0, {MAX_REFINEMENT}], got {refinement}")
+    axes = _positive_triple("semi_axes", semi_axes)
+    extent = _positive_triple("size", size)
+    if grading is None:
+        grading = DEFAULT_GRADING
+    if isinstance(grading, bool) or not isinstance(grading, int | float | np.floating):
+        raise ParameterError(f"grading must be a number >= 1, got {grading!r}")
+    if not (math.isfinite(grading) and grading >= 1.0):
+        raise ParameterError(f"grading must be a finite number >= 1, got {grading!r}")
+    if geometry_degree not in (1, 2) or isinstance(geometry_degree, bool):
+        raise ParameterError(f"geometry_degree must be 1 or 2, got {geometry_degree!r}")
+    if not isinstance(comm, MPI.Comm):
+        raise ParameterError(f"comm must be an mpi4py communicator, got {comm!r}")
+    if shape == "sphere" and axes != (1.0, 1.0, 1.0):
+        raise ParameterError(
+            f"a sphere has unit semi_axes, got {axes}; use shape='ellipsoid' to stretch it"
+        )
+    if (path is None) != (shape != "mesh"):
+        raise ParameterError(
+            "path is required for shape='mesh' and only allowed there, "
+            f"got shape={shape!r}, path={path!r}"
+        )
+    if shape == "mesh":
+        if refinement != 1:
+            raise ParameterError(
+                f"a mesh file is used as it is; refinement must stay 1, got {refinement}"
+                " (refine the .msh file itself)"
+            )
+        return _read_msh(os.fspath(path), dimension, comm)
+
+    level = 2 ** (refinement + 1)
+    tdim = _TDIM[dimension]
+    if shape == "slab":
+        width, depth, thick = extent
+        layers = 3 * level
+        along = [max(1, math.ceil(2 * level * width / thick))]
+        box = [width]
+        if tdim == 3:
+            along.append(max(1, math.ceil(2 * level * depth / thick)))
+            box.append(depth)
+        model = gmsh_shapes.box_model([*box, thick], [*along, layers], grading)
+        degree = 1
+        cells = "x".join(str(c) for c in along)
+        what = f"slab {' x '.join(f'{v:g}' for v in [*box, thick])}, {cells} cells along"
+        what += f", {layers} layers graded {grading:g}:1 to the top"
+        fraction = 1.0
+    else:
+        n, m = level, 3 * level
+        if dimension == "axisymmetric":
+            model = gmsh_shapes.disc_model("half", n, m, grading)
+            what, fraction = "half-disc", 1.0
+        elif dimension == "plane_strain":
+            model = gmsh_shapes.disc_model("quarter", n, m, grading)
+            what, fraction = "quarter disc", 0.25
+        else:
+            model = gmsh_shapes.octant_model(n, m, grading)
+            what, fraction = "ball octant", 0.125
+        what += f", core {n} cells/edge, {m} radial layers graded {grading:g}:1"
+        degree = geometry_degree
+
+    data = _model_on_root(comm, tdim, lambda: model.build(degree))
+    msh = data.mesh
+    if shape == "ellipsoid":
+        # An affine map of the nodes: topology, and so the facet tags, are unchanged.
+        scale = {"axisymmetric": (axes[0], axes[2]), "plane_strain": axes[:2], "3d": axes}
+        msh.geometry.x[:, :tdim] *= np.asarray(scale[dimension])
+        what = "ellipsoid " + " x ".join(f"{v:g}" for v in scale[dimension]) + ", " + what
+    boundaries = {
+        name: int(group.tag)
+        for name, group in data.physical_groups.items()
+        if group.dim == tdim - 1
+    }
+    if shape == "slab":
+        boundaries["surface"] = boundaries["top"]
+    n_cells = msh.topology.index_map(tdim).size_global
+    kind = "quadrilaterals" if tdim == 2 else "hexahedra"
+    what += f"; {n_cells} {kind}, geometry degree {degree}"
+    return BodyMesh(msh, data.facet_tags, boundaries, dimension, shape, fraction, what)
+
+
+def _check_choice(name: str, value: object, choices: Sequence[str]) -> str:
+    if not isinstance(value, str) or value not in choices:
+        raise ParameterError(f"{name} must be one of {', '.join(choices)}; got {value!r}")
+    return value
+
+
+def _positive_triple(name: str, value: object) -> tuple[float, float, float]:
+    try:
+        triple = tuple(float(v) for v in value)  # type: ignore[union-attr]
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name} must be three positive numbers, got {value!r}") from None
+    if len(triple) != 3 or not all(math.isfinite(v) and v > 0 for v in triple):
+        raise ParameterError(f"{name} must be three positive finite numbers, got {value!r}")
+    return triple  # type: ignore[return-value]
+
+
+@contextmanager
+def _gmsh_model() -> Iterator[None]:
+    """A fresh, silent gmsh model; leaves a caller's gmsh session as it was."""
+    own = not gmsh.isInitialized()
+    if own:
+        # Not interruptible: gmsh must not take over the process's SIGINT handler.
+        gmsh.initialize(readConfigFiles=False, interruptible=False)
+    previous = gmsh.model.getCurrent()
+    options = ("General.Terminal", "Mesh.SecondOrderIncomplete")
+    saved = {key: gmsh.option.getNumber(key) for key in options}
+    gmsh.option.setNumber("General.Terminal", 0)
+    name = f"swellgrow-{uuid.uuid4().hex}"
+    gmsh.model.add(name)
+    try:
+        yield
+    finally:
+        if own:
+            gmsh.finalize()
+        else:
+            gmsh.model.setCurrent(name)
+            gmsh.model.remove()
+            for key, value in saved.items():
+                gmsh.option.setNumber(key, value)
+            if previous in gmsh.model.list():
+                gmsh.model.setCurrent(previous)
+
+
+def _model_on_root(comm: MPI.Comm, tdim: int, make) -> dolfinx.io.gmsh.MeshData:
+    """Run ``make()`` (which fills the current gmsh model) on rank 0 and distribute it."""
+    if comm.rank != 0:
+        return dolfinx.io.gmsh.model_to_mesh(None, comm, 0, gdim=tdim)
+    with _gmsh_model():
+        make()
+        return dolfinx.io.gmsh.model_to_mesh(gmsh.model, comm, 0, gdim=tdim)
+
+
+def _read_msh(path: str, dimension: str, comm: MPI.Comm) -> BodyMesh:
+    """Read and check a gmsh file on rank 0; distribute it (see :func:`build_mesh`)."""
+    tdim = _TDIM[dimension]
+    problem = ""
+    info: dict[str, object] = {}
+    session = None
+    if comm.rank == 0:
+        session = _gmsh_model()
+        session.__enter__()
+        try:
+            problem = _load_and_check(path, dimension, info)
+        except Exception:
+            session.__exit__(None, None, None)
+            raise
+        if problem:
+            session.__exit__(None, None, None)
+            session = None
+    problem = comm.bcast(problem, root=0)
+    if problem:
+        raise ParameterError(f"mesh file {path!r}: {problem}")
+    info = comm.bcast(info, root=0)
+    try:
+        data = dolfinx.io.gmsh.model_to_mesh(
+            gmsh.model if comm.rank == 0 else None, comm, 0, gdim=tdim
+        )
+    except RuntimeError as err:
+        raise ParameterError(f"mesh file {path!r}: {err}") from None
+    finally:
+        if session is not None:
+            session.__exit__(None, None, None)
+    boundaries = {
+        name: int(group.tag)
+        for name, group in data.physical_groups.items()
+        if group.dim == tdim - 1
+    }
+    counted = {"axisymmetric": ("symmetry_z",), "plane_strain": ("symmetry_x", "symmetry_y")}
+    halves = [
+        b
+        for b in counted.get(dimension, ("symmetry_x", "symmetry_y", "symmetry_z"))
+        if b in boundaries
+    ]
+    fraction = 0.5 ** len(halves)
+    n_cells = data.mesh.topology.index_map(tdim).size_global
+    what = (
+        f"mesh file {os.path.basename(path)}: {n_cells} {info['cell']} cells, "
+        f"boundaries {', '.join(sorted(boundaries))}"
+    )
+    return BodyMesh(data.mesh, data.facet_tags, boundaries, dimension, "mesh", fraction, what)
+
+
+def _load_and_check(path: str, dimension: str, info: dict[str, object]) -> str:
+    """Merge ``path`` into the current gmsh model; return what is wrong with it, or ''."""
+    tdim = _TDIM[dimension]
+    if not os.path.isfile(path):
+        return "no such file"
+    try:
+        gmsh.merge(path)
+    except Exception as err:  # gmsh raises a bare Exception with its last error
+        return f"gmsh cannot read it ({err})"
+    dim = gmsh.model.getDimension()
+    if dim != tdim:
+        return f"it is {dim}-dimensional, {dimension} needs {tdim}-dimensional cells"
+    groups = gmsh.model.getPhysicalGroups()
+    named = {gmsh.model.getPhysicalName(d, t): (d, t) for d, t in groups}
+    found = (
+        ", ".join(f"{n or '(unnamed)'} (dim {d})" for n, (d, _) in sorted(named.items())) or "none"
+    )
+    if not any(d == tdim for d, _ in groups):
+        return f"no physical group of {tdim}D cells; physical groups found: {found}"
+    types = gmsh.model.mesh.getElementTypes(dim=tdim)
+    if len(types) != 1:
+        names = [gmsh.model.mesh.getElementProperties(t)[0] for t in types]
+        return f"it needs one cell type, found {names or 'none'}"
+    info["cell"] = gmsh.model.mesh.getElementProperties(types[0])[0]
+    if named.get("surface", (None,))[0] != tdim - 1:
+        return f"no physical group 'surface' of dimension {tdim - 1}; found: {found}"
+    if any(d == tdim - 1 and not gmsh.model.getPhysicalName(d, t) for d, t in groups):
+        return f"every boundary physical group needs a name; found: {found}"
+    _, coords, _ = gmsh.model.mesh.getNodes()
+    xyz = coords.reshape(-1, 3)
+    scale = float(np.abs(xyz).max()) if xyz.size else 1.0
+    if tdim == 2 and np.abs(xyz[:, 2]).max(initial=0.0) > 1e-12 * scale:
+        return "a 2D mesh must lie in the plane z = 0"
+    if dimension == "axisymmetric" and xyz[:, 0].min(initial=0.0) < -1e-12 * scale:
+        return f"axisymmetric meshes need r = x >= 0, found x = {xyz[:, 0].min():g}"
+    # dolfinx expects node tags 1..N without gaps.
+    gmsh.model.mesh.renumberNodes()
+    gmsh.model.mesh.renumberElements()
+    return ""

@@ -1,0 +1,410 @@
+"""The reference bodies of the FEM model: volumes, boundaries, grading, cell validity.
+
+Closed forms: the ball's volume (4 pi/3, the axisymmetric half-disc weighted by 2 pi r),
+the octant's pi/6, an ellipsoid's 4 pi abc/3, the half ellipse's perimeter through the
+complete elliptic integral; boundary measures of the tagged facets; the geometric
+progression of the radial layers; a positive Jacobian everywhere in every cell.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+
+pytest.importorskip("dolfinx_solver")
+
+import dolfinx_solver  # noqa: F401, E402  (must precede dolfinx)
+
+# isort: split
+import dolfinx  # noqa: E402
+import gmsh  # noqa: E402
+import numpy as np  # noqa: E402
+import ufl  # noqa: E402
+from mpi4py import MPI  # noqa: E402
+from scipy.special import ellipe  # noqa: E402
+
+from swellgrow.errors import ParameterError  # noqa: E402
+from swellgrow.fem.meshes import DEFAULT_GRADING, BodyMesh, build_mesh  # noqa: E402
+
+_CACHE: dict[tuple, BodyMesh] = {}
+
+
+def body(shape: str, dimension: str, refinement: int = 0, **kw) -> BodyMesh:
+    """``build_mesh`` memoised over this module (the meshes are reused by many tests)."""
+    key = (shape, dimension, refinement, tuple(sorted((k, str(v)) for k, v in kw.items())))
+    if key not in _CACHE:
+        _CACHE[key] = build_mesh(shape, dimension, refinement, **kw)
+    return _CACHE[key]
+
+
+def volume(b: BodyMesh) -> float:
+    """The body's reference volume; axisymmetric: the solid of revolution, int 2 pi r dx."""
+    x = ufl.SpatialCoordinate(b.mesh)
+    weight = 2.0 * math.pi * x[0] if b.dimension == "axisymmetric" else 1.0
+    form = dolfinx.fem.form(weight * ufl.dx(domain=b.mesh))
+    return b.mesh.comm.allreduce(dolfinx.fem.assemble_scalar(form), op=MPI.SUM)
+
+
+def measure(b: BodyMesh, name: str) -> float:
+    """Length (2D) or area (3D) of the facets tagged ``name``, unweighted."""
+    ds = ufl.Measure("ds", domain=b.mesh, subdomain_data=b.facet_tags)
+    form = dolfinx.fem.form(1.0 * ds(b.boundaries[name]))
+    return b.mesh.comm.allreduce(dolfinx.fem.assemble_scalar(form), op=MPI.SUM)
+
+
+def jacobian_determinants(msh: dolfinx.mesh.Mesh) -> np.ndarray:
+    """det J at the reference cell's vertices and midpoint, ``(n_cells, n_points)``."""
+    element = msh.ufl_domain().ufl_coordinate_element().basix_element
+    ref = np.asarray(element.points)  # includes the vertices (and mid-nodes if degree 2)
+    points = np.vstack([ref, ref.mean(axis=0)])
+    dphi = element.tabulate(1, points)[1:, :, :, 0]  # (tdim, n_points, n_dofs)
+    tdim = msh.topology.dim
+    dofmap = msh.geometry.dofmaps[0] if hasattr(msh.geometry, "dofmaps") else msh.geometry.dofmap
+    x = msh.geometry.x[dofmap][:, :, :tdim]  # (n_cells, n_dofs, gdim)
+    jac = np.einsum("dpn,cng->cpgd", dphi, x)
+    return np.linalg.det(jac)
+
+
+def vertex_nodes(msh: dolfinx.mesh.Mesh) -> np.ndarray:
+    """Geometry node indices of the mesh vertices (not the mid-edge nodes of degree 2)."""
+    msh.topology.create_connectivity(0, msh.topology.dim)
+    n = msh.topology.index_map(0).size_local
+    return dolfinx.mesh.entities_to_geometry(msh, 0, np.arange(n, dtype=np.int32)).ravel()
+
+
+# ---------------------------------------------------------------- the sphere --------------
+
+
+def test_axisymmetric_half_disc_volume_and_boundaries():
+    b = body("sphere", "axisymmetric", 1)
+    assert b.mesh.topology.cell_type == dolfinx.mesh.CellType.quadrilateral
+    assert b.symmetry_fraction == 1.0
+    assert set(b.boundaries) == {"surface", "axis"}
+    assert volume(b) == pytest.approx(4 * math.pi / 3, rel=1e-5)
+    assert measure(b, "surface") == pytest.approx(math.pi, rel=1e-5)
+    assert measure(b, "axis") == pytest.approx(2.0, rel=1e-12)
+    x = b.mesh.geometry.x
+    assert x[:, 0].min() >= -1e-14  # r >= 0: the half-disc, not the disc
+
+
+@pytest.mark.parametrize(("degree", "rate"), [(1, 3.5), (2, 12.0)])
+def test_axisymmetric_volume_converges_with_refinement(degree, rate):
+    # straight cells: O(h^2) (each level / 4); curved (degree 2): O(h^4) (/ 16)
+    errors = [
+        abs(
+            volume(body("sphere", "axisymmetric", level, geometry_degree=degree))
+            / (4 * math.pi / 3)
+            - 1
+        )
+        for level in (0, 1, 2)
+    ]
+    assert errors[0] / errors[1] > rate and errors[1] / errors[2] > rate, errors
+
+
+def test_plane_strain_quarter_disc():
+    b = body("sphere", "plane_strain", 1)
+    assert b.mesh.topology.cell_type == dolfinx.mesh.CellType.quadrilateral
+    assert b.symmetry_fraction == 0.25
+    assert set(b.boundaries) == {"surface", "symmetry_x", "symmetry_y"}
+    assert volume(b) == pytest.approx(math.pi / 4, rel=1e-5)
+    assert measure(b, "surface") == pytest.approx(math.pi / 2, rel=1e-5)
+    assert measure(b, "symmetry_x") == pytest.approx(1.0, rel=1e-12)
+    assert measure(b, "symmetry_y") == pytest.approx(1.0, rel=1e-12)
+    x = b.mesh.geometry.x
+    assert x[:, :2].min() >= -1e-14
+
+
+def test_octant_of_the_ball_in_hexahedra():
+    b = body("sphere", "3d", 0)
+    assert b.mesh.topology.cell_type == dolfinx.mesh.CellType.hexahedron
+    assert b.symmetry_fraction == 0.125
+    assert set(b.boundaries) == {"surface", "symmetry_x", "symmetry_y", "symmetry_z"}
+    assert volume(b) == pytest.approx(math.pi / 6, rel=3e-4)
+    assert measure(b, "surface") == pytest.approx(math.pi / 2, rel=3e-4)
+    for plane in ("symmetry_x", "symmetry_y", "symmetry_z"):
+        assert measure(b, plane) == pytest.approx(math.pi / 4, rel=3e-4)
+        # the symmetry plane's facets lie in it
+        axis = "xyz".index(plane[-1])
+        facets = b.facet_tags.find(b.boundaries[plane])
+        nodes = dolfinx.mesh.entities_to_geometry(b.mesh, 2, facets)
+        assert np.abs(b.mesh.geometry.x[nodes.ravel(), axis]).max() < 1e-14
+    # one level finer: the error falls by about 2^4 (curved hexahedra)
+    fine = body("sphere", "3d", 1)
+    assert abs(volume(fine) / (math.pi / 6) - 1) < abs(volume(b) / (math.pi / 6) - 1) / 10
+
+
+@pytest.mark.parametrize("dimension", ["axisymmetric", "plane_strain", "3d"])
+def test_every_exterior_facet_tagged_once_and_surface_on_the_sphere(dimension):
+    b = body("sphere", dimension, 0)
+    msh, tdim = b.mesh, b.mesh.topology.dim
+    msh.topology.create_connectivity(tdim - 1, tdim)
+    exterior = dolfinx.mesh.exterior_facet_indices(msh.topology)
+    assert np.array_equal(np.sort(b.facet_tags.indices), exterior)
+    assert sorted(set(b.facet_tags.values)) == sorted(b.boundaries.values())
+    nodes = dolfinx.mesh.entities_to_geometry(
+        msh, tdim - 1, b.facet_tags.find(b.boundaries["surface"])
+    )
+    radius = np.linalg.norm(msh.geometry.x[nodes.ravel()], axis=1)
+    assert np.allclose(radius, 1.0, atol=1e-12)
+
+
+@pytest.mark.parametrize("dimension", ["axisymmetric", "plane_strain", "3d"])
+@pytest.mark.parametrize("degree", [1, 2])
+def test_no_inverted_cells(dimension, degree):
+    det = jacobian_determinants(body("sphere", dimension, 0, geometry_degree=degree).mesh)
+    sign = np.sign(det[:, :1])
+    # one orientation inside each cell (a valid, not folded, map) and no degenerate corner
+    assert np.all(det * sign > 0)
+    # the worst cells sit where the core's corner meets the ring (measured at level 0:
+    # 0.39 in 2D, 0.15 for curved hexahedra; it rises with refinement)
+    quality = (det * sign).min(axis=1) / (det * sign).max(axis=1)
+    assert quality.min() > (0.3 if dimension != "3d" else 0.12), quality.min()
+
+
+@pytest.mark.parametrize("grading", [None, 1.0, 30.0])
+def test_radial_layers_shrink_geometrically_towards_the_surface(grading):
+    level = 1
+    b = body("sphere", "axisymmetric", level, grading=grading)
+    x = b.mesh.geometry.x
+    # the vertices on the equator z = 0 (geometry degree 2 puts mid-edge nodes there too)
+    vertices = vertex_nodes(b.mesh)
+    r = np.sort(x[vertices][np.abs(x[vertices, 1]) < 1e-12, 0])
+    h = np.diff(r)
+    n = 2 ** (level + 1)
+    ring = h[n:]  # the n core cells come first
+    assert ring.size == 3 * n
+    g = DEFAULT_GRADING if grading is None else grading
+    assert ring[0] / ring[-1] == pytest.approx(g, rel=1e-6)
+    assert np.allclose(ring[1:] / ring[:-1], g ** (-1 / (ring.size - 1)), rtol=1e-6)
+    # the outermost cell is also about ``grading`` times smaller than the central ones
+    assert h[0] / h[-1] == pytest.approx(g, rel=0.35)
+
+
+def test_octant_radial_grading_along_an_axis():
+    b = body("sphere", "3d", 0, grading=20.0)
+    x = b.mesh.geometry.x
+    vertices = vertex_nodes(b.mesh)
+    on_axis = np.abs(x[vertices, 1:]).max(axis=1) < 1e-12
+    h = np.diff(np.sort(x[vertices][on_axis, 0]))
+    assert h[2] / h[-1] == pytest.approx(20.0, rel=1e-6)  # 2 core cells, then the ring
+
+
+# ---------------------------------------------------------------- ellipsoids and slabs ----
+
+
+def test_axisymmetric_ellipsoid():
+    a, c = 1.5, 0.5
+    b = body("ellipsoid", "axisymmetric", 1, semi_axes=(a, 7.0, c))  # b unused in axisym
+    assert volume(b) == pytest.approx(4 * math.pi / 3 * a * a * c, rel=1e-5)
+    # half the ellipse's perimeter: 2 a E(1 - c^2/a^2)
+    assert measure(b, "surface") == pytest.approx(2 * a * ellipe(1 - (c / a) ** 2), rel=1e-5)
+    assert measure(b, "axis") == pytest.approx(2 * c, rel=1e-12)
+    det = jacobian_determinants(b.mesh)
+    assert np.all(det * np.sign(det[:, :1]) > 0)  # the affine map keeps every cell valid
+
+
+def test_plane_strain_ellipse_and_3d_ellipsoid():
+    a, bb, c = 1.2, 0.8, 0.6
+    quarter = body("ellipsoid", "plane_strain", 1, semi_axes=(a, bb, c))
+    assert volume(quarter) == pytest.approx(math.pi * a * bb / 4, rel=1e-5)
+    assert measure(quarter, "symmetry_x") == pytest.approx(bb, rel=1e-12)
+    assert measure(quarter, "symmetry_y") == pytest.approx(a, rel=1e-12)
+    octant = body("ellipsoid", "3d", 0, semi_axes=(a, bb, c))
+    assert volume(octant) == pytest.approx(math.pi * a * bb * c / 6, rel=3e-4)
+    assert measure(octant, "symmetry_z") == pytest.approx(math.pi * a * bb / 4, rel=3e-4)
+
+
+def test_sphere_refuses_semi_axes_and_slab_refuses_path():
+    with pytest.raises(ParameterError, match="semi_axes"):
+        build_mesh("sphere", "3d", 0, semi_axes=(1.0, 2.0, 1.0))
+    with pytest.raises(ParameterError, match="path"):
+        build_mesh("slab", "3d", 0, path="x.msh")
+
+
+@pytest.mark.parametrize("dimension", ["plane_strain", "axisymmetric", "3d"])
+def test_slab(dimension):
+    width, depth, thick = 2.0, 0.5, 0.25
+    b = body("slab", dimension, 0, size=(width, depth, thick), grading=5.0)
+    tdim = b.mesh.topology.dim
+    x = b.mesh.geometry.x
+    assert b.symmetry_fraction == 1.0
+    assert b.boundaries["surface"] == b.boundaries["top"]
+    extent = [width, depth, thick] if tdim == 3 else [width, thick]
+    assert np.allclose(x[:, :tdim].max(axis=0), extent) and np.allclose(x.min(axis=0), 0)
+    cross = width * (depth if tdim == 3 else 1.0)
+    if dimension == "axisymmetric":  # a disc of radius W and thickness H
+        assert volume(b) == pytest.approx(math.pi * width**2 * thick, rel=1e-12)
+    else:
+        assert volume(b) == pytest.approx(cross * thick, rel=1e-12)
+    assert measure(b, "top") == pytest.approx(cross, rel=1e-12)
+    assert measure(b, "bottom") == pytest.approx(cross, rel=1e-12)
+    names = {"left", "right", "top", "bottom", "surface"} | (
+        {"front", "back"} if tdim == 3 else set()
+    )
+    assert set(b.boundaries) == names
+    # layers through the thickness: geometric, 5:1, the thinnest at the top
+    z = np.unique(np.round(x[:, tdim - 1], 12))
+    h = np.diff(z)
+    assert h[0] / h[-1] == pytest.approx(5.0, rel=1e-6)
+    assert np.all(np.diff(h) < 0)
+
+
+# ---------------------------------------------------------------- arguments -----------------
+
+
+@pytest.mark.parametrize(
+    ("args", "kwargs", "name"),
+    [
+        (("cube", "3d"), {}, "shape"),
+        (("sphere", "2d"), {}, "dimension"),
+        (("sphere", "3d", -1), {}, "refinement"),
+        (("sphere", "3d", 1.0), {}, "refinement"),
+        (("sphere", "3d", True), {}, "refinement"),
+        (("sphere", "3d", 99), {}, "refinement"),
+        (("ellipsoid", "3d"), {"semi_axes": (1.0, 0.0, 1.0)}, "semi_axes"),
+        (("ellipsoid", "3d"), {"semi_axes": (1.0, 1.0)}, "semi_axes"),
+        (("ellipsoid", "3d"), {"semi_axes": "abc"}, "semi_axes"),
+        (("slab", "3d"), {"size": (1.0, math.inf, 1.0)}, "size"),
+        (("slab", "3d"), {"size": (1.0, -1.0, 1.0)}, "size"),
+        (("sphere", "3d"), {"grading": 0.5}, "grading"),
+        (("sphere", "3d"), {"grading": math.nan}, "grading"),
+        (("sphere", "3d"), {"grading": "10"}, "grading"),
+        (("sphere", "3d"), {"geometry_degree": 3}, "geometry_degree"),
+        (("sphere", "3d"), {"comm": "world"}, "comm"),
+        (("mesh", "3d"), {}, "path"),
+    ],
+)
+def test_invalid_arguments_are_named(args, kwargs, name):
+    with pytest.raises(ParameterError, match=name):
+        build_mesh(*args, **kwargs)
+
+
+def test_a_callers_gmsh_session_is_left_as_it_was():
+    own = not gmsh.isInitialized()
+    if own:
+        gmsh.initialize(readConfigFiles=False, interruptible=False)
+    try:
+        gmsh.model.add("callers-model")
+        gmsh.option.setNumber("General.Terminal", 0)
+        gmsh.model.geo.addPoint(0.3, 0.0, 0.0)
+        gmsh.model.geo.synchronize()
+        build_mesh("sphere", "plane_strain", 0)
+        assert gmsh.isInitialized()
+        assert gmsh.model.getCurrent() == "callers-model"
+        assert gmsh.model.getEntities(0) == [(0, 1)]
+        assert "callers-model" in gmsh.model.list() and len(gmsh.model.list()) >= 1
+    finally:
+        if own:
+            gmsh.finalize()
+        else:
+            gmsh.model.setCurrent("callers-model")
+            gmsh.model.remove()
+
+
+# ---------------------------------------------------------------- gmsh files ---------------
+
+
+def _write_msh(path, *, groups=("surface", "symmetry_y"), cells=True, dim=2, z=0.0):
+    """A unit square of triangles (or a unit cube of tetrahedra) with named boundaries."""
+    gmsh.initialize(readConfigFiles=False, interruptible=False)
+    try:
+        gmsh.option.setNumber("General.Terminal", 0)
+        gmsh.model.add("file")
+        occ = gmsh.model.occ
+        tag = occ.addRectangle(0, 0, z, 1, 1) if dim == 2 else occ.addBox(0, 0, 0, 1, 1, 1)
+        occ.synchronize()
+        boundary = [t for _, t in gmsh.model.getBoundary([(dim, tag)], oriented=False)]
+        # the first boundary entity (the bottom y = 0 side of the square) is "symmetry_y",
+        # the others "surface"; an empty name makes an unnamed group
+        by_name = {"symmetry_y": boundary[:1], "surface": boundary[1:]}
+        for name in groups:
+            gmsh.model.addPhysicalGroup(dim - 1, by_name.get(name, boundary[1:]), name=name)
+        if cells:
+            gmsh.model.addPhysicalGroup(dim, [tag], name="body")
+        gmsh.option.setNumber("Mesh.MeshSizeMax", 0.5)
+        gmsh.model.mesh.generate(dim)
+        gmsh.write(str(path))
+    finally:
+        gmsh.finalize()
+    return path
+
+
+def test_msh_file_round_trip(tmp_path):
+    path = _write_msh(tmp_path / "square.msh")
+    b = build_mesh("mesh", "plane_strain", path=path)
+    assert b.shape == "mesh" and b.dimension == "plane_strain"
+    assert set(b.boundaries) == {"surface", "symmetry_y"}
+    assert b.symmetry_fraction == 0.5  # one symmetry plane
+    assert volume(b) == pytest.approx(1.0, rel=1e-12)
+    assert measure(b, "surface") == pytest.approx(3.0, rel=1e-12)
+    assert measure(b, "symmetry_y") == pytest.approx(1.0, rel=1e-12)
+    assert "square.msh" in b.description
+    axisym = build_mesh("mesh", "axisymmetric", path=str(path))
+    assert volume(axisym) == pytest.approx(math.pi, rel=1e-12)  # a cylinder of radius 1
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "dimension", "found"),
+    [
+        ({"groups": ("symmetry_y",)}, "plane_strain", "no physical group 'surface'"),
+        ({"groups": ("surface", "")}, "plane_strain", "needs a name"),
+        ({"cells": False}, "plane_strain", "no physical group of 2D cells"),
+        ({}, "3d", "2-dimensional"),
+        ({"dim": 3}, "plane_strain", "3-dimensional"),
+        ({"z": 0.5}, "plane_strain", "z = 0"),
+    ],
+)
+def test_msh_file_refusals(tmp_path, kwargs, dimension, found):
+    path = _write_msh(tmp_path / "bad.msh", **kwargs)
+    with pytest.raises(ParameterError, match=found):
+        build_mesh("mesh", dimension, path=path)
+
+
+def test_msh_file_missing_or_unreadable(tmp_path):
+    with pytest.raises(ParameterError, match="no such file"):
+        build_mesh("mesh", "3d", path=tmp_path / "absent.msh")
+    junk = tmp_path / "junk.msh"
+    junk.write_text("$MeshFormat\nnot a mesh\n")
+    with pytest.raises(ParameterError, match="junk.msh"):
+        build_mesh("mesh", "3d", path=junk)
+    with pytest.raises(ParameterError, match="refinement"):
+        build_mesh("mesh", "3d", 2, path=junk)
+
+
+# ---------------------------------------------------------------- parallel ----------------
+
+_PARALLEL = """
+import json
+import dolfinx_solver
+import dolfinx, ufl, math
+from mpi4py import MPI
+from swellgrow.fem.meshes import build_mesh
+out = {}
+for shape, dim, level in (("sphere", "axisymmetric", 1), ("sphere", "3d", 0)):
+    b = build_mesh(shape, dim, level)
+    x = ufl.SpatialCoordinate(b.mesh)
+    w = 2 * math.pi * x[0] if dim == "axisymmetric" else 1.0
+    ds = ufl.Measure("ds", domain=b.mesh, subdomain_data=b.facet_tags)
+    v = dolfinx.fem.assemble_scalar(dolfinx.fem.form(w * ufl.dx(domain=b.mesh)))
+    s = dolfinx.fem.assemble_scalar(dolfinx.fem.form(1.0 * ds(b.boundaries["surface"])))
+    local = b.mesh.topology.index_map(b.mesh.topology.dim).size_local
+    out[dim] = [b.mesh.comm.allreduce(v), b.mesh.comm.allreduce(s), b.mesh.comm.allgather(local)]
+if MPI.COMM_WORLD.rank == 0:
+    print("RESULT", json.dumps(out))
+"""
+
+
+def test_two_ranks_mesh_the_same_body(run_mpi):
+    out = run_mpi(_PARALLEL, nprocs=2, timeout=120)
+    line = next(ln for ln in out.splitlines() if ln.startswith("RESULT"))
+    result = json.loads(line.removeprefix("RESULT"))
+    for dim, level in (("axisymmetric", 1), ("3d", 0)):
+        b = body("sphere", dim, level)
+        vol, surf, per_rank = result[dim]
+        assert vol == pytest.approx(volume(b), rel=1e-12)
+        assert surf == pytest.approx(measure(b, "surface"), rel=1e-12)
+        # distributed: both ranks own cells, and together all of them
+        assert min(per_rank) > 0
+        assert sum(per_rank) == b.mesh.topology.index_map(b.mesh.topology.dim).size_global
