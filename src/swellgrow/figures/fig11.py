@@ -403,10 +403,18 @@ def build_fig11(
             continue
         b.add_row(gc, pb, phi, gam, gam / tau_h)
 
-    a_layers = [Layer(a, x="time_h", y="Jg", group_by=("Gc_over_G",))]
+    # the curves up to G_c/G = 100 nearly coincide (eta << 0): line styles and markers
+    # tell them apart where the colours overlap
+    a_layers = [Layer(a, x="time_h", y="Jg", group_by=("Gc_over_G",), distinct=True)]
     b_layers = [
-        Layer(b, x="Gc_over_G", y="phi", label=r"solid fraction $\phi$"),
-        Layer(b, x="Gc_over_G", y="Gamma_per_h", label=r"growth rate $\Gamma$ [1/h]"),
+        Layer(b, x="Gc_over_G", y="phi", label=r"solid fraction $\phi$ (left axis)"),
+        Layer(
+            b,
+            x="Gc_over_G",
+            y="Gamma_per_h",
+            label=r"growth rate $\Gamma$ (right axis)",
+            axis="right",
+        ),
     ]
     if data is not None:
         label = f"user data ({data.path.name})"
@@ -419,7 +427,14 @@ def build_fig11(
                     col = PHI if y == "phi" else GAMMA_H
                     table = _data_table(data, stem, "b", GC, col)
                     b_layers.append(
-                        Layer(table, x="Gc_over_G", y=y, style="points", label=f"{label}: {y}")
+                        Layer(
+                            table,
+                            x="Gc_over_G",
+                            y=y,
+                            style="points",
+                            label=f"{label}: {y}",
+                            axis="left" if y == "phi" else "right",
+                        )
                     )
     return FigureData(
         name="fig11",
@@ -437,7 +452,8 @@ def build_fig11(
                 tag="b",
                 layers=tuple(b_layers),
                 xlabel=r"stiffness ratio $G_c/G$",
-                ylabel=r"$\phi$,  $\Gamma$ [1/h]",
+                ylabel=r"solid fraction $\phi$",
+                ylabel_right=r"growth rate $\Gamma$ [1/h]",
                 xscale="log",
             ),
         ),

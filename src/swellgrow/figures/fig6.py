@@ -191,17 +191,32 @@ def _fig6_tables(
     return runs, homeo
 
 
+def _shell_label(key: tuple[float, ...]) -> str:
+    """Legend text of a shell curve, by its thickness ratio B/A as the paper gives it."""
+    a_over_b = key[0]
+    if a_over_b == 0.0:
+        return r"$B/A \to \infty$ (medium)"
+    return f"$B/A = {1.0 / a_over_b:.3g}$"
+
+
 def _fig6_panels(panel: str, runs: Table, homeo: Table, key: str, what: str) -> list[Panel]:
+    # the table keeps A/B (finite for every shell); the legend names B/A like the paper
+    legend = _shell_label if key == "A_over_B" else None
+
+    def curves(y: str) -> Layer:
+        return Layer(runs, x="t_bar", y=y, group_by=(key,), legend=legend)
+
     return [
         time_panel(
             f"{panel}1",
             what,
             (
-                Layer(runs, x="t_bar", y="J_over_J0", group_by=(key,)),
+                curves("J_over_J0"),
                 Layer(
                     homeo,
                     x="t_bar",
                     y="J_over_J0_h",
+                    group_by=(key,),
                     style="points",
                     label="analytic homeostatic limit",
                 ),
@@ -209,19 +224,8 @@ def _fig6_panels(panel: str, runs: Table, homeo: Table, key: str, what: str) -> 
             r"volume ratio $J/J_0$",
             "log",
         ),
-        time_panel(
-            f"{panel}2",
-            what,
-            (Layer(runs, x="t_bar", y="Js", group_by=(key,)),),
-            r"swelling ratio $J^s$",
-        ),
-        time_panel(
-            f"{panel}3",
-            what,
-            (Layer(runs, x="t_bar", y="Jg", group_by=(key,)),),
-            r"growth volume ratio $J^g$",
-            "log",
-        ),
+        time_panel(f"{panel}2", what, (curves("Js"),), r"swelling ratio $J^s$"),
+        time_panel(f"{panel}3", what, (curves("Jg"),), r"growth volume ratio $J^g$", "log"),
     ]
 
 

@@ -371,6 +371,7 @@ def build_fig10(params: Mapping[str, Any] = FIG10_PARAMETERS) -> FigureData:
                             y="J_over_J0",
                             group_by=("Pb_over_Ph",),
                             style="points",
+                            label=r"$\tau_g/\tau_d \to \infty$ (markers, colour of the curve)",
                         ),
                     ),
                     r"volume ratio $\bar{J}/\bar{J}_0$",

@@ -18,7 +18,7 @@ is drawn from a table, hence every plotted curve is in a CSV.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal
@@ -44,6 +44,7 @@ __all__ = [
     "format_values",
     "scenario_number",
     "write_csv",
+    "draw_figure",
     "write_figure",
     "write_png",
 ]
@@ -252,9 +253,19 @@ class Layer:
     group_by
         Columns whose values tell one curve from the next (one legend entry each).
     style
-        ``'line'`` for curves, ``'points'`` for markers.
+        ``'line'`` for curves, ``'points'`` for markers.  Grouped markers take the
+        colour of the curve with the same group values on the panel, a marker shape of
+        their own, and one legend entry (``label``) for the whole layer.
     label
-        Legend text for a layer without ``group_by``; ignored otherwise.
+        Legend text for a layer without ``group_by`` (and for a grouped marker layer);
+        ignored for grouped curves.
+    legend
+        Legend text of a grouped curve from its group values (default: ``symbol = value``).
+    axis
+        ``'right'`` draws the layer on a second y-axis (see :attr:`Panel.ylabel_right`).
+    distinct
+        Give each curve its own line style and markers, for curves that lie on top of
+        each other.
     """
 
     table: Table
@@ -263,6 +274,9 @@ class Layer:
     group_by: tuple[str, ...] = ()
     style: Literal["line", "points"] = "line"
     label: str | None = None
+    legend: Callable[[tuple[float, ...]], str] | None = None
+    axis: Literal["left", "right"] = "left"
+    distinct: bool = False
 
 
 @dataclass(frozen=True)
@@ -285,6 +299,8 @@ class Panel:
         Short panel title.
     linthresh
         Linear range of a ``'symlog'`` axis.
+    ylabel_right, yscale_right
+        Label and scale of the second y-axis of the layers with ``axis='right'``.
     """
 
     tag: str
@@ -297,6 +313,8 @@ class Panel:
     ylim: tuple[float, float] | None = None
     title: str = ""
     linthresh: float = 1.0
+    ylabel_right: str = ""
+    yscale_right: str = "linear"
 
 
 @dataclass(frozen=True)
@@ -353,19 +371,232 @@ def write_csv(table: Table, out_dir: Path) -> Path:
     return path
 
 
+def _format_number(value: float) -> str:
+    r"""A legend number: at most 4 significant digits, ``\infty`` for infinity."""
+    if math.isinf(value):
+        return r"\infty" if value > 0 else r"-\infty"
+    return f"{value:.4g}"
+
+
 def _legend_label(layer: Layer, key: tuple[float, ...]) -> str | None:
     if not layer.group_by:
         return layer.label
+    if layer.legend is not None:
+        return layer.legend(key)
     parts = []
     for name, value in zip(layer.group_by, key, strict=True):
         col = layer.table.column_spec(name)
         symbol = col.symbol or col.name
-        parts.append(f"{symbol} = {value:g}")
+        parts.append(f"{symbol} = {_format_number(value)}")
     return "$" + r",\ ".join(parts) + "$"
 
 
+#: Marker shapes of grouped markers and of ``distinct`` curves, and the line styles of the
+#: latter: shape tells the curves apart where colour alone would not (grey print, overlap).
+_MARKERS = ("o", "s", "^", "D", "v", "P", "X", "*")
+_LINESTYLES = ("-", "--", "-.", ":", (0, (5, 1, 1, 1, 1, 1)))
+#: Extra top margin (inches) for a legend shared by all panels, per row of entries.
+_LEGEND_ROW = 0.3
+
+
+def _set_scale(set_scale, scale: str, linthresh: float) -> None:
+    if scale == "symlog":
+        set_scale("symlog", linthresh=linthresh)
+    else:
+        set_scale(scale)
+
+
+def _draw_panel(ax, panel: Panel, tagged: bool) -> list:
+    """Draw ``panel`` into ``ax`` (and a twin axis for right-hand layers); returns the axes."""
+    right = None
+    colours: dict[tuple[tuple[str, ...], tuple[float, ...]], str] = {}
+    cycle = 0
+    for layer in panel.layers:
+        target = ax
+        if layer.axis == "right":
+            if right is None:
+                right = ax.twinx()
+            target = right
+        xi = layer.table.names.index(layer.x)
+        yi = layer.table.names.index(layer.y)
+        groups = list(layer.table.groups(layer.group_by))
+        if layer.style == "points" and layer.group_by:
+            for k, (key, rows) in enumerate(groups):
+                colour = colours.get((layer.group_by, key), "k")
+                marker = _MARKERS[k % len(_MARKERS)]
+                target.plot(
+                    rows[:, xi], rows[:, yi], marker, ms=4.5, mfc="none", mew=1.2, color=colour
+                )
+            # one legend entry for the layer: the colours already name the curves
+            target.plot([], [], "o", ms=4.5, mfc="none", mew=1.2, color="0.3", label=layer.label)
+            continue
+        for k, (key, rows) in enumerate(groups):
+            label = _legend_label(layer, key)
+            if layer.style == "points":
+                target.plot(rows[:, xi], rows[:, yi], "o", color="k", ms=4, label=label)
+                continue
+            colour = f"C{cycle % 10}"
+            cycle += 1
+            if layer.group_by:
+                colours[(layer.group_by, key)] = colour
+            style: dict = {"ls": "-", "lw": 1.5}
+            if layer.distinct:
+                style = {
+                    "ls": _LINESTYLES[k % len(_LINESTYLES)],
+                    "lw": 1.6,
+                    "marker": _MARKERS[k % len(_MARKERS)],
+                    "ms": 4,
+                    "mfc": "none",
+                    # markers of neighbouring curves fall at different places
+                    "markevery": (k / (2 * max(1, len(groups))), 0.12),
+                }
+            target.plot(rows[:, xi], rows[:, yi], color=colour, label=label, **style)
+    _set_scale(ax.set_xscale, panel.xscale, panel.linthresh)
+    _set_scale(ax.set_yscale, panel.yscale, panel.linthresh)
+    if panel.xlim is not None:
+        ax.set_xlim(*panel.xlim)
+    if panel.ylim is not None:
+        ax.set_ylim(*panel.ylim)
+    if panel.yscale == "linear":
+        # 5e-5 as 5 and x10^-5 above the axis: long tick labels would push the y label
+        # into the panel on the left
+        ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4), useMathText=True)
+    ax.set_xlabel(panel.xlabel)
+    ax.set_ylabel(panel.ylabel)
+    if right is not None:
+        _set_scale(right.set_yscale, panel.yscale_right, panel.linthresh)
+        right.set_ylabel(panel.ylabel_right)
+        _colour_axis(ax, "C0")
+        _colour_axis(right, "C1")
+    tag = f"({panel.tag}) " if tagged and panel.tag else ""
+    ax.set_title(f"{tag}{panel.title}".strip(), fontsize="medium", loc="left")
+    ax.grid(True, alpha=0.3)
+    return [ax] if right is None else [ax, right]
+
+
+def _colour_axis(ax, colour: str) -> None:
+    """Colour the y-axis of a twin-axis panel like its curves, so each curve names its axis."""
+    ax.yaxis.label.set_color(colour)
+    ax.tick_params(axis="y", colors=colour)
+
+
+def _handles(axes) -> list[tuple[object, str]]:
+    """The legend entries of ``axes`` (one panel and its twin), without repeats."""
+    seen: dict[str, object] = {}
+    for a in axes:
+        for h, label in zip(*a.get_legend_handles_labels(), strict=True):
+            seen.setdefault(label, h)
+    return [(h, label) for label, h in seen.items()]
+
+
+def _share(entries: list[list[tuple[object, str]]]) -> bool:
+    """Whether every panel's legend has at least one entry that all the others have."""
+    labels = [{label for _, label in e} for e in entries]
+    return all(labels) and bool(set.intersection(*labels))
+
+
+def _union(entries: list[list[tuple[object, str]]]) -> list[tuple[object, str]]:
+    """The legend entries of several panels, each label once, in order of first use."""
+    seen: dict[str, object] = {}
+    for e in entries:
+        for h, label in e:
+            seen.setdefault(label, h)
+    return [(h, label) for label, h in seen.items()]
+
+
+def draw_figure(figure: FigureData):
+    """Draw ``figure`` on a new matplotlib ``Figure`` (Agg canvas, no pyplot) and return it.
+
+    Legend entries that every panel has are drawn once, above the panels; the others
+    stay in their panel's legend.  A figure of one panel does not print its tag.
+
+    Raises
+    ------
+    SwellgrowError
+        If matplotlib is not installed.
+    """
+    from swellgrow.io.plots import fit_suptitle, new_figure
+
+    n = len(figure.panels)
+    ncols = max(1, min(figure.ncols, n))
+    nrows = math.ceil(n / ncols)
+    width = _PANEL_WIDTH * ncols
+    fig = new_figure(
+        (width, _PANEL_HEIGHT * nrows + _TOP), what=f"{figure.name}.png and other figures"
+    )
+    axes = [
+        _draw_panel(fig.add_subplot(nrows, ncols, i + 1), panel, tagged=n > 1)
+        for i, panel in enumerate(figure.panels)
+    ]
+    entries = [_handles(pair) for pair in axes]
+    # a legend the panels share is drawn once: above the figure when every panel has
+    # one of its entries, else right of a row whose panels do; inside a panel it would
+    # cover the curves, which fill these axes
+    shared: list[tuple[object, str]] = []
+    rows: dict[int, list[tuple[object, str]]] = {}
+    if n > 1 and _share(entries):
+        shared = _union(entries)
+    elif ncols > 1:
+        for row in range(nrows):
+            group = entries[row * ncols : (row + 1) * ncols]
+            if len(group) > 1 and _share(group):
+                rows[row] = _union(group)
+    top = _TOP
+    if shared:
+        per_row = max(1, min(len(shared), int(width // 1.8)))
+        top += _LEGEND_ROW * math.ceil(len(shared) / per_row)
+    renderer = fig.canvas.get_renderer()
+    legend_width = 0.0
+    for row, items in rows.items():
+        last = axes[min(len(axes), (row + 1) * ncols) - 1][-1]
+        leg = last.legend(
+            [h for h, _ in items],
+            [label for _, label in items],
+            loc="upper left",
+            bbox_to_anchor=(1.02 + (0.12 if len(axes[-1]) > 1 else 0.0), 1.0),
+            fontsize="small",
+        )
+        legend_width = max(legend_width, leg.get_window_extent(renderer).width / fig.dpi)
+    twin = any(layer.axis == "right" for p in figure.panels for layer in p.layers)
+    right = _RIGHT + (0.55 if twin else 0.0) + (legend_width + 0.15 if rows else 0.0)
+    wspace = _WSPACE + (0.55 if twin else 0.0)
+    # fixed margins in inches instead of a layout engine: a layout engine draws the
+    # figure twice, which doubles the cost of the PNG
+    width += right - _RIGHT
+    height = _PANEL_HEIGHT * nrows + top
+    fig.set_size_inches(width, height)
+    ax_width = (width - _LEFT - right - (ncols - 1) * wspace) / ncols
+    ax_height = (height - top - _BOTTOM - (nrows - 1) * _HSPACE) / nrows
+    fig.subplots_adjust(
+        left=_LEFT / width,
+        right=1.0 - right / width,
+        bottom=_BOTTOM / height,
+        top=1.0 - top / height,
+        wspace=wspace / ax_width,
+        hspace=_HSPACE / ax_height,
+    )
+    if figure.title:
+        fit_suptitle(fig, figure.title, y=1.0 - 0.12 / height)
+    if shared:
+        fig.legend(
+            [h for h, _ in shared],
+            [label for _, label in shared],
+            loc="upper center",
+            bbox_to_anchor=(0.5, 1.0 - 0.5 / height),
+            ncols=per_row,
+            fontsize="small",
+            frameon=False,
+        )
+    for i, (pair, entry) in enumerate(zip(axes, entries, strict=True)):
+        if shared or (i // ncols) in rows or not entry:
+            continue
+        # on the twin axis if there is one: it is drawn above the left-hand curves
+        pair[-1].legend([h for h, _ in entry], [lb for _, lb in entry], fontsize="small")
+    return fig
+
+
 def write_png(figure: FigureData, out_dir: Path, *, dpi: int = 120) -> Path:
-    """Draw all panels of ``figure`` as subplots into ``out_dir / (figure.name + '.png')``.
+    """Draw all panels of ``figure`` (see :func:`draw_figure`) into ``out_dir / (name + '.png')``.
 
     matplotlib is imported here, and only its Agg canvas is used (no pyplot, no
     change of the global backend).
@@ -389,57 +620,7 @@ def write_png(figure: FigureData, out_dir: Path, *, dpi: int = 120) -> Path:
     SwellgrowError
         If matplotlib is not installed.
     """
-    from swellgrow.io.plots import new_figure
-
-    n = len(figure.panels)
-    ncols = max(1, min(figure.ncols, n))
-    nrows = math.ceil(n / ncols)
-    # fixed margins in inches instead of a layout engine: a layout engine draws the
-    # figure twice, which doubles the cost of the PNG
-    width, height = _PANEL_WIDTH * ncols, _PANEL_HEIGHT * nrows + _TOP
-    ax_width = (width - _LEFT - _RIGHT - (ncols - 1) * _WSPACE) / ncols
-    ax_height = (height - _TOP - _BOTTOM - (nrows - 1) * _HSPACE) / nrows
-    fig = new_figure((width, height), what=f"{figure.name}.png and other figures")
-    fig.subplots_adjust(
-        left=_LEFT / width,
-        right=1.0 - _RIGHT / width,
-        bottom=_BOTTOM / height,
-        top=1.0 - _TOP / height,
-        wspace=_WSPACE / ax_width,
-        hspace=_HSPACE / ax_height,
-    )
-    if figure.title:
-        fig.suptitle(figure.title, y=1.0 - 0.12 / height, va="top")
-    for i, panel in enumerate(figure.panels):
-        ax = fig.add_subplot(nrows, ncols, i + 1)
-        for layer in panel.layers:
-            groups = list(layer.table.groups(layer.group_by))
-            xi = layer.table.names.index(layer.x)
-            yi = layer.table.names.index(layer.y)
-            for key, rows in groups:
-                label = _legend_label(layer, key)
-                if layer.style == "points":
-                    ax.plot(rows[:, xi], rows[:, yi], "o", color="k", ms=4, label=label)
-                else:
-                    ax.plot(rows[:, xi], rows[:, yi], "-", lw=1.5, label=label)
-        if panel.xscale == "symlog":
-            ax.set_xscale("symlog", linthresh=panel.linthresh)
-        else:
-            ax.set_xscale(panel.xscale)
-        if panel.yscale == "symlog":
-            ax.set_yscale("symlog", linthresh=panel.linthresh)
-        else:
-            ax.set_yscale(panel.yscale)
-        if panel.xlim is not None:
-            ax.set_xlim(*panel.xlim)
-        if panel.ylim is not None:
-            ax.set_ylim(*panel.ylim)
-        ax.set_xlabel(panel.xlabel)
-        ax.set_ylabel(panel.ylabel)
-        ax.set_title(f"({panel.tag}) {panel.title}".strip(), fontsize="medium", loc="left")
-        ax.grid(True, alpha=0.3)
-        if ax.get_legend_handles_labels()[1]:
-            ax.legend(fontsize="small")
+    fig = draw_figure(figure)
     path = Path(out_dir) / f"{figure.name}.png"
     fig.savefig(path, dpi=dpi)
     return path

@@ -244,7 +244,7 @@ def build_tumor(params: Mapping[str, Any] = TUMOR_PARAMETERS) -> FigureData:
         )
     return FigureData(
         name="tumor",
-        title="Tumor spheroids, cases A-D (Tables 2, 4)",
+        title="Tumor spheroids, cases A-D (paper Fig. 1b; Tables 2, 4)",
         panels=(
             Panel(
                 tag="b",

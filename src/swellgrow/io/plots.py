@@ -1,8 +1,10 @@
 """Standard plots of a run, drawn from its summary (``summary.json``); matplotlib is lazy.
 
 ``timeseries.png``: volume ratio, mean swelling and growth ratios, pressure and growth
-rate against time.  ``profiles.png`` (spherical): the fields against the dry
-reference radius at every output time.
+rate against time.  ``profiles.png`` (spherical): each field at every output time
+(coloured by time, with a colour bar) against the dry reference radius R, against the
+current radius r, and against the depth below the surface on a log axis (the rim,
+where the fields change over a sliver of R).
 """
 
 from __future__ import annotations
@@ -36,6 +38,25 @@ def new_figure(size: tuple[float, float], *, what: str = "plots", note: str = ""
     fig = Figure(figsize=size)
     FigureCanvasAgg(fig)
     return fig
+
+
+def fit_suptitle(fig, text: str, *, y: float = 0.98, fontsize: float = 12.0, pad: float = 0.15):
+    """Set ``text`` as the title of ``fig``, smaller (down to 7 pt) until it fits the width.
+
+    ``pad`` is the free margin in inches on each side.  A title that does not fit even
+    then is cut with an ellipsis; matplotlib would clip it at the figure edge.
+    """
+    width = fig.get_figwidth() * fig.dpi - 2 * pad * fig.dpi
+    renderer = fig.canvas.get_renderer()
+    title = fig.suptitle(text, y=y, va="top", fontsize=fontsize)
+    size = fontsize
+    while title.get_window_extent(renderer).width > width and size > 7.0:
+        size -= 0.5
+        title.set_fontsize(size)
+    while title.get_window_extent(renderer).width > width and len(text) > 10:
+        text = text[: int(len(text) * 0.9)].rstrip() + "..."
+        title.set_text(text)
+    return title
 
 
 def _figure(nrows: int, ncols: int, size: tuple[float, float]):
@@ -75,6 +96,73 @@ def _save(fig, out_dir: Path, name: str, files: ResultSet | None) -> Path:
     return Path(out_dir) / name
 
 
+#: Axis labels of the run plots, in the paper's notation (all quantities dimensionless).
+SERIES_LABELS = {
+    "J_over_J0": r"volume ratio $\bar{J}/\bar{J}_0$",
+    "Js_mean": r"mean swelling ratio $\bar{J}^s$",
+    "Jg_mean": r"mean growth volume ratio $\bar{J}^g$",
+    "pressure": r"applied pressure $P_b/G$",
+    "growth_rate_mean": r"growth rate $\bar{\Gamma}$",
+}
+PROFILE_LABELS = {
+    "Jg": r"growth volume ratio $J^g$",
+    "Js": r"swelling ratio $J^s$",
+    "T_r": r"radial stress $T_r/G$",
+    "T_theta": r"hoop stress $T_\theta/G$",
+    "mu": r"chem. potential $(\mu - \mu_0^f)/\mu^*$",
+    "Gamma": r"growth rate $\bar{\Gamma}$",
+}
+
+
+#: Symbols of the scenario parameters a fit or sweep varies, in the paper's notation.
+PARAMETER_SYMBOLS = {
+    "chi": r"$\chi$",
+    "eta": r"$\eta$",
+    "n": r"$n$",
+    "tau_g": r"$\tau_g$",
+    "tau_g_over_tau_d": r"$\tau_g/\tau_d$",
+    "G_over_mustar": r"$G/\mu^*$",
+    "K_over_G": r"$K/G$",
+    "Gc_over_G": r"$G_c/G$",
+    "B_over_A": r"$B/A$",
+    "Jc_over_J0": r"$J_c/J_0$",
+    "pressure_over_G": r"$P_b/G$",
+    "pressure_over_Ph": r"$P_b/P_h$",
+    "J_over_J0": r"$\bar{J}/\bar{J}_0$",
+    "Js_mean": r"$\bar{J}^s$",
+    "Jg_mean": r"$\bar{J}^g$",
+    "pressure": r"$P_b/G$",
+    "growth_rate_mean": r"$\bar{\Gamma}$",
+}
+
+
+def math_label(key: str) -> str:
+    """A parameter or output key as math text: ``'Gc_over_G'`` -> ``'$G_c/G$'``.
+
+    Keys not in :data:`PARAMETER_SYMBOLS` keep their name, ``_over_`` written as a slash,
+    so that no raw key with underscores reaches a plot.
+    """
+    if key in PARAMETER_SYMBOLS:
+        return PARAMETER_SYMBOLS[key]
+    return key.replace("_over_", "/").replace("_", " ")
+
+
+def output_label(spec: str) -> str:
+    """A sensitivity output (``'J_over_J0@1.0'``, ``'J_over_J0@end'``, ``'arrest_time'``)."""
+    if spec == "arrest_time":
+        return r"arrest time $t_{\rm arrest}/\tau_g$"
+    series, _, at = spec.partition("@")
+    if not at:
+        return math_label(series)
+    when = "at the end" if at == "end" else rf"at $t/\tau_g = {float(at):g}$"
+    return f"{math_label(series)} {when}"
+
+
+def time_label(unit: str) -> str:
+    """The time axis label of a run whose times are in ``unit`` (``'tau_g'``: t/tau_g)."""
+    return r"time $t/\tau_g$" if unit == "tau_g" else f"time $t$ [{unit}]"
+
+
 def plot_summary(
     summary: dict[str, Any], out_dir: Path, *, files: ResultSet | None = None
 ) -> list[Path]:
@@ -89,16 +177,17 @@ def plot_summary(
     if "profiles" in summary:
         summary["profiles"] = {k: _floats(v) for k, v in summary["profiles"].items()}
     t = summary["t"]
-    tl = "t / tau_g" if summary.get("t_unit", "tau_g") == "tau_g" else f"t [{summary['t_unit']}]"
+    tl = time_label(summary.get("t_unit", "tau_g"))
     fig, ax = _figure(2, 3, (14, 7.5))
     panels = [
-        ("J_over_J0", "J / J0 (volume ratio)", "log"),
-        ("Js_mean", "mean swelling ratio Js", "linear"),
-        ("Jg_mean", "mean growth ratio Jg", "log"),
-        ("pressure", "applied pressure P_b / G", "linear"),
-        ("growth_rate_mean", "growth rate Gamma_bar", "linear"),
+        ("J_over_J0", "log"),
+        ("Js_mean", "linear"),
+        ("Jg_mean", "log"),
+        ("pressure", "linear"),
+        ("growth_rate_mean", "linear"),
     ]
-    for a, (key, label, scale) in zip(ax.flat, panels, strict=False):
+    for a, (key, scale) in zip(ax.flat, panels, strict=False):
+        label = SERIES_LABELS[key]
         if scale == "log" and min(summary[key]) > 0:
             _log_panel(a, t, summary[key], label, marker="o", ms=3)
         else:
@@ -106,38 +195,91 @@ def plot_summary(
             a.set_ylabel(label)
         a.set_xlabel(tl)
         a.grid(alpha=0.3)
-    ax.flat[-1].axis("off")
+    fig.delaxes(ax.flat[-1])
     title = f"swellgrow {summary['model']} model"
     if not summary.get("complete", True):
         title += " - INCOMPLETE: " + summary.get("message", "")[:80]
-    fig.suptitle(title)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.95))
+    fit_suptitle(fig, title)
     paths = [_save(fig, out_dir, "timeseries.png", files)]
     if "profiles" in summary:  # only a model with profiles writes them
-        R = summary["R"]
-        fields = [
-            ("Jg", "Jg"),
-            ("Js", "Js"),
-            ("T_r", "T_r / G"),
-            ("T_theta", "T_theta / G"),
-            ("mu", "(mu - mu0)/mu*"),
-            ("Gamma", "Gamma_bar"),
-        ]
-        fig, ax = _figure(2, 3, (14, 7.5))
-        for a, (key, label) in zip(ax.flat, fields, strict=True):
-            for i, ti in enumerate(t):
-                a.plot(R, summary["profiles"][key][i], label=f"{ti:g}")
-            a.set_xlabel("R / R0 (dry reference)")
-            a.set_ylabel(label)
-            a.grid(alpha=0.3)
-        ax.flat[0].legend(title=tl, fontsize=7)
-        if min(min(row) for row in summary["profiles"]["Jg"]) > 0:
-            if max(max(row) for row in summary["profiles"]["Jg"]) <= _LOG_AXIS_MAX:
-                ax.flat[0].set_yscale("log")
-        fig.suptitle(title + " - profiles")
-        fig.tight_layout()
+        fig = profiles_figure(summary, title + " - profiles")
         paths.append(_save(fig, out_dir, "profiles.png", files))
     return paths
+
+
+def profiles_figure(summary: dict[str, Any], title: str):
+    """The profiles of a summary: one row per field, columns against R, r and the rim depth.
+
+    Each output time is one curve, coloured by time on one colour bar: a legend of
+    every time would not fit (a tumor run has 41) and a colour cycle repeats.
+    """
+    from matplotlib import cm, colors
+    from matplotlib.collections import LineCollection
+
+    t = summary["t"]
+    R = summary["R"]
+    prof = summary["profiles"]
+    r_now = prof.get("r")
+    # the dry reference sphere is R/R0 <= 1; the depth of a cell centre below its surface
+    depth = [max(1.0 - x, 1e-300) for x in R]
+    views = [("R", r"reference radius $R/R_0$")]
+    if r_now is not None:
+        views.append(("r", r"current radius $r/R_0$"))
+    views.append(("depth", r"depth below the surface $1 - R/R_0$"))
+    fields = [f for f in PROFILE_LABELS if f in prof]
+    fig = new_figure((4.3 * len(views) + 1.1, 2.35 * len(fields) + 0.9))
+    ax = fig.subplots(len(fields), len(views), squeeze=False)
+    norm = colors.Normalize(min(t), max(t) if max(t) > min(t) else min(t) + 1.0)
+    cmap = cm.viridis
+    tint = [cmap(norm(ti)) for ti in t]
+    for i, key in enumerate(fields):
+        rows = prof[key]
+        log = key == "Jg" and min(min(v) for v in rows) > 0
+        log = log and max(max(v) for v in rows) <= _LOG_AXIS_MAX
+        for j, (view, xlabel) in enumerate(views):
+            a = ax[i, j]
+            xs = [R] * len(t) if view == "R" else (r_now if view == "r" else [depth] * len(t))
+            segments = [list(zip(x, y, strict=True)) for x, y in zip(xs, rows, strict=True)]
+            finite = [
+                [p for p in seg if math.isfinite(p[0]) and math.isfinite(p[1])] for seg in segments
+            ]
+            a.add_collection(LineCollection(finite, colors=tint, linewidths=1.1))
+            if view == "depth":
+                a.set_xscale("log")
+                a.invert_xaxis()  # the surface on the right, as in the other columns
+            if log:
+                a.set_yscale("log")
+            a.autoscale_view()
+            a.grid(alpha=0.3)
+            if i == len(fields) - 1:
+                a.set_xlabel(xlabel)
+            else:
+                a.tick_params(labelbottom=True)
+                a.set_xlabel(xlabel, fontsize=8)
+            # the words once per row; the symbol names the axis in the other columns
+            a.set_ylabel(PROFILE_LABELS[key] if j == 0 else _symbol(PROFILE_LABELS[key]))
+    width, height = fig.get_size_inches()
+    # fixed margins in inches: a layout engine would draw this large figure twice
+    fig.subplots_adjust(
+        left=1.0 / width,
+        right=1 - 1.25 / width,
+        bottom=0.6 / height,
+        top=1 - 0.55 / height,
+        hspace=0.75,
+        wspace=0.32,
+    )
+    bar = fig.add_axes((1 - 1.0 / width, 0.25, 0.18 / width, 0.5))
+    mappable = cm.ScalarMappable(norm=norm, cmap=cmap)
+    fig.colorbar(mappable, cax=bar, label=time_label(summary.get("t_unit", "tau_g")))
+    fit_suptitle(fig, title)
+    return fig
+
+
+def _symbol(label: str) -> str:
+    """The math part of an axis label (``'$J^g$'`` of ``'growth volume ratio $J^g$'``)."""
+    start = label.find("$")
+    return label[start:] if start >= 0 else label
 
 
 def plot_directory(out_dir: Path) -> list[Path]:
@@ -152,6 +294,33 @@ def plot_directory(out_dir: Path) -> list[Path]:
     needed = ("model", "t", "J_over_J0", "Js_mean", "Jg_mean", "pressure", "growth_rate_mean")
     if not isinstance(summary, dict) or any(k not in summary for k in needed):
         raise ParameterError(f"{path}: not a swellgrow run summary (needs {', '.join(needed)})")
+    if "profiles" not in summary and (Path(out_dir) / "profiles.csv").exists():
+        summary = {**summary, **_read_profiles_csv(Path(out_dir) / "profiles.csv")}
     paths = plot_summary(summary, Path(out_dir))
     update_manifest(Path(out_dir), paths)
     return paths
+
+
+def _read_profiles_csv(path: Path) -> dict[str, Any]:
+    """``R`` and ``profiles`` (field -> one list per output time) from a ``profiles.csv``.
+
+    For a summary that does not hold the profiles itself.
+    """
+    lines = [ln for ln in path.read_text(encoding="utf-8").splitlines() if ln and ln[0] != "#"]
+    try:
+        names = lines[0].split(",")
+        rows = [[float(v) for v in ln.split(",")] for ln in lines[1:]]
+        it, iR = names.index("t"), names.index("R")
+    except (IndexError, ValueError) as exc:
+        raise ParameterError(f"{path}: not a swellgrow profiles file ({exc})") from None
+    times: dict[float, list[list[float]]] = {}
+    for row in rows:
+        times.setdefault(row[it], []).append(row)
+    blocks = list(times.values())
+    fields = [n for n in names if n not in ("t", "R")]
+    return {
+        "R": [row[iR] for row in blocks[0]],
+        "profiles": {
+            f: [[row[names.index(f)] for row in block] for block in blocks] for f in fields
+        },
+    }
