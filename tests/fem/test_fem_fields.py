@@ -1,0 +1,308 @@
+"""ParaView field files and the deformed-shape picture of a finite-element run.
+
+The outputs are built by hand here (a small mesh, fields with known closed forms), so
+the writer is tested independently of the solver: the files hold the fields and the
+times written, interpolation into the files' spaces is exact, and the picture's
+triangles cover exactly the deformed body (affine displacements map the mesh onto a
+body of known area).
+"""
+
+from __future__ import annotations
+
+import json
+import struct
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import dolfinx_solver  # noqa: F401  (before dolfinx, as in every FEM module)
+
+# isort: split
+import basix.ufl
+import numpy as np
+import pytest
+import ufl
+from dolfinx import fem, mesh
+from mpi4py import MPI
+
+from swellgrow.errors import ParameterError
+from swellgrow.io.fem_fields import FieldWriter, deformed_section, deformed_shape_png
+
+try:  # the real containers once the solver has landed; the same attributes either way
+    from swellgrow.fem.meshes import BodyMesh
+    from swellgrow.fem.solve import FemOutput
+except ImportError:
+
+    @dataclass(frozen=True)
+    class BodyMesh:  # type: ignore[no-redef]
+        mesh: Any
+        facet_tags: Any
+        boundaries: dict[str, int]
+        dimension: str
+        shape: str
+        symmetry_fraction: float
+        description: str
+
+    @dataclass
+    class FemOutput:  # type: ignore[no-redef]
+        t: float
+        row: dict[str, float] = field(default_factory=dict)
+        fields: dict[str, Any] = field(default_factory=dict)
+        body: Any = None
+
+
+COMM = MPI.COMM_SELF
+
+
+def _tags(domain, planes: dict[str, tuple[int, float]], surface_tag: int):
+    """Facet tags: ``name -> (coordinate, value)`` planes, the rest of the boundary "surface"."""
+    fdim = domain.topology.dim - 1
+    domain.topology.create_connectivity(fdim, domain.topology.dim)
+    boundary = mesh.exterior_facet_indices(domain.topology)
+    values = np.full(len(boundary), surface_tag, dtype=np.int32)
+    names = {"surface": surface_tag}
+    for tag, (name, (k, c)) in enumerate(planes.items(), start=1):
+        on = mesh.locate_entities_boundary(domain, fdim, lambda x, k=k, c=c: np.isclose(x[k], c))
+        values[np.isin(boundary, on)] = tag
+        names[name] = tag
+    return mesh.meshtags(domain, fdim, boundary, values), names
+
+
+def _half_section(comm=COMM, n: int = 4):
+    """An axisymmetric "body": the rectangle 0 <= r <= 1, -1 <= z <= 1, in quadrilaterals."""
+    domain = mesh.create_rectangle(
+        comm, [[0.0, -1.0], [1.0, 1.0]], [n, 2 * n], mesh.CellType.quadrilateral
+    )
+    tags, names = _tags(domain, {"axis": (0, 0.0)}, surface_tag=9)
+    return BodyMesh(domain, tags, names, "axisymmetric", "mesh", 1.0, "test rectangle")
+
+
+def _octant(comm=COMM, n: int = 3, cell=mesh.CellType.hexahedron):
+    domain = mesh.create_unit_cube(comm, n, n, n, cell)
+    planes = {f"symmetry_{a}": (k, 0.0) for k, a in enumerate("xyz")}
+    tags, names = _tags(domain, planes, surface_tag=9)
+    return BodyMesh(domain, tags, names, "3d", "mesh", 0.125, "test cube")
+
+
+def _fields(body, a: float, t: float = 0.0) -> dict[str, fem.Function]:
+    """Fields of the shapes a run gives: u P2 (affine: u = a X), Js P1, Jg P2 (quadratic),
+    Je P1, mu P1, stress 3x3 DG1, anisotropy DG0; each with a known closed form."""
+    d = body.mesh
+    gdim = d.geometry.dim
+    out = {}
+    out["u"] = fem.Function(fem.functionspace(d, ("Lagrange", 2, (gdim,))))
+    out["u"].interpolate(lambda x: a * x[:gdim])
+    for name, degree, expr in (
+        ("Js", 1, lambda x: 1.0 + x[0] + t),
+        ("Jg", 2, lambda x: 1.0 + x[0] ** 2 + t),
+        ("Je", 1, lambda x: 1.0 - 0.1 * x[1]),
+        ("mu", 1, lambda x: -0.3 + 0.0 * x[0]),
+    ):
+        out[name] = fem.Function(fem.functionspace(d, ("Lagrange", degree)))
+        out[name].interpolate(expr)
+    out["stress"] = fem.Function(fem.functionspace(d, ("DG", 1, (3, 3))))
+    out["stress"].interpolate(lambda x: np.tile(x[0], (9, 1)) * np.arange(9.0)[:, None])
+    out["anisotropy"] = fem.Function(fem.functionspace(d, ("DG", 0)))
+    out["anisotropy"].interpolate(lambda x: 0.5 + 0.0 * x[0])
+    return out
+
+
+def _output(body, t: float, a: float = 0.1) -> FemOutput:
+    return FemOutput(t=t, row={}, fields=_fields(body, a, t), body=body)
+
+
+def _integral(f, comm=COMM) -> float:
+    return comm.allreduce(fem.assemble_scalar(fem.form(ufl.inner(f, f) * ufl.dx)), op=MPI.SUM)
+
+
+TIMES = (0.0, 0.3125, 0.71875)  # exact binary fractions: their doubles are searched for
+
+
+def test_fields_are_written_per_element_with_every_time(tmp_path: Path):
+    body = _half_section()
+    with FieldWriter(tmp_path / "res") as writer:
+        for t in TIMES:
+            writer(_output(body, t))
+        copies = writer.functions
+        last = _fields(body, 0.1, TIMES[-1])
+        # interpolation into the files' spaces is exact (nested spaces)
+        for name in ("u", "Js", "Jg", "stress", "anisotropy"):
+            assert _integral(copies[name]) == pytest.approx(_integral(last[name]), rel=1e-12)
+            diff = copies[name] - last[name]
+            assert _integral(diff) < 1e-24
+    assert writer.files == {
+        "fields_P2.bp": ["u", "Js", "Jg", "Je", "mu"],
+        "fields_DG1.bp": ["stress", "anisotropy"],
+    }
+    index = json.loads((tmp_path / "res" / "fields.json").read_text())
+    assert index["times"] == list(TIMES)
+    assert index["files"]["fields_P2.bp"]["u"]["element"] == "P2 [2]"
+    assert index["files"]["fields_DG1.bp"]["stress"]["element"] == "DG1 [3, 3]"
+    units = {v["unit"] for f in index["files"].values() for v in f.values()}
+    assert units == {"1"}
+    for fname, members in writer.files.items():
+        bp = tmp_path / "res" / fname
+        assert (bp / "md.idx").is_file() and (bp / "data.0").stat().st_size > 0
+        meta = (bp / "md.0").read_bytes()
+        # the VTK schema ADIOS2 stores for ParaView names every field
+        schema = meta[meta.index(b"<VTKFile") : meta.index(b"</VTKFile>")].decode()
+        for n in members:
+            assert f'<DataArray Name="{n}" />' in schema
+        # each written time is in the step metadata, and a time not written is not
+        for t in TIMES[1:]:
+            assert struct.pack("<d", t) in meta
+        assert struct.pack("<d", 0.59375) not in meta
+
+
+def test_fields_read_back_with_adios2(tmp_path: Path):
+    adios2 = pytest.importorskip("adios2")  # its Python bindings are not in the wheel
+    body = _half_section()
+    with FieldWriter(tmp_path) as writer:
+        for t in TIMES:
+            writer(_output(body, t))
+    with adios2.FileReader(str(tmp_path / "fields_P2.bp")) as reader:
+        steps = reader.num_steps()
+        assert steps == len(TIMES)
+
+
+def test_quadrature_state_is_projected_exactly_into_dg(tmp_path: Path):
+    body = _half_section()
+    d = body.mesh
+    Q = fem.functionspace(d, basix.ufl.quadrature_element(d.basix_cell(), value_shape=(), degree=2))
+    state = fem.Function(Q)
+    # a linear field sampled at the quadrature points: its DG1 projection is that field
+    pts = Q.element.interpolation_points
+    expr = fem.Expression(1.0 + 2.0 * ufl.SpatialCoordinate(d)[0], pts)
+    state.interpolate(expr)
+    out = _output(body, 0.0)
+    out.fields["anisotropy"] = state
+    with FieldWriter(tmp_path, fields=("u", "anisotropy")) as writer:
+        writer(out)
+    exact = fem.Function(fem.functionspace(d, ("DG", 1)))
+    exact.interpolate(lambda x: 1.0 + 2.0 * x[0])
+    assert writer.files["fields_DG1.bp"] == ["anisotropy"]
+    assert _integral(writer.functions["anisotropy"] - exact) < 1e-22
+
+
+def test_writer_refuses_missing_fields_and_times_out_of_order(tmp_path: Path):
+    body = _half_section()
+    with pytest.raises(ParameterError, match="no field"):
+        FieldWriter(tmp_path / "a", fields=("u", "nonexistent"))(_output(body, 0.0))
+    with FieldWriter(tmp_path / "b") as writer:
+        writer(_output(body, 1.0))
+        with pytest.raises(ParameterError, match="does not follow"):
+            writer(_output(body, 1.0))
+    with pytest.raises(ParameterError, match="closed"):
+        writer(_output(body, 2.0))
+
+
+def _area(points: np.ndarray) -> float:
+    """Total area of the triangles ``(n, 3, 2)``."""
+    a, b, c = points[:, 0], points[:, 1], points[:, 2]
+    signed = 0.5 * ((b - a)[:, 0] * (c - a)[:, 1] - (b - a)[:, 1] * (c - a)[:, 0])
+    return float(np.abs(signed).sum())
+
+
+def _cover_counts(points: np.ndarray, lower, upper, n: int = 400) -> np.ndarray:
+    """How many of the triangles contain each of ``n`` random points of a box: all 1 if
+    they tile it (a quadrilateral cut into a bow-tie covers part of itself twice)."""
+    sample = np.random.default_rng(0).uniform(lower, upper, size=(n, 2))
+    a, b, c = (points[:, k][:, None, :] for k in range(3))
+    p = sample[None, :, :]
+
+    def cross(o, q, r):
+        return (q - o)[..., 0] * (r - o)[..., 1] - (q - o)[..., 1] * (r - o)[..., 0]
+
+    d1, d2, d3 = cross(a, b, p), cross(b, c, p), cross(c, a, p)
+    inside = ((d1 > 0) & (d2 > 0) & (d3 > 0)) | ((d1 < 0) & (d2 < 0) & (d3 < 0))
+    return inside.sum(axis=0)
+
+
+def test_axisymmetric_picture_covers_the_deformed_section(tmp_path: Path):
+    body = _half_section()
+    a = 0.25  # u = a X: the section's area scales by (1 + a)^2
+    out = _output(body, 0.5, a=a)
+    section = deformed_section(out)
+    assert section.kind == "cells" and section.mirror == (0,)
+    assert _area(section.points) == pytest.approx(2.0 * (1 + a) ** 2, rel=1e-12)
+    assert np.all(_cover_counts(section.points, (0, -1 - a), (1 + a, 1 + a)) == 1)
+    assert section.points[..., 0].max() == pytest.approx(1 + a)
+    # J^g at the corners: the vertex values 1 + r^2 + t of the field
+    r = section.points[..., 0] / (1 + a)
+    assert np.allclose(section.values, 1.0 + r**2 + 0.5)
+    assert section.labels == ("$r/R_0$", "$z/R_0$")
+    png = deformed_shape_png(out, tmp_path / "shape.png")
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize("cell", [mesh.CellType.hexahedron, mesh.CellType.tetrahedron])
+def test_octant_picture_is_the_symmetry_plane_section(tmp_path: Path, cell):
+    body = _octant(cell=cell)
+    out = _output(body, 1.0, a=0.5)
+    section = deformed_section(out)
+    # the z = 0 facets, in x and y, mirrored about x = 0 and y = 0
+    assert section.kind == "symmetry_z" and section.mirror == (0, 1)
+    assert _area(section.points) == pytest.approx(1.5**2, rel=1e-12)
+    assert np.all(_cover_counts(section.points, (0, 0), (1.5, 1.5)) == 1)
+    assert deformed_shape_png(out, tmp_path / "octant.png").stat().st_size > 0
+
+
+def test_body_without_symmetry_planes_is_drawn_as_its_surface(tmp_path: Path):
+    domain = mesh.create_unit_cube(COMM, 2, 2, 2)
+    tags, names = _tags(domain, {}, surface_tag=1)
+    body = BodyMesh(domain, tags, names, "3d", "mesh", 1.0, "cube")
+    out = _output(body, 0.0, a=0.0)
+    section = deformed_section(out)
+    # every boundary vertex of the 2 x 2 x 2 cube: 27 less the centre
+    assert section.kind == "surface" and section.points.shape == (26, 3)
+    assert deformed_shape_png(out, tmp_path / "cube.png").stat().st_size > 0
+
+
+def test_missing_growth_field_is_an_error(tmp_path: Path):
+    out = _output(_half_section(), 0.0)
+    del out.fields["Jg"]
+    with pytest.raises(ParameterError, match="Jg"):
+        deformed_shape_png(out, tmp_path / "x.png")
+
+
+_PARALLEL = """
+import sys
+sys.path.insert(0, {here!r})
+import dolfinx_solver
+import numpy as np
+from mpi4py import MPI
+import test_fem_fields as T
+from swellgrow.io.fem_fields import FieldWriter, deformed_section, deformed_shape_png
+
+comm = MPI.COMM_WORLD
+body = T._half_section(comm, n=6)
+with FieldWriter({folder!r}) as w:
+    for t in T.TIMES:
+        w(T._output(body, t, a=0.25))
+    norm = T._integral(w.functions["Jg"], comm)
+section = deformed_section(T._output(body, 1.0, a=0.25))
+png = deformed_shape_png(T._output(body, 1.0, a=0.25), {folder!r} + "/shape.png")
+cells = comm.gather(body.mesh.topology.index_map(2).size_local, root=0)
+if comm.rank == 0:
+    print(comm.size, repr(T._area(section.points)), repr(norm), png is not None, *cells)
+else:
+    assert section is None and png is None
+"""
+
+
+def test_two_ranks_write_the_same_files_and_picture(tmp_path: Path, run_mpi):
+    here = str(Path(__file__).resolve().parent)
+    results = {}
+    for n in (1, 2):
+        folder = str(tmp_path / f"np{n}")
+        out = run_mpi(_PARALLEL.format(here=here, folder=folder), nprocs=n).split()
+        results[n] = out
+        index = json.loads((tmp_path / f"np{n}" / "fields.json").read_text())
+        assert index["times"] == list(TIMES)
+        assert (tmp_path / f"np{n}" / "shape.png").stat().st_size > 0
+        assert (tmp_path / f"np{n}" / "fields_P2.bp" / "data.0").is_file()
+    size, area, norm, png, *cells = results[2]
+    assert size == "2" and png == "True" and len(cells) == 2 and min(map(int, cells)) > 0
+    # each rank sent only its own cells: none lost or drawn twice
+    assert float(area) == pytest.approx(2.0 * 1.25**2, rel=1e-12)
+    assert float(norm) == pytest.approx(float(results[1][2]), rel=1e-12)
