@@ -204,7 +204,7 @@ def _broadcasts(*names: str, vectorised: tuple[str, ...] = (), outputs: int = 1)
             outs: list[np.ndarray] | None = None
             for idx in np.ndindex(shape):
                 for k, v in zip(arrays, values, strict=True):
-                    call[k] = v[idx].item()
+                    call[k] = _scalar(v[idx])
                 try:
                     res = func(**call)
                 except SwellgrowError as exc:
