@@ -21,7 +21,7 @@ series are volume averages over the body (eq:spatialaverage); the fields go to
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
@@ -121,11 +121,6 @@ def fem_parameters(scn: Scenario) -> tuple[Law, float, dict[str, Any]]:
     m = scn.material
     if m.eta == -math.inf or m.dmu0_bar == math.inf:
         raise ParameterError("material: the fem model needs a finite conversion energy")
-    if scn.diffusion.transient and scn.diffusion.initial_mu_bar != 0.0:
-        raise ParameterError(
-            "diffusion.initial_mu_bar: not available for the fem model (its transient "
-            "diffusion starts from the bath's chemical potential, initial_mu_bar = 0)"
-        )
     p, derived = _parameters(scn)
     for key in ("n_cells", "grading"):  # the spherical [mesh]
         derived.pop(key, None)
@@ -190,6 +185,15 @@ def _events(loading: Loading, found: Mapping[str, Any] | None) -> dict[str, floa
             if value is not None:
                 events[name] = float(value)
     return events
+
+
+def _scenario_times(t: np.ndarray, output: Sequence[float]) -> np.ndarray:
+    """Indices of the recorded times ``t`` that are output times of the scenario."""
+    wanted = np.asarray(output, dtype=float)
+    if not t.size or not wanted.size:
+        return np.zeros(0, dtype=int)
+    close = np.abs(t[:, None] - wanted[None, :]) <= 1e-12 * np.maximum(1.0, np.abs(wanted))
+    return np.flatnonzero(close.any(axis=1))
 
 
 def _result(
@@ -264,6 +268,7 @@ def solve_fem_scenario(
         eps=eps,
         transient=scn.diffusion.transient,
         mu_surface=0.0,  # the bath is at the reference chemical potential mu_0^f
+        mu_initial=scn.diffusion.initial_mu_bar,
         walls=tuple(fem_solve.Wall(point=w.point, normal=w.normal) for w in scn.geometry.walls),
     )
     tolerances = {k: v for k, v in (("rtol", scn.solver.rtol), ("atol", scn.solver.atol)) if v}
@@ -284,6 +289,9 @@ def solve_fem_scenario(
             stats, found = dict(run.stats), run.events
         else:  # no partial run from the solver: the outputs it reached
             (t, series), stats, found = recorder.series(), {}, None
+        # the solver also records t = 0 and t_end; the result has the scenario's times
+        keep = _scenario_times(t, scn.time.output)
+        t, series = t[keep], {key: np.asarray(v)[keep] for key, v in series.items()}
         parameters["dofs"] = stats.get("dofs")
         return _result(t, series, parameters, stats, _events(loading, found), complete, message)
 

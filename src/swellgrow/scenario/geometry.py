@@ -16,11 +16,17 @@ length of the dimensionless theory (section 4.5)::
     point = [0.0, -1.2]          # the normal points to
     normal = [0.0, 1.0]
 
-``size = [W, D, H]`` gives a slab (width along x, depth along y, height along z,
-the top being its loaded surface); ``path`` a gmsh ``.msh`` file with named
-boundaries (relative to the scenario file's folder).  Points and normals have the
-coordinates of the mesh: ``(r, z)`` axisymmetric, ``(x, y)`` in plane strain,
-``(x, y, z)`` in 3D.
+``semi_axes = [a, b, c]`` gives an ellipsoid; axisymmetric bodies use ``a`` (radial,
+so ``b = a``) and ``c`` (axial), plane strain (the section of a long elliptic
+cylinder) ``a`` and ``b``.  ``size = [W, D, H]`` gives a slab: width ``W`` along x,
+depth ``D`` along y (3D only: not used in 2D), thickness ``H`` along the last
+coordinate, the top being its loaded surface.  ``path`` names a gmsh ``.msh`` file
+with named boundaries (relative to the scenario file's folder), used as it is (no
+``refinement`` or ``grading``).  The meshes are those of
+``swellgrow.fem.meshes.build_mesh`` (its docstring lists the cells per level).
+Points and normals have the coordinates of the mesh: ``(r, z)`` axisymmetric,
+``(x, y)`` in plane strain, ``(x, y, z)`` in 3D; a wall acts on the meshed part of
+a symmetric body, so it is mirrored by the symmetry planes.
 """
 
 from __future__ import annotations
@@ -38,9 +44,9 @@ __all__ = ["DIMENSIONS", "SHAPES", "GeometrySpec", "WallSpec", "parse_geometry"]
 SHAPES = ("sphere", "ellipsoid", "slab", "mesh")
 #: the kinematic settings ``geometry.dimension`` may name
 DIMENSIONS = ("axisymmetric", "plane_strain", "3d")
-#: highest ``geometry.refinement``: each level multiplies the cells (about 2^dim), so
-#: beyond this a run does not fit a workstation's memory
-MAX_REFINEMENT = 8
+#: highest ``geometry.refinement`` (that of ``swellgrow.fem.meshes``): each level halves
+#: the cell sizes, level 3 of the 3D octant is already 340k nodes
+MAX_REFINEMENT = 6
 #: largest ``geometry.grading`` (the spherical model's ``[mesh] grading`` bound)
 MAX_GRADING = 1e6
 
@@ -107,6 +113,10 @@ def parse_geometry(sec: Any, base_dir: str | Path | None = None) -> GeometrySpec
     """
     shape = sec.string("shape", SHAPES)
     dimension = sec.string("dimension", DIMENSIONS)
+    if shape == "mesh" and sec.has("refinement"):
+        raise sec.error(
+            "refinement", 'does not apply to shape = "mesh" (the file is used as it is)'
+        )
     refinement = sec.integer("refinement", 1, low=0, high=MAX_REFINEMENT)
     grading = None
     if sec.has("grading"):
