@@ -240,9 +240,11 @@ def test_slab(dimension):
         assert volume(b) == pytest.approx(cross * thick, rel=1e-12)
     assert measure(b, "top") == pytest.approx(cross, rel=1e-12)
     assert measure(b, "bottom") == pytest.approx(cross, rel=1e-12)
-    names = {"left", "right", "top", "bottom", "surface"} | (
-        {"front", "back"} if tdim == 3 else set()
-    )
+    names = {"left", "right", "top", "bottom", "surface"}
+    if dimension == "axisymmetric":
+        names.add("axis")
+        assert b.boundaries["axis"] == b.boundaries["left"]
+    names |= {"front", "back"} if tdim == 3 else set()
     assert set(b.boundaries) == names
     # layers through the thickness: geometric, 5:1, the thinnest at the top
     z = np.unique(np.round(x[:, tdim - 1], 12))
@@ -301,6 +303,19 @@ def test_a_callers_gmsh_session_is_left_as_it_was():
         else:
             gmsh.model.setCurrent("callers-model")
             gmsh.model.remove()
+
+
+def test_a_gmsh_failure_is_a_parameter_error_and_cleans_up(monkeypatch):
+    from swellgrow.fem import gmsh_shapes
+
+    def fail(self, degree):
+        raise Exception("boom")  # what the gmsh API raises
+
+    monkeypatch.setattr(gmsh_shapes.BlockModel, "build", fail)
+    was = gmsh.isInitialized()
+    with pytest.raises(ParameterError, match=r"meshing the sphere \(3d\): gmsh failed \(boom\)"):
+        build_mesh("sphere", "3d", 0)
+    assert gmsh.isInitialized() == was
 
 
 # ---------------------------------------------------------------- gmsh files ---------------
@@ -391,6 +406,11 @@ for shape, dim, level in (("sphere", "axisymmetric", 1), ("sphere", "3d", 0)):
     s = dolfinx.fem.assemble_scalar(dolfinx.fem.form(1.0 * ds(b.boundaries["surface"])))
     local = b.mesh.topology.index_map(b.mesh.topology.dim).size_local
     out[dim] = [b.mesh.comm.allreduce(v), b.mesh.comm.allreduce(s), b.mesh.comm.allgather(local)]
+from swellgrow.errors import ParameterError
+try:  # a refusal found on rank 0 must reach every rank, not leave rank 1 waiting
+    build_mesh("mesh", "3d", path="/nonexistent/body.msh")
+except ParameterError as err:
+    out["refused"] = MPI.COMM_WORLD.allgather(str(err))
 if MPI.COMM_WORLD.rank == 0:
     print("RESULT", json.dumps(out))
 """
@@ -408,3 +428,4 @@ def test_two_ranks_mesh_the_same_body(run_mpi):
         # distributed: both ranks own cells, and together all of them
         assert min(per_rank) > 0
         assert sum(per_rank) == b.mesh.topology.index_map(b.mesh.topology.dim).size_global
+    assert len(result["refused"]) == 2 and all("no such file" in m for m in result["refused"])

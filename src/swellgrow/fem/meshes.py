@@ -16,8 +16,8 @@ from __future__ import annotations
 import math
 import os
 import uuid
-from collections.abc import Iterator, Sequence
-from contextlib import contextmanager
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import ExitStack, contextmanager
 from dataclasses import dataclass
 
 import dolfinx_solver  # noqa: F401  (must precede dolfinx)
@@ -123,9 +123,10 @@ def build_mesh(
         3      3584 / 3681 / 14529  1792 / 1873 / 7329    40960 / 44129 / 340161
         =====  ===================  ===================  ======================
 
-        Slab: ``3n`` layers through the thickness ``H``, ``ceil(2n W/H)`` cells along
-        ``W`` (3D also ``ceil(2n D/H)`` along ``D``). A ``"mesh"`` file is used as it
-        is, so only the default level 1 is accepted there.
+        Slab (axisymmetric: a disc of radius ``W`` whose ``left`` side, also named
+        ``axis``, is ``r = 0``): ``3n`` layers through the thickness ``H``,
+        ``ceil(2n W/H)`` cells along ``W`` (3D also ``ceil(2n D/H)`` along ``D``). A
+        ``"mesh"`` file is used as it is, so only the default level 1 is accepted there.
     semi_axes
         Ellipsoid semi-axes ``(a, b, c)`` over ``R0``. Axisymmetric uses ``a`` (radial)
         and ``c`` (axial), plane strain ``a`` and ``b``. Must stay ``(1, 1, 1)`` for a
@@ -229,7 +230,11 @@ def build_mesh(
         what += f", core {n} cells/edge, {m} radial layers graded {grading:g}:1"
         degree = geometry_degree
 
-    data = _model_on_root(comm, tdim, lambda: model.build(degree))
+    def make() -> str:
+        model.build(degree)
+        return ""
+
+    data = _model_on_root(comm, tdim, make, f"meshing the {shape} ({dimension})")
     msh = data.mesh
     if shape == "ellipsoid":
         # An affine map of the nodes: topology, and so the facet tags, are unchanged.
@@ -243,6 +248,8 @@ def build_mesh(
     }
     if shape == "slab":
         boundaries["surface"] = boundaries["top"]
+        if dimension == "axisymmetric":  # the slab is a disc; its left side is the axis
+            boundaries["axis"] = boundaries["left"]
     n_cells = msh.topology.index_map(tdim).size_global
     kind = "quadrilaterals" if tdim == 2 else "hexahedra"
     what += f"; {n_cells} {kind}, geometry degree {degree}"
@@ -292,45 +299,42 @@ def _gmsh_model() -> Iterator[None]:
                 gmsh.model.setCurrent(previous)
 
 
-def _model_on_root(comm: MPI.Comm, tdim: int, make) -> dolfinx.io.gmsh.MeshData:
-    """Run ``make()`` (which fills the current gmsh model) on rank 0 and distribute it."""
-    if comm.rank != 0:
-        return dolfinx.io.gmsh.model_to_mesh(None, comm, 0, gdim=tdim)
-    with _gmsh_model():
-        make()
-        return dolfinx.io.gmsh.model_to_mesh(gmsh.model, comm, 0, gdim=tdim)
+def _model_on_root(
+    comm: MPI.Comm, tdim: int, make: Callable[[], str], what: str
+) -> dolfinx.io.gmsh.MeshData:
+    """Fill a gmsh model with ``make()`` on rank 0 and distribute it over ``comm``.
+
+    ``make`` returns what is wrong ('' if nothing). A problem or a gmsh error on rank 0
+    is broadcast first, so every rank raises the same ``ParameterError`` instead of the
+    other ranks waiting for a mesh that never comes.
+    """
+    with ExitStack() as stack:
+        problem = ""
+        if comm.rank == 0:
+            stack.enter_context(_gmsh_model())
+            try:
+                problem = make()
+            except Exception as err:  # gmsh raises a bare Exception with its last error
+                problem = f"gmsh failed ({err})"
+        problem = comm.bcast(problem, root=0)
+        if problem:
+            raise ParameterError(f"{what}: {problem}")
+        try:
+            return dolfinx.io.gmsh.model_to_mesh(
+                gmsh.model if comm.rank == 0 else None, comm, 0, gdim=tdim
+            )
+        except RuntimeError as err:  # raised on every rank (dolfinx broadcasts its checks)
+            raise ParameterError(f"{what}: {err}") from None
 
 
 def _read_msh(path: str, dimension: str, comm: MPI.Comm) -> BodyMesh:
     """Read and check a gmsh file on rank 0; distribute it (see :func:`build_mesh`)."""
     tdim = _TDIM[dimension]
-    problem = ""
     info: dict[str, object] = {}
-    session = None
-    if comm.rank == 0:
-        session = _gmsh_model()
-        session.__enter__()
-        try:
-            problem = _load_and_check(path, dimension, info)
-        except Exception:
-            session.__exit__(None, None, None)
-            raise
-        if problem:
-            session.__exit__(None, None, None)
-            session = None
-    problem = comm.bcast(problem, root=0)
-    if problem:
-        raise ParameterError(f"mesh file {path!r}: {problem}")
+    data = _model_on_root(
+        comm, tdim, lambda: _load_and_check(path, dimension, info), f"mesh file {path!r}"
+    )
     info = comm.bcast(info, root=0)
-    try:
-        data = dolfinx.io.gmsh.model_to_mesh(
-            gmsh.model if comm.rank == 0 else None, comm, 0, gdim=tdim
-        )
-    except RuntimeError as err:
-        raise ParameterError(f"mesh file {path!r}: {err}") from None
-    finally:
-        if session is not None:
-            session.__exit__(None, None, None)
     boundaries = {
         name: int(group.tag)
         for name, group in data.physical_groups.items()
