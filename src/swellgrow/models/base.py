@@ -275,6 +275,9 @@ def scenario_coordinates(d: dict[str, Any], scenario: Any) -> dict[str, tuple[fl
     p_h = _number(par.get("P_homeostatic"))
     if load is not None and load.is_free:
         pb = 0.0
+    if shell is not None or getattr(load, "pressure_history", None) is not None:
+        # the pressure varies in time (the series ``pressure`` has it): no constant one
+        pb = p_ratio = math.nan
     if math.isnan(pb) and math.isfinite(p_ratio) and math.isfinite(p_h):
         pb = p_ratio * p_h
     if math.isnan(p_ratio) and math.isfinite(pb) and math.isfinite(p_h) and p_h != 0:
