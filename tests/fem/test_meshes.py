@@ -276,6 +276,9 @@ def test_slab(dimension):
         (("sphere", "3d"), {"geometry_degree": 3}, "geometry_degree"),
         (("sphere", "3d"), {"comm": "world"}, "comm"),
         (("mesh", "3d"), {}, "path"),
+        (("slab", "3d"), {"semi_axes": (2.0, 1.0, 1.0)}, "semi_axes"),
+        (("ellipsoid", "3d"), {"size": (2.0, 1.0, 1.0)}, "size"),
+        (("slab", "3d", 2), {"size": (10.0, 10.0, 0.01)}, "size"),
     ],
 )
 def test_invalid_arguments_are_named(args, kwargs, name):

@@ -43,6 +43,11 @@ DEFAULT_GRADING = 10.0
 #: Largest accepted ``refinement`` (level 6 of the 3D octant has 21 million hexahedra).
 MAX_REFINEMENT = 6
 
+#: Most cells a slab may have (its cell count grows with width/thickness).
+MAX_SLAB_CELLS = 4_000_000
+
+_DEFAULT_SIZE = (1.0, 0.2, 1.0)
+
 _TDIM = {"axisymmetric": 2, "plane_strain": 2, "3d": 3}
 
 
@@ -89,7 +94,7 @@ def build_mesh(
     refinement: int = 1,
     *,
     semi_axes: Sequence[float] = (1.0, 1.0, 1.0),
-    size: Sequence[float] = (1.0, 0.2, 1.0),
+    size: Sequence[float] = _DEFAULT_SIZE,
     grading: float | None = None,
     path: str | os.PathLike[str] | None = None,
     geometry_degree: int = 2,
@@ -187,6 +192,10 @@ def build_mesh(
         raise ParameterError(
             f"a sphere has unit semi_axes, got {axes}; use shape='ellipsoid' to stretch it"
         )
+    if shape in ("slab", "mesh") and axes != (1.0, 1.0, 1.0):
+        raise ParameterError(f"semi_axes apply to shape='ellipsoid' only, not {shape!r}")
+    if shape != "slab" and extent != _DEFAULT_SIZE:
+        raise ParameterError(f"size applies to shape='slab' only, not {shape!r}")
     if (path is None) != (shape != "mesh"):
         raise ParameterError(
             "path is required for shape='mesh' and only allowed there, "
@@ -210,6 +219,11 @@ def build_mesh(
         if tdim == 3:
             along.append(max(1, math.ceil(2 * level * depth / thick)))
             box.append(depth)
+        if math.prod(along) * layers > MAX_SLAB_CELLS:
+            raise ParameterError(
+                f"size {extent} at refinement {refinement} would need {along} x {layers} cells"
+                f" (more than {MAX_SLAB_CELLS:g}); a thin slab needs a lower refinement"
+            )
         model = gmsh_shapes.box_model([*box, thick], [*along, layers], grading)
         degree = 1
         cells = "x".join(str(c) for c in along)
