@@ -1,10 +1,17 @@
-"""NetCDF output of a run (xarray + h5netcdf, the ``io`` extra).
+"""NetCDF output of a run (xarray + h5netcdf, the ``io`` extra), CF-1.10 conformant.
 
-The dataset is the result's own :meth:`~swellgrow.models.base.Result.to_xarray`: a
-``time`` coordinate (and ``R``, the dry reference radius of the cell centres, for a
-model with profiles); every variable carries ``units`` and ``description``
-attributes; the global attributes hold the scenario (JSON), the derived groups, the
-solver statistics, the events, whether the run is complete and the swellgrow version.
+The dataset is the result's own :meth:`~swellgrow.models.base.Result.to_xarray`:
+global ``Conventions = "CF-1.10"``; a ``time`` coordinate (in the scenario's time
+unit for a physical run, e.g. ``"day"``, with ``tau_g_seconds`` and a
+``time_over_tau_g`` coordinate; units ``"1"`` with ``time_scale = "tau_g"`` for a
+dimensionless one); for a model with profiles the coordinates ``R`` (dry reference
+radius of the cell centres) and ``r`` (current radius, over ``time`` and ``R``); the
+scenario parameters as scalar coordinates (``chi``, ``eta``, ``tau_g_over_tau_d``,
+...: see :data:`~swellgrow.models.base.SCENARIO_COORDS`), kept by ``xr.concat`` over
+runs.  Every variable carries ``long_name`` and ``units`` (pint-xarray's
+``ds.pint.quantify()`` accepts them all); the global attributes hold the scenario
+(JSON), the derived groups, the solver statistics, the events, whether the run is
+complete and the swellgrow version.
 """
 
 from __future__ import annotations
