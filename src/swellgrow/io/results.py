@@ -118,10 +118,14 @@ def _profiles(fh, d: dict[str, Any], source: dict) -> None:
     writer = csv.writer(fh)
     writer.writerow(list(columns))
     fields = [c for c in columns if c not in ("t", "R")]
+    # the same text as csv.writer with _fmt per value (repr of a float spells inf and
+    # nan as _fmt does and never needs quoting), a row at a time without the per-value
+    # calls: a few times faster for the 40 x 200 x 8 values of a tumor run
+    R = [repr(float(v)) for v in d["R"]]
     for i, t in enumerate(d["t"]):
-        for j, R in enumerate(d["R"]):
-            row = [_fmt(t), _fmt(R)] + [_fmt(d["profiles"][f][i][j]) for f in fields]
-            writer.writerow(row)
+        lead = repr(float(t))
+        cols = zip(*(map(repr, map(float, d["profiles"][f][i])) for f in fields), strict=True)
+        fh.write("".join(f"{lead},{r},{','.join(c)}\r\n" for r, c in zip(R, cols, strict=True)))
 
 
 def owned_files(out_dir: Path) -> list[Path]:

@@ -1,0 +1,299 @@
+"""The result files of ``run --out`` are small and lazy to make (issue 14, speed and size).
+
+No timings here (they live in benchmarks/outputs.py): what is checked is what makes
+the command fast and the files small - ``summary.json`` without the profiles and
+one line per key, ``--no-plots`` not touching matplotlib, the start-up not importing
+the figures - and that nothing was lost on the way (the profiles come back from
+``profiles.csv`` exactly, ``swellgrow plot`` still draws them).
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import math
+import subprocess
+import sys
+import textwrap
+import tomllib
+from pathlib import Path
+
+import pytest
+
+from swellgrow.cli.main import main
+from swellgrow.cli.progress import ProgressLine, format_duration
+from swellgrow.io.atomic import check_manifest
+from swellgrow.io.jsonout import dumps_lines
+from swellgrow.io.results import read_profiles_csv, read_summary
+from swellgrow.scenario import load_scenario, parse_scenario
+from swellgrow.solve import solve
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+SMALL = """\
+model = "spherical"
+[material]
+chi = 0.6
+G_over_mustar = 4e-5
+K_over_G = 1e6
+eta = 0.972
+[diffusion]
+tau_g_over_tau_d = 1000
+[mesh]
+n_cells = 16
+[time]
+t_end = 1.0
+output = [0.0, 0.5, 1.0]
+"""
+
+
+def _strict(text: str):
+    """``json.loads`` refusing ``NaN``/``Infinity`` (what other JSON readers refuse)."""
+
+    def refuse(name):
+        raise ValueError(f"not strict JSON: {name}")
+
+    return json.loads(text, parse_constant=refuse)
+
+
+@pytest.fixture
+def small(tmp_path) -> Path:
+    path = tmp_path / "small.toml"
+    path.write_text(SMALL)
+    return path
+
+
+# ------------------------------------------------------------------ summary.json
+def test_tumor_summary_is_small_one_line_per_key_and_without_profiles(tmp_path, capsys):
+    out = tmp_path / "out"
+    scenario = EXAMPLES / "tumor_case_A.toml"
+    assert main(["run", str(scenario), "--out", str(out), "--no-plots"]) == 0
+    capsys.readouterr()
+    text = (out / "summary.json").read_text()
+    assert len(text.encode()) < 100_000
+    summary = _strict(text)
+    # one line per top-level key, not one per number
+    assert len(text.splitlines()) == len(summary)
+    assert "profiles" not in summary and "R" not in summary
+    assert summary["profiles_file"] == "profiles.csv"
+    n_t = len(load_scenario(scenario).time.output)
+    for key in ("t", "J_over_J0", "Js_mean", "Jg_mean", "pressure", "growth_rate_mean"):
+        assert len(summary[key]) == n_t, key
+    for key in ("parameters", "stats", "events", "scenario"):
+        assert isinstance(summary[key], dict), key
+    assert summary["complete"] is True and summary["stats"]["steps"] > 0
+    assert check_manifest(out) == []
+
+
+def test_profiles_come_back_from_the_csv_exactly(tmp_path, small, capsys):
+    out = tmp_path / "out"
+    assert main(["run", str(small), "--out", str(out), "--no-plots"]) == 0
+    capsys.readouterr()
+    expected = solve(load_scenario(small)).to_dict()
+    R, profiles = read_profiles_csv(out / "profiles.csv")
+    assert R == expected["R"]  # repr round-trips every double
+    assert profiles == expected["profiles"]
+    summary = read_summary(out)
+    assert summary["profiles"] == expected["profiles"] and summary["R"] == expected["R"]
+    assert summary["J_over_J0"] == expected["J_over_J0"]
+
+
+def test_a_uniform_summary_names_no_profiles_file(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main(["run", str(EXAMPLES / "uniform_free.toml"), "--out", str(out), "--no-plots"]) == 0
+    capsys.readouterr()
+    summary = _strict((out / "summary.json").read_text())
+    assert "profiles_file" not in summary and "profiles" not in read_summary(out)
+    assert not (out / "profiles.csv").exists()
+
+
+def test_non_finite_values_stay_strict_json():
+    text = dumps_lines({"a": [1.0, math.inf, -math.inf], "b": {"c": math.nan}, "d": "x"})
+    assert _strict(text) == {"a": [1.0, "inf", "-inf"], "b": {"c": "nan"}, "d": "x"}
+    assert len(text.splitlines()) == 3 and dumps_lines({}) == "{}"
+
+
+def test_a_summary_of_an_older_version_with_profiles_inside_is_read_as_it_is(tmp_path):
+    body = {
+        "model": "spherical",
+        **{k: [1.0] for k in ("t", "J_over_J0", "Js_mean", "Jg_mean", "pressure")},
+        "growth_rate_mean": [1.0],
+        "R": [0.5],
+        "profiles": {"Jg": [[2.0]]},
+    }
+    (tmp_path / "summary.json").write_text(json.dumps(body, indent=1))
+    assert read_summary(tmp_path)["profiles"] == {"Jg": [[2.0]]}
+
+
+def test_a_profiles_file_that_is_not_one_is_a_parameter_error(tmp_path):
+    from swellgrow.errors import ParameterError
+
+    bad = tmp_path / "profiles.csv"
+    bad.write_text("# header\na,b\n1,2\n")
+    with pytest.raises(ParameterError, match="not a swellgrow profiles file"):
+        read_profiles_csv(bad)
+    bad.write_text("t,R,Jg\n0,0.5,1\n0,0.7,x\n")
+    with pytest.raises(ParameterError, match="not a swellgrow profiles file"):
+        read_profiles_csv(bad)
+
+
+# ------------------------------------------------------------------ plots
+def _python(code: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-c", textwrap.dedent(code)], capture_output=True, text=True, check=False
+    )
+
+
+def test_no_plots_never_imports_matplotlib(tmp_path, small):
+    out = tmp_path / "out"
+    res = _python(
+        f"""
+        import sys
+        from swellgrow.cli.main import main
+        code = main(["run", {str(small)!r}, "--out", {str(out)!r}, "--no-plots"])
+        assert code == 0, code
+        print(sorted(m for m in sys.modules if m.split(".")[0] == "matplotlib"))
+        """
+    )
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.splitlines()[-1] == "[]"  # after the run's summary table
+    assert not list(out.glob("*.png")) and check_manifest(out) == []
+    assert {"timeseries.csv", "profiles.csv", "summary.json"} <= {p.name for p in out.iterdir()}
+
+
+def test_help_and_version_import_neither_the_figures_nor_scipy():
+    res = _python(
+        """
+        import contextlib, io, sys
+        from swellgrow.cli.main import main
+        for argv in (["run", "--help"], ["--version"], ["--help"]):
+            with contextlib.redirect_stdout(io.StringIO()):
+                try:
+                    main(argv)
+                except SystemExit as exc:
+                    assert exc.code == 0, (argv, exc.code)
+        heavy = ("swellgrow.figures", "scipy", "matplotlib", "xarray", "mpi4py")
+        print(sorted(m for m in sys.modules if m.startswith(heavy)))
+        """
+    )
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.strip() == "[]"
+
+
+def test_reproduce_still_checks_and_lists_the_figure_names(capsys):
+    from swellgrow.figures import FIGURES
+
+    with pytest.raises(SystemExit) as exc:
+        main(["reproduce", "fig99"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert "invalid choice: 'fig99'" in err and all(name in err for name in FIGURES)
+    with pytest.raises(SystemExit) as exc:
+        main(["reproduce", "--help"])
+    assert exc.value.code == 0
+    text = capsys.readouterr().out
+    assert all(f"  {name} " in text for name in FIGURES) and "every figure above" in text
+
+
+def test_plot_draws_the_profiles_of_a_folder_written_without_plots(tmp_path, small, capsys):
+    pytest.importorskip("matplotlib")
+    out = tmp_path / "out"
+    assert main(["run", str(small), "--out", str(out), "--no-plots"]) == 0
+    capsys.readouterr()
+    assert main(["plot", str(out)]) == 0
+    printed = capsys.readouterr().out.split()
+    assert printed == [str(out / "timeseries.png"), str(out / "profiles.png")]
+    assert check_manifest(out) == []
+    listed = json.loads((out / "manifest.json").read_text())["files"]
+    assert {"timeseries.png", "profiles.png"} <= set(listed)
+
+
+def test_overwriting_with_no_plots_removes_the_old_plots(tmp_path, small, capsys, monkeypatch):
+    import swellgrow.io.plots as plots
+
+    out = tmp_path / "out"
+
+    def fake_plots(summary, out_dir, *, files=None):  # a PNG without drawing one
+        assert "profiles" in summary  # the plots get the profiles, summary.json does not
+        path = Path(out_dir) / "timeseries.png"
+        path.write_bytes(b"png")
+        if files is not None:
+            files.add(path)
+        return [path]
+
+    monkeypatch.setattr(plots, "plot_summary", fake_plots)
+    assert main(["run", str(small), "--out", str(out)]) == 0
+    assert (out / "timeseries.png").exists()
+    assert main(["run", str(small), "--out", str(out), "--overwrite", "--no-plots"]) == 0
+    capsys.readouterr()
+    assert not (out / "timeseries.png").exists() and check_manifest(out) == []
+
+
+# ------------------------------------------------------------------ progress line
+class _Tty(io.StringIO):
+    def isatty(self):
+        return True
+
+
+class _Clock:
+    def __init__(self):
+        self.now = 100.0
+
+    def __call__(self):
+        return self.now
+
+
+def test_the_eta_extrapolates_the_wall_time_per_simulated_time():
+    clock, tty = _Clock(), _Tty()
+    p = ProgressLine(10.0, "tau_g", stream=tty, interval=0.0, clock=clock)
+    clock.now += 4.0
+    p(2.0)  # a fifth of the run in 4 s: 16 s to go
+    assert tty.getvalue().split("\r")[-1].rstrip().endswith("4s  ETA 16s")
+    clock.now += 36.0
+    p(5.0)  # half in 40 s: 40 s to go
+    assert tty.getvalue().split("\r")[-1].rstrip().endswith("40s  ETA 40s")
+    clock.now += 80.0
+    p(10.0)
+    p.close()
+    last = tty.getvalue().split("\r")[-1]
+    assert "ETA" not in last and last.endswith("  done in 2:00\n") and "3 steps" in last
+
+
+def test_the_final_frame_shows_steps_drawn_after_the_last_redraw():
+    clock, tty = _Clock(), _Tty()
+    p = ProgressLine(10.0, "day", stream=tty, interval=1.0, clock=clock)
+    p(1.0)
+    p(2.0)  # within the interval: not drawn
+    p(3.0)
+    assert "3 steps" not in tty.getvalue()
+    p.close("failed")
+    assert tty.getvalue().count("\r") == 2 and "3 steps" in tty.getvalue()
+    assert tty.getvalue().endswith("  failed in 0s\n")
+    p.close()  # a second close writes nothing
+    assert tty.getvalue().endswith("failed in 0s\n")
+
+
+def test_a_progress_line_off_a_terminal_writes_nothing():
+    quiet = io.StringIO()
+    p = ProgressLine(10.0, "day", stream=quiet, interval=0.0)
+    p(5.0)
+    p.close()
+    assert quiet.getvalue() == "" and p.steps == 1
+
+
+@pytest.mark.parametrize(
+    "seconds, text",
+    [(0.4, "0s"), (59.4, "59s"), (61, "1:01"), (3599, "59:59"), (3723, "1:02:03")],
+)
+def test_durations_read_as_a_clock(seconds, text):
+    assert format_duration(seconds) == text
+    assert format_duration(math.inf) == format_duration(math.nan) == "?"
+
+
+def test_write_results_without_plots_writes_no_png(tmp_path):
+    from swellgrow.io.results import write_results
+
+    scn = parse_scenario(tomllib.loads(SMALL))
+    paths = write_results(tmp_path / "api", solve(scn), scn, plots=False)
+    assert {p.name for p in paths} >= {"timeseries.csv", "profiles.csv", "summary.json"}
+    assert not any(p.suffix == ".png" for p in paths)
