@@ -3,20 +3,19 @@
 :class:`FieldWriter` writes the fields of every :class:`~swellgrow.fem.solve.FemOutput`
 (displacement ``u``, swelling ``Js``, growth ``Jg``, elastic volume ratio ``Je``,
 chemical potential ``mu``, pressure variable ``q``, Cauchy stress ``stress`` = T/G and
-the growth ``anisotropy``) to VTX files (ADIOS2 ``.bp`` folders) that ParaView (5.12 or
-later, "ADIOS2VTXReader") opens as a time series.  :func:`deformed_shape_png` draws the
+the growth ``anisotropy``) to VTX files (ADIOS2 ``.bp`` folders) that a ParaView with
+ADIOS2 ("ADIOS2VTXReader") opens as a time series.  :func:`deformed_shape_png` draws the
 current configuration x = X + u coloured by J^g.
 
 Why VTX and not XDMF
 --------------------
-The displacement is a P2 field.  DOLFINx's XDMF writer only stores fields of the
-mesh's own degree (P1 on these meshes) or cell-wise constants, so writing XDMF would
-mean interpolating u to P1, i.e. throwing away the quadratic part the solution was
-computed with (and the rim of a late tumor is a few cells thick, where it matters).
-VTX writes arbitrary-degree Lagrange and discontinuous Lagrange fields exactly, one
-``.bp`` folder holds every time step, and ADIOS2 writes it collectively from all MPI
-ranks.  The ADIOS2 library is part of the ``dolfinx-solver-real`` wheel and of
-conda-forge's DOLFINx.
+The displacement is P2 and the stress discontinuous P1 (on curved, degree-2 meshes).
+DOLFINx's XDMF writer stores only fields of the mesh geometry's own element, or
+cell-wise constants, so XDMF would mean interpolating the P1 fields up, and
+averaging the stress to one value per cell.  VTX writes Lagrange and discontinuous
+Lagrange fields of any degree exactly, one ``.bp`` folder holds every time step, and
+ADIOS2 writes it collectively from all MPI ranks.  ADIOS2 is part of the
+``dolfinx-solver-real`` wheel and of conda-forge's DOLFINx.
 
 VTX needs all functions of one file to share one element, so the fields are written
 into two files, each exact for the fields it holds:
@@ -27,12 +26,12 @@ into two files, each exact for the fields it holds:
   discontinuous space), interpolated exactly into discontinuous Lagrange of the highest
   degree among them.
 
-A field in a space that cannot be interpolated from (quadrature-point state) is
-L2-projected into discontinuous Lagrange of its degree (at least 1) and goes with the
-discontinuous ones.
+A field in a space that cannot be interpolated from (quadrature-point state of
+degree q) is L2-projected into discontinuous Lagrange of degree q // 2 (exact for a
+state that is a polynomial of that degree) and goes with the discontinuous ones.
 
 Every field is dimensionless (lengths over the dry radius R0, stress over G, chemical
-potential as in the scenario's ``mu_surface``, the J's are volume ratios).  VTX has no
+potential ``(mu - mu_0^f)/mu*``, the J's are volume ratios).  VTX has no
 place for units, so the writer also keeps ``fields.json`` (rank 0 writes it) naming
 each file's fields with their meaning, unit "1" and element, and the times written.
 
@@ -48,7 +47,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-import dolfinx_solver  # noqa: F401  (must precede dolfinx)
+try:
+    import dolfinx_solver  # noqa: F401  (the PyPI wheel: must precede dolfinx)
+except ImportError:  # pragma: no cover - a conda-forge DOLFINx needs no such module
+    pass
 
 # isort: split
 import dolfinx
@@ -84,7 +86,7 @@ DESCRIPTIONS = {
     "mu": "chemical potential of the fluid, (mu - mu_0^f)/mu*",
     "q": "pressure variable (K/G) ln J^e",
     "stress": "Cauchy stress T/G (3x3, the out-of-plane row last in 2D)",
-    "anisotropy": "growth anisotropy (shape part of F^g)",
+    "anisotropy": "growth anisotropy |dev F^g| / (tr F^g / 3) (0: isotropic growth)",
 }
 
 INDEX = "fields.json"

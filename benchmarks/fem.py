@@ -1,0 +1,303 @@
+"""Benchmarks of the finite-element model: one command, a table, ratios to the spherical model.
+
+    python benchmarks/fem.py            # everything (long: the tumor case and the 3D octant)
+    python benchmarks/fem.py --quick    # short horizons and the coarsest meshes (minutes)
+    python benchmarks/fem.py --json     # the same numbers as one JSON object
+    python benchmarks/fem.py --case free --case octant   # a subset
+
+What is measured (wall-clock seconds on this machine; it is shared and noisy, so the
+spherical model runs in the same process and the time ratio to it is reported):
+
+1. ``free``: the axisymmetric sphere of ``examples/fem_sphere_axisymmetric.toml``
+   (chi = 0.55, eta = 0.9, tau_g/tau_d = 100, G/mu* = 4e-5, K/G = 1e6, free growth)
+   to t = 2 tau_g; its J/J0 against the spherical model's at every output time
+   (the issue's target: within 0.5%, under 20 s serial);
+2. ``tumor``: tumor case A (``examples/tumor_case_A.toml``: G/mu* = 4e-5, K/G = 1e6,
+   tau_g/tau_d = 1011) on the same axisymmetric sphere, as far as it goes (a
+   ``ConvergenceError`` is reported with the time it stopped and the solver's
+   message), against the spherical model up to there;
+3. ``octant``: free growth of the 3D octant of ``examples/fem_octant_3d.toml``
+   (infinitely fast diffusion: J/J0 = exp(t) exactly) to t = 5 tau_g at mesh level
+   1, at 1 and 2 MPI ranks (``mpirun -np 2`` of this script), with the parallel
+   efficiency T1 / (2 T2) and the difference between the two runs' J/J0.
+
+Columns: DOFs, accepted steps, rejected steps (error test and Newton failures),
+Newton iterations per accepted step, seconds per step, total seconds, the largest
+relative error of J/J0 over the output times, and the time over the spherical
+model's.  Only rank 0 prints.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+import tomllib
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLES = ROOT / "examples"
+#: one axisymmetric mesh for the sphere cases (build_mesh's docstring lists its cells)
+AXISYMMETRIC = {"shape": "sphere", "dimension": "axisymmetric", "refinement": 1}
+#: the 3D octant's level: level 1 has 5937 Q2 nodes (level 2, 44129 nodes, is about
+#: 150k unknowns: too much for a shared 2-core machine)
+OCTANT_LEVEL = 1
+
+
+def _toml(name: str) -> dict[str, Any]:
+    return tomllib.loads((EXAMPLES / name).read_text())
+
+
+def _scenario(data: dict[str, Any]):
+    from swellgrow.scenario import parse_scenario
+
+    return parse_scenario(data, base_dir=EXAMPLES)
+
+
+def _spherical_twin(data: dict[str, Any]) -> dict[str, Any]:
+    """The same scenario for ``model = "spherical"`` (its default mesh and tolerances)."""
+    twin = copy.deepcopy(data)
+    twin["model"] = "spherical"
+    twin.pop("geometry", None)
+    twin.pop("solver", None)
+    return twin
+
+
+def _times(data: dict[str, Any], t_end: float, n: int | None = None) -> dict[str, Any]:
+    data = copy.deepcopy(data)
+    outs = [t for t in data["time"].get("output", []) if t <= t_end]
+    if n is not None:
+        outs = list(np.linspace(0.0, t_end, n + 1))
+    if not outs or outs[-1] < t_end:
+        outs.append(t_end)
+    data["time"] = {"t_end": float(t_end), "output": [float(t) for t in outs]}
+    return data
+
+
+class _Rows:
+    """The rows a run reached, kept from ``on_output`` (a failed run's too)."""
+
+    def __init__(self) -> None:
+        self.t: list[float] = []
+        self.J: list[float] = []
+
+    def __call__(self, out: Any) -> None:
+        self.t.append(float(out.t))
+        self.J.append(float(out.row["J_over_J0"]))
+
+
+def run_fem(data: dict[str, Any]) -> dict[str, Any]:
+    """Run a fem scenario (collective); what it reached, its statistics and time."""
+    from swellgrow.errors import ConvergenceError
+    from swellgrow.models.fem import solve_fem_scenario
+
+    scn = _scenario(data)
+    rows = _Rows()
+    t0 = time.perf_counter()
+    message, complete, stats = "", True, {}
+    try:
+        res = solve_fem_scenario(scn, on_output=rows)
+        stats = dict(res.stats)
+    except ConvergenceError as exc:
+        complete, message = False, str(exc)
+        partial = exc.partial
+        stats = dict(getattr(partial, "stats", {}) or {})
+    seconds = time.perf_counter() - t0
+    return dict(
+        t=rows.t,
+        J_over_J0=rows.J,
+        complete=complete,
+        message=message,
+        seconds=seconds,
+        stats={k: v for k, v in stats.items() if isinstance(v, int | float | str | None)},
+    )
+
+
+def run_spherical(data: dict[str, Any], t_end: float) -> dict[str, Any]:
+    """The spherical model on the same scenario to ``t_end``, with its time."""
+    from swellgrow.solve import solve
+
+    twin = _times(_spherical_twin(data), t_end)
+    t0 = time.perf_counter()
+    res = solve(_scenario(twin))
+    seconds = time.perf_counter() - t0
+    return dict(
+        t=list(map(float, res.t)), J_over_J0=list(map(float, res.J_over_J0)), seconds=seconds
+    )
+
+
+def compare(fem: dict[str, Any], reference) -> float | None:
+    """Largest |J_fem/J_ref - 1| over the fem's output times (``reference(t) -> J``)."""
+    errs = [abs(j / reference(t) - 1.0) for t, j in zip(fem["t"], fem["J_over_J0"], strict=True)]
+    return max(errs) if errs else None
+
+
+def _summary(name: str, fem: dict[str, Any], err: float | None, ratio: float | None) -> dict:
+    st = fem["stats"]
+    steps = int(st.get("steps", 0) or 0)
+    return dict(
+        case=name,
+        dofs=st.get("dofs"),
+        ranks=st.get("ranks", 1),
+        steps=steps,
+        rejected=int(st.get("rejected", 0) or 0) + int(st.get("newton_failures", 0) or 0),
+        newton_per_step=(st.get("newton_iterations", 0) / steps) if steps else None,
+        seconds_per_step=fem["seconds"] / steps if steps else None,
+        seconds=fem["seconds"],
+        t_reached=fem["t"][-1] if fem["t"] else 0.0,
+        rel_error=err,
+        time_ratio=ratio,
+        complete=fem["complete"],
+        message=fem["message"],
+    )
+
+
+def case_free(quick: bool) -> dict[str, Any]:
+    data = _toml("fem_sphere_axisymmetric.toml")
+    data["geometry"] = dict(AXISYMMETRIC, refinement=0 if quick else 1)
+    t_end = 0.5 if quick else 2.0
+    data = _times(data, t_end)
+    fem = run_fem(data)
+    sph = run_spherical(data, t_end)
+    ref = dict(zip(sph["t"], sph["J_over_J0"], strict=True))
+    err = compare(fem, lambda t: ref[min(ref, key=lambda s: abs(s - t))])
+    return _summary("free growth, axisymmetric", fem, err, fem["seconds"] / sph["seconds"])
+
+
+def case_tumor(quick: bool) -> dict[str, Any]:
+    data = _toml("tumor_case_A.toml")
+    data["model"] = "fem"
+    data["geometry"] = dict(AXISYMMETRIC, refinement=0 if quick else 1)
+    t_end = 1.0 if quick else float(data["time"]["t_end"])
+    data = _times(data, t_end, n=None if not quick else 4)
+    fem = run_fem(data)
+    reached = fem["t"][-1] if fem["t"] else 0.0
+    # the spherical model to where the fem run got, at the fem's output times
+    twin = _times(data, max(reached, 1e-3))
+    twin["time"]["output"] = sorted({0.0, *fem["t"]} | {max(reached, 1e-3)})
+    sph = run_spherical(twin, max(reached, 1e-3))
+    ref = dict(zip(sph["t"], sph["J_over_J0"], strict=True))
+    err = compare(fem, lambda t: ref[min(ref, key=lambda s: abs(s - t))])
+    row = _summary("tumor case A, axisymmetric", fem, err, fem["seconds"] / sph["seconds"])
+    row["J_over_J0_reached"] = fem["J_over_J0"][-1] if fem["J_over_J0"] else None
+    return row
+
+
+def _octant_data(quick: bool) -> dict[str, Any]:
+    data = _toml("fem_octant_3d.toml")
+    data["geometry"] = {
+        "shape": "sphere",
+        "dimension": "3d",
+        "refinement": 0 if quick else OCTANT_LEVEL,
+    }
+    t_end = 1.0 if quick else 5.0
+    return _times(data, t_end, n=int(round(t_end * 2)))
+
+
+def octant_worker(quick: bool) -> None:
+    """One octant run (under mpirun: every rank runs it, rank 0 prints one JSON line)."""
+    from mpi4py import MPI
+
+    fem = run_fem(_octant_data(quick))
+    if MPI.COMM_WORLD.rank == 0:
+        print("OCTANT " + json.dumps(fem), flush=True)
+
+
+def _mpirun(nprocs: int, quick: bool) -> dict[str, Any]:
+    mpirun = Path(sys.executable).with_name("mpirun")
+    cmd = [str(mpirun), "-np", str(nprocs), sys.executable, __file__, "--octant-worker"]
+    if quick:
+        cmd.append("--quick")
+    env = dict(os.environ)
+    env.setdefault("HYDRA_LAUNCHER", "fork")  # local ranks, no ssh
+    for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        env.setdefault(var, "1")  # one thread per rank: -np 2 on 2 cores
+    res = subprocess.run(cmd, capture_output=True, text=True, env=env, check=False)
+    lines = [ln for ln in res.stdout.splitlines() if ln.startswith("OCTANT ")]
+    if res.returncode != 0 or not lines:
+        raise RuntimeError(f"mpirun -np {nprocs} failed ({res.returncode}):\n{res.stderr[-3000:]}")
+    return json.loads(lines[-1].removeprefix("OCTANT "))
+
+
+def case_octant(quick: bool) -> list[dict[str, Any]]:
+    out = []
+    runs = {n: _mpirun(n, quick) for n in (1, 2)}
+    for n, fem in runs.items():
+        err = compare(fem, math.exp)  # fast diffusion: J/J0 = exp(t) (section 5.2)
+        row = _summary(f"3D octant free growth, np = {n}", fem, err, None)
+        out.append(row)
+    t1, t2 = runs[1]["seconds"], runs[2]["seconds"]
+    out[1]["parallel_efficiency"] = t1 / (2 * t2)
+    j1, j2 = np.array(runs[1]["J_over_J0"]), np.array(runs[2]["J_over_J0"])
+    if j1.shape == j2.shape and j1.size:
+        out[1]["np2_vs_np1"] = float(np.max(np.abs(j2 / j1 - 1.0)))
+    return out
+
+
+def _fmt(v: Any, spec: str) -> str:
+    return "-" if v is None else format(v, spec)
+
+
+def table(rows: list[dict[str, Any]]) -> str:
+    head = (
+        f"{'case':<34} {'DOFs':>7} {'steps':>6} {'rej':>4} {'Newton/step':>11} "
+        f"{'s/step':>7} {'total s':>8} {'t reached':>9} {'J/J0 error':>10} {'time/sph':>9}"
+    )
+    lines = [head, "-" * len(head)]
+    for r in rows:
+        lines.append(
+            f"{r['case']:<34} {_fmt(r['dofs'], 'd'):>7} {r['steps']:>6d} {r['rejected']:>4d} "
+            f"{_fmt(r['newton_per_step'], '.2f'):>11} {_fmt(r['seconds_per_step'], '.3f'):>7} "
+            f"{r['seconds']:>8.1f} {r['t_reached']:>9.3f} {_fmt(r['rel_error'], '.2e'):>10} "
+            f"{_fmt(r['time_ratio'], '.0f'):>9}"
+        )
+    notes = []
+    for r in rows:
+        if "parallel_efficiency" in r:
+            notes.append(
+                f"parallel efficiency T1/(2 T2) = {r['parallel_efficiency']:.2f}; "
+                f"np 2 vs np 1, max |J2/J1 - 1| = {_fmt(r.get('np2_vs_np1'), '.1e')}"
+            )
+        if not r["complete"]:
+            notes.append(f"{r['case']}: stopped at t = {r['t_reached']:.4g}: {r['message']}")
+    return "\n".join(lines + [""] + notes)
+
+
+CASES = {"free": case_free, "tumor": case_tumor, "octant": case_octant}
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--quick", action="store_true", help="short horizons, coarsest meshes")
+    ap.add_argument("--json", action="store_true", help="print the results as JSON")
+    ap.add_argument("--case", action="append", choices=sorted(CASES), help="run only these")
+    ap.add_argument("--octant-worker", action="store_true", help=argparse.SUPPRESS)
+    args = ap.parse_args(argv)
+    import dolfinx_solver  # noqa: F401  (before any dolfinx import of the fem model)
+
+    if args.octant_worker:
+        octant_worker(args.quick)
+        return 0
+    rows: list[dict[str, Any]] = []
+    for name in args.case or list(CASES):
+        got = CASES[name](args.quick)
+        rows.extend(got if isinstance(got, list) else [got])
+        if not args.json:
+            print(f"[{name} done]", file=sys.stderr, flush=True)
+    if args.json:
+        print(json.dumps({"quick": args.quick, "rows": rows}, indent=1))
+    else:
+        print(table(rows))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
