@@ -266,6 +266,8 @@ class FemSolver:
             petsc_options_prefix="swellgrow_static_",
             petsc_options=opts,
         )
+        for nl in (self.step_problem, self.static_problem):
+            nl.solver.setConvergenceTest(self._converged)
         # differential dofs (error control) and the owned range of the local array
         n_owned = V.dofmap.index_map.size_local * V.dofmap.index_map_bs
         diff = [V.sub(4).collapse()[1]]
@@ -315,6 +317,7 @@ class FemSolver:
         dofs = fem.locate_dofs_topological(Vm, fdim, facets)
         bcs.append(fem.dirichletbc(dolfinx.default_scalar_type(m_surf), dofs, Vm))
         gdim = mesh.geometry.dim
+        constrained: set[int] = set()
         normal_component = {
             "axis": 0,
             "symmetry_x": 0,
@@ -333,7 +336,32 @@ class FemSolver:
             Vc = V.sub(0).sub(comp)
             dofs = fem.locate_dofs_topological(Vc, fdim, ft.find(tag))
             bcs.append(fem.dirichletbc(dolfinx.default_scalar_type(0.0), dofs, Vc))
+            constrained.add(comp)
+        # a rigid translation no boundary condition fixes (the axial one of an
+        # axisymmetric half-disc) leaves the tangent singular: pin it at one node
+        for comp in sorted(set(range(gdim)) - constrained):
+            self._pin(bcs, comp)
         return bcs
+
+    def _pin(self, bcs: list, comp: int) -> None:
+        """Fix displacement component ``comp`` at the node nearest the body's centroid."""
+        mesh, V = self.body.mesh, self.V
+        x = mesh.geometry.x[:, : mesh.geometry.dim]
+        n_local = mesh.geometry.index_map().size_local
+        centre = self.comm.allreduce(x[:n_local].sum(axis=0), op=MPI.SUM)
+        centre = centre / self.comm.allreduce(n_local, op=MPI.SUM)
+        d = np.linalg.norm(x[:n_local] - centre, axis=1) if n_local else np.array([np.inf])
+        best = self.comm.allreduce((float(d.min()), self.comm.rank), op=MPI.MINLOC)
+        point = self.comm.bcast(
+            x[int(np.argmin(d))] if self.comm.rank == best[1] else None, root=best[1]
+        )
+        Vc = V.sub(0).sub(comp)
+        Vcc, _ = Vc.collapse()
+        dofs = fem.locate_dofs_geometrical(
+            (Vc, Vcc), lambda X: np.linalg.norm(X[: len(point)].T - point, axis=1) < 1e-12
+        )
+        zero = fem.Function(Vcc)
+        bcs.append(fem.dirichletbc(zero, dofs, Vc))
 
     def averages(self) -> dict[str, float]:
         """Volume averages of the current state (reference-volume weighted)."""
@@ -345,6 +373,36 @@ class FemSolver:
             Jg_mean=jg / self.V0,
             growth_rate_mean=self._integral("JgGamma") / jg,
         )
+
+    def _converged(self, snes, it: int, norms) -> int:
+        """SNES convergence test: the residual tests, or an update far below the error weight.
+
+        The residual of a nearly incompressible body (K/G up to 1e6) stagnates at a
+        round-off floor that depends on the mesh and the state, so an absolute residual
+        tolerance alone either stops too early or never.  Newton has converged also when
+        its last correction is below ``1e-3`` of the step's error weight
+        ``atol + rtol |x|`` (RMS over all unknowns): the error left is then of the order
+        of that correction squared.
+        """
+        _, _, fnorm = norms
+        rtol, atol, _, max_it = snes.getTolerances()
+        if not math.isfinite(fnorm):
+            return -4  # DIVERGED_FNORM_NAN
+        if it == 0:
+            self._f0 = fnorm
+            return 2 if fnorm <= atol else 0
+        if fnorm <= atol:
+            return 2  # CONVERGED_FNORM_ABS
+        if fnorm <= rtol * self._f0:
+            return 3  # CONVERGED_FNORM_RELATIVE
+        dx = snes.getSolutionUpdate().getArray(readonly=True)
+        x = snes.getSolution().getArray(readonly=True)
+        o = self.options
+        local = float(np.sum((dx / (o.atol + o.rtol * np.abs(x))) ** 2))
+        total = self.comm.allreduce(local, op=MPI.SUM)
+        if math.sqrt(total / max(self.dofs, 1)) < 1e-3:
+            return 4  # CONVERGED_SNORM_RELATIVE
+        return -5 if it >= max_it else 0  # DIVERGED_MAX_IT
 
     def _newton(self, nl) -> bool:
         self.stats["solves"] += 1
