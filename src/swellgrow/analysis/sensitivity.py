@@ -298,7 +298,18 @@ def write_indices_csv(ds, path: str | Path) -> Path:
 
 def plot_indices(ds, path: str | Path) -> Path:
     """Grouped bar plot of S1 and ST with their confidence half-widths (matplotlib)."""
-    from swellgrow.io.plots import new_figure
+    fig = indices_figure(ds)
+    path = Path(path)
+    from swellgrow.io.atomic import atomic_path
+
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
+    return path
+
+
+def indices_figure(ds):
+    """The figure of :func:`plot_indices`: one bar panel per output (Agg canvas, no pyplot)."""
+    from swellgrow.io.plots import fit_suptitle, math_label, new_figure, output_label
 
     outputs = [str(o) for o in ds["output"].values]
     names = [str(p) for p in ds["parameter"].values]
@@ -308,28 +319,32 @@ def plot_indices(ds, path: str | Path) -> Path:
     x = np.arange(len(names))
     for i, out in enumerate(outputs):
         ax = fig.add_subplot(math.ceil(n / 3), min(n, 3), i + 1)
-        bars = ((-0.2, "S1", "S1 (first order)", "C0"), (0.2, "ST", "ST (total)", "C1"))
+        bars = (
+            (-0.2, "S1", r"$S_1$ (first order)", "C0"),
+            (0.2, "ST", r"$S_T$ (total)", "C1"),
+        )
         for shift, key, label, colour in bars:
             conf = ds[f"{key}_conf"].values[i]
             ax.bar(
                 x + shift, ds[key].values[i], 0.4, yerr=conf, capsize=2, label=label, color=colour
             )
         ax.set_xticks(x)
-        ax.set_xticklabels(names, rotation=30, ha="right", fontsize=8)
+        ax.set_xticklabels([math_label(p) for p in names], fontsize=9)
         ax.set_ylim(min(0.0, float(np.nanmin(ds["S1"].values[i], initial=0.0)) - 0.05), 1.1)
         ax.axhline(0.0, color="0.5", lw=0.8)
-        ax.set_title(out, fontsize=9)
+        ax.set_title(output_label(out), fontsize=9)
+        ax.set_xlabel("parameter")
+        ax.set_ylabel("Sobol index")
+        if np.all(np.isnan(ds["ST"].values[i])):
+            # an output without indices (e.g. failed points) says so instead of an empty plot
+            ax.text(0.5, 0.5, "not computed", ha="center", va="center", transform=ax.transAxes)
         if i == 0:
             ax.legend(fontsize=8)
-    fig.suptitle(
+    fig.tight_layout(rect=(0, 0, 1, 0.93))
+    fit_suptitle(
+        fig,
         f"Sobol indices, N = {ds.attrs.get('sobol_base_samples')} base samples, "
         f"{ds.sizes['point']} model runs",
-        fontsize=9,
+        fontsize=10,
     )
-    fig.tight_layout()
-    path = Path(path)
-    from swellgrow.io.atomic import atomic_path
-
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    return path
+    return fig

@@ -590,6 +590,10 @@ def draw_figure(figure: FigureData):
     for i, (pair, entry) in enumerate(zip(axes, entries, strict=True)):
         if shared or (i // ncols) in rows or not entry:
             continue
+        if len(pair) > 1 and len(entry) <= 2:
+            # one curve per axis: the axis labels, coloured like their curves, name them,
+            # and a legend would cover one of the two
+            continue
         # on the twin axis if there is one: it is drawn above the left-hand curves
         pair[-1].legend([h for h, _ in entry], [lb for _, lb in entry], fontsize="small")
     return fig

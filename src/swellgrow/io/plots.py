@@ -170,12 +170,36 @@ def plot_summary(
 
     Each PNG is written atomically; with ``files`` it joins that result set.
     """
+    summary = _numbers(summary)
+    title = run_title(summary)
+    paths = [_save(timeseries_figure(summary), out_dir, "timeseries.png", files)]
+    if "profiles" in summary:  # only a model with profiles writes them
+        fig = profiles_figure(summary, title + " - profiles")
+        paths.append(_save(fig, out_dir, "profiles.png", files))
+    return paths
+
+
+def _numbers(summary: dict[str, Any]) -> dict[str, Any]:
     summary = dict(summary)
     for key in ("t", "J_over_J0", "Js_mean", "Jg_mean", "pressure", "growth_rate_mean", "R"):
         if key in summary:
             summary[key] = _floats(summary[key])
     if "profiles" in summary:
         summary["profiles"] = {k: _floats(v) for k, v in summary["profiles"].items()}
+    return summary
+
+
+def run_title(summary: dict[str, Any]) -> str:
+    """The title of a run's plots: the model, and why an incomplete run stopped."""
+    title = f"swellgrow {summary['model']} model"
+    if not summary.get("complete", True):
+        title += " - INCOMPLETE: " + summary.get("message", "")[:80]
+    return title
+
+
+def timeseries_figure(summary: dict[str, Any]):
+    """The time series of a run summary (the figure of ``timeseries.png``)."""
+    summary = _numbers(summary)
     t = summary["t"]
     tl = time_label(summary.get("t_unit", "tau_g"))
     fig, ax = _figure(2, 3, (14, 7.5))
@@ -196,16 +220,9 @@ def plot_summary(
         a.set_xlabel(tl)
         a.grid(alpha=0.3)
     fig.delaxes(ax.flat[-1])
-    title = f"swellgrow {summary['model']} model"
-    if not summary.get("complete", True):
-        title += " - INCOMPLETE: " + summary.get("message", "")[:80]
     fig.tight_layout(rect=(0, 0, 1, 0.95))
-    fit_suptitle(fig, title)
-    paths = [_save(fig, out_dir, "timeseries.png", files)]
-    if "profiles" in summary:  # only a model with profiles writes them
-        fig = profiles_figure(summary, title + " - profiles")
-        paths.append(_save(fig, out_dir, "profiles.png", files))
-    return paths
+    fit_suptitle(fig, run_title(summary))
+    return fig
 
 
 def profiles_figure(summary: dict[str, Any], title: str):
@@ -217,6 +234,7 @@ def profiles_figure(summary: dict[str, Any], title: str):
     from matplotlib import cm, colors
     from matplotlib.collections import LineCollection
 
+    summary = _numbers(summary)
     t = summary["t"]
     R = summary["R"]
     prof = summary["profiles"]

@@ -192,17 +192,48 @@ def _csv(v: Any) -> str:
     return str(v)
 
 
+def _time_label(unit: str) -> str:
+    return r"time $t/\tau_g$" if unit in ("tau_g", "model") else f"time $t$ [{unit}]"
+
+
+def _unit(p: Any) -> str:
+    unit = getattr(p, "unit", None)
+    return f" [{unit}]" if unit else ""
+
+
+def _estimate(p: Any) -> str:
+    from swellgrow.io.plots import math_label
+
+    return f"{math_label(p.name)} = {p.estimate:.4g}{_unit(p)}"
+
+
+def _panel_title(ax: Any, text: str, limit: int = 48) -> None:
+    """A panel title cut to one line that fits over the panel (the full text is in fit.json)."""
+    ax.set_title(text if len(text) <= limit else text[: limit - 3].rstrip() + "...", fontsize=9)
+
+
 def plot_fit(result: FitResult, out_dir: str | Path) -> list[Path]:
     """Draw the fitted curves over the data and the weighted residuals (PNG, matplotlib)."""
     from swellgrow.io.atomic import atomic_path
-    from swellgrow.io.plots import new_figure
+
+    written = []
+    for name, fig in fit_figures(result).items():
+        path = Path(out_dir) / name
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=110, format="png")
+        written.append(path)
+    return written
+
+
+def fit_figures(result: FitResult) -> dict[str, Any]:
+    """The figures of :func:`plot_fit` by file name (``fit_curves.png``, ...), not saved."""
+    from swellgrow.io.plots import SERIES_LABELS, fit_suptitle, math_label, new_figure
 
     needs = dict(what="the fit plots", note="the CSV and JSON files are written")
-    out = Path(out_dir)
     n = len(result.datasets)
     ncols = min(n, 3)
     nrows = math.ceil(n / ncols)
-    written = []
+    figures = {}
 
     fig = new_figure((4.2 * ncols, 3.4 * nrows), **needs)
     for i, ds in enumerate(result.datasets):
@@ -222,19 +253,18 @@ def plot_fit(result: FitResult, out_dir: str | Path) -> list[Path]:
             ax.plot(ds["curve_time"], ds["curve"], "-", color="C0", label="fit")
         if data.max() / max(data.min(), 1e-300) > 20:
             ax.set_yscale("log")
-        ax.set_xlabel(f"time ({ds['time_unit']})")
-        ax.set_ylabel(ds["quantity"])
-        ax.set_title(f"{ds['name']}: {ds['condition']}"[:60], fontsize=9)
+        ax.set_xlabel(_time_label(ds["time_unit"]))
+        ax.set_ylabel(SERIES_LABELS.get(ds["quantity"], math_label(ds["quantity"])))
+        _panel_title(ax, f"{ds['name']}: {ds['condition']}")
         ax.legend(fontsize=8)
-    fig.suptitle(
-        "fitted curves: " + ", ".join(f"{p.name} = {p.estimate:.4g}" for p in result.parameters),
-        fontsize=9,
+    # the title's room is reserved before the layout, so that it is not clipped
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.45 / fig.get_figheight()))
+    fit_suptitle(
+        fig,
+        "fitted: " + ", ".join(_estimate(p) for p in result.parameters),
+        fontsize=10,
     )
-    fig.tight_layout()
-    path = out / "fit_curves.png"
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    written.append(path)
+    figures["fit_curves.png"] = fig
 
     fig = new_figure((4.2 * ncols, 3.0 * nrows), **needs)
     for i, ds in enumerate(result.datasets):
@@ -243,14 +273,11 @@ def plot_fit(result: FitResult, out_dir: str | Path) -> list[Path]:
         for level in (-2.0, 2.0):
             ax.axhline(level, color="0.8", lw=0.8, ls="--")
         ax.plot(ds["time"], ds["residual"], "o", ms=3.5, color="C3")
-        ax.set_xlabel(f"time ({ds['time_unit']})")
-        ax.set_ylabel("(model - data) / error")
-        ax.set_title(f"{ds['name']}: chi2 = {ds['chi2']:.3g}", fontsize=9)
+        ax.set_xlabel(_time_label(ds["time_unit"]))
+        ax.set_ylabel(r"(model $-$ data) / error")
+        _panel_title(ax, f"{ds['name']}: $\\chi^2 = {ds['chi2']:.3g}$")
     fig.tight_layout()
-    path = out / "fit_residuals.png"
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    written.append(path)
+    figures["fit_residuals.png"] = fig
 
     if result.posterior:
         post = result.posterior
@@ -261,10 +288,8 @@ def plot_fit(result: FitResult, out_dir: str | Path) -> list[Path]:
             ax = fig.add_subplot(1, p, j + 1)
             ax.hist(samples[:, j], bins=40, color="C0", alpha=0.8)
             ax.axvline(result[name].estimate, color="k", lw=1, label="least squares")
-            ax.set_xlabel(name)
+            ax.set_xlabel(math_label(name) + _unit(result[name]))
+            ax.set_ylabel("samples")
         fig.tight_layout()
-        path = out / "posterior.png"
-        with atomic_path(path) as tmp:
-            fig.savefig(tmp, dpi=110, format="png")
-        written.append(path)
-    return written
+        figures["posterior.png"] = fig
+    return figures
