@@ -29,7 +29,7 @@ SPHERICAL = {
 
 
 def test_every_registered_model_follows_the_protocol():
-    assert list(registry.MODELS) == ["uniform", "spherical"]
+    assert list(registry.MODELS) == ["uniform", "spherical", "fem"]
     for name, model in registry.MODELS.items():
         assert isinstance(model, Model) and model.name == name
         assert registry.get_model(name) is model

@@ -167,6 +167,23 @@ def _extrapolate(ts: Sequence[float], xs: Sequence[np.ndarray], t: float) -> np.
     return out
 
 
+def _as3(v: Sequence[float], name: str) -> tuple[float, float, float]:
+    """A wall's 2 or 3 coordinates as a 3-vector."""
+    v = tuple(float(c) for c in v)
+    if len(v) not in (2, 3) or not all(math.isfinite(c) for c in v):
+        raise ParameterError(f"wall {name}: 2 or 3 finite numbers, got {v!r}")
+    return v + (0.0,) * (3 - len(v))
+
+
+def _unit3(n: Sequence[float]) -> tuple[float, float, float]:
+    """A wall's normal as a unit 3-vector."""
+    v = np.array(_as3(n, "normal"))
+    norm = float(np.linalg.norm(v))
+    if norm == 0.0:
+        raise ParameterError("wall normal: must not be zero")
+    return tuple(float(c) for c in v / norm)
+
+
 #: Local error over (corrector - predictor) of BDF1 and BDF2 at equal steps.
 _MILNE = {1: 1.0 / 3.0, 2: 2.0 / 11.0}
 
@@ -210,7 +227,8 @@ class FemSolver:
         G_dot = c0 * G + c1 * G_n + c2 * G_nm1
         s_dot = c0 * s + c1 * s_n + c2 * s_nm1
         tests = ufl.TestFunction(V)
-        walls = tuple((tuple(wl.point), tuple(wl.normal)) for wl in problem.walls)
+        # forms.residual works in 3-vectors: a 2D wall's point and normal get a zero third
+        walls = tuple((_as3(wl.point, "point"), _unit3(wl.normal)) for wl in problem.walls)
         penalty = options.wall_penalty
         if walls and penalty is None:
             h = dolfinx.cpp.mesh.h(

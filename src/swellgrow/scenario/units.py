@@ -440,7 +440,10 @@ def to_dimensionless(data: dict[str, Any]) -> tuple[dict[str, Any], UnitsInfo]:
     R0 = None
     if "R0" in geometry:
         R0 = quantity_si(geometry.pop("R0"), "length", "geometry.R0", positive=True)
-    _no_leftovers(geometry, "geometry", ("R0",))
+    if geometry:
+        # the fem model's shape keys, already in units of R0: the dimensionless reader
+        # checks them (and refuses [geometry] for the other models)
+        out["geometry"] = geometry
     diffusion = _pop_table(src, "diffusion")
     D = None
     if "D" in diffusion:
