@@ -1,0 +1,491 @@
+"""Incremental (second-variation) stiffness of a spherical state against a mode ``Y_l``.
+
+The base state is a state of the finite-volume problem of
+:mod:`swellgrow.numerics.spherical_fv` (section 5.3: eq:Fsph, eq:spher_eqb): per cell the
+stretches ``F0 = diag(lr, lt, lt)``, the growth ``Fg = diag(lr^g, lt^g, lt^g)``, the swelling
+``ln Js`` and the volumetric stress ``q``.  Growth is frozen (it evolves on ``tau_g``, the
+elastic response is instantaneous), and the perturbation is axisymmetric (the base state
+is spherically symmetric, so ``m = 0`` represents every ``m`` of the degree ``l``)::
+
+    du = U(R) P_l(cos T) e_R + V(R) dP_l/dT e_T,      dq = Q(R) P_l(cos T)
+
+with ``U, V`` continuous and linear on the cells of the same radial mesh (``U = V = 0`` at
+the centre, where every mode with ``l >= 2`` vanishes) and ``Q`` constant per cell, the
+mixed form of the solver (well conditioned for any ``K/G`` up to ``inf``).
+
+Exact linearisation
+-------------------
+The first Piola stress per dry reference volume, ``P = Jg Jes T(Bes, q, Jes) F^-T`` with
+``T`` :meth:`Law.cauchy <swellgrow.physics.law.Law.cauchy>` evaluated on full 3x3 tensors
+(:data:`~swellgrow.physics.ops.TENSOR`, eq:cauchy_stress_spec, eq:stressdefs), is
+differentiated in ``F`` by the complex step (exact to round-off) at each cell: this gives
+the first elasticity tensor ``A = dP/dF`` (the geometric stiffness of the prestress
+included) for any registered solid.  Because ``A`` is the same at every polar angle of a
+cell, the angular integrals of the products of the four angular functions ``P_l``,
+``dP_l/dT``, ``d^2P_l/dT^2`` and ``cot T dP_l/dT`` are computed once per ``l`` by
+Gauss-Legendre quadrature in ``cos T`` (exact: the products are polynomials of degree
+``<= 2 l``), and the radial integral uses the cell midpoint, as the solver's cell-constant
+stresses do.
+
+The volumetric field enters through ``dP/dq = Jg F^-T`` and the linearised constraint
+``d ln J - d ln Js - dq/k = 0`` (eq:Fdecomp with ``Je = exp(q/k)``).  Undrained: ``Js``
+frozen.  Drained: the chemical potential (eq:mu_spec) held at its base value,
+``d ln Js = -(dmu/dq)/(dmu/d ln Js) dq``.  Either way the constraint is
+``Jg (F^-T : dF - c dq) = 0`` with the compliance ``c = 1/k`` (undrained) or
+``1/k - mu_q/mu_s`` (drained); ``Q`` is condensed out (``c > 0``) or, for ``c = 0``
+(``K = inf``, undrained), the stiffness is restricted to the null space of the constraint.
+
+The surface pressure ``P_b`` is a follower (hydrostatic) load with potential ``P_b v``
+(``v`` the current volume; the solver's ``P_b r_N^2`` is its first variation).  Its load
+stiffness ``P_b d^2 v`` is computed exactly from the volume of revolution of the perturbed
+surface.  A pressure that depends on the volume (a shell) adds ``dP_b/dv (dv)^2``, zero for
+``l >= 1`` where ``dv = 0``.
+
+The stability margin of the mode is the smallest eigenvalue ``lambda`` of
+``K x = lambda M x`` with the consistent mass-like matrix ``M = int du . du dV`` (dry
+reference volume, exact Gauss quadrature): a Rayleigh quotient in units of ``G/R0^2``.
+``lambda > 0``: the frozen state is stable against the mode; ``lambda < 0``: unstable.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from functools import lru_cache
+
+import numpy as np
+import scipy.linalg as sla
+from scipy.special import eval_legendre
+
+from swellgrow.errors import ConvergenceError, ParameterError
+from swellgrow.physics.law import Law
+from swellgrow.physics.ops import DIAGONAL, TENSOR
+
+__all__ = [
+    "BaseState",
+    "ModeStiffness",
+    "angular_integrals",
+    "assemble",
+    "margin",
+]
+
+_H = 1e-30  # complex step: exact to round-off for any step this small
+
+
+@dataclass(frozen=True)
+class BaseState:
+    """A spherically symmetric state with its growth frozen (per cell unless noted).
+
+    Parameters
+    ----------
+    nodes, r
+        Reference (dry) and current radii of the mesh nodes, ``nodes[0] = r[0] = 0``.
+    lrg, ltg, ln_js, q
+        Growth stretches, swelling logarithm ``ln Js`` and volumetric stress ``q`` per cell.
+    pressure
+        ``P_b / G`` on the surface.
+    law
+        The constitutive law (:class:`~swellgrow.physics.law.Law`).
+    t
+        The time of the state (``tau_g``), for reporting.
+    """
+
+    nodes: np.ndarray
+    r: np.ndarray
+    lrg: np.ndarray
+    ltg: np.ndarray
+    ln_js: np.ndarray
+    q: np.ndarray
+    pressure: float
+    law: Law
+    t: float = math.nan
+
+    @property
+    def h(self) -> np.ndarray:
+        return np.diff(self.nodes)
+
+    @property
+    def centre(self) -> np.ndarray:
+        return 0.5 * (self.nodes[1:] + self.nodes[:-1])
+
+    @property
+    def volume(self) -> np.ndarray:
+        """Reference cell volume per unit solid angle (as the solver's mesh)."""
+        return np.diff(self.nodes**3) / 3.0
+
+    def stretches(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(lr, lt)`` per cell, as :meth:`SphericalFV.kinematics` defines them."""
+        dr = np.diff(self.r)
+        lr = dr / self.h
+        J = np.diff(self.r**3) / np.diff(self.nodes**3)
+        return lr, np.sqrt(J / lr)
+
+    def hoop_elastic_stretch(self) -> np.ndarray:
+        """``lt / (lt^g Js^(1/3))``: the hoop stretch relative to the swollen state, per cell."""
+        return self.stretches()[1] / (self.ltg * np.exp(self.ln_js / 3.0))
+
+    @classmethod
+    def from_solver(cls, model, x: np.ndarray, t: float) -> BaseState:
+        """The state ``x`` of a :class:`~swellgrow.numerics.spherical_fv.SphericalFV` ``model``.
+
+        Exact: the solver's own unknowns.
+        """
+        a, b, s, q, r = model.split(np.asarray(x, dtype=float))
+        pb = float(np.real(model.pressure(t, r[-1] ** 3)))
+        return cls(
+            nodes=np.asarray(model.mesh.nodes, dtype=float),
+            r=r,
+            lrg=np.exp(a),
+            ltg=np.exp(b),
+            ln_js=s,
+            q=q,
+            pressure=pb,
+            law=model.law,
+            t=float(t),
+        )
+
+    @classmethod
+    def from_profiles(
+        cls,
+        nodes: np.ndarray,
+        law: Law,
+        *,
+        r_centre: np.ndarray,
+        Jg: np.ndarray,
+        Js: np.ndarray,
+        anisotropy: np.ndarray,
+        T_r: np.ndarray,
+        pressure: float,
+        t: float = math.nan,
+    ) -> BaseState:
+        """A state rebuilt from the recorded profiles of one output time.
+
+        ``r`` at the cell centres is the mean of the node radii, so the nodes follow from
+        ``r_0 = 0`` by ``r_{e+1} = 2 r_centre_e - r_e``; ``lt^g = (Jg/(1 + anisotropy))^(1/3)``,
+        ``lr^g = (1 + anisotropy) lt^g``; ``q = Jes T_r - mandel_W(Bes)_r`` (eq:cauchy_stress_spec
+        solved for ``q``).  Exact up to the round-off of the recorded values.
+        """
+        nodes = np.asarray(nodes, dtype=float)
+        r = np.zeros(nodes.size)
+        for e, rc in enumerate(np.asarray(r_centre, dtype=float)):
+            r[e + 1] = 2.0 * rc - r[e]
+        ltg = (np.asarray(Jg) / (1.0 + np.asarray(anisotropy))) ** (1.0 / 3.0)
+        lrg = (1.0 + np.asarray(anisotropy)) * ltg
+        tmp = cls(nodes, r, lrg, ltg, np.log(Js), np.zeros_like(ltg), float(pressure), law, t)
+        lr, lt = tmp.stretches()
+        lres, ltes = lr / lrg, lt / ltg
+        jes = lres * ltes * ltes
+        from swellgrow.physics.ops import Diag
+
+        m_r = law.solid.mandel(DIAGONAL, Diag(lres * lres, ltes * ltes)).r
+        return replace(tmp, q=jes * np.asarray(T_r) - m_r)
+
+
+@dataclass(frozen=True)
+class ModeStiffness:
+    """The ``l``-independent pieces of the incremental stiffness of one :class:`BaseState`.
+
+    ``G[e, a, m, b, n] = C[e, a, m] : A[e] : C[e, b, n]``: the elasticity tensor of cell ``e``
+    contracted with the radial coefficients of local dof ``a`` (``U_e, U_e+1, V_e, V_e+1``) on
+    angular function ``m`` (``P, dP/dT, d2P/dT2, cot T dP/dT``); ``Bc[e, a, m]`` the same with
+    ``F0^-T`` (the constraint); ``c`` the compliance of the constraint per cell.
+    """
+
+    base: BaseState
+    G: np.ndarray  # (n_cells, 4, 4, 4, 4)
+    Bc: np.ndarray  # (n_cells, 4, 4)
+    c: np.ndarray  # (n_cells,)
+    drained: bool
+
+    @classmethod
+    def of(cls, base: BaseState, *, drained: bool = True) -> ModeStiffness:
+        """Elasticity tensors and constraint of ``base`` (complex step, see the module)."""
+        law = base.law
+        lr, lt = base.stretches()
+        n = lr.size
+        F0 = np.zeros((n, 3, 3))
+        F0[:, 0, 0], F0[:, 1, 1], F0[:, 2, 2] = lr, lt, lt
+        Fg_inv = np.zeros((n, 3, 3))
+        Fg_inv[:, 0, 0], Fg_inv[:, 1, 1], Fg_inv[:, 2, 2] = 1 / base.lrg, 1 / base.ltg, 1 / base.ltg
+        jg = base.lrg * base.ltg**2
+        # A[e, i, J, k, L] = d P_iJ / d F_kL: nine complex steps, batched
+        E = np.eye(9).reshape(9, 3, 3)
+        F = F0[:, None] + 1j * _H * E[None]
+        P = _piola(law, F, Fg_inv[:, None], base.q[:, None], jg[:, None])
+        A = np.moveaxis(P.imag / _H, 1, -1).reshape(n, 3, 3, 3, 3)
+        C = _radial_coefficients(base)  # (n, 4, 4, 3, 3)
+        G = np.einsum("eamij,eijkl,ebnkl->eambn", C, A, C, optimize=True)
+        FinvT = np.linalg.inv(F0).transpose(0, 2, 1)
+        Bc = jg[:, None, None] * np.einsum("eamij,eij->eam", C, FinvT)
+        c = _compliance(law, base.ln_js, base.q, drained)
+        return cls(base, G, Bc, jg * c, drained)
+
+
+def _piola(law: Law, F, Fg_inv, q, jg):
+    """``P = Jg Jes T F^-T`` (per dry reference volume, over ``G``) on batches of 3x3 ``F``."""
+    Fes = F @ Fg_inv
+    Bes = Fes @ np.swapaxes(Fes, -1, -2)
+    jes = np.linalg.det(Fes)
+    T = law.cauchy(TENSOR, Bes, q, jes)
+    return (jg * jes)[..., None, None] * T @ np.swapaxes(np.linalg.inv(F), -1, -2)
+
+
+def _compliance(law: Law, ln_js: np.ndarray, q: np.ndarray, drained: bool) -> np.ndarray:
+    """``c`` of the linearised constraint ``F^-T : dF - c dq = 0`` (see the module)."""
+    c = np.zeros_like(q) if law.incompressible else np.full_like(q, 1.0 / law.k)
+    if not drained:
+        return c
+
+    def mu(s, qq):
+        return law.chemical_potential(DIAGONAL, np.exp(-s), qq)
+
+    mu_s = mu(ln_js + 1j * _H, q).imag / _H
+    mu_q = mu(ln_js, q + 1j * _H).imag / _H
+    if np.any(mu_s <= 0):
+        raise ParameterError(
+            "drained stability: d mu / d ln Js <= 0 at fixed q, the swelling is itself unstable"
+        )
+    return c - mu_q / mu_s
+
+
+def _radial_coefficients(base: BaseState) -> np.ndarray:
+    """``C[e, a, m]``: the 3x3 gradient of local dof ``a`` multiplying angular function ``m``.
+
+    ``Grad du`` in the spherical basis (rows current components ``R, T, P``, columns
+    reference directions) at the cell midpoint, for ``U`` and ``V`` linear on the cell:
+    ``H_RR = U' P``, ``H_RT = (U - V) P_T/R``, ``H_TR = V' P_T``,
+    ``H_TT = (U P + V P_TT)/R``, ``H_PP = (U P + V cot T P_T)/R``.
+    """
+    h, Rm = base.h, base.centre
+    n = h.size
+    C = np.zeros((n, 4, 4, 3, 3))
+    # local dofs a: 0 = U_e, 1 = U_e+1, 2 = V_e, 3 = V_e+1; values and slopes at the midpoint
+    val = np.array([0.5, 0.5])
+    for side in range(2):
+        slope = (-1.0 if side == 0 else 1.0) / h
+        au, av = side, 2 + side
+        C[:, au, 0, 0, 0] = slope  # U' P
+        C[:, au, 1, 0, 1] = val[side] / Rm  # U P_T / R
+        C[:, au, 0, 1, 1] = val[side] / Rm  # U P / R
+        C[:, au, 0, 2, 2] = val[side] / Rm
+        C[:, av, 1, 0, 1] = -val[side] / Rm  # -V P_T / R
+        C[:, av, 1, 1, 0] = slope  # V' P_T
+        C[:, av, 2, 1, 1] = val[side] / Rm  # V P_TT / R
+        C[:, av, 3, 2, 2] = val[side] / Rm  # V cot T P_T / R
+    return C
+
+
+@lru_cache(maxsize=1024)
+def angular_integrals(ell: int) -> np.ndarray:
+    """``I[m, n] = int_0^pi f_m f_n sin T dT`` of ``f = (P_l, dP_l/dT, d2P_l/dT2, cot T dP_l/dT)``.
+
+    Gauss-Legendre in ``x = cos T`` with ``l + 2`` points: exact, since ``dP_l/dT =
+    -sin T P_l'(x)`` and every product is a polynomial of degree ``<= 2 l`` in ``x``.
+    ``P_l`` is scaled to unit mean square (``I[0, 0] = 1``) so that large ``l`` stay O(1).
+    """
+    if ell < 0:
+        raise ParameterError(f"mode degree must be >= 0, got {ell}")
+    x, w = np.polynomial.legendre.leggauss(ell + 2)
+    p = eval_legendre(ell, x)
+    pm = eval_legendre(ell - 1, x) if ell >= 1 else np.zeros_like(x)
+    # (1 - x^2) P_l'(x) = l (P_{l-1} - x P_l), at interior nodes only
+    dp = ell * (pm - x * p) / (1.0 - x * x)  # P_l'(x)
+    s = np.sqrt(1.0 - x * x)
+    f = np.array([p, -s * dp, x * dp - ell * (ell + 1) * p, -x * dp])
+    ang = np.einsum("mt,nt,t->mn", f, f, w)
+    ang = ang / ang[0, 0]
+    ang.flags.writeable = False  # cached: shared by every caller
+    return ang
+
+
+def _mode_matrices(ms: ModeStiffness, ell: int):
+    """Global ``K_uu``, constraint rows ``B``, compliances ``c`` and mass ``M`` of mode ``ell``.
+
+    Dofs ``[U_1, V_1, ..., U_N, V_N]`` (centre node fixed).  Every integral carries the
+    ``2 pi`` of the azimuth and the normalisation of :func:`angular_integrals`.
+    """
+    base = ms.base
+    ang = angular_integrals(ell)
+    n = base.h.size
+    w = 2.0 * np.pi * base.volume  # radial midpoint rule times the azimuth
+    k_loc = np.einsum("mn,eambn->eab", ang, ms.G) * w[:, None, None]
+    b_loc = np.einsum("m,eam->ea", ang[:, 0], ms.Bc) * w[:, None]
+    c = ms.c * ang[0, 0] * w
+    # global dof of local dof a in cell e: U_e -> 2(e-1), V_e -> 2(e-1)+1; centre removed
+    dof = np.empty((n, 4), dtype=int)
+    e = np.arange(n)
+    dof[:, 0], dof[:, 1] = 2 * (e - 1), 2 * e
+    dof[:, 2], dof[:, 3] = 2 * (e - 1) + 1, 2 * e + 1
+    nd = 2 * n
+    K = np.zeros((nd, nd))
+    B = np.zeros((n, nd))
+    keep = dof >= 0
+    for a in range(4):
+        ok = keep[:, a]
+        B[e[ok], dof[ok, a]] += b_loc[ok, a]
+        for b in range(4):
+            both = ok & keep[:, b]
+            np.add.at(K, (dof[both, a], dof[both, b]), k_loc[both, a, b])
+    K += _load_stiffness(base, ell, nd)
+    M = _mass(base, ell, ang, nd)
+    return K, B, c, M
+
+
+def _mass(base: BaseState, ell: int, ang: np.ndarray, nd: int) -> np.ndarray:
+    """``int (u_R^2 + u_T^2) dV`` on the dry reference sphere, 3-point Gauss per cell (exact)."""
+    g, gw = np.polynomial.legendre.leggauss(3)
+    R0, R1 = base.nodes[:-1], base.nodes[1:]
+    n = R0.size
+    m_loc = np.zeros((n, 2, 2))
+    for xi, wi in zip(g, gw, strict=True):
+        s = 0.5 * (1 + xi)
+        R = R0 + s * (R1 - R0)
+        N = np.array([1 - s, s])
+        m_loc += (0.5 * wi * (R1 - R0) * R * R)[:, None, None] * np.outer(N, N)[None]
+    M = np.zeros((nd, nd))
+    for comp, weight in ((0, ang[0, 0]), (1, ang[1, 1])):
+        for a in range(2):
+            for b in range(2):
+                ia = 2 * (np.arange(n) - 1 + a) + comp
+                ib = 2 * (np.arange(n) - 1 + b) + comp
+                ok = (ia >= 0) & (ib >= 0)
+                np.add.at(M, (ia[ok], ib[ok]), 2.0 * np.pi * weight * m_loc[ok, a, b])
+    return M
+
+
+def _load_stiffness(base: BaseState, ell: int, nd: int) -> np.ndarray:
+    """``P_b d^2 v``: the follower pressure's load stiffness on the surface dofs ``U_N, V_N``.
+
+    ``v`` is the volume of revolution of the surface ``r_s + du`` (``du`` at ``R = 1``),
+    ``pi int rho^2 dz``, a cubic in the amplitude; its second-order part is extracted
+    exactly by evaluating at amplitudes ``0, +-1`` with Gauss-Legendre quadrature in
+    ``cos T`` (``3 l + 4`` points, exact for the polynomial integrand).
+    """
+    K = np.zeros((nd, nd))
+    pb = base.pressure
+    if pb == 0.0:
+        return K
+    rs = base.r[-1]
+    x, w = np.polynomial.legendre.leggauss(2 * ell + 4)
+    p = eval_legendre(ell, x)
+    pm = eval_legendre(ell - 1, x) if ell >= 1 else np.zeros_like(x)
+    dp = ell * (pm - x * p) / (1.0 - x * x)
+    scale = math.sqrt(np.sum(w * p * p))  # the normalisation of angular_integrals
+    p, dp = p / scale, dp / scale
+    s = np.sqrt(1.0 - x * x)
+
+    def volume(U: float, V: float) -> float:
+        # a = r_s + U P, b = V dP/dT = -V s P'; rho = a s + b x, z = a x - b s
+        a = rs + U * p
+        b = -V * s * dp
+        da = -U * s * dp  # d/dT
+        d2p = x * dp - ell * (ell + 1) * p  # d2P/dT2
+        db = V * d2p
+        rho = a * s + b * x
+        dz = da * x - a * s - db * s - b * x
+        # v = -pi int_0^pi rho^2 dz/dT dT = pi int_{-1}^{1} rho^2 (-dz/dT)/sin T dx
+        return float(np.pi * np.sum(w * rho * rho * (-dz) / s))
+
+    def second(U1, V1, U2, V2):
+        def q(U, V):
+            return 0.5 * (volume(U, V) + volume(-U, -V)) - volume(0.0, 0.0)
+
+        # polarisation of the quadratic part
+        return 0.5 * (q(U1 + U2, V1 + V2) - q(U1, V1) - q(U2, V2))
+
+    basis = ((1.0, 0.0), (0.0, 1.0))
+    iu, iv = nd - 2, nd - 1
+    for i, (Ua, Va) in zip((iu, iv), basis, strict=True):
+        for j, (Ub, Vb) in zip((iu, iv), basis, strict=True):
+            # q(u) = (1/2) u.d2v.u, so d2v_ij = 2 x polarisation
+            K[i, j] = pb * 2.0 * second(Ua, Va, Ub, Vb)
+    return K
+
+
+def assemble(ms: ModeStiffness, ell: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Stiffness and mass of mode ``ell`` in the coordinates ``(V, p)`` with ``p = B u``.
+
+    ``u = T (V, p)``: the constraint rows ``B`` (one per cell, the ``U_e+1`` coefficient never
+    vanishes) are solved outwards from the fixed centre for ``U``, so ``p`` is the
+    constraint's value per cell and ``V`` the free tangential dofs.  Condensing ``Q`` adds
+    ``p^T diag(1/c) p`` exactly (``eliminated`` below); the returned ``K`` is ``T^T K_uu T``
+    without it, the third value ``1/c`` (``inf`` where ``c = 0``: there ``p = 0``).
+    Keeping the large ``1/c`` (``K/G`` up to ``1e6``, drained ``~1e3``) out of the matrix
+    keeps the small eigenvalues accurate: see :func:`margin`.
+    """
+    if ell < 2:
+        raise ParameterError(f"mode degree must be >= 2 (l = 1 is a translation), got {ell}")
+    K, B, c, M = _mode_matrices(ms, ell)
+    T = _constraint_basis(B)
+    with np.errstate(divide="ignore"):
+        inv_c = np.where(c > 0, 1.0 / np.where(c > 0, c, 1.0), np.inf)
+    Kt, Mt = T.T @ K @ T, T.T @ M @ T
+    return 0.5 * (Kt + Kt.T), 0.5 * (Mt + Mt.T), inv_c
+
+
+def _constraint_basis(B: np.ndarray) -> np.ndarray:
+    """``T`` with ``u = T (V, p)`` and ``B u = p`` (dofs ``[U_1, V_1, ..., U_N, V_N]``).
+
+    Row ``e`` of ``B`` couples ``U_e, V_e, U_e+1, V_e+1``; ``U_e+1`` follows from it and the
+    inner nodes: a recursion outwards from the fixed centre.  It is stable: its homogeneous
+    part integrates ``d(R^2 U)/dR = 0``, whose solutions decay outwards.
+    """
+    n = B.shape[0]
+    T = np.zeros((2 * n, 2 * n))
+    T[1::2, :n] = np.eye(n)  # V_{e+1} is coordinate e
+    for e in range(n):
+        row = B[e]
+        iu = 2 * e  # U_{e+1}
+        acc = np.zeros(2 * n)
+        acc[n + e] = 1.0  # the value p_e of the constraint
+        for j in (2 * e - 2, 2 * e - 1, 2 * e + 1):  # U_e, V_e, V_{e+1}
+            if j >= 0 and row[j] != 0.0:
+                acc -= row[j] * T[j]
+        T[iu] = acc / row[iu]
+    return T
+
+
+def margin(ms: ModeStiffness, ell: int, *, tol: float = 1e-11, max_iter: int = 50) -> float:
+    """Smallest eigenvalue ``lambda`` of ``K x = lambda M x`` for mode ``ell`` (``G/R0^2``).
+
+    With the coordinates of :func:`assemble`, ``p`` is eliminated exactly at each trial
+    ``lambda``: ``S(lambda) = A_VV - A_Vp A_pp^-1 A_pV`` with ``A = K - lambda M +
+    diag(0, 1/c)``, and ``lambda`` is the root of the smallest eigenvalue of ``S``, found by
+    Newton's method (its derivative is ``-y^T M y`` with ``y`` the eigenvector extended by
+    the eliminated ``p``).  The large ``1/c`` enters only the well-conditioned solve with
+    ``A_pp``, never an eigenvalue computation.
+
+    Raises
+    ------
+    ConvergenceError
+        When Newton's method does not converge in ``max_iter`` iterations.
+    """
+    K, M, inv_c = assemble(ms, ell)
+    n = inv_c.size
+    hard = np.isinf(inv_c)
+    free = np.concatenate([np.ones(n, bool), ~hard])  # p = 0 where the constraint is exact
+    K, M = K[np.ix_(free, free)], M[np.ix_(free, free)]
+    d = np.concatenate([np.zeros(n), inv_c[~hard]])
+    m = int((~hard).sum())
+    # start from the eigenvalue of the tangential block alone
+    lam = float(sla.eigh(K[:n, :n], M[:n, :n], eigvals_only=True, subset_by_index=[0, 0])[0])
+    scale = max(abs(lam), 1.0)
+    for _ in range(max_iter):
+        A = K - lam * M
+        A[np.diag_indices_from(A)] += d
+        if m:
+            X = np.linalg.solve(A[n:, n:], A[n:, :n])
+            S = A[:n, :n] - A[:n, n:] @ X
+        else:
+            X = np.zeros((0, n))
+            S = A
+        mu, vec = sla.eigh(0.5 * (S + S.T), subset_by_index=[0, 0])
+        x = vec[:, 0]
+        y = np.concatenate([x, -X @ x])
+        step = float(mu[0]) / float(y @ M @ y)
+        lam += step
+        if abs(step) <= tol * scale:
+            return lam
+    raise ConvergenceError(
+        f"stability margin of mode {ell}: Newton's method did not converge", partial=lam
+    )
