@@ -235,6 +235,11 @@ class _Tty(io.StringIO):
         return True
 
 
+def _last_frame(tty) -> str:
+    """The text of the frame on screen (ESC[K, which clears the rest of the line, removed)."""
+    return tty.getvalue().split("\r")[-1].replace("\x1b[K", "")
+
+
 class _Clock:
     def __init__(self):
         self.now = 100.0
@@ -248,15 +253,15 @@ def test_the_eta_extrapolates_the_wall_time_per_simulated_time():
     p = ProgressLine(10.0, "tau_g", stream=tty, interval=0.0, clock=clock)
     clock.now += 4.0
     p(2.0)  # a fifth of the run in 4 s: 16 s to go
-    assert tty.getvalue().split("\r")[-1].rstrip().endswith("4s  ETA 16s")
+    assert _last_frame(tty).endswith("steps  4.0s, ETA 16s")
     clock.now += 36.0
     p(5.0)  # half in 40 s: 40 s to go
-    assert tty.getvalue().split("\r")[-1].rstrip().endswith("40s  ETA 40s")
+    assert _last_frame(tty).endswith("steps  40s, ETA 40s")
     clock.now += 80.0
     p(10.0)
     p.close()
-    last = tty.getvalue().split("\r")[-1]
-    assert "ETA" not in last and last.endswith("  done in 2:00\n") and "3 steps" in last
+    last = _last_frame(tty)
+    assert last.endswith("10 / 10 tau_g  3 steps  done in 2:00\n")
 
 
 def test_the_final_frame_shows_steps_drawn_after_the_last_redraw():
@@ -268,9 +273,20 @@ def test_the_final_frame_shows_steps_drawn_after_the_last_redraw():
     assert "3 steps" not in tty.getvalue()
     p.close("failed")
     assert tty.getvalue().count("\r") == 2 and "3 steps" in tty.getvalue()
-    assert tty.getvalue().endswith("  failed in 0s\n")
+    assert _last_frame(tty).endswith("3 / 10 day  3 steps  failed in 0.0s\n")  # no ETA
     p.close()  # a second close writes nothing
-    assert tty.getvalue().endswith("failed in 0s\n")
+    assert tty.getvalue().endswith("failed in 0.0s\n")
+
+
+def test_no_eta_before_a_hundredth_of_the_run():
+    clock, tty = _Clock(), _Tty()
+    p = ProgressLine(10.0, "tau_g", stream=tty, interval=0.0, clock=clock)
+    clock.now += 0.5
+    p(0.05)
+    assert _last_frame(tty).endswith("ETA ?")
+    clock.now += 0.5
+    p(0.1)
+    assert _last_frame(tty).endswith("1.0s, ETA 1:39")
 
 
 def test_a_progress_line_off_a_terminal_writes_nothing():
@@ -283,7 +299,14 @@ def test_a_progress_line_off_a_terminal_writes_nothing():
 
 @pytest.mark.parametrize(
     "seconds, text",
-    [(0.4, "0s"), (59.4, "59s"), (61, "1:01"), (3599, "59:59"), (3723, "1:02:03")],
+    [
+        (0.44, "0.4s"),
+        (9.9, "9.9s"),
+        (59.4, "59s"),
+        (61, "1:01"),
+        (3599, "59:59"),
+        (3723, "1:02:03"),
+    ],
 )
 def test_durations_read_as_a_clock(seconds, text):
     assert format_duration(seconds) == text
