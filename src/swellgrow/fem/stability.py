@@ -1,0 +1,462 @@
+"""Is the current finite-element equilibrium stable?  Inertia and smallest eigenvalues.
+
+:func:`stability_check` tests the converged state of a :class:`~swellgrow.fem.solve.FemSolver`
+at frozen growth ``F^g`` (growth is slow: ``tau_g`` against the elastic and diffusive
+response, so the growth state does not move during the instability), by an exact
+algebraic criterion, never by a Newton failure:
+
+* **the tangent.**  The second variation of the frozen-state problem with respect to
+  the displacement ``u`` and the volumetric stress ``q`` (undrained: the swelling ``s``
+  held, i.e. ``Js`` fixed), or to ``(u, q, s)`` with the chemical potential ``m`` held
+  (drained: ``mu`` at its current value, the solvent free to move).  It is the
+  ``ufl.derivative`` of the solver's own residual (:func:`swellgrow.fem.forms.residual`,
+  eq:linmombal with the follower pressure of eq:traction_Bc, the volume constraint of
+  eq:Fdecomp and the chemical potential eq:mu_spec), with its rows weighted so that it
+  is the Hessian of a potential: the volume-constraint row by ``Jg`` and the
+  chemical-potential row by ``-Jg Js`` (``S = Jg (M + q I) F^-T`` is the ``F``-derivative
+  of ``Jg (W + q (ln J - ln Jg - s))``).  The weights are positive-definite row scalings
+  of equations that hold pointwise, so they do not change the solution set; they only
+  make the matrix symmetric.  Its remaining asymmetry (round-off, and the load
+  stiffness of a follower pressure, symmetric on a closed surface) is measured and
+  reported.
+* **inertia.**  Sylvester's law of inertia with the Haynsworth additivity
+  ``In(K) = In(K_pp) + In(K_uu - K_up K_pp^-1 K_pu)``: the number of negative
+  eigenvalues of the condensed stiffness (the energy of a displacement with ``q`` (and
+  ``s``) at their optimum) is ``n_neg(K) - n_neg(K_pp)``, both counted by MUMPS's
+  ``LDL^T`` (``MatGetInertia``).  A stable saddle point has exactly ``n_neg(K_pp)``
+  negative eigenvalues: the number of ``q`` unknowns (for ``K/G`` finite, where
+  ``K_qq = -Jg/k`` times a mass matrix is negative definite; for drained, where the
+  ``(q, s)`` block has one negative direction per ``q`` unknown), and for ``K/G = inf``
+  the number of ``q`` unknowns too (a saddle point with a full-rank constraint).
+  The rigid axial translation the solver pins at one node leaves the inertia of the
+  rest unchanged (the energy is translation invariant).
+* **eigenvalues.**  The few smallest eigenvalues ``omega^2`` of
+  ``K x = omega^2 M x`` with ``M`` the mass matrix of the displacement on the reference
+  body (zero on ``q`` and ``s``, which are condensed): the squared frequencies of the
+  frozen body at unit density, in units of ``G/(rho R0^2)``, which compare across
+  meshes.  SLEPc, shift-and-invert with MUMPS; the rigid translation (unpinned here so
+  that a point constraint does not lower the spectrum) is deflated.
+* **mode.**  For an axisymmetric body: the normal displacement of the critical mode on
+  the surface against the polar angle ``theta``, projected on the Legendre polynomials
+  ``P_l(cos theta)``; the dominant ``l`` and the wavelength ``2 pi r_surface / l``.
+  On a sphere the ``Y_lm`` of one ``l`` share their eigenvalue, so ``m = 0`` suffices.
+
+Drained or undrained: a slowly growing body is loaded on the growth time ``tau_g``;
+the solvent crosses a mode's wavelength ``lambda`` in ``tau_d (lambda/R0)^2``, far
+shorter when ``tau_g/tau_d >> 1``, so the onset under growth is the **drained** one
+(the default).  The drained energy is the undrained one minimised over the swelling,
+so drained eigenvalues are at most the undrained ones: undrained stability is
+necessary, drained stability is what a slow growth needs.  Biot's surface instability
+of an incompressible body (eq:Fdecomp with ``K/G -> inf``) is the undrained one.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+try:
+    import dolfinx_solver  # noqa: F401  (the PyPI wheel: must precede dolfinx)
+except ImportError:  # pragma: no cover - a conda-forge DOLFINx needs no such module
+    pass
+
+# isort: split
+import dolfinx.fem.petsc
+import numpy as np
+import ufl
+from dolfinx import fem
+from mpi4py import MPI
+from petsc4py import PETSc
+from scipy.special import eval_legendre
+
+from swellgrow.errors import ConvergenceError, ParameterError
+from swellgrow.fem import forms
+
+__all__ = ["RESPONSES", "StabilityReport", "biot_equibiaxial_stretch", "stability_check"]
+
+#: The responses :func:`stability_check` can test.
+RESPONSES = ("drained", "undrained")
+
+
+@dataclass(frozen=True)
+class StabilityReport:
+    """The stability of one equilibrium (see :func:`stability_check`).
+
+    Attributes
+    ----------
+    stable
+        No negative eigenvalue of the condensed stiffness (``n_negative == 0``).
+    response
+        ``"drained"`` (``mu`` held) or ``"undrained"`` (``Js`` held).
+    eigenvalues
+        The smallest eigenvalues ``omega^2`` of the condensed stiffness over the
+        displacement mass matrix, ascending (units of ``G/(rho R0^2)``).
+    n_negative
+        Negative eigenvalues of the condensed stiffness, by inertia (exact count).
+    inertia
+        ``(negative, zero, positive)`` of the whole tangent ``K``.
+    n_constraint_negative
+        Negative eigenvalues of the constraint block ``K_pp`` (what a stable ``K`` has).
+    mode_l
+        Dominant Legendre index of the surface normal displacement of the lowest mode
+        (axisymmetric bodies; ``None`` otherwise).
+    wavelength, wavelength_dry
+        ``2 pi r / l`` on the current surface radius and on the dry one (``R0 = 1``).
+    r_surface
+        Mean current radius of the surface.
+    legendre_power
+        The share of ``|u_n|^2`` on the surface in each ``l = 0, 1, ...`` of the lowest
+        mode.
+    asymmetry
+        ``|K - K^T| / |K|`` (Frobenius) of the tangent before symmetrisation.
+    mode
+        The displacement of the lowest mode (a DOLFINx function), or ``None``.
+    """
+
+    stable: bool
+    response: str
+    eigenvalues: np.ndarray
+    n_negative: int
+    inertia: tuple[int, int, int]
+    n_constraint_negative: int
+    mode_l: int | None
+    wavelength: float | None
+    wavelength_dry: float | None
+    r_surface: float | None
+    legendre_power: np.ndarray
+    asymmetry: float
+    mode: Any = field(default=None, repr=False, compare=False)
+
+
+def biot_equibiaxial_stretch() -> float:
+    """Biot's critical equibiaxial stretch of an incompressible neo-Hookean half-space.
+
+    The free surface of a half-space under the principal stretches ``lambda_1``
+    (along the wave) and ``lambda_3`` (normal) first admits a non-trivial
+    incremental solution ``~ exp(i k x_1)`` when ``xi = lambda_1/lambda_3`` is the
+    real root in ``(0, 1)`` of Biot's (1963) surface-wave equation of a neo-Hookean
+    solid, ``xi^3 + xi^2 + 3 xi - 1 = 0``.  Equibiaxially ``lambda_3 = lambda^-2``,
+    so ``lambda = xi^(1/3)``; in plane strain ``lambda = xi^(1/2)``.
+    """
+    roots = np.roots([1.0, 1.0, 3.0, -1.0])
+    xi = float(next(r.real for r in roots if abs(r.imag) < 1e-12 and 0 < r.real < 1))
+    return xi ** (1.0 / 3.0)
+
+
+# --------------------------------------------------------------------------- forms
+def _tangent_form(solver: Any, response: str):
+    """The symmetric (up to the follower load) tangent at frozen growth, as a UFL form."""
+    V, w, law, kin = solver.V, solver.w, solver.law, solver.kin
+    tests = ufl.TestFunction(V)
+    v, dq, ds_, _, dG = ufl.split(tests)
+    _, _, _, m, G = ufl.split(w)
+    c = solver.cst
+    gdim = kin.gdim
+    zero_G = [0.0] * len(kin.components)
+    # the weights of module docstring: Jg on the constraint, -Jg Js on mu (drained),
+    # zero on the mass balance (m held) and on growth (F^g frozen)
+    s_weight = -c.Jg * c.Js if response == "drained" else 0.0
+    weighted = ufl.as_vector(
+        [v[i] for i in range(gdim)] + [c.Jg * dq, s_weight * ds_, 0.0] + zero_G
+    )
+    surface = solver.body.boundaries["surface"]
+    if solver.problem.walls:
+        raise ParameterError(
+            "stability_check: bodies against walls are not supported (the contact "
+            "penalty is not stored on the solver)"
+        )
+    res = forms.residual(
+        law,
+        kin,
+        w,
+        tests,
+        G_dot=None,
+        s_dot=None,
+        eps_over_g=solver.eps_over_g,
+        transient=solver.problem.transient,
+        pressure=solver.pressure,
+        ds_surface=solver.ds(surface),
+        dx=solver.dx,
+        static=True,
+        G_fixed=G,
+        m_fixed=m,
+    )
+    res = ufl.replace(res, {tests: weighted})
+    return ufl.derivative(res, w, ufl.TrialFunction(V))
+
+
+def _owned_global(V, local: np.ndarray) -> np.ndarray:
+    """Global indices of the owned entries of local dof indices of the mixed space."""
+    imap = V.dofmap.index_map
+    bs = V.dofmap.index_map_bs
+    n_owned = imap.size_local * bs
+    local = np.asarray(local, dtype=np.int64)
+    local = local[local < n_owned]
+    return (local + imap.local_range[0] * bs).astype(PETSc.IntType)
+
+
+def _bc_local(bcs) -> np.ndarray:
+    out = [bc.dof_indices()[0] for bc in bcs]
+    return np.unique(np.concatenate(out)) if out else np.zeros(0, dtype=np.int32)
+
+
+def _is(comm, idx: np.ndarray) -> PETSc.IS:
+    return PETSc.IS().createGeneral(np.sort(idx).astype(PETSc.IntType), comm=comm)
+
+
+def _inertia(A: PETSc.Mat) -> tuple[int, int, int]:
+    """``(negative, zero, positive)`` eigenvalue counts of a symmetric matrix, MUMPS LDL^T."""
+    ksp = PETSc.KSP().create(A.getComm())
+    ksp.setOperators(A)
+    ksp.setType("preonly")
+    pc = ksp.getPC()
+    pc.setType("cholesky")
+    pc.setFactorSolverType("mumps")
+    pc.setFactorSetUpSolverType()
+    F = pc.getFactorMatrix()
+    F.setMumpsIcntl(13, 1)  # no ScaLAPACK root: the inertia must be exact in parallel
+    F.setMumpsIcntl(24, 1)  # detect null pivots instead of failing on them
+    pc.setUp()
+    neg, zero, pos = F.getInertia()
+    ksp.destroy()
+    return int(neg), int(zero), int(pos)
+
+
+# --------------------------------------------------------------------------- check
+def stability_check(
+    solver: Any,
+    *,
+    n: int = 4,
+    response: str = "drained",
+    ell_max: int | None = None,
+) -> StabilityReport:
+    """Whether the solver's current converged state is a stable equilibrium.
+
+    Parameters
+    ----------
+    solver
+        A :class:`~swellgrow.fem.solve.FemSolver` whose ``w`` is a converged state
+        (after ``initial_state``, a step, or ``static_problem.solve``).
+    n
+        How many of the smallest eigenvalues to compute.
+    response
+        ``"drained"`` (``mu`` held, the solvent free: the onset under slow growth) or
+        ``"undrained"`` (``Js`` held); see the module docstring.
+    ell_max
+        Largest Legendre index of the mode fit; ``None``: what the surface nodes resolve.
+
+    Returns
+    -------
+    StabilityReport
+
+    Raises
+    ------
+    ParameterError
+        For a bad ``n`` or ``response``, or a body against walls.
+    ConvergenceError
+        When SLEPc finds none of the eigenvalues.
+    """
+    if response not in RESPONSES:
+        raise ParameterError(f"response must be one of {RESPONSES}, got {response!r}")
+    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+        raise ParameterError(f"n must be a positive integer, got {n!r}")
+    V, comm = solver.V, solver.comm
+    a = fem.form(_tangent_form(solver, response))
+    K = dolfinx.fem.petsc.assemble_matrix(a)
+    K.assemble()
+    u_trial, u_test = ufl.TrialFunction(V), ufl.TestFunction(V)
+    kin = solver.kin
+    mform = ufl.inner(ufl.split(u_trial)[0], ufl.split(u_test)[0]) * kin.weight * solver.dx
+    M = dolfinx.fem.petsc.assemble_matrix(fem.form(mform))
+    M.assemble()
+
+    fields = [0, 1] + ([2] if response == "drained" else [])
+    sub = {i: np.asarray(V.sub(i).collapse()[1]).ravel() for i in range(3)}
+    all_bc = _bc_local(solver.bcs)
+    # the pins are the conditions given by a Function (the symmetry planes by a constant)
+    pins = [bc for bc in solver.bcs if "Function" in type(bc.g).__name__]
+    pin_dofs = _bc_local(pins)
+    free_all = np.setdiff1d(np.concatenate([sub[i] for i in fields]), all_bc)
+    free_unpinned = np.setdiff1d(
+        np.concatenate([sub[i] for i in fields]), np.setdiff1d(all_bc, pin_dofs)
+    )
+    p_dofs = np.setdiff1d(np.concatenate([sub[i] for i in fields[1:]]), all_bc)
+    is_all = _is(comm, _owned_global(V, free_all))
+    is_unp = _is(comm, _owned_global(V, free_unpinned))
+    is_p = _is(comm, _owned_global(V, p_dofs))
+
+    # symmetrise on the kept unknowns (the rows of m and G are zero, so K itself is not)
+    K_sub = K.createSubMatrix(is_unp, is_unp)
+    Kt = K_sub.copy()
+    Kt.transpose()
+    diff = K_sub.copy()
+    diff.axpy(-1.0, Kt)
+    norm = max(K_sub.norm(PETSc.NormType.FROBENIUS), 1e-300)
+    asym = diff.norm(PETSc.NormType.FROBENIUS) / norm
+    for m_ in (K_sub, Kt, diff):
+        m_.destroy()
+    Kt = K.copy()
+    Kt.transpose()
+    K.axpy(1.0, Kt)
+    K.scale(0.5)
+    K.setOption(PETSc.Mat.Option.SYMMETRIC, True)
+    Kt.destroy()
+
+    # inertia: pinned tangent and its constraint block
+    K_all = K.createSubMatrix(is_all, is_all)
+    K_all.setOption(PETSc.Mat.Option.SYMMETRIC, True)
+    inertia = _inertia(K_all)
+    K_pp = K.createSubMatrix(is_p, is_p)
+    K_pp.setOption(PETSc.Mat.Option.SYMMETRIC, True)
+    neg_p, zero_p, _ = _inertia(K_pp)
+    if zero_p:  # K/G = inf, undrained: K_pp = 0, a saddle point with full-rank B
+        neg_p = is_p.getSizes()[1]
+    n_negative = inertia[0] - neg_p
+
+    # eigenvalues: unpinned, the rigid translation deflated
+    K_u = K.createSubMatrix(is_unp, is_unp)
+    M_u = M.createSubMatrix(is_unp, is_unp)
+    rigid = _rigid_modes(solver, K_u, is_unp, pin_dofs)
+    values, vec = _smallest(K_u, M_u, n, rigid)
+
+    mode = None
+    ell = wl = wl_dry = r_s = None
+    power = np.zeros(0)
+    if vec is not None:
+        full = fem.Function(V)
+        x = full.x.petsc_vec
+        x.set(0.0)
+        idx = is_unp.getIndices()
+        x.setValues(idx, vec.getArray(readonly=True))
+        x.assemble()
+        full.x.scatter_forward()
+        mode = full.sub(0).collapse()
+        mode.name = "mode"
+        if kin.dimension == "axisymmetric" and solver.body.shape in ("sphere", "ellipsoid"):
+            ell, r_s, power = _legendre(solver, mode, ell_max)
+            if ell is not None and ell > 0:
+                wl, wl_dry = 2.0 * math.pi * r_s / ell, 2.0 * math.pi / ell
+    for m_ in (K, M, K_all, K_pp, K_u, M_u):
+        m_.destroy()
+    return StabilityReport(
+        stable=n_negative == 0,
+        response=response,
+        eigenvalues=values,
+        n_negative=int(n_negative),
+        inertia=inertia,
+        n_constraint_negative=int(neg_p),
+        mode_l=ell,
+        wavelength=wl,
+        wavelength_dry=wl_dry,
+        r_surface=r_s,
+        legendre_power=power,
+        asymmetry=float(asym),
+        mode=mode,
+    )
+
+
+def _rigid_modes(solver: Any, K: PETSc.Mat, is_unp: PETSc.IS, pin_dofs) -> list[PETSc.Vec]:
+    """Unit translations along the pinned components that ``K`` leaves unloaded."""
+    V, comm = solver.V, solver.comm
+    out = []
+    k_norm = K.norm(PETSc.NormType.FROBENIUS)
+    for comp in range(solver.kin.gdim):
+        comp_dofs = np.asarray(V.sub(0).sub(comp).collapse()[1]).ravel()
+        if not comm.allreduce(bool(np.isin(pin_dofs, comp_dofs).any()), op=MPI.LOR):
+            continue
+        f = fem.Function(V)
+        f.x.array[comp_dofs] = 1.0
+        full = f.x.petsc_vec
+        part = full.getSubVector(is_unp)
+        e = part.copy()
+        full.restoreSubVector(is_unp, part)
+        r = e.duplicate()
+        K.mult(e, r)
+        # a translation the loads resist (walls) is no rigid mode
+        if r.norm() <= 1e-8 * k_norm * e.norm():
+            e.normalize()
+            out.append(e)
+    return out
+
+
+def _smallest(K, M, n: int, rigid) -> tuple[np.ndarray, PETSc.Vec | None]:
+    """The ``n`` eigenvalues of ``K x = w M x`` nearest zero, ascending, and the lowest mode."""
+    from slepc4py import SLEPc
+
+    eps = SLEPc.EPS().create(K.getComm())
+    eps.setOperators(K, M)
+    # M vanishes on q and s (condensed): a generalized problem with a singular B
+    eps.setProblemType(SLEPc.EPS.ProblemType.GNHEP)
+    eps.setDimensions(n)
+    # a small negative shift keeps K - sigma M regular with a rigid mode at 0
+    sigma = -1e-3
+    eps.setTarget(sigma)
+    eps.setWhichEigenpairs(SLEPc.EPS.Which.TARGET_REAL)
+    st = eps.getST()
+    st.setType("sinvert")
+    st.setShift(sigma)
+    ksp = st.getKSP()
+    ksp.setType("preonly")
+    pc = ksp.getPC()
+    pc.setType("lu")
+    pc.setFactorSolverType("mumps")
+    if rigid:
+        eps.setDeflationSpace(rigid)
+    eps.setTolerances(1e-10, 500)
+    eps.solve()
+    nconv = eps.getConverged()
+    if nconv == 0:
+        raise ConvergenceError("stability_check: SLEPc found no eigenvalue of the tangent")
+    vals = []
+    vr = K.createVecRight()
+    vecs = []
+    for i in range(nconv):
+        val = eps.getEigenpair(i, vr)
+        vals.append(val.real)
+        vecs.append(vr.copy())
+    order = np.argsort(vals)
+    values = np.asarray(vals)[order][:n]
+    lowest = vecs[int(order[0])]
+    eps.destroy()
+    return values, lowest
+
+
+def _legendre(solver: Any, mode, ell_max: int | None) -> tuple[int | None, float, np.ndarray]:
+    """Dominant ``l`` of the surface normal displacement, mean surface radius, spectrum."""
+    body, comm = solver.body, solver.comm
+    mesh = body.mesh
+    fdim = mesh.topology.dim - 1
+    Vu = mode.function_space
+    facets = body.facet_tags.find(body.boundaries["surface"])
+    n_owned = Vu.dofmap.index_map.size_local
+    dofs = fem.locate_dofs_topological(Vu, fdim, facets)
+    dofs = dofs[dofs < n_owned]
+    X = Vu.tabulate_dof_coordinates()[dofs, :2]
+    um = mode.x.array.reshape(-1, 2)[dofs]
+    state = solver.w.sub(0).collapse()
+    Vs = state.function_space
+    # same element and mesh: the collapsed spaces share the dof layout
+    us = state.x.array.reshape(-1, 2)[dofs] if Vs.dofmap.index_map.size_local == n_owned else um
+    data = np.hstack([X, um, us])
+    data = np.vstack(comm.allgather(data))
+    X, um, us = data[:, :2], data[:, 2:4], data[:, 4:6]
+    R = np.linalg.norm(X, axis=1)
+    # polar angle from +z; |r|: a node on the axis may sit at r = -1e-17
+    theta = np.arctan2(np.abs(X[:, 0]), X[:, 1])
+    un = np.sum(um * X, axis=1) / R
+    r_s = float(np.mean(np.linalg.norm(X + us, axis=1)))
+    order = np.argsort(theta)
+    theta, un = theta[order], un[order]
+    keep = np.concatenate([[True], np.diff(theta) > 1e-12])
+    theta, un = theta[keep], un[keep]
+    L = len(theta) // 2 if ell_max is None else int(ell_max)
+    x = np.cos(theta)
+    total = np.trapezoid(un**2, -x)
+    if total <= 0:
+        return None, r_s, np.zeros(0)
+    power = np.zeros(L + 1)
+    for ell in range(L + 1):
+        c = (2 * ell + 1) / 2.0 * np.trapezoid(un * eval_legendre(ell, x), -x)
+        power[ell] = c * c * 2.0 / (2 * ell + 1) / total
+    return int(np.argmax(power)), r_s, power
