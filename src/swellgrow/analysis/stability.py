@@ -19,8 +19,9 @@ body grows (``frozen_ratio >> 1``).
 Onset: the first crossing of zero by any mode's margin, located by linear interpolation
 of the margin between output times (``refine`` re-runs the solver with dense outputs
 inside the bracketing interval when a scenario is at hand).  The band of near-critical
-modes are those whose margin relative to its value at the first output time,
-``lambda_l(t_c)/lambda_l(t_0)``, is at most ``band`` at ``t_c``.
+modes are those that lose stability within ``band t_c`` after ``t_c``: selection by
+wavelength is weak when many short waves cross zero almost together (Biot's half-space has
+no length scale; only the thickness of the compressed rim selects one).
 """
 
 from __future__ import annotations
@@ -73,8 +74,9 @@ class Onset:
 
     ``t_c`` (``tau_g``), the critical degree ``ell_c``, its wavelength ``2 pi r_s/ell_c``
     (``R0``, current surface), the band of near-critical degrees and their wavelengths,
-    the surface hoop elastic stretch at ``t_c``, and ``frozen_ratio``
-    ``= tau_g/tau_d (ell_c/r_s)^2`` (see the module).
+    the surface hoop elastic stretch at ``t_c``, ``frozen_ratio``
+    ``= tau_g/tau_d (ell_c/r_s)^2`` (see the module), and per degree of ``margins.ells``
+    the time it crosses zero (``inf``: never).
     """
 
     t_c: float | None
@@ -86,6 +88,7 @@ class Onset:
     frozen_ratio: float | None
     drained: bool
     margins: Margins
+    crossing_times: np.ndarray
 
 
 def auto_ells(ell_max: int = 400) -> np.ndarray:
@@ -140,7 +143,10 @@ def base_states(source: Any, scenario: Any = None) -> list[BaseState]:
             )
             for i, t in enumerate(source.t)
         ]
-    states = list(source)
+    try:
+        states = list(source)
+    except TypeError:
+        states = [None]
     if not all(isinstance(s, BaseState) for s in states):
         raise ParameterError("base_states: give a Scenario, a SphericalResult or BaseStates")
     return states
@@ -212,7 +218,7 @@ def onset(
     ells: Sequence[int] | None = None,
     *,
     drained: bool = True,
-    band: float = 0.05,
+    band: float = 0.01,
     scenario: Any = None,
     refine: int = 0,
 ) -> Onset:
@@ -224,8 +230,8 @@ def onset(
     """
     from swellgrow.scenario.schema import Scenario
 
-    if not 0.0 < band < 1.0:
-        raise ParameterError(f"band must be a fraction in (0, 1), got {band!r}")
+    if not 0.0 <= band < 1.0:
+        raise ParameterError(f"band must be a fraction in [0, 1), got {band!r}")
     ells = auto_ells() if ells is None else np.asarray(ells, dtype=int)
     m = stability_margins(source, ells, drained=drained, scenario=scenario)
     cross = _crossings(m)
@@ -241,12 +247,11 @@ def onset(
             m = _join(m, stability_margins(fine, ells, drained=drained))
             cross = _crossings(m)
     if not np.isfinite(cross).any():
-        return Onset(None, None, None, (), None, None, None, drained, m)
+        return Onset(None, None, None, (), None, None, None, drained, m, cross)
     j = int(np.argmin(cross))
     t_c, ell_c = float(cross[j]), int(m.ells[j])
     rs = float(np.interp(t_c, m.t, m.r_surface))
-    rel = np.array([np.interp(t_c, m.t, col) for col in m.relative().T])
-    in_band = tuple(int(ell) for ell in m.ells[rel <= band])
+    in_band = tuple(int(ell) for ell in m.ells[cross <= t_c * (1.0 + band)])
     waves = 2.0 * math.pi * rs / np.array(in_band, dtype=float)
     ratio = None
     if scn is not None and math.isfinite(scn.diffusion.tau_g_over_tau_d):
@@ -261,4 +266,5 @@ def onset(
         frozen_ratio=ratio,
         drained=drained,
         margins=m,
+        crossing_times=cross,
     )

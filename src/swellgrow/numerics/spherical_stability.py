@@ -445,7 +445,7 @@ def _constraint_basis(B: np.ndarray) -> np.ndarray:
     return T
 
 
-def margin(ms: ModeStiffness, ell: int, *, tol: float = 1e-11, max_iter: int = 50) -> float:
+def margin(ms: ModeStiffness, ell: int, *, tol: float = 1e-8, max_iter: int = 50) -> float:
     """Smallest eigenvalue ``lambda`` of ``K x = lambda M x`` for mode ``ell`` (``G/R0^2``).
 
     With the coordinates of :func:`assemble`, ``p`` is eliminated exactly at each trial

@@ -1,0 +1,238 @@
+"""Linear stability of the spherical state (issue 15): closed forms, limits, invariants.
+
+* a stress-free sphere: its margins are the squared frequencies of the spheroidal modes of
+  an incompressible elastic sphere (Lamb's problem, solved here with spherical Bessel
+  functions), whatever its swelling;
+* a homogeneous isochoric field: the incremental energy is ``2 G |E|^2 V`` and a
+  hydrostatic prestress with its follower pressure drops out (incompressibility);
+* Biot's limit: a sphere whose elastic state is a homogeneous equibiaxial compression,
+  at large degree, loses stability at the root of Biot's surface condition;
+* the solver's states, exact or rebuilt from the result's profiles, give the same margins;
+* the paper-like case of the issue (slow): onset near t = 2.4 and its convergence.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+from scipy.special import spherical_jn
+
+from swellgrow.analysis import stability as S
+from swellgrow.errors import ParameterError
+from swellgrow.numerics import spherical_fv as fv
+from swellgrow.numerics import spherical_stability as st
+from swellgrow.numerics.mesh import RadialMesh
+from swellgrow.physics.law import Law
+from swellgrow.scenario.load import parse_scenario
+
+INCOMPRESSIBLE = Law(chi=0.5, g=1.0, k=math.inf)
+
+
+def swollen_base(mesh: RadialMesh, c: float, law: Law = INCOMPRESSIBLE, p: float = 0.0):
+    """``Fg = I``, ``Fes = c I`` and ``q`` putting ``T = -p I``: homogeneous and in equilibrium."""
+    n = mesh.n_cells
+    one = np.ones(n)
+    return st.BaseState(
+        mesh.nodes, c * mesh.nodes, one, one, np.full(n, 3 * math.log(c)),
+        np.full(n, 1.0 - c * c - p * c**3), p, law,
+    )  # fmt: skip
+
+
+def lamb_frequency_squared(ell: int) -> float:
+    """Lowest ``omega^2 rho R^2/G`` of the spheroidal mode ``ell`` of a free incompressible sphere.
+
+    ``u = a grad(R^l P_l) + b curl curl(x j_l(kR) P_l)``, pressure ``k^2 a R^l P_l``; zero
+    radial and shear tractions at ``R = 1`` give a 2x2 determinant in ``k``.
+    """
+
+    def det(k: float) -> float:
+        j = spherical_jn(ell, k)
+        dj = k * spherical_jn(ell, k, derivative=True)  # d/dR j_l(kR) at R = 1
+        d2j = -2.0 * dj - (k * k - ell * (ell + 1)) * j  # Bessel's equation at R = 1
+        L = ell * (ell + 1)
+        # gradient part: U = l R^(l-1), V = R^(l-1); curl-curl part: U = L j/R, V = (j + R j')/R
+        u_a, v_a = ell, 1.0
+        du_a, dv_a = ell * (ell - 1), ell - 1.0
+        u_b, v_b = L * j, j + dj
+        du_b = L * (dj - j)
+        dv_b = (dj + dj + d2j) - (j + dj)
+        row_a = (-k * k + 2 * du_a, dv_a + u_a - v_a)
+        row_b = (2 * du_b, dv_b + u_b - v_b)
+        return row_a[0] * row_b[1] - row_a[1] * row_b[0]
+
+    ks = np.linspace(0.5, 4.0 + 1.5 * ell, 4000)
+    f = np.array([det(k) for k in ks])
+    i = int(np.nonzero(np.sign(f[1:]) != np.sign(f[:-1]))[0][0])
+    return brentq(det, ks[i], ks[i + 1], xtol=1e-14) ** 2
+
+
+@pytest.mark.parametrize("ell", [2, 3, 6])
+def test_stress_free_sphere_gives_lambs_spheroidal_frequencies(ell):
+    mesh = RadialMesh.graded(120, 30.0)
+    ref = lamb_frequency_squared(ell)
+    for c in (1.0, 1.4):  # dry, and swollen stress free (margins scale-free in c)
+        ms = st.ModeStiffness.of(swollen_base(mesh, c), drained=False)
+        assert st.margin(ms, ell) == pytest.approx(ref, rel=2e-4)
+
+
+def test_margin_converges_to_lamb_at_second_order():
+    ref = lamb_frequency_squared(2)
+    err = []
+    for n in (30, 60):
+        ms = st.ModeStiffness.of(swollen_base(RadialMesh.uniform(n), 1.0), drained=False)
+        err.append(st.margin(ms, 2) - ref)
+    assert err[0] > 0 and err[1] > 0  # a Rayleigh-Ritz upper bound
+    assert err[0] / err[1] == pytest.approx(4.0, rel=0.15)
+
+
+def test_homogeneous_isochoric_field_energy_and_follower_pressure():
+    """``u = E x`` with ``E = diag(-1/2, -1/2, 1)`` is ``U = R, V = R/2`` on ``P_2``."""
+    mesh = RadialMesh.graded(40, 10.0)
+    R = mesh.nodes[1:]
+    u = np.zeros(2 * mesh.n_cells)
+    u[0::2], u[1::2] = R, R / 2
+    norm2 = 2.0 / 5.0  # int P_2^2 dcos: the modes are scaled to unit mean square
+    exact = 2.0 * 1.5 * (4.0 * math.pi / 3.0) / norm2  # 2 G |E|^2 V
+    for c, p in ((1.0, 0.0), (1.3, 0.0), (1.0, 0.7), (1.2, -0.4)):
+        ms = st.ModeStiffness.of(swollen_base(mesh, c, p=p), drained=False)
+        K, B, _, M = st._mode_matrices(ms, 2)
+        assert np.abs(B @ u).max() < 1e-12  # isochoric
+        assert u @ K @ u == pytest.approx(exact, rel=1e-11)  # the pressure drops out exactly
+        # int |E x|^2 dV = 1.5 int x^2 dV = 1.5 (4 pi/15) c^5 ... in the dry reference: c = 1
+        assert u @ M @ u == pytest.approx(1.5 * 4 * math.pi / 15 / norm2, rel=1e-12)
+
+
+def test_follower_pressure_leaves_an_incompressible_sphere_unchanged():
+    mesh = RadialMesh.graded(60, 10.0)
+    free = st.ModeStiffness.of(swollen_base(mesh, 1.0), drained=False)
+    loaded = st.ModeStiffness.of(swollen_base(mesh, 1.0, p=2.0), drained=False)
+    for ell in (2, 8):
+        # equal up to the discretisation of the null Lagrangian d^2 J (second order in h)
+        assert st.margin(loaded, ell) == pytest.approx(st.margin(free, ell), rel=2e-4)
+
+
+def biot_base(lam: float, mesh: RadialMesh) -> st.BaseState:
+    """``r = R``, ``Fes = diag(1/lam^2, lam, lam)``, ``Js = 1``, ``q`` in discrete equilibrium.
+
+    ``q`` solves the solver's own node residuals (linear in ``q``, traction free surface).
+    """
+    n = mesh.n_cells
+    p = fv.SphericalParameters(chi=0.5, g=1.0, k=math.inf, dmu0=0.0, f_star=1.0, eps=0.0)
+    model = fv.SphericalFV(p, mesh, lambda t, J: 0.0)
+    x = np.zeros(model.n)
+    x[fv.A :: fv.NVAR] = 2 * math.log(lam)
+    x[fv.B :: fv.NVAR] = -math.log(lam)
+    x[fv.R :: fv.NVAR] = mesh.nodes[1:]
+    xb = np.tile(x.astype(complex), (n, 1))
+    xb[np.arange(n), fv.Q + fv.NVAR * np.arange(n)] += 1j * 1e-30
+    with np.errstate(all="ignore"):  # the diffusion rows are irrelevant (and dry) here
+        res = model.residual(0.0, xb, np.zeros(model.n))[:, fv.R :: fv.NVAR]
+    x[fv.Q :: fv.NVAR] = np.linalg.solve(res.imag.T / 1e-30, -res[0].real)
+    return st.BaseState.from_solver(model, x, 0.0)
+
+
+def test_biot_limit_of_an_equibiaxially_compressed_neo_hookean_sphere():
+    # Biot's condition for a traction-free incompressible neo-Hookean half-space with
+    # tangential/normal stretch ratio z: z^3 + z^2 + 3 z - 1 = 0; equibiaxial: z = lam^3
+    z = brentq(lambda z: z**3 + z**2 + 3 * z - 1, 0.01, 1.0, xtol=1e-15)
+    lam_biot = z ** (1.0 / 3.0)
+    mesh = RadialMesh.graded(120, 1000.0)
+    crit = {}
+    for ell in (100, 200):
+
+        def f(lam, ell=ell):
+            return st.margin(st.ModeStiffness.of(biot_base(lam, mesh), drained=False), ell)
+
+        assert f(0.75) > 0 > f(0.6)
+        crit[ell] = brentq(f, 0.6, 0.75, xtol=1e-7)
+    # curvature corrections O(1/l): approaches Biot from above, Richardson to 3e-4
+    assert crit[100] > crit[200] > lam_biot
+    assert 2 * crit[200] - crit[100] == pytest.approx(lam_biot, abs=3e-4)
+
+
+def _scenario(tau=100.0, t_out=(0.0, 1.0), n_cells=60, k=1e6):
+    return parse_scenario(
+        dict(
+            model="spherical",
+            material=dict(chi=0.55, G_over_mustar=4e-5, K_over_G=k, eta=0.9),
+            diffusion=dict(tau_g_over_tau_d=tau),
+            time=dict(t_end=float(t_out[-1]), output=list(t_out)),
+            mesh=dict(n_cells=n_cells),
+        )
+    )
+
+
+def test_free_swelling_state_of_the_solver_is_stable_and_lamb_like():
+    """Fast diffusion at t = 0: ``Fg = I``, uniform free swelling, stress free."""
+    scn = _scenario(tau=math.inf, t_out=(0.0, 1e-3), n_cells=80, k=1e6)
+    und = S.stability_margins(scn, [2, 3], drained=False)
+    dr = S.stability_margins(scn, [2, 3], drained=True)
+    ref = np.array([lamb_frequency_squared(2), lamb_frequency_squared(3)])
+    # K/G = 1e6: incompressible to 1e-5, the swollen sphere is Lamb's (scale free in Js)
+    np.testing.assert_allclose(und.values[0], ref, rtol=2e-3)
+    assert np.all(dr.values[0] > 0)
+    assert np.all(dr.values[0] <= und.values[0] * (1 + 1e-9))  # drained is more compliant
+    assert und.hoop_stretch[0] == pytest.approx(1.0, abs=1e-6)
+
+
+def test_profiles_rebuild_the_solver_state():
+    from swellgrow.models.spherical import SphericalDriver
+
+    scn = _scenario(t_out=(0.0, 1.5), n_cells=60)
+    driver = SphericalDriver(scn)
+    res = driver.run()
+    exact = S.base_states([st.BaseState.from_solver(driver.model, x, t) for t, x in driver.saved])
+    rebuilt = S.base_states(res, scn)
+    for a, b in zip(exact, rebuilt, strict=True):
+        np.testing.assert_allclose(b.r, a.r, rtol=1e-12, atol=1e-14)
+        np.testing.assert_allclose(b.lrg, a.lrg, rtol=1e-12)
+        np.testing.assert_allclose(b.q, a.q, rtol=1e-8, atol=1e-9)
+    ells = [2, 30]
+    m1 = S.stability_margins(exact, ells)
+    m2 = S.stability_margins(rebuilt, ells)
+    np.testing.assert_allclose(m2.values, m1.values, rtol=1e-7)
+    assert m1.values.shape == (2, 2)
+
+
+def test_bad_input_is_a_parameter_error():
+    ms = st.ModeStiffness.of(swollen_base(RadialMesh.uniform(8), 1.0), drained=False)
+    with pytest.raises(ParameterError):
+        st.margin(ms, 1)
+    with pytest.raises(ParameterError):
+        S.stability_margins([ms.base], [0, 2])
+    with pytest.raises(ParameterError):
+        S.onset([ms.base], [2], band=1.5)
+    with pytest.raises(ParameterError):
+        S.base_states(object())
+
+
+def test_onset_interpolates_the_first_crossing():
+    # a synthetic margin table: mode 3 crosses at t = 1.25, mode 5 at t = 1.5
+    m = S.Margins(
+        t=np.array([0.0, 1.0, 2.0]),
+        ells=np.array([3, 5]),
+        values=np.array([[4.0, 8.0], [1.0, 4.0], [-3.0, -4.0]]),
+        r_surface=np.ones(3),
+        hoop_stretch=np.ones(3),
+        drained=True,
+    )
+    np.testing.assert_allclose(S._crossings(m), [1.25, 1.5])
+
+
+@pytest.mark.slow
+def test_issue_case_loses_stability_near_t_2_4_and_converges():
+    """chi = 0.55, eta = 0.9, tau_g/tau_d = 100, K/G = 1e6: the prototype's undulations."""
+    t_out = tuple(np.round(np.arange(2.0, 3.01, 0.1), 10))
+    out = {}
+    for n_cells, ell_max in ((100, 200), (200, 400)):
+        o = S.onset(_scenario(t_out=t_out, n_cells=n_cells), S.auto_ells(ell_max))
+        out[n_cells] = o
+        assert 2.2 < o.t_c < 2.8
+        assert 0.64 < o.hoop_stretch < 0.72
+        assert o.frozen_ratio > 1e3  # the critical wave relaxes drained, growth frozen
+    assert out[200].t_c == pytest.approx(out[100].t_c, rel=0.02)
+    und = S.onset(_scenario(t_out=t_out, n_cells=200), S.auto_ells(400), drained=False)
+    assert und.t_c >= out[200].t_c  # the undrained body is stiffer
