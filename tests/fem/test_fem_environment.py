@@ -183,3 +183,19 @@ def test_mpirun_two_ranks_sum_the_serial_integral(run_mpi):
     e2 = (math.exp(2.0) - 1.0) / 2.0
     exact = s2 * e2 + 9.0 * c2 * e2 + s2 * e2
     assert parallel == pytest.approx(exact, rel=1e-2)  # P1 interpolation error: 4e-3
+
+
+def test_run_mpi_shows_the_failing_ranks_stderr(run_mpi):
+    with pytest.raises(pytest.fail.Exception, match="exited with status") as failure:
+        run_mpi("import sys\nfrom mpi4py import MPI\nsys.exit(f'boom on {MPI.COMM_WORLD.rank}')")
+    assert "boom on 0" in str(failure.value) or "boom on 1" in str(failure.value)
+
+
+def test_run_mpi_kills_every_rank_on_a_timeout(run_mpi):
+    import time
+
+    start = time.monotonic()
+    with pytest.raises(pytest.fail.Exception, match="timed out"):
+        run_mpi("import time\ntime.sleep(60)", nprocs=2, timeout=2.0)
+    # the ranks were killed, not waited for
+    assert time.monotonic() - start < 30.0
