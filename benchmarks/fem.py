@@ -21,6 +21,8 @@ spherical model runs in the same process and the time ratio to it is reported):
    1, at 1 and 2 MPI ranks (``mpirun -np 2`` of this script), with the parallel
    efficiency T1 / (2 T2) and the difference between the two runs' J/J0.
 
+Every timed run follows a short run of the same scenario on the coarsest mesh, which
+fills the form compiler's cache (the timings are the solver's, not the compiler's).
 Columns: DOFs, accepted steps, rejected steps (error test and Newton failures),
 Newton iterations per accepted step, seconds per step, total seconds, the largest
 relative error of J/J0 over the output times, and the time over the spherical
@@ -94,11 +96,27 @@ class _Rows:
         self.J.append(float(out.row["J_over_J0"]))
 
 
-def run_fem(data: dict[str, Any]) -> dict[str, Any]:
-    """Run a fem scenario (collective); what it reached, its statistics and time."""
+def warm_up(data: dict[str, Any]) -> None:
+    """Compile the run's forms first (FFCx JIT, a few seconds each, cached on disk), so
+    the timed run measures the solver: a short run of the same scenario at level 0."""
     from swellgrow.errors import ConvergenceError
     from swellgrow.models.fem import solve_fem_scenario
 
+    data = _times(data, 1e-3)
+    data["geometry"] = dict(data["geometry"], refinement=0)
+    try:
+        solve_fem_scenario(_scenario(data))
+    except ConvergenceError:
+        pass  # compiled all the same
+
+
+def run_fem(data: dict[str, Any]) -> dict[str, Any]:
+    """Run a fem scenario (collective) after :func:`warm_up`; what it reached, its
+    statistics and time."""
+    from swellgrow.errors import ConvergenceError
+    from swellgrow.models.fem import solve_fem_scenario
+
+    warm_up(data)
     scn = _scenario(data)
     rows = _Rows()
     t0 = time.perf_counter()

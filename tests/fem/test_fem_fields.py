@@ -306,3 +306,45 @@ def test_two_ranks_write_the_same_files_and_picture(tmp_path: Path, run_mpi):
     # each rank sent only its own cells: none lost or drawn twice
     assert float(area) == pytest.approx(2.0 * 1.25**2, rel=1e-12)
     assert float(norm) == pytest.approx(float(results[1][2]), rel=1e-12)
+
+
+def test_fields_of_a_real_run(tmp_path: Path):
+    # fast diffusion: uniform growth, so the written J^g is the run's mean J^g everywhere
+    from swellgrow.scenario import parse_scenario
+    from swellgrow.solve import solve
+
+    scn = parse_scenario(
+        {
+            "model": "fem",
+            "material": {"chi": 0.55, "G_over_mustar": 4e-5, "K_over_G": 1e6, "eta": 0.9},
+            "diffusion": {"tau_g_over_tau_d": "inf"},
+            "geometry": {"shape": "sphere", "dimension": "axisymmetric", "refinement": 0},
+            "time": {"t_end": 0.1, "output": [0.0, 0.05, 0.1]},
+        }
+    )
+    last = {}
+    with FieldWriter(tmp_path) as writer:
+
+        def on_output(out):
+            writer(out)
+            last["out"] = out
+
+        res = solve(scn, on_output=on_output)
+        jg = writer.functions["Jg"].x.array
+    assert writer.times == pytest.approx([0.0, 0.05, 0.1])
+    assert set(sum(writer.files.values(), [])) == {
+        "u",
+        "Js",
+        "Jg",
+        "Je",
+        "mu",
+        "q",
+        "stress",
+        "anisotropy",
+    }
+    assert np.allclose(jg, res.Jg_mean[-1], rtol=1e-8)
+    section = deformed_section(last["out"])
+    # stress-free uniform swelling and growth (J^e = 1): the pole of the dry unit sphere
+    # moves to z = (Js Jg)^(1/3)
+    z_top = section.points[..., 1].max()
+    assert z_top == pytest.approx((res.Js_mean[-1] * res.Jg_mean[-1]) ** (1 / 3), rel=1e-6)
