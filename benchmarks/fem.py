@@ -284,8 +284,12 @@ def table(rows: list[dict[str, Any]]) -> str:
                 f"parallel efficiency T1/(2 T2) = {r['parallel_efficiency']:.2f}; "
                 f"np 2 vs np 1, max |J2/J1 - 1| = {_fmt(r.get('np2_vs_np1'), '.1e')}"
             )
+        if r.get("J_over_J0_reached") is not None:
+            notes.append(
+                f"{r['case']}: J/J0 = {r['J_over_J0_reached']:.4g} at t = {r['t_reached']:.4g}"
+            )
         if not r["complete"]:
-            notes.append(f"{r['case']}: stopped at t = {r['t_reached']:.4g}: {r['message']}")
+            notes.append(f"{r['case']}: last output t = {r['t_reached']:.4g}; {r['message']}")
     return "\n".join(lines + [""] + notes)
 
 
