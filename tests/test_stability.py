@@ -224,15 +224,23 @@ def test_onset_interpolates_the_first_crossing():
 
 @pytest.mark.slow
 def test_issue_case_loses_stability_near_t_2_4_and_converges():
-    """chi = 0.55, eta = 0.9, tau_g/tau_d = 100, K/G = 1e6: the prototype's undulations."""
-    t_out = tuple(np.round(np.arange(2.0, 3.01, 0.1), 10))
-    out = {}
-    for n_cells, ell_max in ((100, 200), (200, 400)):
-        o = S.onset(_scenario(t_out=t_out, n_cells=n_cells), S.auto_ells(ell_max))
-        out[n_cells] = o
-        assert 2.2 < o.t_c < 2.8
-        assert 0.64 < o.hoop_stretch < 0.72
-        assert o.frozen_ratio > 1e3  # the critical wave relaxes drained, growth frozen
-    assert out[200].t_c == pytest.approx(out[100].t_c, rel=0.02)
-    und = S.onset(_scenario(t_out=t_out, n_cells=200), S.auto_ells(400), drained=False)
-    assert und.t_c >= out[200].t_c  # the undrained body is stiffer
+    """chi = 0.55, eta = 0.9, tau_g/tau_d = 100, K/G = 1e6: the prototype's undulations.
+
+    The prototype (finite elements) lost its solution path at t = 2.4 with the surface hoop
+    elastic stretch at 0.69; the onset must be within 5% of that, converged in the mesh and
+    in ``l_max`` (the critical degree inside the range, not at its end).
+    """
+    t_out = (0.0, *np.round(np.arange(2.3, 2.61, 0.05), 10))
+    runs = {}
+    for n_cells, ell_max in ((100, 400), (200, 800)):
+        o = S.onset(_scenario(t_out=t_out, n_cells=n_cells), S.auto_ells(ell_max), refine=4)
+        runs[n_cells, ell_max] = o
+        assert o.t_c == pytest.approx(2.4, rel=0.05)
+        assert o.ell_c < ell_max
+        assert 0.66 < o.hoop_stretch < 0.70
+        assert o.frozen_ratio > 1e3  # the critical wave relaxes drained: growth frozen
+        assert o.ell_c in o.band
+    ref = runs[200, 800]
+    assert runs[100, 400].t_c == pytest.approx(ref.t_c, rel=2e-3)
+    und = S.onset(_scenario(t_out=t_out, n_cells=100), S.auto_ells(400), drained=False, refine=4)
+    assert und.t_c > ref.t_c  # the undrained body is stiffer: it loses stability later
