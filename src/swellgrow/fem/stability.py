@@ -73,7 +73,13 @@ from scipy.special import eval_legendre
 from swellgrow.errors import ConvergenceError, ParameterError
 from swellgrow.fem import forms
 
-__all__ = ["RESPONSES", "StabilityReport", "biot_equibiaxial_stretch", "stability_check"]
+__all__ = [
+    "RESPONSES",
+    "StabilityReport",
+    "biot_equibiaxial_stretch",
+    "stability_check",
+    "surface_stretches",
+]
 
 #: The responses :func:`stability_check` can test.
 RESPONSES = ("drained", "undrained")
@@ -318,7 +324,21 @@ def stability_check(
     K_u = K.createSubMatrix(is_unp, is_unp)
     M_u = M.createSubMatrix(is_unp, is_unp)
     rigid = _rigid_modes(solver, K_u, is_unp, pin_dofs)
-    values, vec = _smallest(K_u, M_u, n, rigid)
+    # the target: below every eigenvalue, so that shift-and-invert finds the lowest
+    # ones (past a surface instability the most negative are the shortest waves, far
+    # from 0); the count below sigma is n_neg(K - sigma M) - n_neg(K_pp) (Haynsworth)
+    sigma = -1e-3
+    if n_negative > 0:
+        sigma = -1.0
+        for _ in range(60):
+            shifted = K_u.copy()
+            shifted.axpy(-sigma, M_u, PETSc.Mat.Structure.SUBSET_NONZERO_PATTERN)
+            below = _inertia(shifted)[0] - neg_p
+            shifted.destroy()
+            if below <= 0:
+                break
+            sigma *= 4.0
+    values, vec = _smallest(K_u, M_u, n, rigid, sigma)
 
     mode = None
     ell = wl = wl_dry = r_s = None
@@ -380,8 +400,11 @@ def _rigid_modes(solver: Any, K: PETSc.Mat, is_unp: PETSc.IS, pin_dofs) -> list[
     return out
 
 
-def _smallest(K, M, n: int, rigid) -> tuple[np.ndarray, PETSc.Vec | None]:
-    """The ``n`` eigenvalues of ``K x = w M x`` nearest zero, ascending, and the lowest mode."""
+def _smallest(K, M, n: int, rigid, sigma: float) -> tuple[np.ndarray, PETSc.Vec | None]:
+    """The ``n`` eigenvalues of ``K x = w M x`` above ``sigma``, ascending, and the lowest mode.
+
+    ``sigma < 0`` keeps ``K - sigma M`` regular with a rigid mode at 0 (deflated).
+    """
     from slepc4py import SLEPc
 
     eps = SLEPc.EPS().create(K.getComm())
@@ -389,8 +412,6 @@ def _smallest(K, M, n: int, rigid) -> tuple[np.ndarray, PETSc.Vec | None]:
     # M vanishes on q and s (condensed): a generalized problem with a singular B
     eps.setProblemType(SLEPc.EPS.ProblemType.GNHEP)
     eps.setDimensions(n)
-    # a small negative shift keeps K - sigma M regular with a rigid mode at 0
-    sigma = -1e-3
     eps.setTarget(sigma)
     eps.setWhichEigenpairs(SLEPc.EPS.Which.TARGET_REAL)
     st = eps.getST()
@@ -460,3 +481,46 @@ def _legendre(solver: Any, mode, ell_max: int | None) -> tuple[int | None, float
         c = (2 * ell + 1) / 2.0 * np.trapezoid(un * eval_legendre(ell, x), -x)
         power[ell] = c * c * 2.0 / (2 * ell + 1) / total
     return int(np.argmax(power)), r_s, power
+
+
+def surface_stretches(solver: Any) -> dict[str, float]:
+    """Elastic stretches on the surface of an axisymmetric body, relative to the swollen state.
+
+    ``Fe = Fes / Js^(1/3)`` (eq:Fdecomp with ``Fs = Js^(1/3) I``): the hoop stretch
+    ``Fe_tt = (1 + u_r/r) / (Js^(1/3) F^g_tt)``, the normal one ``n . Fe n`` (``n``
+    the reference radial direction) and their ratio ``xi = hoop/normal``, the
+    argument of Biot's equation (:func:`biot_equibiaxial_stretch`: an incompressible
+    equibiaxial state with this ``xi`` has the stretch ``xi^(1/3)``).  Means over the
+    surface nodes (area-weighted by ``r``, the axisymmetric weight).
+    """
+    kin, body, comm = solver.kin, solver.body, solver.comm
+    if kin.dimension != "axisymmetric":
+        raise ParameterError("surface_stretches: an axisymmetric body is needed")
+    c = solver.cst
+    x = kin.x
+    R = ufl.sqrt(x[0] ** 2 + x[1] ** 2)
+    n = ufl.as_vector([x[0] / R, x[1] / R, 0.0])
+    scale = c.Js ** (1.0 / 3.0)
+    hoop = c.Fes[2, 2] / scale
+    normal = ufl.dot(n, c.Fes * n) / scale
+    mesh = body.mesh
+    P1 = fem.functionspace(mesh, ("Lagrange", 1))
+    facets = body.facet_tags.find(body.boundaries["surface"])
+    dofs = fem.locate_dofs_topological(P1, mesh.topology.dim - 1, facets)
+    dofs = dofs[dofs < P1.dofmap.index_map.size_local]
+    r = P1.tabulate_dof_coordinates()[dofs, 0]
+    # the hoop stretch 1 + u_r/r is 0/0 on the axis (r = 0, weight 0): leave the axis out
+    on_axis = np.abs(r) < 1e-10
+    dofs, r = dofs[~on_axis], r[~on_axis]
+    values = []
+    for expr in (hoop, normal):
+        f = fem.Function(P1)
+        f.interpolate(fem.Expression(expr, P1.element.interpolation_points))
+        values.append(f.x.array[dofs])
+    weight = np.abs(r)
+    sums = comm.allreduce(
+        np.array([weight.sum(), (weight * values[0]).sum(), (weight * values[1]).sum()]),
+        op=MPI.SUM,
+    )
+    h, nn = sums[1] / sums[0], sums[2] / sums[0]
+    return dict(hoop=float(h), normal=float(nn), ratio=float(h / nn))

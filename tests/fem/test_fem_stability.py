@@ -1,0 +1,250 @@
+"""The stability check of a finite-element equilibrium against closed forms and limits.
+
+* the free-swollen stress-free sphere is stable: its lowest squared frequency (the
+  ``l = 2`` spheroidal mode) converges under refinement, drained below undrained, and
+  the tangent has exactly as many negative eigenvalues as constraint unknowns;
+* Biot's limit: a disc swollen stress free and then compressed equibiaxially by growth
+  (a homogeneous state the mesh represents exactly) turns unstable, undrained, where an
+  incompressible neo-Hookean half-space does (Biot's equation solved numerically);
+* a sphere with a tangentially grown outer layer turns unstable as the growth passes a
+  threshold, in a short surface mode;
+* the tau_g/tau_d = 100 sphere of examples/fem_sphere_axisymmetric.toml is stable at
+  t = 1; (slow) the check along the run to t = 2.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+from dolfinx import fem
+from scipy.special import expit
+
+import swellgrow.fem.solve as fem_solve
+from swellgrow.errors import ParameterError
+from swellgrow.fem.meshes import build_mesh
+from swellgrow.fem.solve import FemOptions, FemProblem, FemSolver
+from swellgrow.fem.stability import (
+    biot_equibiaxial_stretch,
+    stability_check,
+    surface_stretches,
+)
+from swellgrow.models.fem import fem_parameters
+from swellgrow.models.loading import ConstantPressure
+from swellgrow.physics.law import free_swelling_logit
+from swellgrow.physics.ops import DIAGONAL
+from swellgrow.scenario.load import parse_scenario
+
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "fem_sphere_axisymmetric.toml"
+
+
+@pytest.fixture(scope="module")
+def law_eps():
+    """The law and ``eps`` of the example (chi = 0.55, eta = 0.9, K/G = 1e6)."""
+    law, eps, _ = fem_parameters(parse_scenario(tomllib.loads(EXAMPLE.read_text())))
+    return law, eps
+
+
+def free_swollen(law, body) -> FemSolver:
+    sol = FemSolver(FemProblem(law, 0.0), body, ConstantPressure(0.0), FemOptions())
+    sol.initial_state()
+    return sol
+
+
+def free_stretch(law) -> float:
+    """The free-swelling stretch ``(Je/phi)^(1/3)`` (eq:exact_uniform at F^g = I)."""
+    phi = float(expit(free_swelling_logit(law)))
+    q = float(law.mixing.mu(DIAGONAL, np.array(phi), law.chi)) / (law.g * phi)
+    return (math.exp(q / law.k) / phi) ** (1.0 / 3.0)
+
+
+def set_growth(sol: FemSolver, values) -> None:
+    """``F^g`` components from ``values(X) -> (5, n)``, as the static problem's growth."""
+    VG, dofs = sol.V.sub(4).collapse()
+    g = fem.Function(VG)
+    g.interpolate(values)
+    sol.G_fixed.x.array[dofs] = g.x.array
+    sol.w.x.array[dofs] = g.x.array
+
+
+def continue_to(sol: FemSolver, growth, start: float, stop: float, steps: int) -> None:
+    """Static equilibria along ``growth(p)`` from ``p = start`` to ``stop``."""
+    for p in np.linspace(start, stop, steps + 1)[1:]:
+        set_growth(sol, growth(p))
+        assert sol._newton(sol.static_problem), f"no equilibrium at {p}"
+
+
+# ---------------------------------------------------------------- free swelling
+def test_free_swollen_sphere_is_stable_with_a_converging_margin(law_eps):
+    law, _ = law_eps
+    lowest = []
+    for ref in (0, 1, 2):
+        sol = free_swollen(law, build_mesh("sphere", "axisymmetric", ref))
+        drained = stability_check(sol, n=3, response="drained")
+        undrained = stability_check(sol, n=3, response="undrained")
+        for rep in (drained, undrained):
+            assert rep.stable and rep.n_negative == 0
+            # a stable saddle point: one negative eigenvalue per constraint unknown
+            assert rep.inertia[0] == rep.n_constraint_negative
+            assert rep.inertia[1] == 0
+            assert rep.asymmetry < 1e-12
+            assert rep.mode_l == 2  # the fundamental spheroidal mode of a free ball
+        # the drained energy is the undrained one minimised over the swelling
+        assert np.all(drained.eigenvalues <= undrained.eigenvalues + 1e-10)
+        lowest.append(drained.eigenvalues[0])
+    d1, d2 = abs(lowest[1] - lowest[0]), abs(lowest[2] - lowest[1])
+    assert lowest[2] > 1.0
+    assert d2 < 0.5 * d1 and d2 < 1e-3 * lowest[2]
+
+
+def test_bad_arguments_are_refused(law_eps):
+    law, _ = law_eps
+    sol = free_swollen(law, build_mesh("sphere", "axisymmetric", 0))
+    with pytest.raises(ParameterError, match="response"):
+        stability_check(sol, response="wet")
+    with pytest.raises(ParameterError, match="positive integer"):
+        stability_check(sol, n=0)
+
+
+# ---------------------------------------------------------------- Biot's limit
+def test_biot_equation_gives_the_known_thresholds():
+    lam = biot_equibiaxial_stretch()
+    xi = lam**3
+    assert xi**3 + xi**2 + 3 * xi - 1 == pytest.approx(0.0, abs=1e-12)
+    # equibiaxial and plane-strain critical stretches of the literature, to 3 digits
+    assert lam == pytest.approx(0.666, abs=1e-3)
+    assert math.sqrt(xi) == pytest.approx(0.544, abs=1e-3)
+
+
+def test_equibiaxially_compressed_disc_loses_stability_at_biot_threshold(law_eps):
+    """A disc (axisymmetric slab) on a sliding base, its sides held: growth ``c g`` in
+    the plane, ``c = 1/stretch_free``, makes the swollen state stress free at
+    ``g = 1`` and compresses it equibiaxially by ``1/g`` (relative to the swollen
+    state) for ``g > 1``; the undrained response is incompressible neo-Hookean in
+    ``Fe``, so the surface turns unstable at ``1/g`` = Biot's equibiaxial stretch."""
+    law, _ = law_eps
+    body = build_mesh("slab", "axisymmetric", 1, size=(1.0, 1.0, 0.5), grading=1.0)
+    sol = FemSolver(FemProblem(law, 0.0), body, ConstantPressure(0.0), FemOptions())
+    sol.initial_state()
+    c = 1.0 / free_stretch(law)
+    sol.uniform_guess()  # then u_r = 0 (sides held) and u_z = the free stretch
+    Vu, _ = sol.V.sub(0).collapse()
+    u = fem.Function(Vu)
+    u.interpolate(lambda X: np.vstack([0.0 * X[0], (1.0 / c - 1.0) * X[1]]))
+    sol.w.sub(0).interpolate(u)
+
+    def growth(g):
+        a = c * g
+        return lambda X: np.vstack(
+            [
+                np.full(X.shape[1], a),
+                0 * X[0],
+                0 * X[0],
+                np.ones(X.shape[1]),
+                np.full(X.shape[1], a),
+            ]
+        )
+
+    continue_to(sol, growth, 1.0, 1.0, 1)
+    rep = stability_check(sol, n=2, response="undrained")
+    assert rep.stable
+    biot = biot_equibiaxial_stretch()
+    g_stable, g_unstable = 1.0 / (1.015 * biot), 1.0 / (0.985 * biot)
+    continue_to(sol, growth, 1.0, g_stable, 10)
+    stable = stability_check(sol, n=2, response="undrained")
+    continue_to(sol, growth, g_stable, g_unstable, 2)
+    unstable = stability_check(sol, n=2, response="undrained")
+    assert stable.stable and stable.eigenvalues[0] > 0
+    assert not unstable.stable and unstable.n_negative >= 1
+    assert unstable.eigenvalues[0] < 0  # the lowest eigenvalue found is the negative one
+
+
+# ---------------------------------------------------------------- a grown layer
+def test_tangentially_grown_layer_turns_unstable_in_a_surface_mode(law_eps):
+    """``F^g = e_R e_R + lam (I - e_R e_R)`` in ``R > 0.9`` of the dry unit sphere."""
+    law, _ = law_eps
+    sol = free_swollen(law, build_mesh("sphere", "axisymmetric", 1))
+
+    def growth(lam):
+        def f(X):
+            R = np.maximum(np.hypot(X[0], X[1]), 1e-14)
+            nr, nz = X[0] / R, X[1] / R
+            g = np.where(R > 0.9, lam, 1.0)
+            off = (1 - g) * nr * nz
+            return np.vstack([g + (1 - g) * nr * nr, off, off, g + (1 - g) * nz * nz, g])
+
+        return f
+
+    continue_to(sol, growth, 1.0, 1.25, 5)
+    before = stability_check(sol, n=2)
+    stretch_before = surface_stretches(sol)["hoop"]
+    assert before.stable
+    # small steps: past the bifurcation Newton may jump to a buckled branch
+    lam, after = 1.25, before
+    while after.stable and lam < 1.4:
+        continue_to(sol, growth, lam, lam + 0.005, 1)
+        lam += 0.005
+        after = stability_check(sol, n=2)
+    stretch_after = surface_stretches(sol)["hoop"]
+    assert not after.stable and after.n_negative >= 1 and after.eigenvalues[0] < 0
+    assert stretch_after < stretch_before < 1.0  # the layer is compressed in the surface
+    assert after.mode_l is not None and after.mode_l >= 8  # a short surface wave
+    assert after.wavelength_dry == pytest.approx(2 * math.pi / after.mode_l)
+
+
+# ---------------------------------------------------------------- the example run
+def _run_with_checks(law, eps, ref, t_end, outputs):
+    """``solve_fem`` of the example with :func:`stability_check` at each output."""
+    made: list[FemSolver] = []
+
+    class Recording(FemSolver):
+        def __init__(self, *args, **kwargs):
+            super().__init__(*args, **kwargs)
+            made.append(self)
+
+    found = {}
+
+    def on_output(out):
+        if out.t > 0:
+            sol = made[-1]
+            found[round(out.t, 6)] = (stability_check(sol, n=2), surface_stretches(sol))
+
+    saved = fem_solve.FemSolver
+    fem_solve.FemSolver = Recording  # the hook solve_fem lacks (see the module's report)
+    try:
+        fem_solve.solve_fem(
+            FemProblem(law, eps),
+            build_mesh("sphere", "axisymmetric", ref),
+            ConstantPressure(0.0),
+            t_end=t_end,
+            output_times=outputs,
+            on_output=on_output,
+        )
+    finally:
+        fem_solve.FemSolver = saved
+    return found
+
+
+def test_example_sphere_is_stable_at_t1(law_eps):
+    law, eps = law_eps
+    found = _run_with_checks(law, eps, 1, 1.0, [1.0])
+    rep, stretch = found[1.0]
+    assert rep.stable and rep.mode_l == 2
+    assert stretch["hoop"] > biot_equibiaxial_stretch()
+
+
+@pytest.mark.slow
+def test_example_sphere_along_the_run(law_eps):
+    law, eps = law_eps
+    times = [1.0, 1.2, 1.4, 1.6, 1.8, 2.0]
+    for ref in (1, 2):
+        found = _run_with_checks(law, eps, ref, 2.0, times)
+        hoop = [found[t][1]["hoop"] for t in times]
+        assert np.all(np.diff(hoop) < 0)  # the rim is compressed more and more
+        assert found[1.0][0].stable
+        for t in times:
+            rep, st = found[t]
+            print(f"ref {ref} t {t}: {rep.stable} {rep.eigenvalues} l {rep.mode_l} {st}")
