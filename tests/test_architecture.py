@@ -35,7 +35,17 @@ ALLOWED: dict[str, set[str]] = {
     "models": {"errors", "parameters", "physics", "numerics", "scenario", "fem"},
     "solve": {"errors", "models", "scenario"},
     "io": {"", "errors", "parameters", "physics", "scenario", "models", "solve", "fem"},
-    "analysis": {"", "errors", "parameters", "physics", "scenario", "models", "solve", "io"},
+    "analysis": {
+        "",
+        "errors",
+        "parameters",
+        "physics",
+        "numerics",
+        "scenario",
+        "models",
+        "solve",
+        "io",
+    },
     "figures": {"", "errors", "parameters", "physics", "scenario", "models", "solve", "io"},
 }
 # the light core must not pull in an extra at import time (they are imported lazily)

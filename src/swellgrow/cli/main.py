@@ -556,6 +556,38 @@ def _on_term(signum, frame):  # SIGTERM: stop like Ctrl-C, keeping partial resul
     raise KeyboardInterrupt
 
 
+class _FieldOutput:
+    """``on_output`` of a model with fields: ParaView files and, at ``t_end``, a PNG.
+
+    Collective, like the solve: every rank calls it.  ``paths``: the files to list in
+    the manifest (the VTX ``.bp`` folders are named by ``fields.json``).
+    """
+
+    def __init__(self, folder: Path, t_end: float, *, plots: bool) -> None:
+        from swellgrow.io.fem_fields import FieldWriter
+
+        self.folder, self.t_end, self.plots = folder, t_end, plots
+        self.writer = FieldWriter(folder)
+        self.paths: list[Path] = []
+
+    def __call__(self, output) -> None:
+        self.writer(output)
+        if self.plots and output.t >= self.t_end * (1 - 1e-12):
+            from swellgrow.io.fem_fields import deformed_shape_png
+
+            png = deformed_shape_png(output, self.folder / "shape.png")
+            if png is not None:
+                self.paths.append(Path(png))
+
+    def close(self) -> None:
+        from swellgrow.io.fem_fields import INDEX
+
+        self.writer.close()
+        index = self.folder / INDEX
+        if index.exists():
+            self.paths.insert(0, index)
+
+
 def _run(args: argparse.Namespace) -> int:
     from swellgrow.cli.progress import ProgressLine
     from swellgrow.errors import RunInterrupted
@@ -578,6 +610,13 @@ def _run(args: argparse.Namespace) -> int:
     world: World = getattr(args, "world", None) or World(0, 1)
     # under mpirun every rank solves (a model's solve may be collective), rank 0 writes
     out_dir = _agreed(world, lambda: _out_folder(args, args.resume))
+    if world.comm is not None and world.size > 1:
+        out_dir = world.comm.bcast(out_dir, root=0)  # field files are written by all ranks
+    fields = None
+    if out_dir is not None and getattr(get_model(scenario.model), "field_output", False):
+        # field files are written by every rank together (collective), the rest by rank 0
+        fields = _FieldOutput(out_dir, scenario.time.t_end, plots=not args.no_plots)
+        options.update(on_output=fields)
     if world.rank != 0:
         out_dir = None
     if every_bar is not None:
@@ -602,6 +641,8 @@ def _run(args: argparse.Namespace) -> int:
     except (ConvergenceError, RunInterrupted) as exc:
         if progress is not None:
             progress.close("interrupted" if isinstance(exc, RunInterrupted) else "failed")
+        if fields is not None:
+            fields.close()  # the output times reached so far stay readable
         where = ""
         # a resume's folder keeps what it has unless there is a partial result to write
         if out_dir is not None and (exc.partial is not None or not args.resume):
@@ -626,6 +667,8 @@ def _run(args: argparse.Namespace) -> int:
         raise
     if progress is not None:
         progress.close()
+    if fields is not None:
+        fields.close()
     if out_dir is not None:
         try:
             paths = write_results(
@@ -641,6 +684,11 @@ def _run(args: argparse.Namespace) -> int:
                 f"interrupted while writing the plots and NetCDF file; the files listed in "
                 f"{out_dir / 'manifest.json'} are complete"
             ) from None
+        if fields is not None and fields.paths:
+            from swellgrow.io.atomic import update_manifest
+
+            update_manifest(out_dir, fields.paths)
+            paths = [*paths, *fields.paths]
         for path in paths:
             _warn(f"wrote {path}")
     d = result_dict(result, scenario)

@@ -145,6 +145,8 @@ class FemRun:
     events: dict[str, float | None]
     complete: bool
     message: str
+    #: the body volume ratio at t = 0 (the consistent initial state), nan before it
+    J0: float = math.nan
 
 
 def _bdf_weights(order: int, h: float, h_prev: float) -> tuple[float, float, float]:
@@ -584,7 +586,8 @@ def solve_fem(
         ev = dict(events)
         if getattr(loading, "shell", None) is not None:
             ev.update({k: v for k, v in loading.events().items()})
-        return FemRun(np.array(times), series, dict(stats), ev, complete, message)
+        j0 = state.get("J0", math.nan)
+        return FemRun(np.array(times), series, dict(stats), ev, complete, message, j0)
 
     def record(t: float) -> None:
         avg = sol.averages()

@@ -293,6 +293,8 @@ def solve_fem_scenario(
         keep = _scenario_times(t, scn.time.output)
         t, series = t[keep], {key: np.asarray(v)[keep] for key, v in series.items()}
         parameters["dofs"] = stats.get("dofs")
+        if run is not None and np.isfinite(getattr(run, "J0", np.nan)):
+            parameters["J0"] = float(run.J0)  # body volume ratio of the initial state
         return _result(t, series, parameters, stats, _events(loading, found), complete, message)
 
     try:
@@ -324,6 +326,8 @@ class FemModel:
 
     name = "fem"
     has_profiles = False  # the fields go to ParaView files (on_output)
+    #: ``solve`` takes ``on_output`` to write fields (``run --out`` passes a writer)
+    field_output = True
     supports_checkpoint = False
     reports_progress = True
     resolves_diffusion = MODEL_RULES["fem"].resolves_diffusion
