@@ -238,13 +238,84 @@ def test_example_sphere_is_stable_at_t1(law_eps):
 
 @pytest.mark.slow
 def test_example_sphere_along_the_run(law_eps):
+    """Stable while the rim is mildly compressed, on two meshes (numbers: -s)."""
     law, eps = law_eps
     times = [1.0, 1.2, 1.4, 1.6, 1.8, 2.0]
     for ref in (1, 2):
         found = _run_with_checks(law, eps, ref, 2.0, times)
         hoop = [found[t][1]["hoop"] for t in times]
         assert np.all(np.diff(hoop) < 0)  # the rim is compressed more and more
-        assert found[1.0][0].stable
+        assert all(found[t][0].stable for t in times if t <= 1.6)
         for t in times:
             rep, st = found[t]
-            print(f"ref {ref} t {t}: {rep.stable} {rep.eigenvalues} l {rep.mode_l} {st}")
+            print(f"ref {ref} t {t}: stable {rep.stable} {rep.eigenvalues} l {rep.mode_l} {st}")
+
+
+def _disc_threshold(law, ref: int, grading: float) -> float:
+    """The elastic stretch ``1/g`` at which the compressed disc turns unstable (bisection)."""
+    body = build_mesh("slab", "axisymmetric", ref, size=(1.0, 1.0, 0.5), grading=grading)
+    sol = FemSolver(FemProblem(law, 0.0), body, ConstantPressure(0.0), FemOptions())
+    sol.initial_state()
+    c = 1.0 / free_stretch(law)
+    sol.uniform_guess()
+    Vu, _ = sol.V.sub(0).collapse()
+    u = fem.Function(Vu)
+    u.interpolate(lambda X: np.vstack([0.0 * X[0], (1.0 / c - 1.0) * X[1]]))
+    sol.w.sub(0).interpolate(u)
+
+    def growth(g):
+        a = c * g
+        n = lambda X: np.full(X.shape[1], a)  # noqa: E731
+        return lambda X: np.vstack([n(X), 0 * X[0], 0 * X[0], np.ones(X.shape[1]), n(X)])
+
+    lo, hi = 1.0, 1.0 / (0.9 * biot_equibiaxial_stretch())
+    continue_to(sol, growth, 1.0, 1.0, 1)
+    good = (sol.w.x.array.copy(), lo)
+    while hi - lo > 2e-4:
+        mid = 0.5 * (lo + hi)
+        sol.w.x.array[:] = good[0]
+        continue_to(sol, growth, good[1], mid, max(1, int((mid - good[1]) / 0.05)))
+        if stability_check(sol, n=1, response="undrained").stable:
+            lo, good = mid, (sol.w.x.array.copy(), mid)
+        else:
+            hi = mid
+    return 2.0 / (lo + hi)
+
+
+@pytest.mark.slow
+def test_disc_threshold_converges_to_biot_on_a_uniform_mesh(law_eps):
+    law, _ = law_eps
+    biot = biot_equibiaxial_stretch()
+    errors = [abs(_disc_threshold(law, ref, 1.0) - biot) for ref in (1, 2)]
+    assert errors[1] < 0.6 * errors[0] and errors[1] < 5e-3 * biot
+
+
+MPI_SCRIPT = """
+import dolfinx_solver  # noqa: F401
+import tomllib
+from mpi4py import MPI
+from swellgrow.fem.meshes import build_mesh
+from swellgrow.fem.solve import FemOptions, FemProblem, FemSolver
+from swellgrow.fem.stability import stability_check
+from swellgrow.models.fem import fem_parameters
+from swellgrow.models.loading import ConstantPressure
+from swellgrow.scenario.load import parse_scenario
+law, _, _ = fem_parameters(parse_scenario(tomllib.loads(open({path!r}).read())))
+sol = FemSolver(FemProblem(law, 0.0), build_mesh("sphere", "axisymmetric", 1),
+                ConstantPressure(0.0), FemOptions())
+sol.initial_state()
+r = stability_check(sol, n=2)
+if MPI.COMM_WORLD.rank == 0:
+    print("RESULT", r.stable, repr(float(r.eigenvalues[0])), r.inertia[0], r.mode_l)
+"""
+
+
+def test_parallel_check_equals_serial(law_eps, run_mpi):
+    law, _ = law_eps
+    serial = stability_check(free_swollen(law, build_mesh("sphere", "axisymmetric", 1)), n=2)
+    out = run_mpi(MPI_SCRIPT.format(path=str(EXAMPLE)), nprocs=2)
+    line = next(ln for ln in out.splitlines() if ln.startswith("RESULT"))
+    _, stable, value, negative, ell = line.split()
+    assert stable == "True" and int(ell) == serial.mode_l
+    assert int(negative) == serial.inertia[0]
+    assert float(value) == pytest.approx(serial.eigenvalues[0], rel=1e-8)
