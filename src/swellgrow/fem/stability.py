@@ -48,6 +48,14 @@ shorter when ``tau_g/tau_d >> 1``, so the onset under growth is the **drained** 
 so drained eigenvalues are at most the undrained ones: undrained stability is
 necessary, drained stability is what a slow growth needs.  Biot's surface instability
 of an incompressible body (eq:Fdecomp with ``K/G -> inf``) is the undrained one.
+
+The check is of the discrete system: a mode the mesh cannot carry is not seen, and a
+mode the mesh makes too soft is.  Surface elements much longer along the surface than
+they are thick (the graded boundary layers of :func:`swellgrow.fem.meshes.build_mesh`)
+lower the discrete threshold of the shortest waves below Biot's; a flip whose mode
+is the mesh's shortest wave (``l`` near the number of surface cells) is a
+discretisation limit, not an onset, until a mesh refined along the surface confirms it
+(tests/fem/test_fem_stability.py compares a disc with Biot's threshold on both).
 """
 
 from __future__ import annotations
