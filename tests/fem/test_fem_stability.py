@@ -92,6 +92,7 @@ def test_free_swollen_sphere_is_stable_with_a_converging_margin(law_eps):
             assert rep.inertia[1] == 0
             assert rep.asymmetry < 1e-12
             assert rep.mode_l == 2  # the fundamental spheroidal mode of a free ball
+            assert not rep.mesh_limited and rep.surface_cells == 16 * 2**ref // 2
         # the drained energy is the undrained one minimised over the swelling
         assert np.all(drained.eigenvalues <= undrained.eigenvalues + 1e-10)
         lowest.append(drained.eigenvalues[0])
@@ -192,6 +193,8 @@ def test_tangentially_grown_layer_turns_unstable_in_a_surface_mode(law_eps):
     assert not after.stable and after.n_negative >= 1 and after.eigenvalues[0] < 0
     assert stretch_after < stretch_before < 1.0  # the layer is compressed in the surface
     assert after.mode_l is not None and after.mode_l >= 8  # a short surface wave
+    # on this graded mesh the first unstable wave is the shortest one it carries
+    assert after.mesh_limited
     assert after.wavelength_dry == pytest.approx(2 * math.pi / after.mode_l)
 
 

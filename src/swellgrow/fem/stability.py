@@ -124,6 +124,11 @@ class StabilityReport:
         mode.
     asymmetry
         ``|K - K^T| / |K|`` (Frobenius) of the tangent before symmetrisation.
+    surface_cells
+        Cells along the surface (axisymmetric bodies), the resolution of ``mode_l``.
+    mesh_limited
+        ``mode_l > surface_cells / 2``: fewer than two cells per half-wave, so the
+        mode is not resolved and its eigenvalue not converged (see the module notes).
     mode
         The displacement of the lowest mode (a DOLFINx function), or ``None``.
     """
@@ -140,6 +145,8 @@ class StabilityReport:
     r_surface: float | None
     legendre_power: np.ndarray
     asymmetry: float
+    surface_cells: int | None = None
+    mesh_limited: bool = False
     mode: Any = field(default=None, repr=False, compare=False)
 
 
@@ -349,7 +356,7 @@ def stability_check(
     values, vec = _smallest(K_u, M_u, n, rigid, sigma)
 
     mode = None
-    ell = wl = wl_dry = r_s = None
+    ell = wl = wl_dry = r_s = cells = None
     power = np.zeros(0)
     if vec is not None:
         full = fem.Function(V)
@@ -363,6 +370,7 @@ def stability_check(
         mode.name = "mode"
         if kin.dimension == "axisymmetric" and solver.body.shape in ("sphere", "ellipsoid"):
             ell, r_s, power = _legendre(solver, mode, ell_max)
+            cells = _surface_cells(solver)
             if ell is not None and ell > 0:
                 wl, wl_dry = 2.0 * math.pi * r_s / ell, 2.0 * math.pi / ell
     for m_ in (K, M, K_all, K_pp, K_u, M_u):
@@ -380,6 +388,8 @@ def stability_check(
         r_surface=r_s,
         legendre_power=power,
         asymmetry=float(asym),
+        surface_cells=cells,
+        mesh_limited=bool(ell is not None and cells is not None and ell > cells / 2),
         mode=mode,
     )
 
@@ -449,6 +459,17 @@ def _smallest(K, M, n: int, rigid, sigma: float) -> tuple[np.ndarray, PETSc.Vec 
     lowest = vecs[int(order[0])]
     eps.destroy()
     return values, lowest
+
+
+def _surface_cells(solver: Any) -> int:
+    """The number of facets on the surface (each counted by the rank that owns it)."""
+    body = solver.body
+    mesh = body.mesh
+    fdim = mesh.topology.dim - 1
+    mesh.topology.create_entities(fdim)
+    facets = body.facet_tags.find(body.boundaries["surface"])
+    owned = int(np.sum(facets < mesh.topology.index_map(fdim).size_local))
+    return int(solver.comm.allreduce(owned, op=MPI.SUM))
 
 
 def _legendre(solver: Any, mode, ell_max: int | None) -> tuple[int | None, float, np.ndarray]:
