@@ -42,6 +42,9 @@ __all__ = [
     "Onset",
     "auto_ells",
     "base_states",
+    "coarse_ells",
+    "critical_series",
+    "one_blas_thread",
     "onset",
     "stability_margins",
 ]
@@ -98,6 +101,27 @@ def auto_ells(ell_max: int = 400) -> np.ndarray:
     low = np.arange(2, min(20, ell_max) + 1)
     high = np.unique(np.round(np.geomspace(21, ell_max, 30)).astype(int)) if ell_max > 20 else []
     return np.unique(np.concatenate([low, high])).astype(int)
+
+
+def coarse_ells(ell_max: int = 400, per_decade: int = 8) -> np.ndarray:
+    """Degrees 2..6, then about ``per_decade`` per decade up to ``ell_max``.
+
+    The degrees of ``[stability] modes = "auto"`` (see
+    :func:`swellgrow.models.spherical.stability_modes`): a cheap sampling for maps.
+    """
+    from swellgrow.models.spherical import stability_modes
+    from swellgrow.scenario.schema import StabilitySpec
+
+    if ell_max < 2 or per_decade < 1:
+        raise ParameterError(f"coarse_ells: need ell_max >= 2, per_decade >= 1, got {ell_max}")
+    return stability_modes(StabilitySpec(ell_max=int(ell_max), per_decade=int(per_decade)))
+
+
+def one_blas_thread():
+    """:func:`swellgrow.models.spherical.one_blas_thread` (one OpenBLAS thread in a block)."""
+    from swellgrow.models.spherical import one_blas_thread as one
+
+    return one()
 
 
 def _driver(scn):
@@ -165,9 +189,10 @@ def stability_margins(
         raise ParameterError("ells: give degrees >= 2 (l = 1 is a rigid translation)")
     states = base_states(source, scenario)
     vals = np.empty((len(states), ells.size))
-    for i, st in enumerate(states):
-        ms = ModeStiffness.of(st, drained=drained)
-        vals[i] = [margin(ms, int(ell)) for ell in ells]
+    with one_blas_thread():
+        for i, st in enumerate(states):
+            ms = ModeStiffness.of(st, drained=drained)
+            vals[i] = [margin(ms, int(ell)) for ell in ells]
     return Margins(
         t=np.array([s.t for s in states]),
         ells=ells,
@@ -176,6 +201,17 @@ def stability_margins(
         hoop_stretch=np.array([s.hoop_elastic_stretch()[-1] for s in states]),
         drained=drained,
     )
+
+
+def critical_series(m: Margins) -> tuple[np.ndarray, np.ndarray]:
+    """Per output time, the smallest margin over ``m.ells`` and the degree that has it.
+
+    Returns ``(margin, ell)``, each of shape ``(n_times,)``: ``margin < 0`` where the
+    frozen spherical state is unstable against that degree (``G/R0^2``).
+    """
+    j = np.argmin(m.values, axis=1)
+    rows = np.arange(m.values.shape[0])
+    return m.values[rows, j].copy(), m.ells[j].astype(float)
 
 
 def _crossings(m: Margins) -> np.ndarray:

@@ -19,9 +19,11 @@ checkpoints with their restart.
 
 from __future__ import annotations
 
+import contextlib
+import ctypes
 import dataclasses
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
@@ -37,13 +39,14 @@ from swellgrow.models.base import MAX_CHECKPOINTS, Result, checkpoint_times
 from swellgrow.models.loading import Loading, build_loading
 from swellgrow.models.material_groups import growth_groups
 from swellgrow.numerics import spherical_fv as fv
+from swellgrow.numerics import spherical_stability as stab
 from swellgrow.numerics.bdf import BDF, BDFOptions, IntegratorState
 from swellgrow.numerics.mesh import RadialMesh
 from swellgrow.physics import limits as L
 from swellgrow.physics.law import NEO_HOOKEAN, free_swelling_logit
 from swellgrow.physics.mixing import mu_mix_bar
 from swellgrow.scenario.model_rules import MODEL_RULES
-from swellgrow.scenario.schema import Scenario
+from swellgrow.scenario.schema import Scenario, StabilitySpec
 
 __all__ = [
     "MAX_CHECKPOINTS",
@@ -51,8 +54,11 @@ __all__ = [
     "SphericalModel",
     "SphericalResult",
     "checkpoint_times",
+    "STABILITY_COLUMNS",
     "consistent_state",
+    "one_blas_thread",
     "solve_spherical",
+    "stability_modes",
     "uniform_guess",
 ]
 
@@ -81,6 +87,15 @@ SERIES_COLUMNS: dict[str, str] = {
     "mass_balance": "|surface influx - consumption| / consumption at Gamma_bar = 1, "
     "the algebraic residual of the conservative scheme "
     "(nan for transient or infinitely fast diffusion)",
+}
+
+#: The time series a ``[stability]`` table adds (and only then: a run without one writes
+#: exactly the columns of :data:`SERIES_COLUMNS`).
+STABILITY_COLUMNS: dict[str, str] = {
+    "stability_margin": "smallest stability margin over the [stability] degrees l: the "
+    "least eigenvalue of the incremental stiffness of the frozen-growth state against "
+    "Y_l modes, in G/R0^2 (< 0: the spherical state is unstable)",
+    "critical_mode": "the degree l of that smallest margin",
 }
 
 #: What each profile column means (all dimensionless).
@@ -132,6 +147,8 @@ class SphericalResult(Result):
     complete: bool = True
     message: str = ""
     last_state: np.ndarray | None = None
+    stability_margin: np.ndarray | None = None
+    critical_mode: np.ndarray | None = None
 
     MODEL: ClassVar[str] = "spherical"
     SERIES: ClassVar[tuple[str, ...]] = (
@@ -145,6 +162,13 @@ class SphericalResult(Result):
     )
     COLUMNS: ClassVar[dict[str, str]] = SERIES_COLUMNS
     PROFILE_COLUMNS: ClassVar[dict[str, str]] = PROFILE_COLUMNS
+
+    def __post_init__(self) -> None:
+        # a run with [stability] reports two more series: the instance's SERIES and
+        # COLUMNS, which the generic Result machinery (to_dict, to_xarray) reads
+        if self.stability_margin is not None:
+            self.SERIES = (*type(self).SERIES, *STABILITY_COLUMNS)
+            self.COLUMNS = {**type(self).COLUMNS, **STABILITY_COLUMNS}
 
     def _profile_dict(self) -> dict[str, Any]:
         return {
@@ -306,6 +330,100 @@ def uniform_guess(model: fv.SphericalFV, p: fv.SphericalParameters, pb: float = 
     return model.uniform_state(1.0 / phi0, float(mu_mix_bar(phi0, p.chi)) / (p.g * phi0))
 
 
+def stability_modes(spec: StabilitySpec) -> np.ndarray:
+    """The degrees ``l`` of a ``[stability]`` table (its list, or those of ``"auto"``).
+
+    ``"auto"``: 2 to 6, then about ``per_decade`` degrees per decade, log-spaced from 7 to
+    ``ell_max`` (short waves: the critical band of a compressed rim is broad, so a coarse
+    logarithmic sampling finds the onset to within the band, see docs/stability.md).
+    """
+    if spec.modes is not None:
+        return np.array(spec.modes, dtype=int)
+    ell_max = int(spec.ell_max)
+    low = np.arange(2, min(6, ell_max) + 1)
+    if ell_max <= 6:
+        return low.astype(int)
+    n = max(2, int(round(spec.per_decade * math.log10(ell_max / 7.0))) + 1)
+    high = np.round(np.geomspace(7, ell_max, n)).astype(int)
+    return np.unique(np.concatenate([low, high])).astype(int)
+
+
+#: The set-threads entry points of the OpenBLAS builds numpy and scipy load, in order.
+_BLAS_SETTERS = (
+    "scipy_openblas_set_num_threads64_",
+    "scipy_openblas_set_num_threads",
+    "openblas_set_num_threads64_",
+    "openblas_set_num_threads",
+)
+
+
+def _blas_libraries() -> list[tuple[Any, str, str]]:
+    """``(library, setter, getter)`` of every loaded OpenBLAS (Linux ``/proc/self/maps``)."""
+    found: list[tuple[Any, str, str]] = []
+    try:
+        with open("/proc/self/maps", encoding="utf-8") as fh:
+            paths = {line.split()[-1] for line in fh if "openblas" in line.lower()}
+    except OSError:
+        return found
+    for path in sorted(paths):
+        try:
+            lib = ctypes.CDLL(path)
+        except OSError:
+            continue
+        for name in _BLAS_SETTERS:
+            getter = name.replace("set_num_threads", "get_num_threads")
+            if hasattr(lib, name) and hasattr(lib, getter):
+                found.append((lib, name, getter))
+                break
+    return found
+
+
+@contextlib.contextmanager
+def one_blas_thread() -> Iterator[None]:
+    """Run the block with the loaded OpenBLAS libraries on one thread, then restore them.
+
+    The stability margins are many small dense eigenproblems: threaded BLAS only adds
+    synchronisation, and on a machine with few cores shared with other processes it was
+    measured tens of times slower than one thread.  ``threadpoolctl`` does this for any
+    BLAS but is not a dependency, so the OpenBLAS entry points are called directly; any
+    other BLAS is left alone (``OMP_NUM_THREADS=1`` before Python starts then helps).
+    """
+    libs = _blas_libraries()
+    saved = [int(getattr(lib, getter)()) for lib, _, getter in libs]
+    for lib, setter, _ in libs:
+        getattr(lib, setter)(1)
+    try:
+        yield
+    finally:
+        for (lib, setter, _), n in zip(libs, saved, strict=True):
+            getattr(lib, setter)(n)
+
+
+def first_crossing(t: np.ndarray, values: np.ndarray, ells: np.ndarray):
+    """The first zero crossing of any column of ``values`` (margins at times ``t``).
+
+    Linear interpolation between the output times that bracket it.  Returns
+    ``(t_c, ell_c)``, or ``(None, None)`` when every margin stays positive (NaN margins,
+    of a mode whose eigen-solve failed, are ignored).
+    """
+    best_t, best_ell = math.inf, None
+    for j in range(values.shape[1]):
+        v = values[:, j]
+        neg = np.nonzero(v <= 0.0)[0]
+        if neg.size == 0:
+            continue
+        i = int(neg[0])
+        if i == 0:
+            tc = float(t[0])
+        elif not np.isfinite(v[i - 1]):
+            continue
+        else:
+            tc = float(t[i - 1] + (t[i] - t[i - 1]) * v[i - 1] / (v[i - 1] - v[i]))
+        if tc < best_t:
+            best_t, best_ell = tc, int(ells[j])
+    return (None, None) if best_ell is None else (best_t, best_ell)
+
+
 class SphericalDriver:
     """One run of a spherical scenario, its state in named fields.
 
@@ -384,6 +502,10 @@ class SphericalDriver:
         self.prev_t, self.prev_J = 0.0, math.nan
         shell = scn.loading.shell
         self.burst_time = shell.burst_time if shell is not None else None
+        # [stability]: the degrees, and the margins of each saved state once computed
+        # (the result is asked for at every checkpoint: each state is analysed once)
+        self.ells = None if scn.stability is None else stability_modes(scn.stability)
+        self.margins: list[np.ndarray] = []
 
     # ------------------------------------------------------------------ the run
     def run(self, resume: dict[str, Any] | None = None) -> SphericalResult:
@@ -577,6 +699,24 @@ class SphericalDriver:
         if self.n_checkpoints is not None:
             stats["checkpoints"] = self.n_checkpoints
         J0 = self.J0
+        events = self.loading.events()
+        extra: dict[str, Any] = {}
+        if self.ells is not None:
+            values = self._stability_margins(n)
+            with np.errstate(invalid="ignore"):
+                finite = np.isfinite(values).any(axis=1)
+                low = np.where(
+                    finite, np.nanmin(np.where(np.isfinite(values), values, np.inf), axis=1), np.nan
+                )
+                j = np.argmin(np.where(np.isfinite(values), values, np.inf), axis=1)
+            extra = dict(
+                stability_margin=low,
+                critical_mode=np.where(finite, self.ells[j].astype(float), np.nan),
+            )
+            t_c, ell_c = first_crossing(t, values, self.ells)
+            events = dict(events, instability_time=t_c, instability_mode=ell_c)
+            if t_c is not None:
+                message = _join_messages(message, self._instability_note(t_c, ell_c, profiles))
         return SphericalResult(
             t=t,
             J_bar=jbar,
@@ -590,11 +730,44 @@ class SphericalDriver:
             profiles=profiles,
             parameters=self.derived,
             stats=stats,
-            events=self.loading.events(),
+            events=events,
             complete=complete,
             message=message,
             last_state=self.last_x if last_state is None else last_state,
+            **extra,
         )
+
+    def _stability_margins(self, n: int) -> np.ndarray:
+        """Margins ``(n, n_ells)`` of the first ``n`` saved states (computed once each)."""
+        drained = self.scn.stability.drained
+        with one_blas_thread():
+            for t, x in self.saved[len(self.margins) : n]:
+                ms = stab.ModeStiffness.of(
+                    stab.BaseState.from_solver(self.model, x, t), drained=drained
+                )
+                row = np.full(self.ells.size, np.nan)
+                for k, ell in enumerate(self.ells):
+                    try:
+                        row[k] = stab.margin(ms, int(ell))
+                    except ConvergenceError:
+                        pass  # left NaN: the other degrees still say where the state stands
+                self.margins.append(row)
+        return np.array(self.margins[:n], dtype=float).reshape(n, self.ells.size)
+
+    def _instability_note(self, t_c: float, ell_c: int, profiles: dict[str, np.ndarray]) -> str:
+        t = np.array([r.t for r in self.rows], dtype=float)
+        r_s = float(np.interp(t_c, t, profiles["r"][:, -1])) if t.size else math.nan
+        kind = "drained" if self.scn.stability.drained else "undrained"
+        return (
+            f"the spherical state loses stability at t = {t_c:.4g} tau_g ({kind}, frozen growth; "
+            f"first mode l = {ell_c} of those analysed, wavelength 2 pi r/l = "
+            f"{2 * math.pi * r_s / ell_c:.3g} R0): results beyond t = {t_c:.4g} follow the "
+            "symmetric branch, which a non-spherical perturbation would leave"
+        )
+
+
+def _join_messages(*parts: str) -> str:
+    return "; ".join(p for p in parts if p)
 
 
 def solve_spherical(
@@ -714,7 +887,11 @@ class SphericalModel:
     resolves_diffusion = MODEL_RULES["spherical"].resolves_diffusion
     uses_mesh = True
     scenario_keys = MODEL_RULES["spherical"].optional_keys
+    #: ``instability_time`` and ``instability_mode`` only with ``[stability]``
     event_names = ("burst_time", "contact_time")
+    optional_event_names = ("instability_time", "instability_mode")
+    #: series a result has only when its scenario asked for them (``[stability]``)
+    optional_series_columns = STABILITY_COLUMNS
     default_fit_rtol: float | None = FIT_RTOL
     fit_atol_follows_rtol = True
     series_columns = SERIES_COLUMNS

@@ -27,6 +27,7 @@ from swellgrow.scenario.schema import (
     Scenario,
     ShellSpec,
     SolverSpec,
+    StabilitySpec,
     TimeSpec,
 )
 from swellgrow.scenario.units import (
@@ -332,6 +333,46 @@ def _solver(sec: _Section | None) -> SolverSpec:
     return spec
 
 
+#: The largest degree ``l`` a ``[stability]`` table may ask for (the radial mesh must
+#: resolve a wave of length ``2 pi r/l``; beyond a few thousand no default mesh does).
+ELL_LIMIT = 5000
+
+
+def _stability(sec: _Section) -> StabilitySpec:
+    key = "stability.modes"
+    raw = sec.raw("modes") if sec.has("modes") else "auto"
+    if raw == "auto":
+        modes = None
+    elif isinstance(raw, list) and raw:
+        bad = [
+            v
+            for v in raw
+            if isinstance(v, bool) or not isinstance(v, int) or not 2 <= v <= ELL_LIMIT
+        ]
+        if bad:
+            raise ScenarioError(
+                f"{key}: {_short(bad[0])} is not allowed; allowed: integer degrees "
+                f"2 <= l <= {ELL_LIMIT} (l = 1 is a rigid translation)"
+            )
+        if len(set(raw)) != len(raw):
+            raise ScenarioError(f"{key}: degrees must not repeat, got {_short(raw)}")
+        modes = tuple(sorted(int(v) for v in raw))
+    else:
+        raise ScenarioError(
+            f'{key}: expected "auto" or a non-empty list of degrees l >= 2, got {_short(raw)}'
+        )
+    if modes is not None and (sec.has("ell_max") or sec.has("per_decade")):
+        raise ScenarioError('stability: ell_max and per_decade apply to modes = "auto" only')
+    spec = StabilitySpec(
+        modes=modes,
+        ell_max=sec.integer("ell_max", StabilitySpec.ell_max, 2, ELL_LIMIT),
+        per_decade=sec.integer("per_decade", StabilitySpec.per_decade, 1, 100),
+        drained=sec.boolean("drained", StabilitySpec.drained),
+    )
+    sec.finish()
+    return spec
+
+
 def parse_scenario(data: Mapping[str, Any], *, base_dir: str | Path | None = None) -> Scenario:
     """Validate a scenario given as a mapping (the parsed TOML).
 
@@ -344,10 +385,14 @@ def parse_scenario(data: Mapping[str, Any], *, base_dir: str | Path | None = Non
     if not isinstance(data, Mapping):
         raise ScenarioError(f"a scenario must be a table of keys, got {type(data).__name__}")
     if is_physical(dict(data)):
+        # [stability] has no units: it passes through the conversion unchanged
+        rest = {k: v for k, v in data.items() if k != "stability"}
         try:
-            dimensionless, info = to_dimensionless(dict(data))
+            dimensionless, info = to_dimensionless(rest)
         except UnitsError as exc:
             raise ScenarioError(str(exc)) from None
+        if "stability" in data:
+            dimensionless["stability"] = data["stability"]
         scn = _parse_dimensionless(dimensionless, base_dir)
         return dataclasses.replace(scn, units=info, source=dict(data))
     return _parse_dimensionless(data, base_dir)
@@ -386,6 +431,9 @@ def _parse_dimensionless(data: Mapping[str, Any], base_dir: str | Path | None = 
     geometry = None
     if top.has("geometry"):
         geometry = parse_geometry(_Section("geometry", top.raw("geometry")), base_dir)
+    stability = None
+    if top.has("stability"):
+        stability = _stability(_Section("stability", top.raw("stability")))
     top.finish()
     rules = MODEL_RULES[model]
     used = {
@@ -395,6 +443,7 @@ def _parse_dimensionless(data: Mapping[str, Any], base_dir: str | Path | None = 
         "diffusion.transient": diffusion.transient,
         "solver.fixed_step": solver.fixed_step is not None,
         "solver.order": solver.order is not None,
+        "stability": stability is not None,
     }
     for name in OPTIONAL_SCENARIO_KEYS:
         if used[name] and name not in rules.optional_keys:
@@ -419,6 +468,7 @@ def _parse_dimensionless(data: Mapping[str, Any], base_dir: str | Path | None = 
         solver=solver,
         mesh=mesh,
         geometry=geometry,
+        stability=stability,
         source=dict(data),
     )
 

@@ -21,6 +21,7 @@ OPTIONAL_SCENARIO_KEYS = (
     "diffusion.transient",
     "solver.fixed_step",
     "solver.order",
+    "stability",
 )
 
 

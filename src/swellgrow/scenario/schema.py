@@ -126,11 +126,30 @@ class SolverSpec:
 
 
 @dataclass(frozen=True)
+class StabilitySpec:
+    """``[stability]`` (spherical model): linear stability against modes ``Y_l`` (issue 15).
+
+    At every output time the growth state is frozen and the smallest eigenvalue of the
+    incremental stiffness of each degree ``l`` is computed
+    (:mod:`swellgrow.numerics.spherical_stability`).  ``modes``: the degrees (each
+    ``>= 2``), or ``None`` for ``"auto"`` (degrees 2 to 6, then about ``per_decade``
+    per decade up to ``ell_max``); ``drained``: the chemical potential held at its
+    base field (``True``, the more compliant bound) or the swelling frozen (``False``).
+    """
+
+    modes: tuple[int, ...] | None = None
+    ell_max: int = 400
+    per_decade: int = 8
+    drained: bool = True
+
+
+@dataclass(frozen=True)
 class Scenario:
     """One simulation.  ``source`` is the raw TOML mapping it was read from.
 
     ``geometry`` is the body of a finite-element scenario (``None`` for the models
-    whose body is fixed: the uniform and spherical ones).
+    whose body is fixed: the uniform and spherical ones); ``stability`` the optional
+    ``[stability]`` table of a spherical one (``None``: no stability analysis).
     """
 
     model: str
@@ -141,6 +160,7 @@ class Scenario:
     solver: SolverSpec = field(default_factory=SolverSpec)
     mesh: MeshSpec = field(default_factory=MeshSpec)
     geometry: GeometrySpec | None = None
+    stability: StabilitySpec | None = None
     source: dict[str, Any] = field(default_factory=dict, compare=False)
     units: Any = None  # swellgrow.scenario.units.UnitsInfo for physical scenarios
 
