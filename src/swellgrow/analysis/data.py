@@ -1,5 +1,13 @@
 """Experimental data files: a CSV table with a small ``# key: value`` metadata header.
 
+This is swellgrow's one format for measured growth curves (a volume ratio against
+time).  ``swellgrow fit`` reads its datasets in it, and ``swellgrow reproduce fig11
+--data FILE`` draws such a file on panel (a) when its ``quantity`` is ``Jg_mean``
+(the growth volume ratio; the former ``time_h,Jg`` columns are still read there, with
+a deprecation warning).  ``examples/data/`` holds files in it (synthetic, and
+labelled so).  The column header names no unit: the time unit is the ``time_unit``
+entry, the values are ratios (unit 1).
+
 Format (UTF-8 text)::
 
     # condition: free growth, no capsule

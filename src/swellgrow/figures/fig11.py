@@ -23,8 +23,9 @@ choices.
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -85,13 +86,17 @@ FIG11_PARAMETERS: dict[str, Any] = {
 }
 """Fig. 11: Table 3 parameter set, the ``G_c/G`` values of (a) and the range of (b)."""
 
-#: Column sets accepted in a ``--data`` file for Fig. 11, by panel.
+#: Column sets of the plain CSV form of a ``--data`` file, by panel (panel a: deprecated,
+#: a growth curve is read in the format of :mod:`swellgrow.analysis.data`).
 FIG11_DATA_COLUMNS: dict[str, tuple[str, ...]] = {
     "a": ("time_h", "Jg"),
     "b": ("Gc_over_G", "phi", "Gamma_per_h"),
 }
 
-_DATA_HELP = "time_h,Jg for panel (a), or Gc_over_G with phi and/or Gamma_per_h for panel (b)"
+_DATA_HELP = (
+    "time,volume_ratio[,error] with a '# key: value' header (swellgrow.analysis.data) for "
+    "panel (a), or Gc_over_G with phi and/or Gamma_per_h for panel (b)"
+)
 
 # ---------------------------------------------------------------------------
 # Fig. 11: user data
@@ -112,11 +117,15 @@ class Fig11Data:
     points
         For each measured quantity (``'Jg'``, ``'phi'``, ``'Gamma_per_h'``) the
         ``(x, y)`` arrays of its points, empty cells left out.
+    time_unit
+        ``'hour'`` (panel a times in hours), or ``'tau_g'``: times in units of the
+        growth time scale, converted to hours by :func:`build_fig11`.
     """
 
     path: Path
     panel: str
     points: dict[str, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
+    time_unit: str = "hour"
 
 
 def _data_error(path: Path, problem: str) -> ParameterError:
@@ -135,21 +144,32 @@ def _check_value(path: Path, line: int, name: str, value: float) -> None:
 def read_fig11_data(path: str | Path) -> Fig11Data:
     """Read a user's data file for Fig. 11.
 
-    The file is CSV: lines starting with ``#`` and blank lines are ignored, the
-    first other line names the columns, each further line is one point.  Accepted
-    columns are ``time_h,Jg`` (panel a: growth volume ratio against time in hours)
-    or ``Gc_over_G`` with ``phi`` and/or ``Gamma_per_h`` (panel b: steady solid
-    fraction and growth rate in 1/h against the stiffness ratio), in any order.
-    When both ``phi`` and ``Gamma_per_h`` are given, a cell of either may be left
-    empty.
+    Panel (a), a growth curve, is read in swellgrow's one format for measured growth
+    curves (:mod:`swellgrow.analysis.data`, the format ``swellgrow fit`` reads): a
+    ``# key: value`` header with ``time_unit``, ``condition``, ``source`` and
+    ``quantity: Jg_mean`` (the panel shows the growth volume ratio ``J^g``), then
+    ``time,volume_ratio[,error]``.  Times in ``hour``, ``day`` or ``s`` are drawn in
+    hours; times in ``tau_g`` are converted with the ``tau_g`` of the figure's
+    parameter set when the figure is built.
+
+    Panel (b) is no time series but steady states against the stiffness ratio: a
+    CSV with ``Gc_over_G`` and ``phi`` and/or ``Gamma_per_h`` (steady solid fraction
+    and growth rate in 1/h), in any order; lines starting with ``#`` and blank lines
+    are ignored, and when both ``phi`` and ``Gamma_per_h`` are given a cell of either
+    may be left empty.
+
+    The former panel (a) columns ``time_h,Jg`` are still read, with a
+    :class:`FutureWarning`: they will be refused in a later version.
 
     Raises
     ------
     ParameterError
         One line naming the file and the problem: a missing or unreadable file,
         no header or no data rows, unknown, duplicate or missing columns, a row of
-        the wrong length, a non-numeric or non-finite value, or a value outside
-        its range (``Jg > 0``, ``Gc_over_G > 0``, ``0 < phi <= 1``).
+        the wrong length, a non-numeric or non-finite value, a value outside its
+        range (``Jg > 0``, ``Gc_over_G > 0``, ``0 < phi <= 1``), or a growth-curve
+        file whose quantity is not ``Jg_mean``
+        (:class:`swellgrow.analysis.data.DataError`).
     """
     path = Path(path)
     try:
@@ -162,6 +182,9 @@ def read_fig11_data(path: str | Path) -> Fig11Data:
         raise _data_error(path, "not a UTF-8 text file") from None
     except OSError as exc:
         raise _data_error(path, f"cannot read the file ({exc.strerror})") from None
+
+    if _is_growth_curve(text):
+        return _from_growth_curve(path, text)
 
     lines = [
         (i, line.strip())
@@ -187,6 +210,14 @@ def read_fig11_data(path: str | Path) -> Fig11Data:
         panel, x_name = "a", "time_h"
         required = {"time_h", "Jg"}
         y_names = ["Jg"]
+        warnings.warn(
+            f"--data {path}: the columns time_h,Jg are deprecated; write the growth curve "
+            "in the format of 'swellgrow fit' ('# time_unit: hour', '# quantity: Jg_mean', "
+            "'# condition: ...', '# source: ...', then time,volume_ratio[,error]; see "
+            "swellgrow.analysis.data)",
+            FutureWarning,
+            stacklevel=2,
+        )
     else:
         panel, x_name = "b", "Gc_over_G"
         required = {"Gc_over_G"}
@@ -238,6 +269,36 @@ def read_fig11_data(path: str | Path) -> Fig11Data:
                 ys[n].append(y)
     points = {n: (np.array(xs[n], dtype=float), np.array(ys[n], dtype=float)) for n in y_names}
     return Fig11Data(path=path, panel=panel, points=points)
+
+
+def _is_growth_curve(text: str) -> bool:
+    """Whether ``text`` is in the growth-curve format (its header names ``time``)."""
+    for raw in text.splitlines():
+        line = raw.strip()
+        if line and not line.startswith("#"):
+            return "time" in [c.strip().strip('"').strip() for c in line.split(",")]
+    return False
+
+
+def _from_growth_curve(path: Path, text: str) -> Fig11Data:
+    """Panel (a) points from a file of :mod:`swellgrow.analysis.data` (times kept as given)."""
+    from swellgrow.analysis.data import parse_data  # the one reader of growth curves
+
+    data = parse_data(text, path)
+    if data.quantity != "Jg_mean":
+        raise _data_error(
+            path,
+            f"panel (a) shows the growth volume ratio J^g: give '# quantity: Jg_mean', "
+            f"not {data.quantity}",
+        )
+    per_hour = {"hour": 1.0, "day": 24.0, "s": 1.0 / SECONDS_PER_HOUR, "tau_g": 1.0}
+    hours = data.time * per_hour[data.time_unit]
+    return Fig11Data(
+        path=path,
+        panel="a",
+        points={"Jg": (hours, data.value)},
+        time_unit="tau_g" if data.time_unit == "tau_g" else "hour",
+    )
 
 
 def _data_table(data: Fig11Data, stem: str, panel: str, x: Column, y: Column) -> Table:
@@ -416,6 +477,10 @@ def build_fig11(
             axis="right",
         ),
     ]
+    if data is not None and data.time_unit == "tau_g":
+        # growth-curve times in tau_g: in hours with this parameter set's tau_g
+        t, jg = data.points["Jg"]
+        data = replace(data, points={"Jg": (t * tau_h, jg)}, time_unit="hour")
     if data is not None:
         label = f"user data ({data.path.name})"
         if data.panel == "a":

@@ -5,17 +5,21 @@ rate against time.  ``profiles.png`` (spherical): each field at every output tim
 (coloured by time, with a colour bar) against the dry reference radius R, against the
 current radius r, and against the depth below the surface on a log axis (the rim,
 where the fields change over a sliver of R).
+
+A result folder is redrawn from :func:`swellgrow.io.results.read_summary` (the one
+reader of ``summary.json`` and ``profiles.csv``) and :func:`plot_summary`, as
+``swellgrow plot DIR`` does; this module reads no result file itself, because
+``io.results`` imports it to draw the plots of a run (the other way would be a cycle).
 """
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 from typing import Any
 
-from swellgrow.errors import ParameterError, SwellgrowError
-from swellgrow.io.atomic import ResultSet, atomic_path, update_manifest
+from swellgrow.errors import SwellgrowError
+from swellgrow.io.atomic import ResultSet, atomic_path
 
 INSTALL_HINT = 'pip install "swellgrow[plot]"'
 
@@ -298,47 +302,3 @@ def _symbol(label: str) -> str:
     """The math part of an axis label (``'$J^g$'`` of ``'growth volume ratio $J^g$'``)."""
     start = label.find("$")
     return label[start:] if start >= 0 else label
-
-
-def plot_directory(out_dir: Path) -> list[Path]:
-    """Redraw the plots of a result folder from its ``summary.json``."""
-    path = Path(out_dir) / "summary.json"
-    try:
-        summary = json.loads(path.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise ParameterError(f"{path}: cannot read the run summary ({exc.strerror})") from None
-    except json.JSONDecodeError as exc:
-        raise ParameterError(f"{path}: not a swellgrow summary ({exc.msg})") from None
-    needed = ("model", "t", "J_over_J0", "Js_mean", "Jg_mean", "pressure", "growth_rate_mean")
-    if not isinstance(summary, dict) or any(k not in summary for k in needed):
-        raise ParameterError(f"{path}: not a swellgrow run summary (needs {', '.join(needed)})")
-    if "profiles" not in summary and (Path(out_dir) / "profiles.csv").exists():
-        summary = {**summary, **_read_profiles_csv(Path(out_dir) / "profiles.csv")}
-    paths = plot_summary(summary, Path(out_dir))
-    update_manifest(Path(out_dir), paths)
-    return paths
-
-
-def _read_profiles_csv(path: Path) -> dict[str, Any]:
-    """``R`` and ``profiles`` (field -> one list per output time) from a ``profiles.csv``.
-
-    For a summary that does not hold the profiles itself.
-    """
-    lines = [ln for ln in path.read_text(encoding="utf-8").splitlines() if ln and ln[0] != "#"]
-    try:
-        names = lines[0].split(",")
-        rows = [[float(v) for v in ln.split(",")] for ln in lines[1:]]
-        it, iR = names.index("t"), names.index("R")
-    except (IndexError, ValueError) as exc:
-        raise ParameterError(f"{path}: not a swellgrow profiles file ({exc})") from None
-    times: dict[float, list[list[float]]] = {}
-    for row in rows:
-        times.setdefault(row[it], []).append(row)
-    blocks = list(times.values())
-    fields = [n for n in names if n not in ("t", "R")]
-    return {
-        "R": [row[iR] for row in blocks[0]],
-        "profiles": {
-            f: [[row[names.index(f)] for row in block] for block in blocks] for f in fields
-        },
-    }
