@@ -400,7 +400,7 @@ class FemSolver:
         The residual of a nearly incompressible body (K/G up to 1e6) stagnates at a
         round-off floor that depends on the mesh and the state, so an absolute residual
         tolerance alone either stops too early or never.  Newton has converged also when
-        its last correction is below ``1e-3`` of the step's error weight
+        its last correction is below ``1e-2`` of the step's error weight
         ``atol + rtol |x|`` (RMS over all unknowns): the error left is then of the order
         of that correction squared.
         """
@@ -420,7 +420,7 @@ class FemSolver:
         o = self.options
         local = float(np.sum((dx / (o.atol + o.rtol * np.abs(x))) ** 2))
         total = self.comm.allreduce(local, op=MPI.SUM)
-        if math.sqrt(total / max(self.dofs, 1)) < 1e-3:
+        if math.sqrt(total / max(self.dofs, 1)) < 1e-2:
             return 4  # CONVERGED_SNORM_RELATIVE
         return -5 if it >= max_it else 0  # DIVERGED_MAX_IT
 
