@@ -48,6 +48,7 @@ from swellgrow.errors import ConvergenceError, SwellgrowError
 __all__ = [
     "ANALYSIS_INSTALL",
     "SCALARS",
+    "cf_attributes",
     "executor_label",
     "from_unit_cube",
     "gather_dataset",
@@ -362,12 +363,17 @@ def gather_dataset(
     xr = require("xarray", "collecting a sweep into a Dataset")
     times = output_times(config)
     n = len(results)
-    coords: dict[str, Any] = {"point": np.arange(n), "time": times}
+    coords: dict[str, Any] = {
+        "point": ("point", np.arange(n), _attrs("sweep point index")),
+        # "tau_g" is no unit pint or UDUNITS know: time is a pure number, in tau_g
+        "time": ("time", times, {**_attrs("time over tau_g"), "time_scale": "tau_g", "axis": "T"}),
+    }
     for j, p in enumerate(config.parameters):
         coords[p.name] = (
             "point",
             points[:, j].astype(float),
             {
+                **_attrs(f"swept scenario parameter {p.name}"),
                 "scenario_path": ".".join(parameter_path(p.name) or ()),
                 "swept": "log-uniform"
                 if p.log
@@ -379,22 +385,36 @@ def gather_dataset(
     data_vars: dict[str, Any] = {}
     for name in config.outputs:
         arr = np.array([r["series"][name] for r in results], dtype=float).reshape(n, times.size)
-        data_vars[name] = (("point", "time"), arr, {"units": "1", "description": _DESCR[name]})
-    data_vars["status"] = ("point", np.array([r["status"] for r in results], dtype=str))
-    data_vars["message"] = ("point", np.array([r["message"] for r in results], dtype=str))
+        data_vars[name] = (("point", "time"), arr, _attrs(_DESCR[name]))
+    # strings carry a long_name but no units (CF: units are for numeric data)
+    data_vars["status"] = (
+        "point",
+        np.array([r["status"] for r in results], dtype=str),
+        _text_attrs("outcome of the point: ok, failed, invalid or error"),
+    )
+    data_vars["message"] = (
+        "point",
+        np.array([r["message"] for r in results], dtype=str),
+        _text_attrs("why the point did not succeed (empty when ok)"),
+    )
     data_vars["seconds"] = (
         "point",
         np.array([r["seconds"] for r in results], dtype=float),
-        {"units": "s", "description": "wall-clock time of the point"},
+        _attrs("wall-clock time of the point", "s"),
     )
     swept = {p.name for p in config.parameters}
     for key in SCALARS:
         if key not in swept:  # a swept eta is already a coordinate
             values = np.array([r["scalars"][key] for r in results], dtype=float)
-            data_vars[key] = ("point", values, {"description": _SCALAR_DESCR[key]})
+            data_vars[key] = ("point", values, _attrs(_SCALAR_DESCR[key]))
     statuses = [r["status"] for r in results]
+    from swellgrow import __version__
+
     all_attrs = {
+        "Conventions": "CF-1.10",
         "title": f"swellgrow parameter sweep ({config.method})",
+        "source": f"swellgrow {__version__} ({config.model} model, parameter sweep)",
+        "references": _REFERENCES,
         "model": config.model,
         "method": config.method,
         "seed": config.seed,
@@ -409,8 +429,39 @@ def gather_dataset(
     if config.method == "grid":
         all_attrs["grid_shape"] = [len(p.grid()) for p in config.parameters]
     all_attrs.update(attrs or {})
-    ds = xr.Dataset(data_vars=data_vars, coords=coords, attrs=all_attrs)
-    ds["time"].attrs.update(units="tau_g", description="time / tau_g")
+    return cf_attributes(xr.Dataset(data_vars=data_vars, coords=coords, attrs=all_attrs))
+
+
+_REFERENCES = (
+    "Chockalingam & Cohen, J. Mech. Phys. Solids (2024) 105627, doi:10.1016/j.jmps.2024.105627"
+)
+
+
+def _attrs(text: str, units: str = "1") -> dict[str, str]:
+    return {"long_name": text, "units": units, "description": text}
+
+
+def _text_attrs(text: str) -> dict[str, str]:
+    return {"long_name": text, "description": text}
+
+
+def cf_attributes(ds):
+    """``ds`` with the CF-1.10 attributes every sweep variable needs, filled where missing.
+
+    Every variable and coordinate gets a ``long_name`` (from its ``description``, else
+    its name) and every numeric one ``units`` (``"1"``: the sweep's quantities are
+    dimensionless, times in units of ``tau_g``), so that pint-xarray's
+    ``ds.pint.quantify()`` accepts the file; string variables get no ``units``.  The
+    Sobol indices added by :func:`swellgrow.analysis.sensitivity.add_sobol_indices`
+    pass through here as well.  Attributes already set are kept.
+    """
+    ds = ds.copy()
+    for name in [*ds.data_vars, *ds.coords]:
+        attrs = ds[name].attrs
+        attrs.setdefault("long_name", attrs.get("description", str(name)))
+        if ds[name].dtype.kind in "biuf" and "units" not in attrs:
+            attrs["units"] = "1"
+    ds.attrs["Conventions"] = "CF-1.10"
     return ds
 
 
@@ -479,7 +530,7 @@ def run_sweep(
     if config.method == "sobol_sensitivity":
         from swellgrow.analysis.sensitivity import add_sobol_indices
 
-        ds = add_sobol_indices(ds, config)
+        ds = cf_attributes(add_sobol_indices(ds, config))
     return ds
 
 

@@ -55,12 +55,18 @@ def add_fit_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
             "  swellgrow fit examples/fit_uniform_shell.toml\n"
             "  swellgrow fit examples/fit_tumor_cases.toml --out fit_out/ --workers 2\n"
             "  swellgrow fit examples/fit_uniform_shell.toml --bayes --out fit_out/\n"
+            "  swellgrow fit examples/fit_uniform_shell.toml --out fit_out/ --no-plots\n"
             "exit status: 0 success, 2 bad configuration or data, 3 solver failure"
         ),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("config", help="fit configuration (TOML)")
     p.add_argument("--out", help="folder for the result files and plots (created if missing)")
+    p.add_argument(
+        "--no-plots",
+        action="store_true",
+        help="with --out: the data files only, no PNG plots (no matplotlib needed)",
+    )
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")
     p.add_argument(
         "--bayes",
@@ -102,10 +108,11 @@ def cmd_fit(args: argparse.Namespace) -> int:
         files = ResultSet(Path(args.out), meta={"swellgrow_version": __version__})
         files.begin()
         paths = write_fit_outputs(result, Path(args.out), plots=False)
-        try:
-            paths += plot_fit(result, Path(args.out))
-        except SwellgrowError as exc:  # matplotlib missing: the data files are written
-            _stderr(f"swellgrow: warning: {exc}")
+        if not args.no_plots:
+            try:
+                paths += plot_fit(result, Path(args.out))
+            except SwellgrowError as exc:  # matplotlib missing: the data files are written
+                _stderr(f"swellgrow: warning: {exc}")
         for path in paths:
             files.add(path)
         files.commit()  # last: the folder's files are one fit's
@@ -153,6 +160,11 @@ def add_sweep_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser
     )
     p.add_argument("config", help="sweep configuration (TOML)")
     p.add_argument("--out", default="out", help="output folder (created; default ./out)")
+    p.add_argument(
+        "--no-plots",
+        action="store_true",
+        help="no PNG plot (the Sobol indices' bar chart): sweep.nc and the CSV only",
+    )
     p.add_argument(
         "--workers",
         type=_positive_int,
@@ -209,11 +221,12 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         print(format_indices(ds))
         files.add(write_indices_csv(ds, out / "sobol_indices.csv"))
         print(f"  wrote {files.files[-1]}")
-        try:
-            files.add(plot_indices(ds, out / "sobol_indices.png"))
-            print(f"  wrote {files.files[-1]}")
-        except SwellgrowError as exc:
-            _stderr(f"swellgrow: warning: {exc}")
+        if not args.no_plots:
+            try:
+                files.add(plot_indices(ds, out / "sobol_indices.png"))
+                print(f"  wrote {files.files[-1]}")
+            except SwellgrowError as exc:
+                _stderr(f"swellgrow: warning: {exc}")
     files.commit()  # last: the folder's files are one sweep's
     if int(ds.attrs["n_ok"]) == 0:
         first = str(ds["message"].values[0])
