@@ -18,8 +18,9 @@ spherical model runs in the same process and the time ratio to it is reported):
    message), against the spherical model up to there;
 3. ``octant``: free growth of the 3D octant of ``examples/fem_octant_3d.toml``
    (infinitely fast diffusion: J/J0 = exp(t) exactly) to t = 5 tau_g at mesh level
-   1, at 1 and 2 MPI ranks (``mpirun -np 2`` of this script), with the parallel
-   efficiency T1 / (2 T2) and the difference between the two runs' J/J0.
+   1 (28k unknowns: the nearest level to the issue's 50k), at 1 and 2 MPI ranks
+   (``mpirun -np 2`` of this script), with the parallel efficiency T1 / (2 T2) and
+   the difference between the two runs' J/J0.
 
 Every timed run follows a short run of the same scenario on the coarsest mesh, which
 fills the form compiler's cache (the timings are the solver's, not the compiler's).
@@ -49,8 +50,8 @@ ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
 #: one axisymmetric mesh for the sphere cases (build_mesh's docstring lists its cells)
 AXISYMMETRIC = {"shape": "sphere", "dimension": "axisymmetric", "refinement": 1}
-#: the 3D octant's level: level 1 has 5937 Q2 nodes (level 2, 44129 nodes, is about
-#: 150k unknowns: too much for a shared 2-core machine)
+#: the 3D octant's level: level 1 is 28,095 unknowns (5937 Q2 nodes); level 2 would be
+#: about 200k (44129 nodes), too much for a shared 2-core machine
 OCTANT_LEVEL = 1
 
 
