@@ -1,8 +1,9 @@
-"""Sphinx configuration: API reference from numpydoc docstrings (built offline)."""
+"""Sphinx configuration: API reference from numpydoc docstrings, Markdown pages (MyST), offline."""
 
 project = "swellgrow"
 author = "swellgrow developers"
-extensions = ["sphinx.ext.autodoc", "sphinx.ext.napoleon"]
+extensions = ["sphinx.ext.autodoc", "sphinx.ext.napoleon", "myst_parser"]
+source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
 napoleon_google_docstring = False
 napoleon_numpy_docstring = True
 autodoc_default_options = {"members": True, "undoc-members": False, "show-inheritance": False}
