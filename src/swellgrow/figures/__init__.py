@@ -27,7 +27,7 @@ from pathlib import Path
 from typing import Any
 
 from swellgrow.errors import ParameterError
-from swellgrow.figures import fig3_fig4, fig5, fig6, fig7_fig10, fig8_fig9, fig11, tumor
+from swellgrow.figures import fig3_fig4, fig5, fig6, fig7_fig10, fig8_fig9, fig11, stability, tumor
 from swellgrow.figures.output import FigureData, write_figure
 
 __all__ = ["FIGURES", "Figure", "reproduce"]
@@ -150,6 +150,12 @@ _REGISTERED: tuple[Figure, ...] = (
         "tumor",
         "tumor spheroids in capsules, cases A-D (Fig. 1b, Tables 2 and 4): volume ratio over days",
         tumor.build_tumor,
+    ),
+    Figure.of(
+        "stability",
+        "stability map of the spherical state: onset t_c and critical l_c against tau_g/tau_d, "
+        "eta, P_b/P_h, G_c/G; tumor cases A-D in days",
+        stability.build_stability,
     ),
 )
 
