@@ -20,6 +20,7 @@ import ufl
 from dolfinx import fem
 from scipy.special import expit
 
+from swellgrow.errors import ConvergenceError
 from swellgrow.fem.meshes import build_mesh
 from swellgrow.fem.solve import FemOptions, FemProblem, FemSolver, solve_fem
 from swellgrow.models.loading import ConstantPressure
@@ -107,7 +108,7 @@ def test_axisymmetric_sphere_matches_spherical_model(loading, tol):
 
 @pytest.mark.slow
 def test_axisymmetric_difference_converges_under_refinement():
-    scn = scenario(ratio=100.0, t_end=2.0, outputs=(1.0, 2.0))
+    scn = scenario(ratio=100.0, t_end=1.5, outputs=(0.75, 1.5))  # stable on all three
     sph = solve_spherical(scn)
     errs = []
     for level in (0, 1, 2):
@@ -123,6 +124,7 @@ import dolfinx_solver  # noqa: F401
 import sys, tomllib
 sys.path.insert(0, {here!r})
 from test_fem_solve import scenario, fem_run
+from swellgrow.errors import ConvergenceError
 from swellgrow.fem.meshes import build_mesh
 run = fem_run(scenario(ratio=100.0, t_end=0.5, outputs=(0.25, 0.5)),
               build_mesh("sphere", "axisymmetric", 0))
@@ -186,3 +188,23 @@ def test_octant_matches_axisymmetric_and_stays_spherical(half_disc0):
 def test_octant_surface_spread_shrinks_under_refinement(half_disc0):
     spreads = [octant_surface_spread(level, half_disc0)[2] for level in (0, 1)]
     assert spreads[1] < 0.5 * spreads[0], spreads
+
+
+def test_loss_of_stability_stops_the_run_and_keeps_the_results():
+    """Past t ~ 2 the compressed rim buckles on this mesh: named, not a Newton failure."""
+    scn = scenario(ratio=100.0, t_end=2.25, outputs=(1.0, 1.75, 2.25))
+    p, _ = _parameters(scn)
+    with pytest.raises(ConvergenceError, match="lost stability") as info:
+        solve_fem(
+            FemProblem(p.law, p.eps),
+            build_mesh("sphere", "axisymmetric", 1),
+            ConstantPressure(0.0),
+            t_end=2.25,
+            output_times=[1.0, 1.75, 2.25],
+            options=FemOptions(rtol=1e-5, atol=1e-5),
+        )
+    partial = info.value.partial
+    assert not partial.complete and "mode l" in partial.message
+    assert 1.75 < partial.events["instability_time"] <= 2.25
+    assert partial.t[-1] == partial.events["instability_time"]
+    assert np.all(np.isfinite(partial.series["J_over_J0"]))

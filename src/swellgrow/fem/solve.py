@@ -318,6 +318,7 @@ class FemSolver:
             newton_failures=0,
             newton_iterations=0,
             solves=0,
+            stability_checks=0,
             pressure_iterations=0,
             wall_time=0.0,
         )
@@ -603,6 +604,38 @@ def solve_fem(
         if on_output is not None:
             on_output(FemOutput(t, dict(row), output_fields(sol), body))
 
+    def check_stability(t: float, t_prev: float) -> None:
+        """Inertia of the tangent after a step; the full report, and a stop, if unstable."""
+        from swellgrow.fem.stability import stability_check
+
+        stats["stability_checks"] += 1
+        if stability_check(sol, count_only=True).stable:
+            return
+        rep = stability_check(sol, n=1)
+        if rep.stable:  # pragma: no cover - the same inertia twice
+            return
+        events["instability_time"] = t
+        if not times or times[-1] != t:
+            record(t)  # the first unstable state is kept, marked by the message
+        prev = t_prev
+        mode = ""
+        if rep.mode_l is not None:
+            mode = f", mode l = {rep.mode_l} (wavelength {rep.wavelength:.3g} R0 on the surface)"
+        limited = (
+            "; the mode is the shortest wave this mesh carries along the surface, so this is a "
+            "discretisation limit until a mesh refined along the surface confirms it"
+            if rep.mesh_limited
+            else ""
+        )
+        msg = (
+            f"fem: the symmetric solution lost stability between t = {prev:.6g} and "
+            f"t = {t:.6g} tau_g ({rep.response} tangent at frozen growth: {rep.n_negative} "
+            f"negative eigenvalue(s), smallest {float(rep.eigenvalues[0]):.4g} G/R0^2"
+            f"{mode}){limited}; the results up to t = {t:.6g} are kept, the last one on the "
+            "unstable symmetric branch"
+        )
+        raise ConvergenceError(msg, time=t, partial=run(False, msg))
+
     try:
         sol.initial_state()
     except ConvergenceError as exc:
@@ -682,6 +715,8 @@ def solve_fem(
         if burst_time is not None and not loading.burst and t >= burst_time:
             loading.burst = True
             hist_t, hist_x = [t], [sol.w.x.array.copy()]  # the load jumps: restart at BDF1
+        if options.check_stability and not problem.walls:
+            check_stability(t, hist_t[-2] if len(hist_t) > 1 else 0.0)
         if progress is not None:
             progress(t)
         growth = 2.0 if err == 0.0 else min(2.0, 0.9 * err ** (-1.0 / (order + 1)))

@@ -244,6 +244,20 @@ def _inertia(A: PETSc.Mat) -> tuple[int, int, int]:
     return int(neg), int(zero), int(pos)
 
 
+def _asymmetry(K: PETSc.Mat, rows: PETSc.IS) -> float:
+    """``|K - K^T| / |K|`` (Frobenius) on the kept unknowns ``rows``."""
+    K_sub = K.createSubMatrix(rows, rows)
+    Kt = K_sub.copy()
+    Kt.transpose()
+    diff = K_sub.copy()
+    diff.axpy(-1.0, Kt)
+    norm = max(K_sub.norm(PETSc.NormType.FROBENIUS), 1e-300)
+    asym = diff.norm(PETSc.NormType.FROBENIUS) / norm
+    for m_ in (K_sub, Kt, diff):
+        m_.destroy()
+    return float(asym)
+
+
 # --------------------------------------------------------------------------- check
 def stability_check(
     solver: Any,
@@ -251,6 +265,7 @@ def stability_check(
     n: int = 4,
     response: str = "drained",
     ell_max: int | None = None,
+    count_only: bool = False,
 ) -> StabilityReport:
     """Whether the solver's current converged state is a stable equilibrium.
 
@@ -266,6 +281,9 @@ def stability_check(
         ``"undrained"`` (``Js`` held); see the module docstring.
     ell_max
         Largest Legendre index of the mode fit; ``None``: what the surface nodes resolve.
+    count_only
+        Only the inertia (two ``LDL^T`` factorisations, no eigenvalues or mode): the
+        cheap test a run makes after every step; ``eigenvalues`` is then empty.
 
     Returns
     -------
@@ -283,14 +301,22 @@ def stability_check(
     if isinstance(n, bool) or not isinstance(n, int) or n < 1:
         raise ParameterError(f"n must be a positive integer, got {n!r}")
     V, comm = solver.V, solver.comm
-    a = fem.form(_tangent_form(solver, response))
+    # the compiled forms are kept on the solver: a run checks after every step
+    cache = solver.__dict__.setdefault("_stability_forms", {})
+    if response not in cache:
+        u_trial, u_test = ufl.TrialFunction(V), ufl.TestFunction(V)
+        mform = ufl.inner(ufl.split(u_trial)[0], ufl.split(u_test)[0])
+        cache[response] = (
+            fem.form(_tangent_form(solver, response)),
+            fem.form(mform * solver.kin.weight * solver.dx),
+        )
+    a, m_form = cache[response]
+    kin = solver.kin
     K = dolfinx.fem.petsc.assemble_matrix(a)
     K.assemble()
-    u_trial, u_test = ufl.TrialFunction(V), ufl.TestFunction(V)
-    kin = solver.kin
-    mform = ufl.inner(ufl.split(u_trial)[0], ufl.split(u_test)[0]) * kin.weight * solver.dx
-    M = dolfinx.fem.petsc.assemble_matrix(fem.form(mform))
-    M.assemble()
+    M = None if count_only else dolfinx.fem.petsc.assemble_matrix(m_form)
+    if M is not None:
+        M.assemble()
 
     fields = [0, 1] + ([2] if response == "drained" else [])
     sub = {i: np.asarray(V.sub(i).collapse()[1]).ravel() for i in range(3)}
@@ -308,15 +334,9 @@ def stability_check(
     is_p = _is(comm, _owned_global(V, p_dofs))
 
     # symmetrise on the kept unknowns (the rows of m and G are zero, so K itself is not)
-    K_sub = K.createSubMatrix(is_unp, is_unp)
-    Kt = K_sub.copy()
-    Kt.transpose()
-    diff = K_sub.copy()
-    diff.axpy(-1.0, Kt)
-    norm = max(K_sub.norm(PETSc.NormType.FROBENIUS), 1e-300)
-    asym = diff.norm(PETSc.NormType.FROBENIUS) / norm
-    for m_ in (K_sub, Kt, diff):
-        m_.destroy()
+    asym = math.nan
+    if not count_only:
+        asym = _asymmetry(K, is_unp)
     Kt = K.copy()
     Kt.transpose()
     K.axpy(1.0, Kt)
@@ -328,12 +348,39 @@ def stability_check(
     K_all = K.createSubMatrix(is_all, is_all)
     K_all.setOption(PETSc.Mat.Option.SYMMETRIC, True)
     inertia = _inertia(K_all)
-    K_pp = K.createSubMatrix(is_p, is_p)
-    K_pp.setOption(PETSc.Mat.Option.SYMMETRIC, True)
-    neg_p, zero_p, _ = _inertia(K_pp)
-    if zero_p:  # K/G = inf, undrained: K_pp = 0, a saddle point with full-rank B
-        neg_p = is_p.getSizes()[1]
+    # the constraint block's count is that of the q unknowns for every state (its
+    # block is -Jg/k times a mass matrix, or zero for K = inf): computed once per solver
+    counts = solver.__dict__.setdefault("_constraint_negatives", {})
+    if response not in counts:
+        K_pp = K.createSubMatrix(is_p, is_p)
+        K_pp.setOption(PETSc.Mat.Option.SYMMETRIC, True)
+        neg_p, zero_p, _ = _inertia(K_pp)
+        K_pp.destroy()
+        if zero_p:  # K/G = inf, undrained: K_pp = 0, a saddle point with full-rank B
+            neg_p = is_p.getSizes()[1]
+        counts[response] = neg_p
+    neg_p = counts[response]
     n_negative = inertia[0] - neg_p
+    if count_only:
+        for m_ in (K, K_all):
+            m_.destroy()
+        return StabilityReport(
+            stable=n_negative == 0,
+            response=response,
+            eigenvalues=np.zeros(0),
+            n_negative=int(n_negative),
+            inertia=inertia,
+            n_constraint_negative=int(neg_p),
+            mode_l=None,
+            wavelength=None,
+            wavelength_dry=None,
+            r_surface=None,
+            legendre_power=np.zeros(0),
+            asymmetry=float(asym),
+            surface_cells=None,
+            mesh_limited=False,
+            mode=None,
+        )
 
     # eigenvalues: unpinned, the rigid translation deflated
     K_u = K.createSubMatrix(is_unp, is_unp)
@@ -373,7 +420,7 @@ def stability_check(
             cells = _surface_cells(solver)
             if ell is not None and ell > 0:
                 wl, wl_dry = 2.0 * math.pi * r_s / ell, 2.0 * math.pi / ell
-    for m_ in (K, M, K_all, K_pp, K_u, M_u):
+    for m_ in (K, M, K_all, K_u, M_u):
         m_.destroy()
     return StabilityReport(
         stable=n_negative == 0,
