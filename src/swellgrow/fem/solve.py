@@ -110,12 +110,19 @@ class FemProblem:
 class FemOptions:
     """Numerical options of :func:`solve_fem` (times in units of ``tau_g``).
 
+    ``rtol``, ``atol``: the local error of each step in the growth tensor (and the
+    swelling of transient runs); the global error of ``J/J0`` grows with the number of
+    steps, about 2e-3 at ``t = 5`` of free growth under fast diffusion with the
+    defaults (``J`` is cubic in ``F^g``).  ``check_stability``: the inertia of the
+    frozen-growth tangent after every accepted step (:mod:`swellgrow.fem.stability`),
+    about as costly as one Newton iteration.
+
     ``wall_penalty``: the penalty of the walls in units of ``G/R0`` per unit
     penetration, ``None`` for ``1e3`` over the smallest surface element size, which
     keeps the penetration below ``1e-3`` of an element at a contact pressure ``G``.
     """
 
-    rtol: float = 1e-4
+    rtol: float = 1e-5
     atol: float = 1e-6
     dt_first: float = 1e-3
     dt_max: float = 0.25

@@ -88,7 +88,7 @@ def _real(value: Any) -> bool:
 #: Largest finite conversion energy Delta mu_0/mu* validated.  The critical swelling then
 #: has 1 - phi_c ~ exp(-dmu0_bar) (eq:exact_uniform), dry to double precision long
 #: before: beyond, the root searches of the limits lose their bracket in overflow, and
-#: P_h exceeds 1e30 G.  The paper's materials have |dmu0_bar| < 10; ``inf`` stays
+#: P_h exceeds 1e30 G.  The paper's materials have ``|dmu0_bar| < 10``; ``inf`` stays
 #: available for an infinitely favourable conversion.
 DMU0_MAX = 1e3
 
