@@ -69,6 +69,7 @@ def test_onset_is_the_event_of_the_run(figure):
     assert cases.column("ell_c").tolist() == [res.events["instability_mode"]]
     hoop = cases.column("hoop_stretch")[0]
     assert 0.6 < hoop < 0.8  # near Biot's 0.666 for the equibiaxial half-space
+    assert any(n.startswith("case A:") and "loses stability" in n for n in cases.notes)
     margin = _table(figure, "stability_cases_margin")
     np.testing.assert_allclose(margin.column("stability_margin"), res.stability_margin)
     assert margin.column("margin_rel")[0] == 1.0
@@ -102,6 +103,13 @@ def test_files_and_reading(figure, tmp_path):
     from swellgrow.figures.output import draw_figure
 
     check_readable(draw_figure(figure))
+
+
+def test_an_onset_under_a_large_pressure_is_flagged():
+    loaded = dict(t_c=1.0, ell_c=7.0, hoop=0.99, pressure=2 * M.PRESSURE_LIMIT)
+    assert "not trustworthy" in M._verdict(loaded, 1.0, 20.0)
+    assert "loses stability" in M._verdict({**loaded, "pressure": 0.0}, 1.0, 20.0)
+    assert "no margin crossed zero" in M._verdict(None, 1.0, 20.0)
 
 
 def test_bad_grid_is_refused():

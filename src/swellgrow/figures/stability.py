@@ -99,6 +99,20 @@ def onset_of(res: SphericalResult) -> dict[str, float] | None:
     )
 
 
+def _verdict(o: dict[str, float] | None, tau_day: float, days: float) -> str:
+    """One line on a tumor case: stable, unstable, or an onset under a suspect load."""
+    if o is None:
+        return f"no margin crossed zero over the {days:g} days"
+    line = (
+        f"a margin crosses zero at t = {o['t_c'] * tau_day:.3g} day (t_c = {o['t_c']:.4g} "
+        f"tau_g, l_c = {o['ell_c']:g}, surface hoop elastic stretch {o['hoop']:.3g}, P_b = "
+        f"{o['pressure']:.3g} G)"
+    )
+    if abs(o["pressure"]) > PRESSURE_LIMIT:
+        return line + ": under this load the crossing is not trustworthy (see the caution)"
+    return line + ": the spherical state loses stability"
+
+
 def _times(t_end: float, dt: float) -> list[float]:
     n = max(2, int(math.ceil(t_end / dt - 1e-9)) + 1)
     return [float(t) for t in np.linspace(0.0, t_end, n)]
@@ -418,15 +432,7 @@ def build_stability(params: Mapping[str, Any] = STABILITY_PARAMETERS) -> FigureD
         x = (float(k), o["t_c"] * tau_day if o else 0.0, 0.0)
         _add_onset(t_cases, f"case {name}", x, res, note, c_out[-1], ell_max)
     for name, o in found.items():
-        t_cases.notes.append(
-            f"case {name}: "
-            + (
-                f"loses stability at t = {o['t_c'] * tau_day:.3g} day (t_c = {o['t_c']:.4g} tau_g, "
-                f"l_c = {o['ell_c']:g}, surface hoop elastic stretch {o['hoop']:.3g})"
-                if o
-                else f"stable over the {case_days:g} days"
-            )
-        )
+        t_cases.notes.append(f"case {name}: {_verdict(o, tau_day, case_days)}")
 
     # biofilms in a neo-Hookean medium (Table 3): fast diffusion, incompressible
     bs = parameter_sets.load("biofilm")
