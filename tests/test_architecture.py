@@ -65,6 +65,8 @@ def _extras() -> set[str]:
         names.add("distributed")  # dask[distributed]
     if "fenics-ufl" in names:
         names.add("ufl")  # a distribution whose import name differs
+    if "pint-xarray" in names:
+        names.add("pint_xarray")
     if "dolfinx-solver-real" in names:  # the DOLFINx wheel and what it brings
         names |= {"dolfinx_solver", "dolfinx", "basix", "ffcx", "petsc4py", "slepc4py", "mpi4py"}
     return names
