@@ -35,3 +35,29 @@ def test_benchmark_runs_and_meets_the_accuracy_target():
     assert base["t_end"] == 2.0 and 0 < abs(base["rel_error"]) < 1e-3
     assert 0 < abs(base["ours_rel_error"]) < 1e-3
     assert abs(out["transient"]["rel_difference"]) < 0.05
+
+
+def _run_json(script: str, *args: str) -> dict:
+    path = SCRIPT.with_name(script)
+    res = subprocess.run(
+        [sys.executable, str(path), *args], capture_output=True, text=True, check=False
+    )
+    assert res.returncode == 0, res.stderr
+    return json.loads(res.stdout)
+
+
+@pytest.mark.slow
+def test_output_benchmark_lists_every_phase_and_small_summary():
+    out = _run_json("outputs.py", "--quick", "--json")
+    assert "solve (baseline)" in out["phases"]
+    assert {"summary.json", "profiles.csv", "results.nc"} <= set(out["bytes"])
+    assert out["bytes"]["summary.json"] < 100_000
+
+
+@pytest.mark.slow
+def test_fem_benchmark_runs_and_meets_its_accuracy_claims():
+    pytest.importorskip("dolfinx")
+    rows = {row["case"]: row for row in _run_json("fem.py", "--quick", "--json")["rows"]}
+    free = rows["free growth, axisymmetric"]
+    assert free["complete"] and abs(free["rel_error"]) < 5e-3
+    assert rows["3D octant free growth, np = 2"]["np2_vs_np1"] < 1e-8
