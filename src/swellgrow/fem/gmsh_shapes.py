@@ -18,6 +18,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import gmsh
+import numpy as np
 
 Point = tuple[float, ...]
 
@@ -285,3 +286,260 @@ def box_model(extent: Sequence[float], cells: Sequence[int], grading: float) -> 
         model.group(label, key)
     model.blocks.append(tuple(faces))
     return model
+
+
+# ------------------------------------------------------------ surface-resolved bodies
+#: Thickness growth of successive boundary-layer cells, outermost first.
+LAYER_RATIO = 1.2
+#: Most boundary-layer cells through the layer.
+MAX_LAYERS = 4
+#: Deepest boundary layer, a fraction of the body's radius (or thickness).
+MAX_LAYER_DEPTH = 0.3
+#: Growth of the core's cell size with the distance from the layer (size per length).
+CORE_SLOPE = 0.3
+#: Cap on the core's cell size (over ``R0``).
+CORE_SIZE = 0.15
+#: gmsh 2D algorithms tried for the core: frontal-Delaunay for quads, frontal, Delaunay,
+#: MeshAdapt (blossom pairs the triangles of some of them into quadrilaterals only)
+CORE_ALGORITHMS = (8, 6, 5, 1)
+
+
+@dataclass(frozen=True)
+class LayerPlan:
+    """A boundary layer of ``layers`` cells, the outermost ``first`` thick, each next
+    one ``ratio`` times thicker, ``depth`` deep in all; ``h`` the cell length along the
+    surface."""
+
+    h: float
+    first: float
+    ratio: float
+    layers: int
+
+    @property
+    def depth(self) -> float:
+        r, k = self.ratio, self.layers
+        return self.first * k if r == 1.0 else self.first * (r**k - 1.0) / (r - 1.0)
+
+
+def layer_plan(arc_length: float, cells: int, extent: float = 1.0) -> LayerPlan:
+    """Near-square surface cells: ``cells`` along ``arc_length``, as thick as they are long.
+
+    Up to :data:`MAX_LAYERS` cells grow inwards by :data:`LAYER_RATIO` while the layer
+    stays within ``MAX_LAYER_DEPTH * extent`` (a coarse surface keeps one layer, thinned
+    to that depth if need be, so the core is never squeezed out).
+    """
+    h = arc_length / cells
+    limit = MAX_LAYER_DEPTH * extent
+    first = min(h, limit)
+    layers = 1
+    while layers < MAX_LAYERS:
+        trial = LayerPlan(h, first, LAYER_RATIO, layers + 1)
+        if trial.depth > limit:
+            break
+        layers += 1
+    return LayerPlan(h, first, LAYER_RATIO, layers)
+
+
+def _core_size_field(curves: Sequence[int], size_min: float, samples: int) -> None:
+    """Background size: ``size_min`` on ``curves``, growing linearly to the core size.
+
+    ``samples`` points per curve measure the distance; they must be closer than
+    ``size_min`` or the size ripples between them (and blossom fails on the ripples).
+    """
+    field_ = gmsh.model.mesh.field
+    dist = field_.add("Distance")
+    field_.setNumbers(dist, "CurvesList", list(curves))
+    field_.setNumber(dist, "Sampling", samples)
+    size_max = max(CORE_SIZE, size_min)
+    thr = field_.add("Threshold")
+    field_.setNumber(thr, "InField", dist)
+    field_.setNumber(thr, "SizeMin", size_min)
+    field_.setNumber(thr, "SizeMax", size_max)
+    field_.setNumber(thr, "DistMin", 0.0)
+    field_.setNumber(thr, "DistMax", max((size_max - size_min) / CORE_SLOPE, 1e-12))
+    field_.setAsBackgroundMesh(thr)
+    for key in ("Mesh.MeshSizeFromPoints", "Mesh.MeshSizeFromCurvature"):
+        gmsh.option.setNumber(key, 0)
+    gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 0)
+
+
+def _graded_size(dist: float, size_min: float) -> float:
+    """The core's target cell size at ``dist`` from the layer (:func:`_core_size_field`)."""
+    return min(size_min + CORE_SLOPE * dist, max(CORE_SIZE, size_min))
+
+
+def _graded_count(length: float, size_min: float) -> int:
+    """Cells along a straight core edge of ``length`` leaving the layer: int dx / size."""
+    x = np.linspace(0.0, length, 2001)
+    inv = 1.0 / np.array([_graded_size(v, size_min) for v in x])
+    cells = float(np.sum(0.5 * (inv[1:] + inv[:-1]) * np.diff(x)))
+    return max(1, round(cells))
+
+
+def _graded_ratio(length: float, size_min: float, n_cells: int) -> float:
+    """Growth ``q >= 1`` of ``n_cells`` geometric cells from ``size_min`` filling ``length``."""
+    if n_cells * size_min >= length:
+        return 1.0
+    lo, hi = 1.0, 2.0
+    while size_min * (hi**n_cells - 1.0) / (hi - 1.0) < length:
+        hi *= 2.0
+    for _ in range(100):
+        mid = 0.5 * (lo + hi)
+        if size_min * (mid**n_cells - 1.0) / (mid - 1.0) < length:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def _mesh_layered(
+    ring: Sequence[int],
+    core: Sequence[int],
+    fixed: int,
+    edges: Sequence[tuple[int, float, float, int]],
+    geometry_degree: int,
+    groups: dict[str, list[int]],
+) -> str:
+    """Transfinite ``ring`` faces, recombined unstructured ``core`` faces; mesh in 2D.
+
+    ``fixed`` is the number of core boundary edges on the layer; ``edges`` the other
+    (straight) core edges as ``(curve, length, size, direction)``: ``direction`` +1 for
+    an edge graded from ``size`` at its start (on the layer), -1 from its end, 0 for a
+    uniform edge of cells about ``size`` long.
+    Their cell counts follow the size field and are chosen so the core's boundary has
+    an even number of edges, without which no mesh of quadrilaterals only exists.
+    Blossom recombination may still leave a triangle or two; then other front
+    algorithms and edge counts are tried. Returns what is wrong ('' if nothing).
+    """
+    for f in ring:
+        gmsh.model.geo.mesh.setTransfiniteSurface(f)
+    for f in [*ring, *core]:
+        gmsh.model.geo.mesh.setRecombine(2, f)
+    gmsh.model.geo.synchronize()
+    for name, tags in groups.items():
+        gmsh.model.addPhysicalGroup(1, tags, name=name)
+    gmsh.model.addPhysicalGroup(2, [*ring, *core], name="body")
+    gmsh.option.setNumber("Mesh.RecombinationAlgorithm", 1)  # blossom
+    base = [
+        _graded_count(length, size) if way else max(1, round(length / size))
+        for _, length, size, way in edges
+    ]
+    base[-1] += (fixed + sum(base)) % 2
+    for offset in (0, 2, 4, 6, 8, 10):
+        counts = [*base[:-1], base[-1] + offset]
+        for (curve, length, size, way), n_line in zip(edges, counts, strict=True):
+            q = _graded_ratio(length, size, n_line) if way else 1.0
+            gmsh.model.mesh.setTransfiniteCurve(
+                curve, n_line + 1, "Progression", q if way >= 0 else 1.0 / q
+            )
+        # frontal-Delaunay for quadrilaterals, then frontal, Delaunay, MeshAdapt
+        for algorithm in CORE_ALGORITHMS:
+            gmsh.model.mesh.clear()
+            gmsh.option.setNumber("Mesh.Algorithm", algorithm)
+            gmsh.model.mesh.generate(2)
+            types = gmsh.model.mesh.getElementTypes(dim=2)
+            if all(gmsh.model.mesh.getElementProperties(t)[3] == 4 for t in types):
+                if geometry_degree > 1:
+                    gmsh.option.setNumber("Mesh.SecondOrderIncomplete", 0)
+                    gmsh.model.mesh.setOrder(geometry_degree)
+                return ""
+    return "the core could not be meshed in quadrilaterals only (triangles left)"
+
+
+def layered_disc(part: str, cells: int, geometry_degree: int) -> str:
+    """Half disc (``part='half'``) or quarter disc of ``cells`` near-square surface cells.
+
+    Built in the current gmsh model and meshed: an annulus of :func:`layer_plan`
+    layers (quarter-annulus transfinite patches, ``cells`` along the arc, geometric
+    through the layer) around a disc core meshed by frontal-Delaunay and blossom
+    recombination, its cells growing from the layer's inner arc towards the centre.
+    Returns what is wrong ('' if nothing).
+    """
+    geo = gmsh.model.geo
+    quarters = 2 if part == "half" else 1
+    plan = layer_plan(quarters * math.pi / 2, cells)
+    rho = 1.0 - plan.depth
+    # along-arc cells of each quarter annulus (the south one takes the odd one out)
+    split = [cells // 2, cells - cells // 2] if quarters == 2 else [cells]
+    o = geo.addPoint(0, 0, 0)
+    # angles of the patch corners from the south (or the x axis) to the north pole
+    angles = [-math.pi / 2, 0.0, math.pi / 2] if quarters == 2 else [0.0, math.pi / 2]
+    outer = [geo.addPoint(math.cos(a), math.sin(a), 0) for a in angles]
+    inner = [geo.addPoint(rho * math.cos(a), rho * math.sin(a), 0) for a in angles]
+    radial = [geo.addLine(p, q) for p, q in zip(outer, inner, strict=True)]
+    arcs, inner_arcs, ring = [], [], []
+    for i, n_along in enumerate(split):
+        arcs.append(geo.addCircleArc(outer[i], o, outer[i + 1]))
+        inner_arcs.append(geo.addCircleArc(inner[i], o, inner[i + 1]))
+        loop = geo.addCurveLoop([arcs[i], radial[i + 1], -inner_arcs[i], -radial[i]])
+        ring.append(geo.addPlaneSurface([loop]))
+        for c in (arcs[i], inner_arcs[i]):
+            geo.mesh.setTransfiniteCurve(c, n_along + 1)
+    for c in radial:
+        # sizes grow by ``ratio`` from the surface inwards
+        geo.mesh.setTransfiniteCurve(c, plan.layers + 1, "Progression", plan.ratio)
+    if quarters == 2:
+        south, north = geo.addLine(inner[0], o), geo.addLine(o, inner[-1])
+        core_loop = [*inner_arcs, -north, -south]
+        groups = {"surface": arcs, "axis": [radial[0], south, north, radial[-1]]}
+    else:
+        east, north = geo.addLine(o, inner[0]), geo.addLine(o, inner[-1])
+        core_loop = [east, *inner_arcs, -north]
+        groups = {
+            "surface": arcs,
+            "symmetry_y": [east, radial[0]],
+            "symmetry_x": [north, radial[-1]],
+        }
+    core = geo.addPlaneSurface([geo.addCurveLoop(core_loop)])
+    # The straight core edges run from the layer (size h rho) to the centre, graded so.
+    # ``south`` (or ``east`` in the quarter) starts at the layer, ``north`` ends there.
+    straight = [(south, 1), (north, -1)] if quarters == 2 else [(east, -1), (north, -1)]
+    size = plan.h * rho
+    geo.synchronize()
+    _core_size_field(inner_arcs, size, 4 * max(split) + 50)
+    edges = [(line, rho, size, way) for line, way in straight]
+    return _mesh_layered(ring, [core], cells, edges, geometry_degree, groups)
+
+
+def layered_rectangle(width: float, thick: float, cells: int, geometry_degree: int) -> str:
+    """Rectangle ``[0, W] x [0, H]`` with ``cells`` near-square cells along its top.
+
+    As :func:`layered_disc`: a transfinite layer under the top (``cells`` along, the
+    :func:`layer_plan` layers through it), an unstructured core of quadrilaterals below,
+    its cells growing away from the layer. Returns what is wrong ('' if nothing).
+    """
+    geo = gmsh.model.geo
+    plan = layer_plan(width, cells, thick)
+    base = thick - plan.depth
+    p00, p10 = geo.addPoint(0, 0, 0), geo.addPoint(width, 0, 0)
+    p0i, p1i = geo.addPoint(0, base, 0), geo.addPoint(width, base, 0)
+    p01, p11 = geo.addPoint(0, thick, 0), geo.addPoint(width, thick, 0)
+    bottom, right_core = geo.addLine(p00, p10), geo.addLine(p10, p1i)
+    interface, left_core = geo.addLine(p1i, p0i), geo.addLine(p0i, p00)
+    right_layer, top, left_layer = (
+        geo.addLine(p1i, p11),
+        geo.addLine(p11, p01),
+        geo.addLine(p01, p0i),
+    )
+    for c in (top, interface):
+        geo.mesh.setTransfiniteCurve(c, cells + 1)
+    # cells grow by ``ratio`` from the top downwards
+    geo.mesh.setTransfiniteCurve(right_layer, plan.layers + 1, "Progression", 1.0 / plan.ratio)
+    geo.mesh.setTransfiniteCurve(left_layer, plan.layers + 1, "Progression", plan.ratio)
+    ring = geo.addPlaneSurface([geo.addCurveLoop([-interface, right_layer, top, left_layer])])
+    core = geo.addPlaneSurface([geo.addCurveLoop([bottom, right_core, interface, left_core])])
+    geo.synchronize()
+    _core_size_field([interface], plan.h, 4 * cells + 50)
+    size = plan.h
+    edges = [
+        (right_core, base, size, -1),
+        (left_core, base, size, 1),
+        (bottom, width, _graded_size(base, size), 0),
+    ]
+    groups = {
+        "top": [top],
+        "bottom": [bottom],
+        "left": [left_core, left_layer],
+        "right": [right_core, right_layer],
+    }
+    return _mesh_layered([ring], [core], cells, edges, geometry_degree, groups)

@@ -19,6 +19,7 @@ import uuid
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import ExitStack, contextmanager
 from dataclasses import dataclass
+from functools import partial
 
 import dolfinx_solver  # noqa: F401  (must precede dolfinx)
 
@@ -45,6 +46,12 @@ MAX_REFINEMENT = 6
 
 #: Most cells a slab may have (its cell count grows with width/thickness).
 MAX_SLAB_CELLS = 4_000_000
+
+#: Fewest and most ``surface_cells`` (the surface-resolved 2D bodies): 8 cells are the
+#: coarsest that keep a core; 4000 along the half-disc arc is a wave of l = 2000 at two
+#: cells per half-wave, about 35k quadrilaterals.
+MIN_SURFACE_CELLS = 8
+MAX_SURFACE_CELLS = 4000
 
 _DEFAULT_SIZE = (1.0, 0.2, 1.0)
 
@@ -98,6 +105,7 @@ def build_mesh(
     grading: float | None = None,
     path: str | os.PathLike[str] | None = None,
     geometry_degree: int = 2,
+    surface_cells: int | None = None,
     comm: MPI.Comm = MPI.COMM_WORLD,
 ) -> BodyMesh:
     """Mesh a dry reference body (collective on ``comm``).
@@ -151,6 +159,31 @@ def build_mesh(
         groups of facets that become ``boundaries``, one of them ``"surface"``.
         ``symmetry_fraction`` is halved for each ``symmetry_x``/``symmetry_y`` (plane
         strain, 3D) or ``symmetry_z`` (3D, axisymmetric equator) group.
+    surface_cells
+        Instead of ``refinement`` and ``grading`` (2D only: ``"axisymmetric"`` and
+        ``"plane_strain"``): the number of cells along the whole surface, an integer in
+        [:data:`MIN_SURFACE_CELLS`, :data:`MAX_SURFACE_CELLS`] (half-disc: the arc from
+        the south to the north pole; quarter disc: the quarter arc; slab: the top).
+        The surface then carries a boundary layer of near-square quadrilaterals (the
+        outermost as thick as it is long, up to four layers each 1.2 times thicker
+        inwards, at most 0.3 of the radius or thickness deep; see
+        :func:`swellgrow.fem.gmsh_shapes.layer_plan`) and the core is unstructured
+        quadrilaterals (frontal-Delaunay and blossom recombination) whose size grows
+        from the layer's by 0.3 per unit distance up to 0.15. This resolves short
+        surface waves (a wave of degree ``l`` needs ``surface_cells >= 2 l``) without
+        the long thin cells of the graded ring, whose stiffness is too low for such
+        waves (:mod:`swellgrow.fem.stability`). Measured cells / vertices / nodes of
+        the degree-2 geometry (= Q2 nodes), sphere:
+
+        =============  ======================  ======================
+        surface_cells  half-disc (axisym)      quarter disc (plane)
+        =============  ======================  ======================
+        100            725 / 789 / 3027        809 / 875 / 3367
+        200            1606 / 1722 / 6655      1660 / 1778 / 6875
+        400            3282 / 3500 / 13563     3398 / 3618 / 14031
+        800            6740 / 7160 / 27799     6846 / 7269 / 28229
+        =============  ======================  ======================
+
     geometry_degree
         1 (straight-sided cells) or 2 (curved, isoparametric with Q2 fields: the polygonal
         approximation's volume error on the sphere drops from ``O(h^2)`` to ``O(h^4)``).
@@ -178,6 +211,8 @@ def build_mesh(
         raise ParameterError(f"refinement must be in [0, {MAX_REFINEMENT}], got {refinement}")
     axes = _positive_triple("semi_axes", semi_axes)
     extent = _positive_triple("size", size)
+    if surface_cells is not None:
+        _check_surface_cells(surface_cells, shape, dimension, refinement, grading)
     if grading is None:
         grading = DEFAULT_GRADING
     if isinstance(grading, bool) or not isinstance(grading, int | float | np.floating):
@@ -211,7 +246,29 @@ def build_mesh(
 
     level = 2 ** (refinement + 1)
     tdim = _TDIM[dimension]
-    if shape == "slab":
+    layered: Callable[[int], str] | None = None
+    if surface_cells is not None:
+        cells = int(surface_cells)
+        if shape == "slab":
+            width, _, thick = extent
+            layered = partial(gmsh_shapes.layered_rectangle, width, thick, cells)
+            what = f"slab {width:g} x {thick:g}"
+            fraction, degree = 1.0, 1
+        else:
+            part = "half" if dimension == "axisymmetric" else "quarter"
+            layered = partial(gmsh_shapes.layered_disc, part, cells)
+            what = "half-disc" if part == "half" else "quarter disc"
+            fraction, degree = (1.0 if part == "half" else 0.25), geometry_degree
+        plan = gmsh_shapes.layer_plan(
+            width if shape == "slab" else math.pi / (1 if dimension == "axisymmetric" else 2),
+            cells,
+            thick if shape == "slab" else 1.0,
+        )
+        what += (
+            f", {cells} surface cells, {plan.layers} boundary layers "
+            f"{plan.first:.3g} thick growing {plan.ratio:g}x inwards, unstructured core"
+        )
+    elif shape == "slab":
         width, depth, thick = extent
         layers = 3 * level
         along = [max(1, math.ceil(2 * level * width / thick))]
@@ -245,6 +302,8 @@ def build_mesh(
         degree = geometry_degree
 
     def make() -> str:
+        if layered is not None:
+            return layered(degree)
         model.build(degree)
         return ""
 
@@ -268,6 +327,29 @@ def build_mesh(
     kind = "quadrilaterals" if tdim == 2 else "hexahedra"
     what += f"; {n_cells} {kind}, geometry degree {degree}"
     return BodyMesh(msh, data.facet_tags, boundaries, dimension, shape, fraction, what)
+
+
+def _check_surface_cells(
+    cells: object, shape: str, dimension: str, refinement: int, grading: object
+) -> None:
+    if isinstance(cells, bool) or not isinstance(cells, int | np.integer):
+        raise ParameterError(f"surface_cells must be an integer, got {cells!r}")
+    if not MIN_SURFACE_CELLS <= cells <= MAX_SURFACE_CELLS:
+        raise ParameterError(
+            f"surface_cells must be in [{MIN_SURFACE_CELLS}, {MAX_SURFACE_CELLS}], got {cells}"
+        )
+    if dimension == "3d":
+        raise ParameterError(
+            "surface_cells is implemented for the 2D bodies (axisymmetric, plane_strain) "
+            "only; the 3D octant takes refinement and grading"
+        )
+    if shape == "mesh":
+        raise ParameterError("surface_cells does not apply to shape='mesh' (the file is the mesh)")
+    if refinement != 1 or grading is not None:
+        raise ParameterError(
+            "surface_cells replaces refinement and grading; leave them at their defaults"
+            f" (got refinement={refinement}, grading={grading!r})"
+        )
 
 
 def _check_choice(name: str, value: object, choices: Sequence[str]) -> str:
@@ -294,7 +376,15 @@ def _gmsh_model() -> Iterator[None]:
         # Not interruptible: gmsh must not take over the process's SIGINT handler.
         gmsh.initialize(readConfigFiles=False, interruptible=False)
     previous = gmsh.model.getCurrent()
-    options = ("General.Terminal", "Mesh.SecondOrderIncomplete")
+    options = (
+        "General.Terminal",
+        "Mesh.SecondOrderIncomplete",
+        "Mesh.Algorithm",
+        "Mesh.RecombinationAlgorithm",
+        "Mesh.MeshSizeFromPoints",
+        "Mesh.MeshSizeFromCurvature",
+        "Mesh.MeshSizeExtendFromBoundary",
+    )
     saved = {key: gmsh.option.getNumber(key) for key in options}
     gmsh.option.setNumber("General.Terminal", 0)
     name = f"swellgrow-{uuid.uuid4().hex}"
