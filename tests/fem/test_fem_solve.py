@@ -208,3 +208,36 @@ def test_loss_of_stability_stops_the_run_and_keeps_the_results():
     assert 1.75 < partial.events["instability_time"] <= 2.25
     assert partial.t[-1] == partial.events["instability_time"]
     assert np.all(np.isfinite(partial.series["J_over_J0"]))
+
+
+def _transient_run(half_disc, fluxes, t_end=0.2):
+    scn = scenario(ratio=100.0)
+    p, _ = _parameters(scn)
+    problem = FemProblem(p.law, p.eps, transient=True, mu_surface=None, fluxes=fluxes)
+    return solve_fem(
+        problem,
+        half_disc,
+        ConstantPressure(0.0),
+        t_end=t_end,
+        output_times=[0.1, t_end],
+        options=FemOptions(rtol=1e-7, atol=1e-7, check_stability=False),
+    )
+
+
+def test_sealed_body_converts_fluid_to_solid_at_constant_volume(half_disc0):
+    """No flux anywhere (eq:summ_massbal): d/dt int Jg Js dV = 0, so J/J0 = Je/Je0 ~ 1."""
+    run = _transient_run(half_disc0, ())
+    assert run.series["Jg_mean"][-1] > 1.05  # it grows, from its own fluid
+    assert np.max(np.abs(run.series["J_over_J0"] - 1.0)) < 1e-4
+    assert run.series["Js_mean"][-1] < run.series["Js_mean"][0]
+
+
+def test_given_influx_adds_volume_at_its_rate(half_disc0):
+    """A uniform influx j < 0 over the surface: d J_bar/dt = -j A / (eps V0) = -3 j / eps."""
+    j = -2e-3
+    run = _transient_run(half_disc0, (("surface", j),))
+    scn = scenario(ratio=100.0)
+    p, derived = _parameters(scn)
+    J0 = run.J0
+    rate = -3.0 * j / p.eps  # A/V0 = 3 on the unit sphere; Je ~ 1 (K/G = 1e6)
+    np.testing.assert_allclose((run.series["J_over_J0"] - 1.0) * J0, rate * run.t, rtol=2e-3)

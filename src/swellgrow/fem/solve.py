@@ -91,19 +91,25 @@ class FemProblem:
         The transient mass balance (eq:summ_massbal) instead of the equilibrated one
         (eq:reac_diff_eqbtd).
     mu_surface
-        ``(mu - mu_0^f)/mu*`` held on the surface (eq:mu_Bc; the bath is 0).
+        ``(mu - mu_0^f)/mu*`` held on the surface (eq:mu_Bc; the bath is 0); ``None``:
+        the surface is sealed, or takes the flux given in ``fluxes``.
     mu_initial
         ``(mu - mu_0^f)/mu*`` of the initial state of a transient run (eq:initialconds).
     walls
         Rigid frictionless walls acting on the surface.
+    fluxes
+        ``(boundary name, j)``: the outward diffusive volume flux ``j`` per unit dry
+        reference area (eq:flux_Bc) in units of ``D/R0``, on boundaries where ``mu`` is
+        not held (every other boundary is sealed).
     """
 
     law: Law
     eps: float
     transient: bool = False
-    mu_surface: float = 0.0
+    mu_surface: float | None = 0.0
     mu_initial: float = 0.0
     walls: tuple[Wall, ...] = ()
+    fluxes: tuple[tuple[str, float], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -205,6 +211,21 @@ class FemSolver:
         if problem.transient and problem.eps <= 0.0:
             raise ParameterError("transient diffusion needs tau_g/tau_d finite (eps > 0)")
         self.problem, self.body, self.loading, self.options = problem, body, loading, options
+        held = problem.mu_surface is not None
+        if not held and problem.eps == 0.0:
+            raise ParameterError(
+                "mu_surface = None (no boundary at a given chemical potential) needs finite "
+                "diffusion: with tau_g/tau_d = inf mu would be undetermined"
+            )
+        for name, j in problem.fluxes:
+            if name not in body.boundaries:
+                raise ParameterError(
+                    f"fluxes: no boundary {name!r} (the mesh has {sorted(body.boundaries)})"
+                )
+            if name == "surface" and held:
+                raise ParameterError("fluxes: the surface holds mu; set mu_surface = None")
+            if not math.isfinite(j):
+                raise ParameterError(f"fluxes: the flux on {name!r} must be finite, got {j!r}")
         self.law = law
         mesh = body.mesh
         self.comm = mesh.comm
@@ -259,7 +280,15 @@ class FemSolver:
         )
         self.G_fixed = fem.Function(V)  # only its G and m parts are used
         _, _, _, m_fixed, G_fix = ufl.split(self.G_fixed)
+        # a given flux (eq:flux_Bc) enters the mass balance's weak form as + j dm / g
+        m_test = ufl.split(tests)[3]
+        flux_form = sum(
+            (float(j) / law.g) * m_test * kin.weight * self.ds(body.boundaries[name])
+            for name, j in problem.fluxes
+        )
         F_step = forms.residual(law, kin, self.w, tests, G_dot=G_dot, s_dot=s_dot, **common)
+        if problem.fluxes:
+            F_step = F_step + flux_form
         F_static = forms.residual(
             law,
             kin,
@@ -272,6 +301,8 @@ class FemSolver:
             m_fixed=m_fixed,
             **common,
         )
+        if problem.fluxes and not problem.transient:  # transient: m is given at t = 0
+            F_static = F_static + flux_form
         # Dirichlet conditions: the chemical potential on the surface, symmetry planes
         self.bcs = self._boundary_conditions()
         opts = dict(PETSC_DEFAULTS, **dict(options.petsc_options))
@@ -297,9 +328,9 @@ class FemSolver:
             nl.solver.setConvergenceTest(self._converged)
         # differential dofs (error control) and the owned range of the local array
         n_owned = V.dofmap.index_map.size_local * V.dofmap.index_map_bs
-        diff = [V.sub(4).collapse()[1]]
+        diff = [np.asarray(V.sub(4).collapse()[1]).ravel()]
         if problem.transient:
-            diff.append(V.sub(2).collapse()[1])
+            diff.append(np.asarray(V.sub(2).collapse()[1]).ravel())
         idx = np.sort(np.concatenate(diff))
         self.diff_dofs = idx[idx < n_owned]
         self.n_diff = self.comm.allreduce(self.diff_dofs.size, op=MPI.SUM)
@@ -339,11 +370,12 @@ class FemSolver:
         fdim = mesh.topology.dim - 1
         ft = body.facet_tags
         bcs = []
-        m_surf = self.problem.mu_surface / self.law.g
-        facets = ft.find(body.boundaries["surface"])
-        Vm = V.sub(3)
-        dofs = fem.locate_dofs_topological(Vm, fdim, facets)
-        bcs.append(fem.dirichletbc(dolfinx.default_scalar_type(m_surf), dofs, Vm))
+        if self.problem.mu_surface is not None:
+            m_surf = self.problem.mu_surface / self.law.g
+            facets = ft.find(body.boundaries["surface"])
+            Vm = V.sub(3)
+            dofs = fem.locate_dofs_topological(Vm, fdim, facets)
+            bcs.append(fem.dirichletbc(dolfinx.default_scalar_type(m_surf), dofs, Vm))
         gdim = mesh.geometry.dim
         constrained: set[int] = set()
         normal_component = {
@@ -490,7 +522,8 @@ class FemSolver:
         u.interpolate(lambda X: (stretch - 1.0) * X[: kin.gdim])
         w.sub(0).interpolate(u)
         del x
-        for i, value in ((1, q), (2, -math.log(phi)), (3, self.problem.mu_surface / law.g)):
+        mu0 = self.problem.mu_surface if self.problem.mu_surface is not None else 0.0
+        for i, value in ((1, q), (2, -math.log(phi)), (3, mu0 / law.g)):
             Vi, _ = self.V.sub(i).collapse()
             f = fem.Function(Vi)
             f.x.array[:] = value
