@@ -96,3 +96,15 @@ def test_plates_stop_the_body_and_hold_it():
     penetration = max(heights) - 3.2
     assert penetration < 5e-3, penetration
     assert free_height > 0
+
+
+def test_transient_diffusion_matches_spherical_model():
+    """eq:summ_massbal with the swelling a differential unknown, from a bath-equilibrated start."""
+    sph, fem = _pair(
+        "fig8_profiles_eta0.9.toml",
+        t_end=1.0,
+        diffusion={"tau_g_over_tau_d": 100.0, "transient": True},
+    )
+    assert fem.complete
+    np.testing.assert_allclose(fem.J_over_J0, sph.J_over_J0, rtol=3e-3)
+    np.testing.assert_allclose(fem.Js_mean, sph.Js_mean, rtol=3e-3)
