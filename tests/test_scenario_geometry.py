@@ -290,3 +290,42 @@ def test_the_registry_does_not_import_dolfinx():
         "assert 'swellgrow.fem' not in sys.modules\n"
     )
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_surface_cells_round_trip():
+    g = parse_scenario(scenario(surface_cells=400)).geometry
+    assert g.surface_cells == 400
+    # the level keys are left out: build_mesh takes surface_cells instead of them
+    assert g.mesh_arguments() == dict(shape="sphere", dimension="axisymmetric", surface_cells=400)
+    g = parse_scenario(
+        scenario(shape="slab", dimension="plane_strain", size=[1, 1, 0.5], surface_cells=8)
+    ).geometry
+    assert g.mesh_arguments()["surface_cells"] == 8 and g.mesh_arguments()["size"] == (1, 1, 0.5)
+    assert parse_scenario(BASE).geometry.surface_cells is None
+    assert "surface_cells" not in parse_scenario(BASE).geometry.mesh_arguments()
+
+
+@pytest.mark.parametrize(
+    ("geometry", "match"),
+    [
+        ({"surface_cells": 7}, r"^geometry\.surface_cells: expected an integer from 8 to 4000"),
+        ({"surface_cells": 4001}, r"^geometry\.surface_cells: expected an integer from 8 to"),
+        ({"surface_cells": 100.0}, r"^geometry\.surface_cells: expected an integer"),
+        ({"surface_cells": True}, r"^geometry\.surface_cells: expected an integer"),
+        ({"surface_cells": 100, "refinement": 2}, r"^geometry\.surface_cells: replaces refinem"),
+        ({"surface_cells": 100, "grading": 5.0}, r"^geometry\.surface_cells: replaces grading"),
+        ({"surface_cells": 100, "dimension": "3d"}, r"^geometry\.surface_cells: is for the 2D"),
+    ],
+)
+def test_surface_cells_refusals_name_the_key(geometry, match):
+    with pytest.raises(ScenarioError, match=match):
+        parse_scenario(scenario(**geometry))
+
+
+def test_surface_cells_refused_for_a_mesh_file(tmp_path):
+    msh = tmp_path / "body.msh"
+    msh.write_text("")
+    with pytest.raises(
+        ScenarioError, match=r'^geometry\.surface_cells: does not apply to shape = "mesh"'
+    ):
+        parse_scenario(scenario(shape="mesh", path=str(msh), surface_cells=100))

@@ -432,3 +432,158 @@ def test_two_ranks_mesh_the_same_body(run_mpi):
         assert min(per_rank) > 0
         assert sum(per_rank) == b.mesh.topology.index_map(b.mesh.topology.dim).size_global
     assert len(result["refused"]) == 2 and all("no such file" in m for m in result["refused"])
+
+
+# ---------------------------------------------------------------- surface-resolved ---------
+
+
+def surface_facets(b: BodyMesh) -> np.ndarray:
+    return b.facet_tags.find(b.boundaries["surface"])
+
+
+def outer_layer_aspect(b: BodyMesh) -> np.ndarray:
+    """Tangential length / normal thickness of each cell on the surface (from vertices).
+
+    A surface facet's two vertices give the length along the surface; the cell's two
+    other vertices lie on the next layer, and their mean distance from the surface
+    (radius 1, or the slab's top) is its thickness.
+    """
+    msh, tdim = b.mesh, b.mesh.topology.dim
+    msh.topology.create_connectivity(tdim - 1, tdim)
+    msh.topology.create_connectivity(tdim, 0)
+    msh.topology.create_connectivity(tdim - 1, 0)
+    f2c, c2v, f2v = (msh.topology.connectivity(*d) for d in ((1, 2), (2, 0), (1, 0)))
+    x = msh.geometry.x
+    v_nodes = vertex_nodes(msh)
+    top = x[:, 1].max() if b.shape == "slab" else None
+
+    def depth(p):
+        return top - p[:, 1] if b.shape == "slab" else 1.0 - np.linalg.norm(p[:, :2], axis=1)
+
+    ratios = []
+    for f in surface_facets(b):
+        fv = f2v.links(f)
+        (cell,) = f2c.links(f)
+        inner = [v for v in c2v.links(cell) if v not in fv]
+        along = np.linalg.norm(x[v_nodes[fv[0]]] - x[v_nodes[fv[1]]])
+        ratios.append(along / depth(x[v_nodes[inner]]).mean())
+    return np.asarray(ratios)
+
+
+@pytest.mark.parametrize(("dimension", "cells"), [("axisymmetric", 64), ("plane_strain", 41)])
+def test_surface_resolved_disc(dimension, cells):
+    b = body("sphere", dimension, 1, surface_cells=cells)
+    assert b.mesh.topology.cell_type == dolfinx.mesh.CellType.quadrilateral
+    quarter = dimension == "plane_strain"
+    exact = math.pi / 4 if quarter else 4 * math.pi / 3
+    assert volume(b) == pytest.approx(exact, rel=1e-6)
+    assert measure(b, "surface") == pytest.approx(math.pi / (2 if quarter else 1), rel=1e-6)
+    names = {"surface", "symmetry_x", "symmetry_y"} if quarter else {"surface", "axis"}
+    assert set(b.boundaries) == names
+    if quarter:
+        assert measure(b, "symmetry_x") == pytest.approx(1.0, rel=1e-12)
+        assert measure(b, "symmetry_y") == pytest.approx(1.0, rel=1e-12)
+    else:
+        assert measure(b, "axis") == pytest.approx(2.0, rel=1e-12)
+    assert b.mesh.geometry.x[:, 0].min() >= -1e-14
+    # every exterior facet tagged once; the surface facets lie on the sphere
+    msh = b.mesh
+    msh.topology.create_connectivity(1, 2)
+    assert np.array_equal(
+        np.sort(b.facet_tags.indices), dolfinx.mesh.exterior_facet_indices(msh.topology)
+    )
+    assert surface_facets(b).size == cells
+    nodes = dolfinx.mesh.entities_to_geometry(msh, 1, surface_facets(b))
+    assert np.allclose(np.linalg.norm(msh.geometry.x[nodes.ravel()], axis=1), 1.0, atol=1e-12)
+    aspect = outer_layer_aspect(b)
+    assert 0.5 <= aspect.min() and aspect.max() <= 2.0, (aspect.min(), aspect.max())
+    det = jacobian_determinants(msh)
+    assert np.all(det * np.sign(det[:, :1]) > 0)  # no folded cell, core included
+
+
+def test_surface_resolved_core_is_coarser_than_the_surface():
+    """A coarse core: far fewer cells than a uniform mesh of the surface cell size."""
+    cells = 200
+    b = body("sphere", "axisymmetric", 1, surface_cells=cells)
+    h = math.pi / cells
+    uniform = (math.pi / 2) / h**2  # the half-disc's area over h^2
+    n = b.mesh.topology.index_map(2).size_global
+    assert n < 0.3 * uniform  # measured 0.25: half of it is the four-layer ring
+    # and the cells grow inwards: the mean cell area inside r < 0.5 is > 10 h^2
+    x = b.mesh.geometry.x
+    dofmap = b.mesh.geometry.dofmaps[0]
+    centres = x[dofmap].mean(axis=1)
+    inside = np.linalg.norm(centres[:, :2], axis=1) < 0.5
+    assert (math.pi * 0.25 / 2) / inside.sum() > 10 * h**2
+
+
+@pytest.mark.parametrize("cells", [8, 9])
+def test_coarsest_surface_cells_still_mesh(cells):
+    b = body("sphere", "axisymmetric", 1, surface_cells=cells, geometry_degree=1)
+    assert surface_facets(b).size == cells
+    assert volume(b) == pytest.approx(4 * math.pi / 3, rel=0.1)
+    det = jacobian_determinants(b.mesh)
+    assert np.all(det * np.sign(det[:, :1]) > 0)
+
+
+def test_surface_resolved_ellipsoid_and_slab():
+    a, c = 1.4, 0.7
+    e = body("ellipsoid", "axisymmetric", 1, semi_axes=(a, a, c), surface_cells=48)
+    assert volume(e) == pytest.approx(4 * math.pi / 3 * a * a * c, rel=1e-6)
+    assert measure(e, "surface") == pytest.approx(2 * a * ellipe(1 - (c / a) ** 2), rel=1e-6)
+    assert surface_facets(e).size == 48
+    width, thick = 1.0, 0.5
+    s = body("slab", "axisymmetric", 1, size=(width, 1.0, thick), surface_cells=40)
+    assert volume(s) == pytest.approx(math.pi * width**2 * thick, rel=1e-12)
+    assert measure(s, "top") == pytest.approx(width, rel=1e-12)
+    assert s.boundaries["axis"] == s.boundaries["left"]
+    assert surface_facets(s).size == 40
+    aspect = outer_layer_aspect(s)
+    assert np.allclose(aspect, 1.0, rtol=1e-9)  # the slab's top layer is exactly square
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"surface_cells": 7}, "surface_cells"),
+        ({"surface_cells": 10**6}, "surface_cells"),
+        ({"surface_cells": 100.0}, "surface_cells"),
+        ({"surface_cells": True}, "surface_cells"),
+        ({"surface_cells": 100, "refinement": 2}, "refinement"),
+        ({"surface_cells": 100, "grading": 5.0}, "grading"),
+    ],
+)
+def test_surface_cells_refusals(kwargs, match):
+    with pytest.raises(ParameterError, match=match):
+        build_mesh("sphere", "axisymmetric", **kwargs)
+
+
+def test_surface_cells_refused_in_3d():
+    with pytest.raises(ParameterError, match="surface_cells.*2D"):
+        build_mesh("sphere", "3d", surface_cells=100)
+
+
+_PARALLEL_LAYERED = """
+import json, math
+import dolfinx_solver
+import dolfinx, ufl
+from mpi4py import MPI
+from swellgrow.fem.meshes import build_mesh
+b = build_mesh("sphere", "axisymmetric", surface_cells=64)
+x = ufl.SpatialCoordinate(b.mesh)
+v = dolfinx.fem.assemble_scalar(dolfinx.fem.form(2 * math.pi * x[0] * ufl.dx(domain=b.mesh)))
+local = b.mesh.topology.index_map(2).size_local
+out = [b.mesh.comm.allreduce(v), b.mesh.comm.allgather(local)]
+if MPI.COMM_WORLD.rank == 0:
+    print("RESULT", json.dumps(out))
+"""
+
+
+def test_two_ranks_mesh_the_same_surface_resolved_body(run_mpi):
+    out = run_mpi(_PARALLEL_LAYERED, nprocs=2, timeout=120)
+    line = next(ln for ln in out.splitlines() if ln.startswith("RESULT"))
+    vol, per_rank = json.loads(line.removeprefix("RESULT"))
+    b = body("sphere", "axisymmetric", 1, surface_cells=64)
+    assert vol == pytest.approx(volume(b), rel=1e-12)
+    assert min(per_rank) > 0
+    assert sum(per_rank) == b.mesh.topology.index_map(2).size_global

@@ -10,6 +10,7 @@ length of the dimensionless theory (section 4.5)::
     dimension = "axisymmetric"   # "axisymmetric", "plane_strain" or "3d"
     refinement = 1               # mesh level, integer >= 0
     grading = 10.0               # optional: size ratio of the inner to the surface cells
+    # surface_cells = 400        # instead of refinement/grading (2D): near-square cells
     semi_axes = [1.0, 1.0, 1.5]  # ellipsoid: along x, y, z (axisymmetric: a = b, z the axis)
 
     [[geometry.walls]]           # a rigid frictionless plane; the body stays on the side
@@ -22,7 +23,11 @@ cylinder) ``a`` and ``b``.  ``size = [W, D, H]`` gives a slab: width ``W`` along
 depth ``D`` along y (3D only: not used in 2D), thickness ``H`` along the last
 coordinate, the top being its loaded surface.  ``path`` names a gmsh ``.msh`` file
 with named boundaries (relative to the scenario file's folder), used as it is (no
-``refinement`` or ``grading``).  The meshes are those of
+``refinement`` or ``grading``).  ``surface_cells`` (2D bodies only, an integer from
+8 to 4000, instead of ``refinement`` and ``grading``) is the number of cells along the
+whole surface (the half-disc's arc from pole to pole, the quarter disc's arc, the
+slab's top): a boundary layer of near-square cells over a coarse core, for short
+surface waves.  The meshes are those of
 ``swellgrow.fem.meshes.build_mesh`` (its docstring lists the cells per level).
 Points and normals have the coordinates of the mesh: ``(r, z)`` axisymmetric,
 ``(x, y)`` in plane strain, ``(x, y, z)`` in 3D; a wall acts on the meshed part of
@@ -49,6 +54,10 @@ DIMENSIONS = ("axisymmetric", "plane_strain", "3d")
 MAX_REFINEMENT = 6
 #: largest ``geometry.grading`` (the spherical model's ``[mesh] grading`` bound)
 MAX_GRADING = 1e6
+#: bounds of ``geometry.surface_cells`` (those of ``swellgrow.fem.meshes``, not imported:
+#: the scenario layer needs no DOLFINx)
+MIN_SURFACE_CELLS = 8
+MAX_SURFACE_CELLS = 4000
 
 
 @dataclass(frozen=True)
@@ -69,9 +78,11 @@ class GeometrySpec:
 
     ``shape`` and ``dimension`` are one of :data:`SHAPES` and :data:`DIMENSIONS`;
     ``refinement`` the mesh level; ``grading`` the cell size ratio towards the surface
-    (``None``: the mesh builder's default); ``semi_axes`` the ellipsoid's (``None``
-    otherwise); ``size`` the slab's ``(W, D, H)``; ``path`` the absolute path of a
-    ``.msh`` file; ``walls`` the rigid planes.
+    (``None``: the mesh builder's default); ``surface_cells`` the cells along the
+    surface of a surface-resolved 2D mesh (``None``: the level-``refinement`` mesh);
+    ``semi_axes`` the ellipsoid's (``None`` otherwise); ``size`` the slab's
+    ``(W, D, H)``; ``path`` the absolute path of a ``.msh`` file; ``walls`` the rigid
+    planes.
     """
 
     shape: str
@@ -82,6 +93,7 @@ class GeometrySpec:
     size: tuple[float, float, float] | None = None
     path: str | None = None
     walls: tuple[WallSpec, ...] = ()
+    surface_cells: int | None = None
 
     @property
     def coordinates(self) -> int:
@@ -90,9 +102,11 @@ class GeometrySpec:
 
     def mesh_arguments(self) -> dict[str, Any]:
         """The keywords of ``swellgrow.fem.meshes.build_mesh`` for this body."""
-        kwargs: dict[str, Any] = dict(
-            shape=self.shape, dimension=self.dimension, refinement=self.refinement
-        )
+        kwargs: dict[str, Any] = dict(shape=self.shape, dimension=self.dimension)
+        if self.surface_cells is not None:
+            kwargs["surface_cells"] = self.surface_cells
+        else:
+            kwargs["refinement"] = self.refinement
         if self.grading is not None:
             kwargs["grading"] = self.grading
         if self.semi_axes is not None:
@@ -128,6 +142,7 @@ def parse_geometry(sec: Any, base_dir: str | Path | None = None) -> GeometrySpec
             high=MAX_GRADING,
             allowed=f"1 <= grading <= {MAX_GRADING:g} (inner cell size / surface cell size)",
         )
+    surface_cells = _surface_cells(sec, shape, dimension) if sec.has("surface_cells") else None
     semi_axes = _semi_axes(sec, shape, dimension)
     size = _size(sec, shape)
     path = _path(sec, shape, base_dir)
@@ -143,7 +158,26 @@ def parse_geometry(sec: Any, base_dir: str | Path | None = None) -> GeometrySpec
         size=size,
         path=path,
         walls=walls,
+        surface_cells=surface_cells,
     )
+
+
+def _surface_cells(sec: Any, shape: str, dimension: str) -> int:
+    """``surface_cells``: the other mesh keys are refused next to it, and so is 3D."""
+    for other in ("refinement", "grading"):
+        if sec.has(other):
+            raise sec.error(
+                "surface_cells", f"replaces {other}; give one of surface_cells and {other}"
+            )
+    if shape == "mesh":
+        raise sec.error("surface_cells", 'does not apply to shape = "mesh" (the file is the mesh)')
+    if dimension == "3d":
+        raise sec.error(
+            "surface_cells",
+            'is for the 2D bodies (dimension = "axisymmetric" or "plane_strain"); '
+            "3D meshes take refinement and grading",
+        )
+    return sec.integer("surface_cells", low=MIN_SURFACE_CELLS, high=MAX_SURFACE_CELLS)
 
 
 def _only_for(sec: Any, key: str, shape: str, wanted: str) -> bool:
