@@ -110,6 +110,22 @@ def test_an_onset_under_a_large_pressure_is_flagged():
     assert "not trustworthy" in M._verdict(loaded, 1.0, 20.0)
     assert "loses stability" in M._verdict({**loaded, "pressure": 0.0}, 1.0, 20.0)
     assert "no margin crossed zero" in M._verdict(None, 1.0, 20.0)
+    assert "at t = 3 day" in M._verdict(loaded, 1.0, 20.0, trusted=3.0)
+
+
+def test_trusted_crossing_skips_intervals_under_a_large_load():
+    from types import SimpleNamespace
+
+    res = SimpleNamespace(
+        t=np.array([0.0, 1.0, 2.0, 3.0, 4.0]),
+        stability_margin=np.array([4.0, -1.0, 3.0, 1.0, -1.0]),
+        pressure=np.array([0.0, 40.0, 0.0, 0.0, 0.0]),
+    )
+    # the crossing in (0, 1) is under 40 G; the next one, in (3, 4), at P_b = 0: t = 3.5
+    assert M.trusted_crossing(res, 5.0) == pytest.approx(3.5)
+    assert M.trusted_crossing(res, 50.0) == pytest.approx(0.8)
+    res.stability_margin = np.abs(res.stability_margin)
+    assert M.trusted_crossing(res, 5.0) is None
 
 
 def test_bad_grid_is_refused():

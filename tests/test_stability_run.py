@@ -164,3 +164,18 @@ def test_a_physical_scenario_passes_stability_through():
     }  # fmt: skip
     scn = parse_scenario(d)
     assert scn.stability == StabilitySpec(modes=(2, 5), drained=False)
+
+
+def test_margins_use_the_pressure_recorded_at_each_output_time():
+    """A capsule bursting mid-run: the states before the burst keep their capsule pressure.
+
+    The margins are computed after the run, when the loading has burst; they must be those
+    of the state rebuilt from the profiles with the recorded pressure.
+    """
+    d = _scn({"modes": [2, 20, 60]}, t_end=0.6, output=[0.0, 0.2, 0.4, 0.6])
+    d["loading"] = {"shell": {"Gc_over_G": 1.0, "B_over_A": 1.25, "n": 0.9, "burst_time": 0.5}}
+    scn = parse_scenario(d)
+    res = solve(scn)
+    assert res.pressure[1] > 0 and res.pressure[2] > 0 and res.pressure[3] == 0
+    ref = S.stability_margins(S.base_states(res, scn), [2, 20, 60]).values.min(axis=1)
+    np.testing.assert_allclose(res.stability_margin, ref, rtol=1e-6)

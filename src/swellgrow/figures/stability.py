@@ -41,7 +41,7 @@ from swellgrow.physics.groups import groups_from_values
 from swellgrow.scenario.load import parse_scenario
 from swellgrow.solve import solve
 
-__all__ = ["STABILITY_PARAMETERS", "build_stability", "onset_of"]
+__all__ = ["STABILITY_PARAMETERS", "build_stability", "onset_of", "trusted_crossing"]
 
 SECONDS_PER_HOUR = 3600.0
 
@@ -80,8 +80,8 @@ def onset_of(res: SphericalResult) -> dict[str, float] | None:
     """What a ``[stability]`` run says about its onset, or ``None`` (stable throughout).
 
     ``t_c`` (``tau_g``), ``ell_c``, the current radius ``r_s``, the surface hoop elastic
-    stretch ``r/(R Js^(1/3) lt^g)`` of the outer cell and the pressure ``P_b/G``, all
-    interpolated to ``t_c``.
+    stretch ``r/(R Js^(1/3) lt^g)`` of the outer cell (both interpolated to ``t_c``) and the
+    largest ``|P_b|/G`` up to the first output time at or after ``t_c``.
     """
     t_c, ell_c = res.events.get("instability_time"), res.events.get("instability_mode")
     if t_c is None:
@@ -95,22 +95,47 @@ def onset_of(res: SphericalResult) -> dict[str, float] | None:
         ell_c=float(ell_c),
         r_s=r_s,
         hoop=float(np.interp(t_c, res.t, hoop)),
-        pressure=float(np.interp(t_c, res.t, res.pressure)),
+        # the largest pressure up to the first output after t_c: a margin that dives
+        # between two outputs puts the interpolated t_c early, and the load there low
+        pressure=float(np.max(np.abs(res.pressure[: int(np.searchsorted(res.t, t_c)) + 1]))),
     )
 
 
-def _verdict(o: dict[str, float] | None, tau_day: float, days: float) -> str:
+def trusted_crossing(res: SphericalResult, limit: float) -> float | None:
+    """The first time the least margin turns negative between outputs with ``|P_b| <= limit``.
+
+    Linear interpolation of ``stability_margin`` in that interval; ``None`` if there is
+    none (a run whose margins turn negative only under a larger load, see the caution).
+    """
+    m, p = res.stability_margin, np.abs(res.pressure)
+    for i in range(1, res.t.size):
+        if m[i] <= 0.0 < m[i - 1] and max(p[i - 1], p[i]) <= limit:
+            return float(res.t[i - 1] + (res.t[i] - res.t[i - 1]) * m[i - 1] / (m[i - 1] - m[i]))
+    if res.t.size and m[0] <= 0.0 and p[0] <= limit:
+        return float(res.t[0])
+    return None
+
+
+def _verdict(
+    o: dict[str, float] | None, tau_day: float, days: float, trusted: float | None = None
+) -> str:
     """One line on a tumor case: stable, unstable, or an onset under a suspect load."""
     if o is None:
         return f"no margin crossed zero over the {days:g} days"
     line = (
         f"a margin crosses zero at t = {o['t_c'] * tau_day:.3g} day (t_c = {o['t_c']:.4g} "
-        f"tau_g, l_c = {o['ell_c']:g}, surface hoop elastic stretch {o['hoop']:.3g}, P_b = "
+        f"tau_g, l_c = {o['ell_c']:g}, surface hoop elastic stretch {o['hoop']:.3g}, |P_b| <= "
         f"{o['pressure']:.3g} G)"
     )
-    if abs(o["pressure"]) > PRESSURE_LIMIT:
-        return line + ": under this load the crossing is not trustworthy (see the caution)"
-    return line + ": the spherical state loses stability"
+    if abs(o["pressure"]) <= PRESSURE_LIMIT:
+        return line + ": the spherical state loses stability"
+    line += ": under this load the crossing is not trustworthy (see the caution)"
+    if trusted is None:
+        return line + f"; no crossing at |P_b| <= {PRESSURE_LIMIT:g} G"
+    return (
+        line + f"; the least margin first turns negative at |P_b| <= {PRESSURE_LIMIT:g} G at "
+        f"t = {trusted * tau_day:.3g} day ({trusted:.4g} tau_g)"
+    )
 
 
 def _times(t_end: float, dt: float) -> list[float]:
@@ -157,7 +182,11 @@ ONSET_COLUMNS = (
         "hoop_stretch",
         "surface hoop elastic stretch r/(R Js^(1/3) lt^g) at t_c (Biot, equibiaxial: 0.666)",
     ),
-    Column("Pb_at_t_c", "applied pressure P_b/G at t_c", "dimensionless (units of G)"),
+    Column(
+        "Pb_at_t_c",
+        "largest applied pressure |P_b|/G up to the first output time at or after t_c",
+        "dimensionless (units of G)",
+    ),
 )
 
 #: The header note on loaded states (measured with numerics.spherical_stability on a
@@ -418,11 +447,13 @@ def build_stability(params: Mapping[str, Any] = STABILITY_PARAMETERS) -> FigureD
         ),
     )
     found: dict[str, dict[str, float] | None] = {}
+    trusted: dict[str, float | None] = {}
     for k, name in enumerate(p["cases"], start=1):
         data = tumor_scenario(name, c_out, n_cells=nc, grading=gr)
         res, note = _run(data, p)
         o = onset_of(res) if res is not None else None
         found[name] = o
+        trusted[name] = None if res is None else trusted_crossing(res, PRESSURE_LIMIT)
         if res is not None:
             m0 = res.stability_margin[0]
             for i in range(res.t.size):
@@ -432,7 +463,7 @@ def build_stability(params: Mapping[str, Any] = STABILITY_PARAMETERS) -> FigureD
         x = (float(k), o["t_c"] * tau_day if o else 0.0, 0.0)
         _add_onset(t_cases, f"case {name}", x, res, note, c_out[-1], ell_max)
     for name, o in found.items():
-        t_cases.notes.append(f"case {name}: {_verdict(o, tau_day, case_days)}")
+        t_cases.notes.append(f"case {name}: {_verdict(o, tau_day, case_days, trusted[name])}")
 
     # biofilms in a neo-Hookean medium (Table 3): fast diffusion, incompressible
     bs = parameter_sets.load("biofilm")

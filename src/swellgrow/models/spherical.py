@@ -740,11 +740,15 @@ class SphericalDriver:
     def _stability_margins(self, n: int) -> np.ndarray:
         """Margins ``(n, n_ells)`` of the first ``n`` saved states (computed once each)."""
         drained = self.scn.stability.drained
+        ip = ROW_SCALARS.index("pressure")
         with one_blas_thread():
-            for t, x in self.saved[len(self.margins) : n]:
-                ms = stab.ModeStiffness.of(
-                    stab.BaseState.from_solver(self.model, x, t), drained=drained
-                )
+            for i in range(len(self.margins), n):
+                t, x = self.saved[i]
+                # the pressure recorded at the output time: the loading's state (a shell's
+                # contact, its burst) may have moved on since, or be a checkpoint's
+                base = stab.BaseState.from_solver(self.model, x, t)
+                base = dataclasses.replace(base, pressure=float(self.rows[i].scalars[ip]))
+                ms = stab.ModeStiffness.of(base, drained=drained)
                 row = np.full(self.ells.size, np.nan)
                 for k, ell in enumerate(self.ells):
                     try:
