@@ -311,6 +311,7 @@ def test_surface_cells_round_trip():
         ({"surface_cells": 7}, r"^geometry\.surface_cells: expected an integer from 8 to 4000"),
         ({"surface_cells": 4001}, r"^geometry\.surface_cells: expected an integer from 8 to"),
         ({"surface_cells": 100.0}, r"^geometry\.surface_cells: expected an integer"),
+        ({"surface_cells": 101}, r"^geometry\.surface_cells: must be even, got 101"),
         ({"surface_cells": True}, r"^geometry\.surface_cells: expected an integer"),
         ({"surface_cells": 100, "refinement": 2}, r"^geometry\.surface_cells: replaces refinem"),
         ({"surface_cells": 100, "grading": 5.0}, r"^geometry\.surface_cells: replaces grading"),

@@ -470,7 +470,7 @@ def outer_layer_aspect(b: BodyMesh) -> np.ndarray:
     return np.asarray(ratios)
 
 
-@pytest.mark.parametrize(("dimension", "cells"), [("axisymmetric", 64), ("plane_strain", 41)])
+@pytest.mark.parametrize(("dimension", "cells"), [("axisymmetric", 64), ("plane_strain", 42)])
 def test_surface_resolved_disc(dimension, cells):
     b = body("sphere", dimension, 1, surface_cells=cells)
     assert b.mesh.topology.cell_type == dolfinx.mesh.CellType.quadrilateral
@@ -497,8 +497,11 @@ def test_surface_resolved_disc(dimension, cells):
     assert np.allclose(np.linalg.norm(msh.geometry.x[nodes.ravel()], axis=1), 1.0, atol=1e-12)
     aspect = outer_layer_aspect(b)
     assert 0.5 <= aspect.min() and aspect.max() <= 2.0, (aspect.min(), aspect.max())
-    det = jacobian_determinants(msh)
-    assert np.all(det * np.sign(det[:, :1]) > 0)  # no folded cell, core included
+    det = jacobian_determinants(msh) * np.sign(jacobian_determinants(msh)[:, :1])
+    assert np.all(det > 0)  # no folded cell, core included
+    # and no cell near-degenerate (a recombined pair of triangles along the layer's arc
+    # has a 180 degree corner there, det -> 0; measured 0.32-0.33 here)
+    assert (det.min(axis=1) / det.max(axis=1)).min() > 0.25
 
 
 def test_surface_resolved_core_is_coarser_than_the_surface():
@@ -508,7 +511,7 @@ def test_surface_resolved_core_is_coarser_than_the_surface():
     h = math.pi / cells
     uniform = (math.pi / 2) / h**2  # the half-disc's area over h^2
     n = b.mesh.topology.index_map(2).size_global
-    assert n < 0.3 * uniform  # measured 0.25: half of it is the four-layer ring
+    assert n < 0.6 * uniform  # measured 0.53: a third of it is the six-layer ring
     # and the cells grow inwards: the mean cell area inside r < 0.5 is > 10 h^2
     x = b.mesh.geometry.x
     dofmap = b.mesh.geometry.dofmaps[0]
@@ -517,7 +520,7 @@ def test_surface_resolved_core_is_coarser_than_the_surface():
     assert (math.pi * 0.25 / 2) / inside.sum() > 10 * h**2
 
 
-@pytest.mark.parametrize("cells", [8, 9])
+@pytest.mark.parametrize("cells", [8, 10])
 def test_coarsest_surface_cells_still_mesh(cells):
     b = body("sphere", "axisymmetric", 1, surface_cells=cells, geometry_degree=1)
     assert surface_facets(b).size == cells
@@ -546,6 +549,7 @@ def test_surface_resolved_ellipsoid_and_slab():
     ("kwargs", "match"),
     [
         ({"surface_cells": 7}, "surface_cells"),
+        ({"surface_cells": 101}, "even"),
         ({"surface_cells": 10**6}, "surface_cells"),
         ({"surface_cells": 100.0}, "surface_cells"),
         ({"surface_cells": True}, "surface_cells"),

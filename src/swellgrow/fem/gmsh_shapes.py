@@ -18,7 +18,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import gmsh
-import numpy as np
 
 Point = tuple[float, ...]
 
@@ -289,55 +288,57 @@ def box_model(extent: Sequence[float], cells: Sequence[int], grading: float) -> 
 
 
 # ------------------------------------------------------------ surface-resolved bodies
-#: Thickness growth of successive boundary-layer cells, outermost first.
-LAYER_RATIO = 1.2
-#: Most boundary-layer cells through the layer.
-MAX_LAYERS = 4
+#: Thickness growth from one pair of boundary-layer cells to the next, outermost first.
+LAYER_RATIO = 1.3
+#: Most pairs of boundary-layer cells through the layer.
+MAX_LAYER_PAIRS = 3
 #: Deepest boundary layer, a fraction of the body's radius (or thickness).
 MAX_LAYER_DEPTH = 0.3
 #: Growth of the core's cell size with the distance from the layer (size per length).
 CORE_SLOPE = 0.3
 #: Cap on the core's cell size (over ``R0``).
 CORE_SIZE = 0.15
-#: gmsh 2D algorithms tried for the core: frontal-Delaunay for quads, frontal, Delaunay,
-#: MeshAdapt (blossom pairs the triangles of some of them into quadrilaterals only)
-CORE_ALGORITHMS = (8, 6, 5, 1)
 
 
 @dataclass(frozen=True)
 class LayerPlan:
-    """A boundary layer of ``layers`` cells, the outermost ``first`` thick, each next
-    one ``ratio`` times thicker, ``depth`` deep in all; ``h`` the cell length along the
-    surface."""
+    """A boundary layer of ``pairs`` pairs of equally thick cells, the outermost pair
+    ``first`` thick each, each next pair ``ratio`` times thicker; ``h`` the cell length
+    along the surface. (Pairs because the body is meshed at half the resolution and
+    every cell then split in four, see :func:`_mesh_layered`.)"""
 
     h: float
     first: float
     ratio: float
-    layers: int
+    pairs: int
+
+    @property
+    def layers(self) -> int:
+        """Cells through the layer."""
+        return 2 * self.pairs
 
     @property
     def depth(self) -> float:
-        r, k = self.ratio, self.layers
-        return self.first * k if r == 1.0 else self.first * (r**k - 1.0) / (r - 1.0)
+        r, k = self.ratio, self.pairs
+        return 2.0 * self.first * (k if r == 1.0 else (r**k - 1.0) / (r - 1.0))
 
 
 def layer_plan(arc_length: float, cells: int, extent: float = 1.0) -> LayerPlan:
     """Near-square surface cells: ``cells`` along ``arc_length``, as thick as they are long.
 
-    Up to :data:`MAX_LAYERS` cells grow inwards by :data:`LAYER_RATIO` while the layer
-    stays within ``MAX_LAYER_DEPTH * extent`` (a coarse surface keeps one layer, thinned
-    to that depth if need be, so the core is never squeezed out).
+    Up to :data:`MAX_LAYER_PAIRS` pairs of cells grow inwards by :data:`LAYER_RATIO`
+    while the layer stays within ``MAX_LAYER_DEPTH * extent`` (a coarse surface keeps
+    one pair, thinned to that depth if need be, so the core is never squeezed out).
     """
     h = arc_length / cells
     limit = MAX_LAYER_DEPTH * extent
-    first = min(h, limit)
-    layers = 1
-    while layers < MAX_LAYERS:
-        trial = LayerPlan(h, first, LAYER_RATIO, layers + 1)
-        if trial.depth > limit:
+    first = min(h, limit / 2.0)
+    pairs = 1
+    while pairs < MAX_LAYER_PAIRS:
+        if LayerPlan(h, first, LAYER_RATIO, pairs + 1).depth > limit:
             break
-        layers += 1
-    return LayerPlan(h, first, LAYER_RATIO, layers)
+        pairs += 1
+    return LayerPlan(h, first, LAYER_RATIO, pairs)
 
 
 def _core_size_field(curves: Sequence[int], size_min: float, samples: int) -> None:
@@ -363,104 +364,54 @@ def _core_size_field(curves: Sequence[int], size_min: float, samples: int) -> No
     gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 0)
 
 
-def _graded_size(dist: float, size_min: float) -> float:
-    """The core's target cell size at ``dist`` from the layer (:func:`_core_size_field`)."""
-    return min(size_min + CORE_SLOPE * dist, max(CORE_SIZE, size_min))
-
-
-def _graded_count(length: float, size_min: float) -> int:
-    """Cells along a straight core edge of ``length`` leaving the layer: int dx / size."""
-    x = np.linspace(0.0, length, 2001)
-    inv = 1.0 / np.array([_graded_size(v, size_min) for v in x])
-    cells = float(np.sum(0.5 * (inv[1:] + inv[:-1]) * np.diff(x)))
-    return max(1, round(cells))
-
-
-def _graded_ratio(length: float, size_min: float, n_cells: int) -> float:
-    """Growth ``q >= 1`` of ``n_cells`` geometric cells from ``size_min`` filling ``length``."""
-    if n_cells * size_min >= length:
-        return 1.0
-    lo, hi = 1.0, 2.0
-    while size_min * (hi**n_cells - 1.0) / (hi - 1.0) < length:
-        hi *= 2.0
-    for _ in range(100):
-        mid = 0.5 * (lo + hi)
-        if size_min * (mid**n_cells - 1.0) / (mid - 1.0) < length:
-            lo = mid
-        else:
-            hi = mid
-    return 0.5 * (lo + hi)
-
-
 def _mesh_layered(
-    ring: Sequence[int],
-    core: Sequence[int],
-    fixed: int,
-    edges: Sequence[tuple[int, float, float, int]],
-    geometry_degree: int,
-    groups: dict[str, list[int]],
+    ring: Sequence[int], core: Sequence[int], geometry_degree: int, groups: dict[str, list[int]]
 ) -> str:
-    """Transfinite ``ring`` faces, recombined unstructured ``core`` faces; mesh in 2D.
+    """Transfinite quadrilateral ``ring`` faces, triangulated ``core`` faces; then every
+    cell is split into quadrilaterals (a quadrilateral into 4, a triangle into 3 by its
+    edge midpoints and centroid), halving each edge.
 
-    ``fixed`` is the number of core boundary edges on the layer; ``edges`` the other
-    (straight) core edges as ``(curve, length, size, direction)``: ``direction`` +1 for
-    an edge graded from ``size`` at its start (on the layer), -1 from its end, 0 for a
-    uniform edge of cells about ``size`` long.
-    Their cell counts follow the size field and are chosen so the core's boundary has
-    an even number of edges, without which no mesh of quadrilaterals only exists.
-    Blossom recombination may still leave a triangle or two; then other front
-    algorithms and edge counts are tried. Returns what is wrong ('' if nothing).
+    The split, not a recombination of the core's triangles, makes it quadrilaterals only:
+    blossom recombination pairs two triangles along the layer's arc into one cell with a
+    180 degree corner there (zero Jacobian once the arc is curved), and needs an even
+    number of boundary edges. Returns what is wrong ('' if nothing).
     """
     for f in ring:
         gmsh.model.geo.mesh.setTransfiniteSurface(f)
-    for f in [*ring, *core]:
         gmsh.model.geo.mesh.setRecombine(2, f)
     gmsh.model.geo.synchronize()
     for name, tags in groups.items():
         gmsh.model.addPhysicalGroup(1, tags, name=name)
     gmsh.model.addPhysicalGroup(2, [*ring, *core], name="body")
-    gmsh.option.setNumber("Mesh.RecombinationAlgorithm", 1)  # blossom
-    base = [
-        _graded_count(length, size) if way else max(1, round(length / size))
-        for _, length, size, way in edges
-    ]
-    base[-1] += (fixed + sum(base)) % 2
-    for offset in (0, 2, 4, 6, 8, 10):
-        counts = [*base[:-1], base[-1] + offset]
-        for (curve, length, size, way), n_line in zip(edges, counts, strict=True):
-            q = _graded_ratio(length, size, n_line) if way else 1.0
-            gmsh.model.mesh.setTransfiniteCurve(
-                curve, n_line + 1, "Progression", q if way >= 0 else 1.0 / q
-            )
-        # frontal-Delaunay for quadrilaterals, then frontal, Delaunay, MeshAdapt
-        for algorithm in CORE_ALGORITHMS:
-            gmsh.model.mesh.clear()
-            gmsh.option.setNumber("Mesh.Algorithm", algorithm)
-            gmsh.model.mesh.generate(2)
-            types = gmsh.model.mesh.getElementTypes(dim=2)
-            if all(gmsh.model.mesh.getElementProperties(t)[3] == 4 for t in types):
-                if geometry_degree > 1:
-                    gmsh.option.setNumber("Mesh.SecondOrderIncomplete", 0)
-                    gmsh.model.mesh.setOrder(geometry_degree)
-                return ""
-    return "the core could not be meshed in quadrilaterals only (triangles left)"
+    gmsh.option.setNumber("Mesh.Algorithm", 6)  # frontal-Delaunay triangles
+    gmsh.option.setNumber("Mesh.SubdivisionAlgorithm", 1)  # all quadrilaterals
+    gmsh.model.mesh.generate(2)
+    types = gmsh.model.mesh.getElementTypes(dim=2)
+    if any(gmsh.model.mesh.getElementProperties(t)[3] != 4 for t in types):
+        return "the body could not be meshed in quadrilaterals only"
+    if geometry_degree > 1:
+        gmsh.option.setNumber("Mesh.SecondOrderIncomplete", 0)
+        gmsh.model.mesh.setOrder(geometry_degree)
+    return ""
 
 
 def layered_disc(part: str, cells: int, geometry_degree: int) -> str:
-    """Half disc (``part='half'``) or quarter disc of ``cells`` near-square surface cells.
+    """Half disc (``part='half'``) or quarter disc of ``cells`` (even) near-square cells.
 
     Built in the current gmsh model and meshed: an annulus of :func:`layer_plan`
     layers (quarter-annulus transfinite patches, ``cells`` along the arc, geometric
-    through the layer) around a disc core meshed by frontal-Delaunay and blossom
-    recombination, its cells growing from the layer's inner arc towards the centre.
-    Returns what is wrong ('' if nothing).
+    through the layer) around a disc core of frontal-Delaunay triangles, its cells
+    growing from the layer's inner arc towards the centre; every cell is then split
+    into quadrilaterals (:func:`_mesh_layered`). Returns what is wrong ('' if nothing).
     """
     geo = gmsh.model.geo
     quarters = 2 if part == "half" else 1
-    plan = layer_plan(quarters * math.pi / 2, cells)
+    plan = layer_plan(quarters * math.pi / 2, 2 * (cells // 2))
     rho = 1.0 - plan.depth
+    # meshed at half the cells along and through the layer, then split (_mesh_layered);
     # along-arc cells of each quarter annulus (the south one takes the odd one out)
-    split = [cells // 2, cells - cells // 2] if quarters == 2 else [cells]
+    half = cells // 2
+    split = [half // 2, half - half // 2] if quarters == 2 else [half]
     o = geo.addPoint(0, 0, 0)
     # angles of the patch corners from the south (or the x axis) to the north pole
     angles = [-math.pi / 2, 0.0, math.pi / 2] if quarters == 2 else [0.0, math.pi / 2]
@@ -477,7 +428,7 @@ def layered_disc(part: str, cells: int, geometry_degree: int) -> str:
             geo.mesh.setTransfiniteCurve(c, n_along + 1)
     for c in radial:
         # sizes grow by ``ratio`` from the surface inwards
-        geo.mesh.setTransfiniteCurve(c, plan.layers + 1, "Progression", plan.ratio)
+        geo.mesh.setTransfiniteCurve(c, plan.pairs + 1, "Progression", plan.ratio)
     if quarters == 2:
         south, north = geo.addLine(inner[0], o), geo.addLine(o, inner[-1])
         core_loop = [*inner_arcs, -north, -south]
@@ -491,22 +442,17 @@ def layered_disc(part: str, cells: int, geometry_degree: int) -> str:
             "symmetry_x": [north, radial[-1]],
         }
     core = geo.addPlaneSurface([geo.addCurveLoop(core_loop)])
-    # The straight core edges run from the layer (size h rho) to the centre, graded so.
-    # ``south`` (or ``east`` in the quarter) starts at the layer, ``north`` ends there.
-    straight = [(south, 1), (north, -1)] if quarters == 2 else [(east, -1), (north, -1)]
-    size = plan.h * rho
     geo.synchronize()
-    _core_size_field(inner_arcs, size, 4 * max(split) + 50)
-    edges = [(line, rho, size, way) for line, way in straight]
-    return _mesh_layered(ring, [core], cells, edges, geometry_degree, groups)
+    # the size before the split: twice the final one
+    _core_size_field(inner_arcs, 2.0 * plan.h * rho, 4 * max(split) + 50)
+    return _mesh_layered(ring, [core], geometry_degree, groups)
 
 
 def layered_rectangle(width: float, thick: float, cells: int, geometry_degree: int) -> str:
-    """Rectangle ``[0, W] x [0, H]`` with ``cells`` near-square cells along its top.
+    """Rectangle ``[0, W] x [0, H]`` with ``cells`` (even) near-square cells along its top.
 
-    As :func:`layered_disc`: a transfinite layer under the top (``cells`` along, the
-    :func:`layer_plan` layers through it), an unstructured core of quadrilaterals below,
-    its cells growing away from the layer. Returns what is wrong ('' if nothing).
+    As :func:`layered_disc`: a transfinite layer under the top, a core below whose cells
+    grow away from the layer. Returns what is wrong ('' if nothing).
     """
     geo = gmsh.model.geo
     plan = layer_plan(width, cells, thick)
@@ -516,30 +462,21 @@ def layered_rectangle(width: float, thick: float, cells: int, geometry_degree: i
     p01, p11 = geo.addPoint(0, thick, 0), geo.addPoint(width, thick, 0)
     bottom, right_core = geo.addLine(p00, p10), geo.addLine(p10, p1i)
     interface, left_core = geo.addLine(p1i, p0i), geo.addLine(p0i, p00)
-    right_layer, top, left_layer = (
-        geo.addLine(p1i, p11),
-        geo.addLine(p11, p01),
-        geo.addLine(p01, p0i),
-    )
+    right_layer, top = geo.addLine(p1i, p11), geo.addLine(p11, p01)
+    left_layer = geo.addLine(p01, p0i)
     for c in (top, interface):
-        geo.mesh.setTransfiniteCurve(c, cells + 1)
+        geo.mesh.setTransfiniteCurve(c, cells // 2 + 1)
     # cells grow by ``ratio`` from the top downwards
-    geo.mesh.setTransfiniteCurve(right_layer, plan.layers + 1, "Progression", 1.0 / plan.ratio)
-    geo.mesh.setTransfiniteCurve(left_layer, plan.layers + 1, "Progression", plan.ratio)
+    geo.mesh.setTransfiniteCurve(right_layer, plan.pairs + 1, "Progression", 1.0 / plan.ratio)
+    geo.mesh.setTransfiniteCurve(left_layer, plan.pairs + 1, "Progression", plan.ratio)
     ring = geo.addPlaneSurface([geo.addCurveLoop([-interface, right_layer, top, left_layer])])
     core = geo.addPlaneSurface([geo.addCurveLoop([bottom, right_core, interface, left_core])])
     geo.synchronize()
-    _core_size_field([interface], plan.h, 4 * cells + 50)
-    size = plan.h
-    edges = [
-        (right_core, base, size, -1),
-        (left_core, base, size, 1),
-        (bottom, width, _graded_size(base, size), 0),
-    ]
+    _core_size_field([interface], 2.0 * plan.h, 2 * cells + 50)
     groups = {
         "top": [top],
         "bottom": [bottom],
         "left": [left_core, left_layer],
         "right": [right_core, right_layer],
     }
-    return _mesh_layered([ring], [core], cells, edges, geometry_degree, groups)
+    return _mesh_layered([ring], [core], geometry_degree, groups)

@@ -161,15 +161,17 @@ def build_mesh(
         strain, 3D) or ``symmetry_z`` (3D, axisymmetric equator) group.
     surface_cells
         Instead of ``refinement`` and ``grading`` (2D only: ``"axisymmetric"`` and
-        ``"plane_strain"``): the number of cells along the whole surface, an integer in
-        [:data:`MIN_SURFACE_CELLS`, :data:`MAX_SURFACE_CELLS`] (half-disc: the arc from
-        the south to the north pole; quarter disc: the quarter arc; slab: the top).
-        The surface then carries a boundary layer of near-square quadrilaterals (the
-        outermost as thick as it is long, up to four layers each 1.2 times thicker
-        inwards, at most 0.3 of the radius or thickness deep; see
-        :func:`swellgrow.fem.gmsh_shapes.layer_plan`) and the core is unstructured
-        quadrilaterals (frontal-Delaunay and blossom recombination) whose size grows
-        from the layer's by 0.3 per unit distance up to 0.15. This resolves short
+        ``"plane_strain"``): the number of cells along the whole surface, an even
+        integer in [:data:`MIN_SURFACE_CELLS`, :data:`MAX_SURFACE_CELLS`] (half-disc:
+        the arc from the south to the north pole; quarter disc: the quarter arc; slab:
+        the top). The surface then carries a boundary layer of near-square
+        quadrilaterals (the outermost as thick as it is long, up to three pairs of
+        cells, each pair 1.3 times thicker inwards, at most 0.3 of the radius or
+        thickness deep; see :func:`swellgrow.fem.gmsh_shapes.layer_plan`) and the core
+        is unstructured quadrilaterals whose size grows from the layer's by 0.3 per
+        unit distance up to 0.15. The body is meshed at half the resolution (a
+        transfinite layer, frontal-Delaunay triangles in the core) and every cell split
+        into quadrilaterals, hence "even" and "pairs". This resolves short
         surface waves (a wave of degree ``l`` needs ``surface_cells >= 2 l``) without
         the long thin cells of the graded ring, whose stiffness is too low for such
         waves (:mod:`swellgrow.fem.stability`). Measured cells / vertices / nodes of
@@ -178,10 +180,10 @@ def build_mesh(
         =============  ======================  ======================
         surface_cells  half-disc (axisym)      quarter disc (plane)
         =============  ======================  ======================
-        100            725 / 789 / 3027        809 / 875 / 3367
-        200            1606 / 1722 / 6655      1660 / 1778 / 6875
-        400            3282 / 3500 / 13563     3398 / 3618 / 14031
-        800            6740 / 7160 / 27799     6846 / 7269 / 28229
+        100            1560 / 1631 / 6381      1698 / 1773 / 6941
+        200            3366 / 3491 / 13713     3666 / 3795 / 14921
+        400            7260 / 7489 / 29497     7668 / 7903 / 31141
+        800            15096 / 15531 / 61253   15474 / 15913 / 62773
         =============  ======================  ======================
 
     geometry_degree
@@ -265,8 +267,8 @@ def build_mesh(
             thick if shape == "slab" else 1.0,
         )
         what += (
-            f", {cells} surface cells, {plan.layers} boundary layers "
-            f"{plan.first:.3g} thick growing {plan.ratio:g}x inwards, unstructured core"
+            f", {cells} surface cells, {plan.layers} boundary layers from "
+            f"{plan.first:.3g} thick growing {plan.ratio:g}x per pair inwards, unstructured core"
         )
     elif shape == "slab":
         width, depth, thick = extent
@@ -334,9 +336,10 @@ def _check_surface_cells(
 ) -> None:
     if isinstance(cells, bool) or not isinstance(cells, int | np.integer):
         raise ParameterError(f"surface_cells must be an integer, got {cells!r}")
-    if not MIN_SURFACE_CELLS <= cells <= MAX_SURFACE_CELLS:
+    if not (MIN_SURFACE_CELLS <= cells <= MAX_SURFACE_CELLS and cells % 2 == 0):
         raise ParameterError(
-            f"surface_cells must be in [{MIN_SURFACE_CELLS}, {MAX_SURFACE_CELLS}], got {cells}"
+            f"surface_cells must be an even integer in [{MIN_SURFACE_CELLS}, "
+            f"{MAX_SURFACE_CELLS}] (every cell of a half as fine mesh is split), got {cells}"
         )
     if dimension == "3d":
         raise ParameterError(
@@ -384,6 +387,7 @@ def _gmsh_model() -> Iterator[None]:
         "Mesh.MeshSizeFromPoints",
         "Mesh.MeshSizeFromCurvature",
         "Mesh.MeshSizeExtendFromBoundary",
+        "Mesh.SubdivisionAlgorithm",
     )
     saved = {key: gmsh.option.getNumber(key) for key in options}
     gmsh.option.setNumber("General.Terminal", 0)

@@ -23,8 +23,8 @@ cylinder) ``a`` and ``b``.  ``size = [W, D, H]`` gives a slab: width ``W`` along
 depth ``D`` along y (3D only: not used in 2D), thickness ``H`` along the last
 coordinate, the top being its loaded surface.  ``path`` names a gmsh ``.msh`` file
 with named boundaries (relative to the scenario file's folder), used as it is (no
-``refinement`` or ``grading``).  ``surface_cells`` (2D bodies only, an integer from
-8 to 4000, instead of ``refinement`` and ``grading``) is the number of cells along the
+``refinement`` or ``grading``).  ``surface_cells`` (2D bodies only, an even integer
+from 8 to 4000, instead of ``refinement`` and ``grading``) is the number of cells along the
 whole surface (the half-disc's arc from pole to pole, the quarter disc's arc, the
 slab's top): a boundary layer of near-square cells over a coarse core, for short
 surface waves.  The meshes are those of
@@ -177,7 +177,11 @@ def _surface_cells(sec: Any, shape: str, dimension: str) -> int:
             'is for the 2D bodies (dimension = "axisymmetric" or "plane_strain"); '
             "3D meshes take refinement and grading",
         )
-    return sec.integer("surface_cells", low=MIN_SURFACE_CELLS, high=MAX_SURFACE_CELLS)
+    cells = sec.integer("surface_cells", low=MIN_SURFACE_CELLS, high=MAX_SURFACE_CELLS)
+    if cells % 2:
+        # the mesh is made half as fine and every cell split in two along the surface
+        raise sec.error("surface_cells", f"must be even, got {cells}")
+    return cells
 
 
 def _only_for(sec: Any, key: str, shape: str, wanted: str) -> bool:
