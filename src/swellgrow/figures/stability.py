@@ -541,13 +541,13 @@ def build_stability(params: Mapping[str, Any] = STABILITY_PARAMETERS) -> FigureD
             Panel(
                 tag=tag,
                 layers=(
-                    Layer(table, x=col.name, y="t_c", label=r"onset $t_c$", style="points"),
+                    Layer(table, x=col.name, y="t_c", label=r"onset $t_c$", distinct=True),
                     Layer(
                         table,
                         x=col.name,
                         y="ell_c",
                         label=r"critical $\ell_c$ (right)",
-                        style="points",
+                        distinct=True,
                         axis="right",
                     ),
                 ),
@@ -583,12 +583,14 @@ def build_stability(params: Mapping[str, Any] = STABILITY_PARAMETERS) -> FigureD
             tag="f",
             layers=(
                 Layer(
-                    t_bio, x="Gc_over_G", y="min_margin", style="points", label="biofilm (Table 3)"
+                    t_bio, x="Gc_over_G", y="min_margin", distinct=True, label="biofilm (Table 3)"
                 ),
             ),
             xlabel=r"medium $G_c/G$",
             ylabel=r"least margin [$G/R_0^2$]",
             xscale="log",
+            yscale="symlog",
+            linthresh=10.0,
         )
     )
     return FigureData(
