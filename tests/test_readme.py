@@ -33,6 +33,7 @@ SLOW = {
     "swellgrow reproduce all --out figures",  # about 20 s
     "swellgrow run examples/tumor_case_A.toml --out results/A",  # about 6 s, plots
     "swellgrow fit examples/fit_tumor_cases.toml --out fit/",  # about 8 s
+    "swellgrow fit examples/fit_biofilm_eta.toml --out fit_biofilm/ --no-plots",  # about 8 s
     "swellgrow sweep examples/sweep_tumor_lhs.toml --out sweep/ --workers 2",  # about 8 s
     # about 15 s, most of it starting the cluster
     "swellgrow sweep examples/sweep_uniform_grid.toml --out grid_local/ --scheduler local "
