@@ -22,7 +22,11 @@ parameter along ``point``, the time series (``J_over_J0``, ...), per-point scala
 (``status``, ``message``, ``seconds``, ``J0``, ``P_homeostatic``, ``eta``,
 ``dmu0_bar``, ``contact_time``, ``arrest_time``, ``steps``; ``NaN`` where not
 defined) and attributes holding the base scenario (JSON), the configuration and
-the versions.  :func:`write_dataset` stores it as NetCDF (h5netcdf engine).  A grid
+the versions.  It follows CF-1.10 as the run files do: time has units ``"1"``,
+``long_name = "time over tau_g"`` and ``time_scale = "tau_g"``, every variable a
+``long_name`` and every numeric one ``units`` (:func:`cf_attributes`), so pint-xarray's
+``ds.pint.quantify()`` accepts it.  :func:`write_dataset` stores it as NetCDF (h5netcdf
+engine).  A grid
 can be reshaped with ``ds.set_index(point=names).unstack("point")``.
 
 xarray, h5netcdf and dask.distributed belong to the ``analysis`` extra and are
