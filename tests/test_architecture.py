@@ -46,7 +46,18 @@ ALLOWED: dict[str, set[str]] = {
         "solve",
         "io",
     },
-    "figures": {"", "errors", "parameters", "physics", "scenario", "models", "solve", "io"},
+    # figures read users' growth curves with analysis.data (analysis never imports figures)
+    "figures": {
+        "",
+        "errors",
+        "parameters",
+        "physics",
+        "scenario",
+        "models",
+        "solve",
+        "io",
+        "analysis",
+    },
 }
 # the light core must not pull in an extra at import time (they are imported lazily)
 CORE = ("errors", "parameters", "physics", "numerics", "scenario", "models", "solve")

@@ -314,3 +314,18 @@ def test_sobol_sweep_no_plots_skips_the_bar_chart(tmp_path, cli, capsys):
     assert cli(argv) == 0
     assert _manifest(out) == {"sweep.nc", "sobol_indices.csv"}
     assert not (out / "sobol_indices.png").exists()
+
+
+def test_run_notes_defaulted_physics(tmp_path, capsys):
+    from swellgrow.cli.main import main
+
+    p = tmp_path / "s.toml"
+    p.write_text(
+        'model = "spherical"\n[material]\nchi = 0.6\nG_over_mustar = 4e-5\n'
+        "K_over_G = 1e6\neta = 0.972\n[mesh]\nn_cells = 20\n"
+        "[time]\nt_end = 0.1\noutput = [0, 0.1]\n"
+    )
+    assert main(["run", str(p), "--no-progress", "--json"]) == 0
+    captured = capsys.readouterr()
+    assert "note: diffusion.tau_g_over_tau_d not given: inf" in captured.err
+    assert "note:" not in captured.out  # --json stays one clean document

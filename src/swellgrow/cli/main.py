@@ -280,10 +280,12 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
             "  swellgrow run scenario.toml --out results/   (CSV, JSON, NetCDF, PNG)\n"
             "  swellgrow run scenario.toml --out results/ --no-plots   (no PNG: faster)\n"
             "  mpirun -np 4 swellgrow run scenario.toml --out results/   (rank 0 writes)\n"
-            "  swellgrow run long.toml --out results/ --checkpoint-every 2\n"
-            "  swellgrow run --resume results/\n"
+            "  swellgrow run examples/tumor_case_A.toml --out res/ --checkpoint-every 5\n"
+            "  swellgrow run --resume res/\n"
+            "  swellgrow run examples/fem_sphere_axisymmetric.toml --out fem/   (finite\n"
+            "             elements: ParaView fields and shape.png too; docs/fem.md)\n"
             "scenario keys (dimensionless form; see swellgrow.scenario.units for physical):\n"
-            "  model = 'uniform' | 'spherical'\n"
+            "  model = 'uniform' | 'spherical' | 'fem'\n"
             "  [material] chi, G_over_mustar, K_over_G (or 'inf'), eta | dmu0_bar,\n"
             "             alpha (Omega_f/Omega_m, default 1), mobility ('one' | 'js_minus_1'\n"
             "             | 'js_minus_1_over_js'), solid ('neo_hookean' | 'mooney_rivlin';\n"
@@ -293,6 +295,10 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
             "  [loading.shell] Gc_over_G, B_over_A (or 'inf'), n, Jc_over_J0, burst_time\n"
             "  [time] t_end, output = [...]   (units of tau_g)\n"
             "  [mesh] n_cells, grading        (spherical)\n"
+            "  [geometry] shape ('sphere' | 'ellipsoid' | 'slab' | 'mesh'), dimension\n"
+            "             ('axisymmetric' | 'plane_strain' | '3d'), refinement, grading,\n"
+            "             surface_cells, semi_axes, size, path, [[geometry.walls]] point,\n"
+            "             normal   (fem)\n"
             "  [solver] rtol, atol, fixed_step, order (1-3; spherical)\n"
             "result files: written atomically; manifest.json, written last, lists every file\n"
             "  of the set with its SHA-256 (a folder without it holds an unfinished write).\n"
@@ -619,6 +625,11 @@ def _run(args: argparse.Namespace) -> int:
         options.update(on_output=fields)
     if world.rank != 0:
         out_dir = None
+    if world.rank == 0 and not args.resume:
+        from swellgrow.scenario.defaults import default_notes
+
+        for line in default_notes(scenario):  # physics the scenario did not state
+            _warn(f"note: {line}")
     if every_bar is not None:
 
         def on_checkpoint(snapshot: dict) -> None:
