@@ -196,8 +196,8 @@ PRESSURE_LIMIT = 5.0
 PRESSURE_CAVEAT = (
     "caution: the discrete stability operator does not keep the margins of a homogeneous "
     "incompressible sphere under a follower pressure P_b exactly: on 40 to 60 cells those of "
-    "l = 100 fall by 30 to 45% at P_b = 10 G, and at every mesh tried (40 to 160 cells) "
-    "short waves turn spuriously unstable between P_b = 20 and 30 G; an onset with "
+    "l = 100 fall by 33 to 46% at P_b = 10 G, and short waves turn spuriously unstable by "
+    "P_b = 30 G at every mesh tried (40 to 160 cells; on some already at 20 G); an onset with "
     f"Pb_at_t_c above about {PRESSURE_LIMIT:g} G is therefore not trustworthy "
     "(docs/stability.md)"
 )
