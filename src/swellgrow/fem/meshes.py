@@ -186,6 +186,14 @@ def build_mesh(
         800            15096 / 15531 / 61253   15474 / 15913 / 62773
         =============  ======================  ======================
 
+        Measured on the equibiaxially compressed disc of tests/fem/test_fem_stability.py
+        (a slab with ``surface_cells``): the undrained check flips at the elastic
+        stretch 0.6513 (40 cells), 0.6515 (100, 200, 400), 2.2 % past Biot's 0.6661,
+        in a mode at the axis a cell or two under the top, not in a surface wave; the
+        uniform ``grading=1`` slabs flip in their shortest wave at 0.6607 / 0.6636 /
+        0.6644 (levels 1 / 2 / 3). These meshes are self-similar near the surface, so
+        this error does not fall with ``surface_cells``.
+
     geometry_degree
         1 (straight-sided cells) or 2 (curved, isoparametric with Q2 fields: the polygonal
         approximation's volume error on the sphere drops from ``O(h^2)`` to ``O(h^4)``).
