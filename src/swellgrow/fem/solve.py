@@ -49,6 +49,7 @@ from swellgrow.errors import ConvergenceError, ParameterError
 from swellgrow.fem import forms
 from swellgrow.fem.kinematics import Kinematics
 from swellgrow.physics.law import Law, free_swelling_logit
+from swellgrow.physics.ops import DIAGONAL
 
 __all__ = ["SERIES", "FemOptions", "FemOutput", "FemProblem", "FemRun", "Wall", "solve_fem"]
 
@@ -510,18 +511,14 @@ class FemSolver:
         """The uniform free-swelling state with ``F^g = I`` (exact without consumption/load)."""
         law, kin = self.law, self.kin
         phi = float(expit(free_swelling_logit(law)))
-        from swellgrow.physics.ops import DIAGONAL
-
         q = float(law.mixing.mu(DIAGONAL, np.array(phi), law.chi)) / (law.g * phi)
         je = 1.0 if law.incompressible else math.exp(q / law.k)
         stretch = (je / phi) ** (1.0 / 3.0)
         w = self.w
-        x = self.body.mesh.geometry.x
         Vu, _ = self.V.sub(0).collapse()
         u = fem.Function(Vu)
         u.interpolate(lambda X: (stretch - 1.0) * X[: kin.gdim])
         w.sub(0).interpolate(u)
-        del x
         mu0 = self.problem.mu_surface if self.problem.mu_surface is not None else 0.0
         for i, value in ((1, q), (2, -math.log(phi)), (3, mu0 / law.g)):
             Vi, _ = self.V.sub(i).collapse()
@@ -655,6 +652,7 @@ def solve_fem(
         if rep.stable:  # pragma: no cover - the same inertia twice
             return
         events["instability_time"] = t
+        events["instability_mode"] = rep.mode_l  # Legendre degree (axisymmetric bodies)
         if not times or times[-1] != t:
             record(t)  # the first unstable state is kept, marked by the message
         prev = t_prev
