@@ -625,11 +625,13 @@ def _run(args: argparse.Namespace) -> int:
         options.update(on_output=fields)
     if world.rank != 0:
         out_dir = None
+    notes: list[str] = []
     if world.rank == 0 and not args.resume:
         from swellgrow.scenario.defaults import default_notes
 
-        for line in default_notes(scenario):  # physics the scenario did not state
-            _warn(f"note: {line}")
+        # physics the scenario did not state; told with the results (a failure stays
+        # one line on stderr)
+        notes = default_notes(scenario)
     if every_bar is not None:
 
         def on_checkpoint(snapshot: dict) -> None:
@@ -702,6 +704,8 @@ def _run(args: argparse.Namespace) -> int:
             paths = [*paths, *fields.paths]
         for path in paths:
             _warn(f"wrote {path}")
+    for line in notes:
+        _warn(f"note: {line}")
     d = result_dict(result, scenario)
     if args.json:
         print(dumps(d))
