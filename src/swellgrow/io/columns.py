@@ -8,7 +8,13 @@ from __future__ import annotations
 
 from swellgrow.models.registry import MODELS, get_model
 
-__all__ = ["PROFILE_COLUMNS", "TIMESERIES_COLUMNS", "profile_columns", "series_columns"]
+__all__ = [
+    "PROFILE_COLUMNS",
+    "TIMESERIES_COLUMNS",
+    "profile_columns",
+    "result_series_columns",
+    "series_columns",
+]
 
 #: Column descriptions of the time series, per model (all dimensionless).
 TIMESERIES_COLUMNS: dict[str, dict[str, str]] = {
@@ -24,6 +30,17 @@ PROFILE_COLUMNS: dict[str, str] = {
 def series_columns(model: str) -> dict[str, str]:
     """The time-series columns of the model called ``model``."""
     return get_model(model).series_columns
+
+
+def result_series_columns(d: dict) -> dict[str, str]:
+    """The time-series columns of a result dict ``d``: its model's, and the optional
+    series (``optional_series_columns``, e.g. the spherical model's stability margins)
+    that ``d`` holds."""
+    model = get_model(d["model"])
+    columns = dict(model.series_columns)
+    optional = getattr(model, "optional_series_columns", {})
+    columns.update({k: v for k, v in optional.items() if k in d})
+    return columns
 
 
 def profile_columns(model: str) -> dict[str, str]:

@@ -32,7 +32,7 @@ from swellgrow.io.columns import (
     PROFILE_COLUMNS,
     TIMESERIES_COLUMNS,
     profile_columns,
-    series_columns,
+    result_series_columns,
 )
 from swellgrow.io.jsonout import dumps, dumps_lines
 from swellgrow.io.present import result_dict
@@ -104,7 +104,7 @@ def write_profiles_csv(path: Path, result: Any, scenario: Any) -> Path:
 
 
 def _timeseries(fh, d: dict[str, Any], source: dict) -> None:
-    columns = series_columns(d["model"])
+    columns = result_series_columns(d)
     _header(fh, d, "time series", columns, source)
     writer = csv.writer(fh)
     writer.writerow(list(columns))
