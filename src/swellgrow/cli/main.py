@@ -192,7 +192,7 @@ def _reproduce_epilog() -> str:
     return (
         f"figures:\n{names}\n  {'all':<8} every figure above, one after the other, into "
         "the same folder\n\nexamples:\n  swellgrow reproduce fig5 --out figures/\n"
-        "  swellgrow reproduce all --out figures/   # every figure, about 20 s on 2 cores"
+        "  swellgrow reproduce all --out figures/   # every figure (the stability map: ~10 min)"
     )
 
 
