@@ -188,7 +188,10 @@ class ModeStiffness:
     ``G[e, a, m, b, n] = C[e, a, m] : A[e] : C[e, b, n]``: the elasticity tensor of cell ``e``
     contracted with the radial coefficients of local dof ``a`` (``U_e, U_e+1, V_e, V_e+1``) on
     angular function ``m`` (``P, dP/dT, d2P/dT2, cot T dP/dT``); ``Bc[e, a, m]`` the same with
-    ``F0^-T`` (the constraint); ``c`` the compliance of the constraint per cell.
+    ``F0^-T`` (the constraint); ``c`` the compliance of the constraint per cell.  ``G``
+    excludes the geometric stiffness ``-pi d2J`` of the mean pressure ``pi`` of each cell
+    (``pi = -tr T/3`` of the base state): that part enters exactly as the second variation
+    of the cell's current volume, see :func:`_hydrostatic_stiffness`.
     """
 
     base: BaseState
@@ -196,6 +199,7 @@ class ModeStiffness:
     Bc: np.ndarray  # (n_cells, 4, 4)
     c: np.ndarray  # (n_cells,)
     drained: bool
+    pi: np.ndarray  # (n_cells,): mean pressure -tr T/3 per cell, over G
 
     @classmethod
     def of(cls, base: BaseState, *, drained: bool = True) -> ModeStiffness:
@@ -213,12 +217,22 @@ class ModeStiffness:
         F = F0[:, None] + 1j * _H * E[None]
         P = _piola(law, F, Fg_inv[:, None], base.q[:, None], jg[:, None])
         A = np.moveaxis(P.imag / _H, 1, -1).reshape(n, 3, 3, 3, 3)
+        # the mean pressure of the base state, T = P F^T / J (the real part is P(F0))
+        J0 = np.linalg.det(F0)
+        T0 = P[:, 0].real @ F0.transpose(0, 2, 1) / J0[:, None, None]
+        pi = -np.trace(T0, axis1=1, axis2=2) / 3.0
+        # remove its geometric stiffness -pi d2J/dF2 (complex step of -pi J F^-T, exact):
+        # the midpoint rule would integrate it inconsistently with the surface load
+        # stiffness, and that null Lagrangian is added back exactly per cell instead
+        Fi = np.linalg.inv(F)
+        Phyd = -(pi[:, None] * np.linalg.det(F))[..., None, None] * np.swapaxes(Fi, -1, -2)
+        A = A - np.moveaxis(Phyd.imag / _H, 1, -1).reshape(n, 3, 3, 3, 3)
         C = _radial_coefficients(base)  # (n, 4, 4, 3, 3)
         G = np.einsum("eamij,eijkl,ebnkl->eambn", C, A, C, optimize=True)
         FinvT = np.linalg.inv(F0).transpose(0, 2, 1)
         Bc = jg[:, None, None] * np.einsum("eamij,eij->eam", C, FinvT)
         c = _compliance(law, base.ln_js, base.q, drained)
-        return cls(base, G, Bc, jg * c, drained)
+        return cls(base, G, Bc, jg * c, drained, pi)
 
 
 def _piola(law: Law, F, Fg_inv, q, jg):
@@ -326,7 +340,7 @@ def _mode_matrices(ms: ModeStiffness, ell: int):
         for b in range(4):
             both = ok & keep[:, b]
             np.add.at(K, (dof[both, a], dof[both, b]), k_loc[both, a, b])
-    K += _load_stiffness(base, ell, nd)
+    K += _hydrostatic_stiffness(base, ms.pi, ell, nd)
     M = _mass(base, ell, ang, nd)
     return K, B, c, M
 
@@ -353,52 +367,59 @@ def _mass(base: BaseState, ell: int, ang: np.ndarray, nd: int) -> np.ndarray:
     return M
 
 
-def _load_stiffness(base: BaseState, ell: int, nd: int) -> np.ndarray:
-    """``P_b d^2 v``: the follower pressure's load stiffness on the surface dofs ``U_N, V_N``.
+@lru_cache(maxsize=1024)
+def _sphere_volume_hessian(ell: int) -> np.ndarray:
+    """``D`` with ``d^2 v = r D``: the volume enclosed by a perturbed sphere of radius ``r``.
 
-    ``v`` is the volume of revolution of the surface ``r_s + du`` (``du`` at ``R = 1``),
-    ``pi int rho^2 dz``, a cubic in the amplitude; its second-order part is extracted
-    exactly by evaluating at amplitudes ``0, +-1`` with Gauss-Legendre quadrature in
-    ``cos T`` (``3 l + 4`` points, exact for the polynomial integrand).
+    The surface ``r e_R + U P_l e_R + V dP_l/dT e_T`` (``P_l`` scaled as in
+    :func:`angular_integrals`) encloses the volume of revolution ``v = pi int rho^2 dz``, a
+    cubic in ``(U, V)`` whose second-order part is linear in ``r``: with ``rho = r sin T +
+    rho_1`` and ``-dz/dT = r sin T + rho_1 + sigma_1`` (``rho_1, sigma_1`` linear in
+    ``(U, V)``), ``v = pi int rho^2 (-dz/dT) dx / sin T`` has the second-order part
+    ``v_2 = pi r int (3 rho_1^2 + 2 rho_1 sigma_1) dx``.  ``rho_1`` and ``sigma_1`` carry a
+    factor ``sin T``, so the integrand is a polynomial of degree ``<= 2 l`` in ``x = cos T``:
+    Gauss-Legendre with ``l + 2`` points is exact.
     """
-    K = np.zeros((nd, nd))
-    pb = base.pressure
-    if pb == 0.0:
-        return K
-    rs = base.r[-1]
-    x, w = np.polynomial.legendre.leggauss(2 * ell + 4)
+    x, w = np.polynomial.legendre.leggauss(ell + 2)
     p = eval_legendre(ell, x)
     pm = eval_legendre(ell - 1, x) if ell >= 1 else np.zeros_like(x)
-    dp = ell * (pm - x * p) / (1.0 - x * x)
-    scale = math.sqrt(np.sum(w * p * p))  # the normalisation of angular_integrals
+    dp = ell * (pm - x * p) / (1.0 - x * x)  # P_l'(x)
+    scale = math.sqrt(np.sum(w * p * p))
     p, dp = p / scale, dp / scale
     s = np.sqrt(1.0 - x * x)
+    d2p = x * dp - ell * (ell + 1) * p  # d2P/dT2
+    # rho_1 = U p s - V s dp x, sigma_1 = U s dp x + V d2p s, per unit U and V
+    rho = np.array([p * s, -s * dp * x])
+    sig = np.array([s * dp * x, d2p * s])
+    rr = np.einsum("it,jt,t->ij", rho, rho, w)
+    rs = np.einsum("it,jt,t->ij", rho, sig, w)
+    # v_2 = (1/2) u.D r.u, so D = 2 pi (3 rr + rs + rs^T)
+    D = 2.0 * np.pi * (3.0 * rr + rs + rs.T)
+    D.flags.writeable = False  # cached: shared by every caller
+    return D
 
-    def volume(U: float, V: float) -> float:
-        # a = r_s + U P, b = V dP/dT = -V s P'; rho = a s + b x, z = a x - b s
-        a = rs + U * p
-        b = -V * s * dp
-        da = -U * s * dp  # d/dT
-        d2p = x * dp - ell * (ell + 1) * p  # d2P/dT2
-        db = V * d2p
-        rho = a * s + b * x
-        dz = da * x - a * s - db * s - b * x
-        # v = -pi int_0^pi rho^2 dz/dT dT = pi int_{-1}^{1} rho^2 (-dz/dT)/sin T dx
-        return float(np.pi * np.sum(w * rho * rho * (-dz) / s))
 
-    def second(U1, V1, U2, V2):
-        def q(U, V):
-            return 0.5 * (volume(U, V) + volume(-U, -V)) - volume(0.0, 0.0)
+def _hydrostatic_stiffness(base: BaseState, pi: np.ndarray, ell: int, nd: int) -> np.ndarray:
+    """The mean pressure's geometric stiffness in the interior and the follower load stiffness.
 
-        # polarisation of the quadratic part
-        return 0.5 * (q(U1 + U2, V1 + V2) - q(U1, V1) - q(U2, V2))
-
-    basis = ((1.0, 0.0), (0.0, 1.0))
-    iu, iv = nd - 2, nd - 1
-    for i, (Ua, Va) in zip((iu, iv), basis, strict=True):
-        for j, (Ub, Vb) in zip((iu, iv), basis, strict=True):
-            # q(u) = (1/2) u.d2v.u, so d2v_ij = 2 x polarisation
-            K[i, j] = pb * 2.0 * second(Ua, Va, Ub, Vb)
+    Cell ``e`` contributes ``-pi_e int d^2 J dV``, which is exactly ``-pi_e`` times the second
+    variation of the current volume of the cell: the volume enclosed by its perturbed outer
+    node sphere less that of its inner one (a null Lagrangian, boundary values only).  The
+    follower pressure ``P_b`` (potential ``P_b v``) adds ``P_b d^2 v`` of the surface node.
+    Both are evaluated with :func:`_sphere_volume_hessian`, so node ``j`` carries
+    ``(pi_j - pi_(j-1)) r_j D`` (``pi_N = P_b``) and a hydrostatic state (``pi = P_b``
+    everywhere) drops out to round-off, as it does for an incompressible body.  A pressure
+    that depends on the volume (a shell) adds ``dP_b/dv (dv)^2``, zero for ``l >= 1``.
+    """
+    K = np.zeros((nd, nd))
+    D = _sphere_volume_hessian(ell)
+    jump = np.append(pi[1:], base.pressure) - pi  # at nodes 1..N
+    coef = jump * base.r[1:]
+    for a in range(2):
+        for b in range(2):
+            idx_a = np.arange(0, nd, 2) + a
+            idx_b = np.arange(0, nd, 2) + b
+            K[idx_a, idx_b] += coef * D[a, b]
     return K
 
 
