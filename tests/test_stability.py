@@ -110,8 +110,101 @@ def test_follower_pressure_leaves_an_incompressible_sphere_unchanged():
     free = st.ModeStiffness.of(swollen_base(mesh, 1.0), drained=False)
     loaded = st.ModeStiffness.of(swollen_base(mesh, 1.0, p=2.0), drained=False)
     for ell in (2, 8):
-        # equal up to the discretisation of the null Lagrangian d^2 J (second order in h)
-        assert st.margin(loaded, ell) == pytest.approx(st.margin(free, ell), rel=2e-4)
+        # the interior d^2 J of the mean pressure and the surface d^2 v cancel exactly
+        assert st.margin(loaded, ell) == pytest.approx(st.margin(free, ell), rel=1e-9)
+
+
+@pytest.mark.parametrize("ell", [2, 20, 100])
+def test_large_follower_pressures_keep_the_unloaded_margins_on_every_mesh(ell):
+    """Issue 15's artefact: at ``P_b = 30 G`` short waves used to turn unstable.
+
+    The loaded margins equal the unloaded ones to round-off on each mesh, and these
+    converge with the mesh (a Rayleigh-Ritz upper bound, decreasing for l = 2 and
+    increasing toward it for short waves on a graded mesh: only the differences shrink).
+    """
+    margins = []
+    for n in (40, 80, 160):
+        mesh = RadialMesh.graded(n, 10.0)
+        m = [
+            st.margin(st.ModeStiffness.of(swollen_base(mesh, 1.0, p=p), drained=False), ell)
+            for p in (0.0, 10.0, 30.0)
+        ]
+        assert m[0] > 0
+        np.testing.assert_allclose(m[1:], m[0], rtol=1e-9)
+        margins.append(m[0])
+    d1, d2 = abs(margins[1] - margins[0]), abs(margins[2] - margins[1])
+    assert d2 < 0.5 * d1  # converging at about second order
+
+
+def test_hydrostatic_state_of_a_compressible_law_has_no_pressure_stiffness():
+    """``T = -P_b I`` with its follower load: the mean pressure is ``P_b`` in every cell.
+
+    Its interior ``-P_b int d^2 J`` and the load's ``+P_b d^2 v`` then cancel to round-off
+    whatever the law (finite ``K/G``: the material tangent still depends on ``q``).
+    """
+    law = Law(chi=0.5, g=1.0, k=50.0)
+    mesh = RadialMesh.graded(30, 10.0)
+    base = swollen_base(mesh, 1.2, law, p=30.0)
+    ms = st.ModeStiffness.of(base, drained=False)
+    np.testing.assert_allclose(ms.pi, 30.0, rtol=1e-12)
+    for ell in (2, 40):
+        K = st._hydrostatic_stiffness(base, ms.pi, ell, 2 * mesh.n_cells)
+        assert np.abs(K).max() < 1e-10 * 30.0 * ell * ell
+        shifted = st._hydrostatic_stiffness(base, ms.pi - 1.0, ell, 2 * mesh.n_cells)
+        # a load 1 G above the interior: only the surface node, r_s D
+        np.testing.assert_allclose(
+            shifted[-2:, -2:], base.r[-1] * st._sphere_volume_hessian(ell), rtol=1e-12
+        )
+        assert np.abs(shifted[:-2]).max() < 1e-10 * ell * ell
+
+
+@pytest.mark.parametrize("ell", [2, 3, 17])
+def test_sphere_volume_hessian_is_that_of_the_volume_of_revolution(ell):
+    """``d^2 v`` of ``r e_R + U P_l e_R + V dP_l/dT e_T`` from its volume of revolution.
+
+    ``v = pi int rho^2 (-dz/dT) dT`` with dense quadrature in ``T``; the volume is a cubic
+    in the amplitude, so the central second difference is its second-order part exactly.
+    """
+    T, wT = np.polynomial.legendre.leggauss(400)
+    T, wT = 0.5 * math.pi * (T + 1), 0.5 * math.pi * wT
+    x = np.cos(T)
+    p = np.polynomial.legendre.Legendre.basis(ell)
+    scale = math.sqrt(2.0 / (2 * ell + 1))  # int P_l^2 dx: the modes' unit mean square
+    P = p(x) / scale
+    dP = -np.sin(T) * p.deriv()(x) / scale  # dP/dT
+    d2P = (np.cos(T) * -p.deriv()(x) + np.sin(T) ** 2 * p.deriv(2)(x)) / scale
+
+    def volume(U: float, V: float, r: float = 1.7) -> float:
+        a, da = r + U * P, U * dP  # radial distance and d/dT
+        b, db = V * dP, V * d2P  # tangential displacement and d/dT
+        rho = a * np.sin(T) + b * np.cos(T)
+        dz = da * np.cos(T) - a * np.sin(T) - db * np.sin(T) - b * np.cos(T)
+        return float(math.pi * np.sum(wT * rho * rho * -dz))
+
+    assert volume(0.0, 0.0) == pytest.approx(4.0 * math.pi / 3.0 * 1.7**3, rel=1e-12)
+    D = 1.7 * st._sphere_volume_hessian(ell)
+    eps = 1e-3
+    for U, V in ((1.0, 0.0), (0.0, 1.0), (0.7, -0.4)):
+        u = np.array([U, V])
+        second = (volume(eps * U, eps * V) + volume(-eps * U, -eps * V) - 2 * volume(0, 0)) / eps**2
+        assert second == pytest.approx(u @ D @ u, rel=1e-7)
+
+
+def test_mean_pressure_split_changes_a_deviatoric_state_at_second_order_only():
+    """Biot's traction-free compressed sphere: ``pi`` varies from cell to cell.
+
+    The split moves the mean pressure's ``-pi d^2 J`` from the midpoint rule to the exact
+    cell volumes; both are consistent, so the margins with and without it (the latter:
+    ``pi = 0``, all of the prestress in ``G``) differ by ``O(h^2)``.
+    """
+    diffs = []
+    for n in (40, 80):
+        base = biot_base(0.7, RadialMesh.graded(n, 1000.0))
+        ms = st.ModeStiffness.of(base, drained=False)
+        assert np.ptp(ms.pi) > 0.1  # a genuinely non-hydrostatic state
+        unsplit = st.ModeStiffness.of(base, drained=False, split_pressure=False)
+        diffs.append(abs(st.margin(ms, 40) / st.margin(unsplit, 40) - 1))
+    assert diffs[1] < 0.35 * diffs[0]
 
 
 def biot_base(lam: float, mesh: RadialMesh) -> st.BaseState:

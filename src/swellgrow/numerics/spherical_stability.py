@@ -202,8 +202,15 @@ class ModeStiffness:
     pi: np.ndarray  # (n_cells,): mean pressure -tr T/3 per cell, over G
 
     @classmethod
-    def of(cls, base: BaseState, *, drained: bool = True) -> ModeStiffness:
-        """Elasticity tensors and constraint of ``base`` (complex step, see the module)."""
+    def of(
+        cls, base: BaseState, *, drained: bool = True, split_pressure: bool = True
+    ) -> ModeStiffness:
+        """Elasticity tensors and constraint of ``base`` (complex step, see the module).
+
+        ``split_pressure=False`` keeps all of the prestress in ``G`` (``pi = 0``), integrated
+        by the cell midpoint rule: the discretisation before issue 15's fix, whose
+        follower-pressure invariance holds only to ``O(P_b l^2 h^2)``; for comparisons.
+        """
         law = base.law
         lr, lt = base.stretches()
         n = lr.size
@@ -220,7 +227,7 @@ class ModeStiffness:
         # the mean pressure of the base state, T = P F^T / J (the real part is P(F0))
         J0 = np.linalg.det(F0)
         T0 = P[:, 0].real @ F0.transpose(0, 2, 1) / J0[:, None, None]
-        pi = -np.trace(T0, axis1=1, axis2=2) / 3.0
+        pi = -np.trace(T0, axis1=1, axis2=2) / 3.0 if split_pressure else np.zeros(n)
         # remove its geometric stiffness -pi d2J/dF2 (complex step of -pi J F^-T, exact):
         # the midpoint rule would integrate it inconsistently with the surface load
         # stiffness, and that null Lagrangian is added back exactly per cell instead
@@ -367,36 +374,22 @@ def _mass(base: BaseState, ell: int, ang: np.ndarray, nd: int) -> np.ndarray:
     return M
 
 
-@lru_cache(maxsize=1024)
 def _sphere_volume_hessian(ell: int) -> np.ndarray:
     """``D`` with ``d^2 v = r D``: the volume enclosed by a perturbed sphere of radius ``r``.
 
-    The surface ``r e_R + U P_l e_R + V dP_l/dT e_T`` (``P_l`` scaled as in
-    :func:`angular_integrals`) encloses the volume of revolution ``v = pi int rho^2 dz``, a
-    cubic in ``(U, V)`` whose second-order part is linear in ``r``: with ``rho = r sin T +
-    rho_1`` and ``-dz/dT = r sin T + rho_1 + sigma_1`` (``rho_1, sigma_1`` linear in
-    ``(U, V)``), ``v = pi int rho^2 (-dz/dT) dx / sin T`` has the second-order part
-    ``v_2 = pi r int (3 rho_1^2 + 2 rho_1 sigma_1) dx``.  ``rho_1`` and ``sigma_1`` carry a
-    factor ``sin T``, so the integrand is a polynomial of degree ``<= 2 l`` in ``x = cos T``:
-    Gauss-Legendre with ``l + 2`` points is exact.
+    The point ``r e_R`` of the sphere moves to ``(r + U P_l) e_R + V dP_l/dT e_T`` (``P_l``
+    scaled as in :func:`angular_integrals`: ``int P_l^2 dOmega = 2 pi``), i.e. to the
+    distance ``r + U P_l + (V dP_l/dT)^2/2r`` at the polar angle shifted by ``delta = V
+    dP_l/dT / r + O(2)``.  The enclosed volume is ``int |x|^3/3`` over the shifted solid
+    angle, whose element is ``1 + div_1 delta + O(2)``, and ``div_1 (dP_l/dT e_T) = -L P_l``
+    (``L = l (l + 1)``); the second-order parts of the element integrate to zero (the map
+    of the unit sphere onto itself keeps its area).  So ``v_2 = int (r U^2 P_l^2 + r/2 V^2
+    (dP_l/dT)^2 - r L U V P_l^2) dOmega`` and, with ``int (dP_l/dT)^2 dOmega = 2 pi L``,
+    ``D = 2 pi [[2, -L], [-L, L]]``.  The tests check it against the volume of revolution
+    of the perturbed surface.
     """
-    x, w = np.polynomial.legendre.leggauss(ell + 2)
-    p = eval_legendre(ell, x)
-    pm = eval_legendre(ell - 1, x) if ell >= 1 else np.zeros_like(x)
-    dp = ell * (pm - x * p) / (1.0 - x * x)  # P_l'(x)
-    scale = math.sqrt(np.sum(w * p * p))
-    p, dp = p / scale, dp / scale
-    s = np.sqrt(1.0 - x * x)
-    d2p = x * dp - ell * (ell + 1) * p  # d2P/dT2
-    # rho_1 = U p s - V s dp x, sigma_1 = U s dp x + V d2p s, per unit U and V
-    rho = np.array([p * s, -s * dp * x])
-    sig = np.array([s * dp * x, d2p * s])
-    rr = np.einsum("it,jt,t->ij", rho, rho, w)
-    rs = np.einsum("it,jt,t->ij", rho, sig, w)
-    # v_2 = (1/2) u.D r.u, so D = 2 pi (3 rr + rs + rs^T)
-    D = 2.0 * np.pi * (3.0 * rr + rs + rs.T)
-    D.flags.writeable = False  # cached: shared by every caller
-    return D
+    L = float(ell * (ell + 1))
+    return 2.0 * np.pi * np.array([[2.0, -L], [-L, L]])
 
 
 def _hydrostatic_stiffness(base: BaseState, pi: np.ndarray, ell: int, nd: int) -> np.ndarray:
