@@ -25,7 +25,6 @@ from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
 import numpy as np
-from scipy.optimize import brentq
 
 from swellgrow.errors import ConvergenceError, NoEquilibriumError, ParameterError, RunInterrupted
 from swellgrow.models.base import Result
@@ -36,6 +35,7 @@ from swellgrow.physics import confinement
 from swellgrow.physics import limits as L
 from swellgrow.physics.growth_laws import PositivePartGrowth
 from swellgrow.physics.ops import TENSOR
+from swellgrow.physics.roots import brentq
 from swellgrow.scenario.model_rules import MODEL_RULES
 from swellgrow.scenario.schema import Scenario
 

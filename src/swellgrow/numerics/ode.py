@@ -11,10 +11,9 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import DOP853
-from scipy.optimize import brentq
 
 from swellgrow.errors import ConvergenceError
+from swellgrow.physics.roots import brentq
 
 __all__ = ["Event", "Segment", "integrate"]
 
@@ -78,6 +77,8 @@ def integrate(
     if t1 <= t0:
         seg.t_final, seg.y_final = t0, y0
         return seg
+    from scipy.integrate import DOP853  # imported here: scipy.integrate is slow to import
+
     solver = DOP853(fun, t0, y0, t1, rtol=rtol, atol=atol)
     try:
         _march(solver, seg, pending, events, t0, y0, max_steps)

@@ -14,9 +14,9 @@ import math
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.optimize import brentq
 
 from swellgrow.errors import ParameterError
+from swellgrow.physics.roots import brentq
 
 __all__ = [
     "cavitation_pressure",
