@@ -61,6 +61,19 @@ import numpy as np
 
 from swellgrow.errors import ParameterError
 
+__all__ = [
+    "QUANTITIES",
+    "REQUIRED_KEYS",
+    "TIME_UNITS",
+    "DataError",
+    "ExperimentalData",
+    "format_data",
+    "parse_data",
+    "read_data",
+    "synthesize",
+    "write_data",
+]
+
 #: Time units of a data file and the seconds per unit (``tau_g``: model time units).
 TIME_UNITS: dict[str, float | None] = {"tau_g": None, "s": 1.0, "hour": 3600.0, "day": 86400.0}
 #: Model outputs a dataset can be compared with (all volume ratios).

@@ -17,6 +17,13 @@ from swellgrow import __version__
 from swellgrow.errors import SwellgrowError
 from swellgrow.io.atomic import ResultSet
 
+__all__ = [
+    "add_fit_parser",
+    "add_sweep_parser",
+    "cmd_fit",
+    "cmd_sweep",
+]
+
 
 def _positive_int(text: str) -> int:
     try:

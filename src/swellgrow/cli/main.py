@@ -20,6 +20,13 @@ from swellgrow import __version__
 from swellgrow.cli.analysis_commands import add_fit_parser, add_sweep_parser
 from swellgrow.errors import ConvergenceError, SwellgrowError
 
+__all__ = [
+    "EXIT_SOLVER",
+    "World",
+    "main",
+    "mpi_world",
+]
+
 EXIT_USAGE = 2
 EXIT_SOLVER = 3
 EXIT_INTERRUPTED = 130

@@ -19,6 +19,26 @@ from dataclasses import dataclass, field
 
 import gmsh
 
+__all__ = [
+    "CORE_SIZE",
+    "CORE_SLOPE",
+    "LAYER_RATIO",
+    "MAX_LAYER_DEPTH",
+    "MAX_LAYER_PAIRS",
+    "BlockModel",
+    "LayerPlan",
+    "Point",
+    "box_model",
+    "core_half_width",
+    "disc_model",
+    "layer_plan",
+    "layered_disc",
+    "layered_rectangle",
+    "octant_model",
+    "quarter_disc",
+    "ring_ratio",
+]
+
 Point = tuple[float, ...]
 
 

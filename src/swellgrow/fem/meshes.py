@@ -33,6 +33,18 @@ from mpi4py import MPI
 from swellgrow.errors import ParameterError
 from swellgrow.fem import gmsh_shapes
 
+__all__ = [
+    "DEFAULT_GRADING",
+    "DIMENSIONS",
+    "MAX_REFINEMENT",
+    "MAX_SLAB_CELLS",
+    "MAX_SURFACE_CELLS",
+    "MIN_SURFACE_CELLS",
+    "SHAPES",
+    "BodyMesh",
+    "build_mesh",
+]
+
 SHAPES = ("sphere", "ellipsoid", "slab", "mesh")
 DIMENSIONS = ("axisymmetric", "plane_strain", "3d")
 

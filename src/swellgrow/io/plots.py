@@ -21,6 +21,22 @@ from typing import Any
 from swellgrow.errors import SwellgrowError
 from swellgrow.io.atomic import ResultSet, atomic_path
 
+__all__ = [
+    "INSTALL_HINT",
+    "PARAMETER_SYMBOLS",
+    "PROFILE_LABELS",
+    "SERIES_LABELS",
+    "fit_suptitle",
+    "math_label",
+    "new_figure",
+    "output_label",
+    "plot_summary",
+    "profiles_figure",
+    "run_title",
+    "time_label",
+    "timeseries_figure",
+]
+
 INSTALL_HINT = 'pip install "swellgrow[plot]"'
 
 

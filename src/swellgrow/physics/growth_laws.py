@@ -19,6 +19,13 @@ from typing import Any
 
 import numpy as np
 
+__all__ = [
+    "MOBILITY",
+    "MandelDirection",
+    "MobilityLaw",
+    "PositivePartGrowth",
+]
+
 
 @dataclass(frozen=True)
 class PositivePartGrowth:

@@ -39,6 +39,20 @@ from swellgrow.scenario.units import (
 )
 from swellgrow.scenario.units import short_repr as _short
 
+__all__ = [
+    "CHI_ALLOWED",
+    "DMU0_MAX",
+    "ELL_LIMIT",
+    "G_ALLOWED",
+    "K_ALLOWED",
+    "MATERIAL_KEYS",
+    "MODELS",
+    "ScenarioError",
+    "load_scenario",
+    "parse_scenario",
+    "validate_material",
+]
+
 #: The models a scenario may name (see :mod:`swellgrow.scenario.model_rules`).
 MODELS = tuple(MODEL_RULES)
 

@@ -12,6 +12,18 @@ from typing import Any
 
 from swellgrow.scenario.geometry import GeometrySpec
 
+__all__ = [
+    "DiffusionSpec",
+    "LoadingSpec",
+    "MaterialSpec",
+    "MeshSpec",
+    "Scenario",
+    "ShellSpec",
+    "SolverSpec",
+    "StabilitySpec",
+    "TimeSpec",
+]
+
 
 @dataclass(frozen=True)
 class MaterialSpec:
