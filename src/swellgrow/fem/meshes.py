@@ -21,7 +21,10 @@ from contextlib import ExitStack, contextmanager
 from dataclasses import dataclass
 from functools import partial
 
-import dolfinx_solver  # noqa: F401  (must precede dolfinx)
+try:
+    import dolfinx_solver  # noqa: F401  (the PyPI wheel: must precede dolfinx)
+except ImportError:  # pragma: no cover - a conda-forge DOLFINx needs no such module
+    pass
 
 # isort: split
 import dolfinx
