@@ -108,3 +108,10 @@ def test_transient_diffusion_matches_spherical_model():
     assert fem.complete
     np.testing.assert_allclose(fem.J_over_J0, sph.J_over_J0, rtol=3e-3)
     np.testing.assert_allclose(fem.Js_mean, sph.Js_mean, rtol=3e-3)
+
+
+def test_tumor_parameters_match_spherical_model():
+    """Tumor case A (G/mu* = 4e-5, K/G = 1e6, tau_g/tau_d = 1011) to 2 days, within 0.5 %."""
+    sph, fem = _pair("tumor_case_A.toml", t_end=1.9385480275)
+    assert fem.complete
+    np.testing.assert_allclose(fem.J_over_J0, sph.J_over_J0, rtol=5e-3)
