@@ -109,9 +109,12 @@ def test_follower_pressure_leaves_an_incompressible_sphere_unchanged():
     mesh = RadialMesh.graded(60, 10.0)
     free = st.ModeStiffness.of(swollen_base(mesh, 1.0), drained=False)
     loaded = st.ModeStiffness.of(swollen_base(mesh, 1.0, p=2.0), drained=False)
-    for ell in (2, 8):
+    huge = st.ModeStiffness.of(swollen_base(mesh, 1.0, p=1e4), drained=False)
+    for ell in (2, 8, 600):
         # the interior d^2 J of the mean pressure and the surface d^2 v cancel exactly
         assert st.margin(loaded, ell) == pytest.approx(st.margin(free, ell), rel=1e-9)
+        # up to the largest load the stability map may flag (round-off ~ P_b/G 1e-16)
+        assert st.margin(huge, ell) == pytest.approx(st.margin(free, ell), rel=1e-8)
 
 
 @pytest.mark.parametrize("ell", [2, 20, 100])

@@ -189,17 +189,17 @@ ONSET_COLUMNS = (
     ),
 )
 
-#: The header note on loaded states (measured with numerics.spherical_stability on a
-#: homogeneous incompressible sphere, whose exact margins do not depend on a follower
-#: pressure; see docs/stability.md).
-PRESSURE_LIMIT = 5.0
+#: The header note on loaded states.  The discrete operator used to lose the
+#: follower-pressure invariance of a homogeneous incompressible sphere (spurious short-wave
+#: instability by 30 G); since the mean pressure's geometric stiffness is integrated exactly
+#: (numerics.spherical_stability) it keeps it to round-off, checked up to 1e4 G, so only
+#: loads beyond that are flagged (none of the map's: the biofilm's medium reaches 2.4e3 G).
+PRESSURE_LIMIT = 1e4
 PRESSURE_CAVEAT = (
-    "caution: the discrete stability operator does not keep the margins of a homogeneous "
-    "incompressible sphere under a follower pressure P_b exactly: on 40 to 60 cells those of "
-    "l = 100 fall by 33 to 46% at P_b = 10 G, and short waves turn spuriously unstable by "
-    "P_b = 30 G at every mesh tried (40 to 160 cells; on some already at 20 G); an onset with "
-    f"Pb_at_t_c above about {PRESSURE_LIMIT:g} G is therefore not trustworthy "
-    "(docs/stability.md)"
+    f"caution: an onset with Pb_at_t_c above {PRESSURE_LIMIT:g} G is beyond the loads at which "
+    "the stability operator's follower-pressure invariance was checked (docs/stability.md); "
+    "at every load, a capsule enters the analysis through its pressure only (a follower "
+    "load), its own stiffness against non-spherical modes is left out"
 )
 
 
@@ -504,8 +504,7 @@ def build_stability(params: Mapping[str, Any] = STABILITY_PARAMETERS) -> FigureD
         notes=[
             "fast diffusion: growth is uniform and the body's state homogeneous and hydrostatic "
             "under the medium's pressure (a follower load); such a state keeps the margins of "
-            "the unloaded sphere in the exact problem, so a negative margin here is the "
-            "discrete operator's pressure artefact, not a physical instability",
+            "the unloaded sphere, in the exact problem and, to round-off, in the discrete one",
             PRESSURE_CAVEAT,
         ],
     )
