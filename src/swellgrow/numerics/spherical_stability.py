@@ -37,9 +37,15 @@ frozen.  Drained: the chemical potential (eq:mu_spec) held at its base value,
 
 The surface pressure ``P_b`` is a follower (hydrostatic) load with potential ``P_b v``
 (``v`` the current volume; the solver's ``P_b r_N^2`` is its first variation).  Its load
-stiffness ``P_b d^2 v`` is computed exactly from the volume of revolution of the perturbed
-surface.  A pressure that depends on the volume (a shell) adds ``dP_b/dv (dv)^2``, zero for
-``l >= 1`` where ``dv = 0``.
+stiffness ``P_b d^2 v`` must cancel the interior geometric stiffness ``-P_b int d^2 J`` of a
+hydrostatic prestress exactly (``J`` is a null Lagrangian), or a loaded sphere turns falsely
+unstable at short waves (issue 15: by ``P_b = 30 G`` with the midpoint rule).  So the mean
+pressure ``pi = -tr T/3`` of each cell is split off the elasticity tensor, and its
+``-pi int d^2 J`` over the cell is taken exactly, as the second variation of the cell's
+current volume, with the same closed form as the load's ``d^2 v`` (the volume inside a
+perturbed sphere); only the deviatoric rest of the prestress and the material tangent use
+the midpoint rule.  A pressure that depends on the volume (a shell) adds
+``dP_b/dv (dv)^2``, zero for ``l >= 1`` where ``dv = 0``.
 
 The stability margin of the mode is the smallest eigenvalue ``lambda`` of
 ``K x = lambda M x`` with the consistent mass-like matrix ``M = int du . du dV`` (dry
@@ -401,7 +407,7 @@ def _hydrostatic_stiffness(base: BaseState, pi: np.ndarray, ell: int, nd: int) -
     follower pressure ``P_b`` (potential ``P_b v``) adds ``P_b d^2 v`` of the surface node.
     Both are evaluated with :func:`_sphere_volume_hessian`, so node ``j`` carries
     ``(pi_j - pi_(j-1)) r_j D`` (``pi_N = P_b``) and a hydrostatic state (``pi = P_b``
-    everywhere) drops out to round-off, as it does for an incompressible body.  A pressure
+    everywhere) drops out to round-off, whatever the law and the mesh.  A pressure
     that depends on the volume (a shell) adds ``dP_b/dv (dv)^2``, zero for ``l >= 1``.
     """
     K = np.zeros((nd, nd))
