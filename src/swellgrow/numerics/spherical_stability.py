@@ -401,6 +401,9 @@ def _sphere_volume_hessian(ell: int) -> np.ndarray:
 def _hydrostatic_stiffness(base: BaseState, pi: np.ndarray, ell: int, nd: int) -> np.ndarray:
     """The mean pressure's geometric stiffness in the interior and the follower load stiffness.
 
+    The load is the surface pressure of eq:mu_bc (``T_r = -P_b`` at ``R = 1``) held normal to
+    the current surface.
+
     Cell ``e`` contributes ``-pi_e int d^2 J dV``, which is exactly ``-pi_e`` times the second
     variation of the current volume of the cell: the volume enclosed by its perturbed outer
     node sphere less that of its inner one (a null Lagrangian, boundary values only).  The
