@@ -641,6 +641,29 @@ def solve_fem(
         if on_output is not None:
             on_output(FemOutput(t, dict(row), output_fields(sol), body))
 
+    def stop_diagnosis() -> str:
+        """The tangent at the last accepted state, for a run whose steps collapsed.
+
+        A Newton failure that no step size cures, with the inertia still stable, is what
+        the approach to a bifurcation looks like (the tangent turning singular): say how
+        close the smallest eigenvalue is to zero, so the failure is not a bare one.
+        """
+        if not options.check_stability or problem.walls:
+            return ""
+        from swellgrow.fem.stability import stability_check
+
+        rep = stability_check(sol, n=1)
+        if not len(rep.eigenvalues):
+            return ""
+        value = float(rep.eigenvalues[0])
+        events["stability_margin_at_stop"] = value
+        mode = f", mode l = {rep.mode_l}" if rep.mode_l is not None else ""
+        return (
+            f"; the frozen-growth tangent there is {'un' if not rep.stable else ''}stable, "
+            f"its smallest eigenvalue {value:.4g} G/R0^2{mode} (a value near 0 against the "
+            "earlier margins: the symmetric path is at a bifurcation)"
+        )
+
     def check_stability(t: float, t_prev: float) -> None:
         """Inertia of the tangent after a step; the full report, and a stop, if unstable."""
         from swellgrow.fem.stability import stability_check
@@ -734,8 +757,8 @@ def solve_fem(
             if h < 1e-10 * max(1.0, t):
                 msg = (
                     f"fem: the step size fell below {h:.3g} at t = {t:.6g} tau_g "
-                    f"({'Newton did not converge' if not ok else 'local error too large'}); "
-                    "the symmetric solution path may have lost stability"
+                    f"({'Newton did not converge' if not ok else 'local error too large'})"
+                    + stop_diagnosis()
                 )
                 raise ConvergenceError(msg, time=t, partial=run(False, msg))
             continue
