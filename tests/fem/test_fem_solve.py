@@ -205,8 +205,11 @@ def test_loss_of_stability_stops_the_run_and_keeps_the_results():
         )
     partial = info.value.partial
     assert not partial.complete and "mode l" in partial.message
-    assert 1.75 < partial.events["instability_time"] <= 2.25
-    assert partial.t[-1] == partial.events["instability_time"]
+    ev = partial.events
+    assert 1.75 < ev["instability_time"] <= 2.25
+    # bisected inside the step on which the inertia flipped; that step's state is kept
+    assert ev["stable_until"] < ev["instability_time"] <= partial.t[-1]
+    assert ev["instability_time"] - ev["stable_until"] < 0.05
     assert np.all(np.isfinite(partial.series["J_over_J0"]))
 
 

@@ -664,6 +664,32 @@ def solve_fem(
             "earlier margins: the symmetric path is at a bifurcation)"
         )
 
+    def locate_onset(lo: float, hi: float, x_hi: np.ndarray, n: int = 5) -> tuple[float, float]:
+        """Bisect the step ``(lo, hi]`` on which the inertia flipped: the onset to ``2^-n``.
+
+        Each trial is one implicit Euler step from the (stable) state at ``lo``; a trial
+        whose Newton fails ends the bisection (the bracket found so far is kept).
+        """
+        from swellgrow.fem.stability import stability_check
+
+        x_lo = hist_x[-2].copy() if len(hist_x) > 1 else None
+        if x_lo is None:
+            return lo, hi
+        for _ in range(n):
+            mid = 0.5 * (lo + hi)
+            for ci, val in zip(sol.c, _bdf_weights(1, mid - lo, mid - lo), strict=True):
+                ci.value = val
+            sol.w_n.x.array[:] = x_lo
+            sol.w.x.array[:] = 0.5 * (x_lo + x_hi)
+            if not sol._solve_loaded(sol.step_problem, mid):
+                break
+            stats["stability_checks"] += 1
+            if stability_check(sol, count_only=True).stable:
+                lo, x_lo = mid, sol.w.x.array.copy()
+            else:
+                hi, x_hi = mid, sol.w.x.array.copy()
+        return lo, hi
+
     def check_stability(t: float, t_prev: float) -> None:
         """Inertia of the tangent after a step; the full report, and a stop, if unstable."""
         from swellgrow.fem.stability import stability_check
@@ -674,11 +700,14 @@ def solve_fem(
         rep = stability_check(sol, n=1)
         if rep.stable:  # pragma: no cover - the same inertia twice
             return
-        events["instability_time"] = t
+        x_end = sol.w.x.array.copy()
+        prev, t_unstable = locate_onset(t_prev, t, x_end)
+        sol.w.x.array[:] = x_end  # the step's own state is the one recorded
+        events["instability_time"] = t_unstable
+        events["stable_until"] = prev
         events["instability_mode"] = rep.mode_l  # Legendre degree (axisymmetric bodies)
         if not times or times[-1] != t:
             record(t)  # the first unstable state is kept, marked by the message
-        prev = t_prev
         mode = ""
         if rep.mode_l is not None:
             mode = f", mode l = {rep.mode_l} (wavelength {rep.wavelength:.3g} R0 on the surface)"
@@ -690,7 +719,8 @@ def solve_fem(
         )
         msg = (
             f"fem: the symmetric solution lost stability between t = {prev:.6g} and "
-            f"t = {t:.6g} tau_g ({rep.response} tangent at frozen growth: {rep.n_negative} "
+            f"t = {t_unstable:.6g} tau_g (bisected in the step to t = {t:.6g}; "
+            f"{rep.response} tangent at frozen growth: {rep.n_negative} "
             f"negative eigenvalue(s), smallest {float(rep.eigenvalues[0]):.4g} G/R0^2"
             f"{mode}){limited}; the results up to t = {t:.6g} are kept, the last one on the "
             "unstable symmetric branch"
