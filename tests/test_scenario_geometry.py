@@ -330,3 +330,41 @@ def test_surface_cells_refused_for_a_mesh_file(tmp_path):
         ScenarioError, match=r'^geometry\.surface_cells: does not apply to shape = "mesh"'
     ):
         parse_scenario(scenario(shape="mesh", path=str(msh), surface_cells=100))
+
+
+def _fem_with(**geometry):
+    from swellgrow.scenario.load import parse_scenario
+
+    return parse_scenario(
+        {
+            "model": "fem",
+            "material": {"chi": 0.55, "G_over_mustar": 4e-5, "K_over_G": 1e6, "eta": 0.9},
+            "diffusion": {"tau_g_over_tau_d": 100.0},
+            "geometry": {"shape": "sphere", "dimension": "axisymmetric", **geometry},
+            "time": {"t_end": 1.0, "output": [0.0, 1.0]},
+        }
+    )
+
+
+def test_surface_condition_is_the_bath_unless_told():
+    g = _fem_with().geometry
+    assert (g.surface_mu_bar, g.surface_flux) == (0.0, None)
+    g = _fem_with(surface_mu_bar=-0.01).geometry
+    assert (g.surface_mu_bar, g.surface_flux) == (-0.01, None)
+    g = _fem_with(surface_flux=0.0).geometry
+    assert (g.surface_mu_bar, g.surface_flux) == (None, 0.0)
+
+
+@pytest.mark.parametrize(
+    ("geometry", "match"),
+    [
+        ({"surface_flux": 0.0, "surface_mu_bar": 0.0}, "not both"),
+        ({"surface_mu_bar": 0.5}, "geometry.surface_mu_bar"),
+        ({"surface_flux": "none"}, "geometry.surface_flux"),
+    ],
+)
+def test_surface_condition_refusals(geometry, match):
+    from swellgrow.errors import ParameterError
+
+    with pytest.raises(ParameterError, match=match):
+        _fem_with(**geometry)

@@ -244,3 +244,29 @@ def test_a_real_tiny_run_grows_exponentially_with_fast_diffusion():
     assert res.parameters["dofs"] == res.stats["dofs"] > 0
     assert res.events == {"instability_time": None, "contact_time": None, "burst_time": None}
     assert len(fields) == 3 and {"u", "Js", "Jg", "mu"} <= set(fields[0])
+
+
+def test_sealed_surface_from_the_scenario_keeps_the_volume():
+    """[geometry] surface_flux = 0 with transient diffusion: the fluid only turns solid."""
+    from swellgrow.scenario.load import parse_scenario
+    from swellgrow.solve import solve
+
+    scn = parse_scenario(
+        {
+            "model": "fem",
+            "material": {"chi": 0.55, "G_over_mustar": 4e-5, "K_over_G": 1e6, "eta": 0.9},
+            "diffusion": {"tau_g_over_tau_d": 100.0, "transient": True},
+            "geometry": {
+                "shape": "sphere",
+                "dimension": "axisymmetric",
+                "refinement": 0,
+                "surface_flux": 0.0,
+            },
+            "time": {"t_end": 0.2, "output": [0.0, 0.1, 0.2]},
+            "solver": {"rtol": 1e-7, "atol": 1e-7},
+        }
+    )
+    result = solve(scn)
+    assert result.Jg_mean[-1] > 1.05
+    assert abs(result.J_over_J0[-1] - 1.0) < 1e-4
+    assert result.parameters["geometry"]["surface_flux"] == 0.0

@@ -154,6 +154,9 @@ def _geometry_record(scn: Scenario) -> dict[str, Any]:
         size=list(g.size) if g.size is not None else None,
         path=g.path,
         walls=[dict(point=list(w.point), normal=list(w.normal)) for w in g.walls],
+        surface_cells=g.surface_cells,
+        surface_mu_bar=g.surface_mu_bar,
+        surface_flux=g.surface_flux,
     )
 
 
@@ -267,9 +270,14 @@ def solve_fem_scenario(
         law=law,
         eps=eps,
         transient=scn.diffusion.transient,
-        mu_surface=0.0,  # the bath is at the reference chemical potential mu_0^f
+        mu_surface=scn.geometry.surface_mu_bar,  # None: a given flux instead (eq:flux_Bc)
         mu_initial=scn.diffusion.initial_mu_bar,
         walls=tuple(fem_solve.Wall(point=w.point, normal=w.normal) for w in scn.geometry.walls),
+        fluxes=(
+            (("surface", scn.geometry.surface_flux),)
+            if scn.geometry.surface_flux not in (None, 0.0)
+            else ()
+        ),
     )
     tolerances = {k: v for k, v in (("rtol", scn.solver.rtol), ("atol", scn.solver.atol)) if v}
     options = fem_solve.FemOptions(**tolerances, petsc_options=dict(petsc_options or {}))

@@ -82,7 +82,10 @@ class GeometrySpec:
     surface of a surface-resolved 2D mesh (``None``: the level-``refinement`` mesh);
     ``semi_axes`` the ellipsoid's (``None`` otherwise); ``size`` the slab's
     ``(W, D, H)``; ``path`` the absolute path of a ``.msh`` file; ``walls`` the rigid
-    planes.
+    planes.  The diffusion condition of the surface (eq:mu_Bc or eq:flux_Bc):
+    ``surface_mu_bar`` the chemical potential ``(mu - mu_0^f)/mu*`` held there (default
+    0, the bath), or ``surface_flux`` the outward diffusive volume flux per unit dry area
+    in units of ``D/R0`` (then ``mu`` is free there; 0 seals the body).
     """
 
     shape: str
@@ -94,6 +97,8 @@ class GeometrySpec:
     path: str | None = None
     walls: tuple[WallSpec, ...] = ()
     surface_cells: int | None = None
+    surface_mu_bar: float | None = 0.0
+    surface_flux: float | None = None
 
     @property
     def coordinates(self) -> int:
@@ -148,6 +153,7 @@ def parse_geometry(sec: Any, base_dir: str | Path | None = None) -> GeometrySpec
     path = _path(sec, shape, base_dir)
     n_coord = 3 if dimension == "3d" else 2
     walls = _walls(sec, dimension, n_coord) if sec.has("walls") else ()
+    surface_mu_bar, surface_flux = _surface_condition(sec)
     sec.finish()
     return GeometrySpec(
         shape=shape,
@@ -159,7 +165,25 @@ def parse_geometry(sec: Any, base_dir: str | Path | None = None) -> GeometrySpec
         path=path,
         walls=walls,
         surface_cells=surface_cells,
+        surface_mu_bar=surface_mu_bar,
+        surface_flux=surface_flux,
     )
+
+
+def _surface_condition(sec: Any) -> tuple[float | None, float | None]:
+    """``(surface_mu_bar, surface_flux)``: one of them, the bath (0, None) by default."""
+    if sec.has("surface_flux"):
+        if sec.has("surface_mu_bar"):
+            raise sec.error(
+                "surface_flux",
+                "give either surface_mu_bar (mu held) or surface_flux (a given flux), not both",
+            )
+        flux = sec.number("surface_flux", allowed="a finite outward flux in units of D/R0")
+        return None, flux
+    mu = sec.number(
+        "surface_mu_bar", 0.0, high=0.0, allowed="(mu - mu_0^f)/mu* <= 0 (the bath is 0)"
+    )
+    return mu, None
 
 
 def _surface_cells(sec: Any, shape: str, dimension: str) -> int:
