@@ -225,6 +225,9 @@ def _run_with_checks(law, eps, ref, t_end, outputs):
             t_end=t_end,
             output_times=outputs,
             on_output=on_output,
+            # the checks are this test's own, at the outputs: the run's per-step check
+            # would stop it at the first flip
+            options=FemOptions(check_stability=False),
         )
     finally:
         fem_solve.FemSolver = saved
