@@ -329,3 +329,17 @@ def test_run_notes_defaulted_physics(tmp_path, capsys):
     captured = capsys.readouterr()
     assert "note: diffusion.tau_g_over_tau_d not given: inf" in captured.err
     assert "note:" not in captured.out  # --json stays one clean document
+
+
+def test_fit_refuses_errors_whose_weights_overflow(tmp_path):
+    """A relative error of 5e-302 (found by the long CLI fuzzer) is refused, not a crash."""
+    from swellgrow.analysis.data import MIN_ERROR, read_data
+
+    bad = tmp_path / "d.csv"
+    bad.write_text(
+        "# time_unit: tau_g\n# quantity: J_over_J0\n# condition: test\n# source: test\n"
+        "time,volume_ratio,error\n0,1,1e-300\n1,2,0.1\n"
+    )
+    with pytest.raises(Exception, match="error must be >="):
+        read_data(bad)
+    assert MIN_ERROR == 1e-12

@@ -62,6 +62,7 @@ import numpy as np
 from swellgrow.errors import ParameterError
 
 __all__ = [
+    "MIN_ERROR",
     "QUANTITIES",
     "REQUIRED_KEYS",
     "TIME_UNITS",
@@ -128,6 +129,12 @@ def _err(path: Path | str, line: int | None, problem: str) -> DataError:
     return DataError(f"{where}: {problem}")
 
 
+#: Smallest error (absolute, or relative in a fit config) a fit accepts: below it the
+#: weighted residuals (model - data)/error overflow double precision when squared, and
+#: it asks for more than any model's solver tolerance anyway.
+MIN_ERROR = 1e-12
+
+
 def _positive_number(path, line, column, cell, *, allow_zero=False) -> float:
     try:
         value = float(cell)
@@ -139,6 +146,8 @@ def _positive_number(path, line, column, cell, *, allow_zero=False) -> float:
         raise _err(path, line, f"{column} must be >= 0, got {value!r}")
     if not allow_zero and not value > 0:
         raise _err(path, line, f"{column} must be > 0, got {value!r}")
+    if column == "error" and value < MIN_ERROR:
+        raise _err(path, line, f"error must be >= {MIN_ERROR:g}, got {value!r}")
     return value
 
 

@@ -58,7 +58,7 @@ from swellgrow.analysis.config_base import (
     read_bounds,
     read_toml,
 )
-from swellgrow.analysis.data import TIME_UNITS
+from swellgrow.analysis.data import MIN_ERROR, TIME_UNITS
 
 __all__ = [
     "RESIDUALS",
@@ -170,9 +170,12 @@ def _dataset(where: str, base_dir: Path, i: int, raw: Any) -> DatasetSpec:
     if tab.has("relative_error") and tab.has("error"):
         raise tab.error(None, "give at most one of relative_error and error")
     if tab.has("relative_error"):
-        sigma = ("relative", tab.number("relative_error", low=0.0, low_open=True, allowed="> 0"))
+        sigma = (
+            "relative",
+            tab.number("relative_error", low=MIN_ERROR, allowed=f">= {MIN_ERROR:g}"),
+        )
     elif tab.has("error"):
-        sigma = ("absolute", tab.number("error", low=0.0, low_open=True, allowed="> 0"))
+        sigma = ("absolute", tab.number("error", low=MIN_ERROR, allowed=f">= {MIN_ERROR:g}"))
     if sigma is not None and data.error is not None:
         raise tab.error(
             "relative_error" if sigma[0] == "relative" else "error",
