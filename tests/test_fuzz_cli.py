@@ -675,6 +675,8 @@ FOUND = [
     case("uniform_burst", ("set", ("material", "G_over_mustar"), 4e-305)),
     # a Sobol index above 1.1, not flagged
     case("sweep_sobol", ("set", ("scenario", "material", "G_over_mustar"), 4e-305), out=True),
+    # NaN indices of an output whose variance overflows (J/J0 at t_end = 1000), not flagged
+    case("sweep_sobol", ("set", ("scenario", "time", "t_end"), 1000.0), out=True),
 ]
 BOM = Case("uniform_free", "\ufeff" + to_toml(RUN_BASES["uniform_free"]), what=("BOM",))
 EMPTY_OUT = Case(

@@ -209,6 +209,9 @@ def sobol_indices(ds, config: SweepConfig) -> dict[str, Any]:
         )
         for key in ("S1", "S1_conf", "ST", "ST_conf"):
             res[key][i] = np.asarray(si[key], dtype=float)
+        if not (np.all(np.isfinite(res["S1"][i])) and np.all(np.isfinite(res["ST"][i]))):
+            # finite outputs whose variance overflows (e.g. J/J0 ~ e^t at t_end = 1000)
+            notes.append(f"{text}: indices not finite (the output's variance overflows), undefined")
         if sens.second_order:
             res["S2"][i] = np.asarray(si["S2"], dtype=float)
             res["S2_conf"][i] = np.asarray(si["S2_conf"], dtype=float)
