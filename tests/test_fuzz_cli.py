@@ -677,6 +677,8 @@ FOUND = [
     case("sweep_sobol", ("set", ("scenario", "material", "G_over_mustar"), 4e-305), out=True),
     # NaN indices of an output whose variance overflows (J/J0 at t_end = 1000), not flagged
     case("sweep_sobol", ("set", ("scenario", "time", "t_end"), 1000.0), out=True),
+    # the same when the points fail (no value at t_end = 1e300)
+    case("sweep_sobol", ("set", ("scenario", "time", "t_end"), 1e300), out=True),
 ]
 BOM = Case("uniform_free", "\ufeff" + to_toml(RUN_BASES["uniform_free"]), what=("BOM",))
 EMPTY_OUT = Case(

@@ -191,7 +191,10 @@ def sobol_indices(ds, config: SweepConfig) -> dict[str, Any]:
             notes.append(f"{text}: {censored} points did not arrest by t_end (counted as t_end)")
         bad = int((~np.isfinite(y)).sum())
         if bad:
-            notes.append(f"{text}: not computed, {bad} points have no value (failed points)")
+            notes.append(
+                f"{text}: not computed (indices undefined), {bad} points have no value "
+                "(failed points)"
+            )
             continue
         # constant up to round-off (e.g. free growth, J/J0 = e^t at every point): the
         # indices would apportion round-off noise
