@@ -153,10 +153,11 @@ time,volume_ratio
 8,1.49
 """
 
+FIT_DATASET = {"name": "free", "file": "data.csv", "relative_error": 0.05}
 FIT_BASES: dict[str, dict[str, Any]] = {
     "fit_uniform": {
         "scenario": {"model": "uniform", "material": MATERIAL, "time": SHORT},
-        "datasets": [{"name": "free", "file": "data.csv", "relative_error": 0.05}],
+        "datasets": [FIT_DATASET],
         "parameters": {"tau_g": {"initial": 15.0, "bounds": [5.0, 100.0], "unit": "hour"}},
         "fit": {"max_nfev": 20, "curve_points": 20},
     },
@@ -418,6 +419,8 @@ INFINITE_INPUTS = {
 }
 #: Subtrees of the JSON output that echo the input.
 ECHO = {"scenario", "scenarios"}
+#: Keys whose string values are names from the input, never numbers written as strings.
+LABELS = {"name"}
 #: Time series of a sweep point with status "ok".
 SWEEP_SERIES = ("J_over_J0", "Js_mean", "Jg_mean", "pressure", "growth_rate_mean")
 RESULT_FILES = ("timeseries.csv", "profiles.csv", "summary.json", "results.nc")
@@ -506,6 +509,8 @@ def _non_finite(node: Any, allowed: set[tuple[str, str]], where: str = "") -> li
             bad.append(f"{here} = {v}")
         elif isinstance(v, str) and v in ("inf", "-inf", "nan", "Infinity", "-Infinity", "NaN"):
             key = str(k) if isinstance(k, str) else where.rsplit(".", 1)[-1]
+            if key in LABELS:
+                continue  # a name the input gave (a dataset called "-inf"), not a number
             if key in ("K_over_G", "tau_g_over_tau_d") and v == "inf":
                 continue  # also the defaults: perfect incompressibility, fast diffusion
             if key == "mass_balance" and v == "nan":
@@ -750,6 +755,9 @@ def test_fuzz_run_spherical(c):
 
 @settings(FUZZ, max_examples=10)
 @given(mutated_case(list(FIT_BASES)))
+# a dataset named "-inf": its name is echoed as a string, which is not a non-finite result
+# (the long fuzz of the fifth session flagged it)
+@example(case("fit_uniform", ("set", ("datasets",), [dict(FIT_DATASET, name="-inf")])))
 def test_fuzz_fit(c):
     check_case(c)
 
