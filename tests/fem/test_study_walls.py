@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from swellgrow.errors import ParameterError
-from swellgrow.fem.contact import default_wall_penalty, surface_outline, wall_contact
+from swellgrow.fem.contact import default_wall_penalty, surface_outline, wall_contact, wall_push
 from swellgrow.fem.meshes import build_mesh
 from swellgrow.fem.solve import Wall
 from swellgrow.figures.fem_walls import run_walls, spherical_run
@@ -70,6 +70,69 @@ def test_contact_of_a_stretched_sphere_is_a_spherical_cap(dimension):
     np.testing.assert_allclose(shares, np.broadcast_to(shares[0], shares.shape), rtol=rtol)
 
 
+def _cap_force(k, lam, depth, delta):
+    """Force of one cap of penetration ``depth`` under the C1-blended law of width ``delta``.
+
+    With ``d = lam cos(theta) - (lam - depth)`` over the reference sphere's area
+    ``2 pi d(cos theta)``, the force is ``(2 pi k / lam) int_0^depth r_delta(d) dd`` and
+    ``int_0^D r_delta = D^2/2 - delta D/2 + delta^2/6`` for ``D >= delta`` (``D^2/2`` at
+    ``delta = 0``: the plain cap force ``pi k D^2 / lam``).
+    """
+    return 2.0 * math.pi * k / lam * (depth**2 / 2.0 - delta * depth / 2.0 + delta**2 / 6.0)
+
+
+def test_smoothed_penalty_law_and_its_plain_limit():
+    """r_delta: zero out of contact, C1 at d = 0 and d = delta, within delta/2 of max(d, 0)."""
+    import ufl
+    from dolfinx import fem
+    from dolfinx.mesh import create_unit_interval
+    from mpi4py import MPI
+
+    mesh = create_unit_interval(MPI.COMM_SELF, 1)
+    g = fem.Constant(mesh, 0.0)
+    delta = 0.1
+    dx = ufl.dx(domain=mesh)  # of a constant over the unit interval: its value
+    forms = {dl: fem.form(wall_push(g, dl) * dx) for dl in (0.0, delta)}
+    var = ufl.variable(g)
+    slope = fem.form(ufl.diff(wall_push(var, delta), var) * dx)
+
+    def value(form, gap):
+        g.value = gap
+        return float(fem.assemble_scalar(form))
+
+    for d in (-0.3, -1e-12, 0.0, 0.02, 0.05, 0.0999, 0.1, 0.2, 1.0):
+        plain = max(d, 0.0)
+        r = value(forms[delta], -d)
+        exact = 0.0 if d <= 0 else (d * d / (2 * delta) if d < delta else d - delta / 2)
+        assert r == pytest.approx(exact, abs=1e-15)
+        assert value(forms[0.0], -d) == pytest.approx(plain, abs=1e-15)
+        assert 0.0 <= plain - r <= delta / 2 + 1e-15
+        # the traction's slope dr/dd = -dr/dg is continuous: 0 at d = 0, 1 from d = delta
+        exact_slope = 0.0 if d <= 0 else min(d / delta, 1.0)
+        assert -value(slope, -d) == pytest.approx(exact_slope, abs=1e-12)
+    with pytest.raises(ParameterError, match="delta"):
+        wall_push(g, -1e-3)
+
+
+@pytest.mark.parametrize("delta", [0.2, 0.05, 0.0])
+def test_smoothed_contact_of_a_stretched_sphere_tends_to_the_plain_one(delta):
+    """Force of the blended law on the plates: its closed form, and the plain one as delta -> 0."""
+    body = build_mesh("sphere", "axisymmetric", 2)
+    lam, depth, k = 1.5, 0.3, 1e3
+    u = _stretched(body, lam)
+    w = lam - depth
+    walls = [Wall((0.0, -w), (0.0, 1.0)), Wall((0.0, w), (0.0, -1.0))]
+    c = wall_contact(u, body, walls, k, smoothing=delta)
+    assert c.force == pytest.approx(2 * _cap_force(k, lam, depth, delta), rel=0.03)
+    # the contact area is the law's support [d > 0], whatever delta
+    assert c.area == pytest.approx(2 * 2 * math.pi * lam * depth, rel=0.03)
+    plain = wall_contact(u, body, walls, k)
+    # the blend lowers the force by (2 pi k/lam)(delta D/2 - delta^2/6) per cap: O(delta)
+    assert plain.force - c.force == pytest.approx(
+        2 * 2 * math.pi * k / lam * (delta * depth / 2 - delta**2 / 6), rel=0.05, abs=1e-9
+    )
+
+
 def test_no_contact_and_bad_input():
     body = build_mesh("sphere", "axisymmetric", 0)
     u = _stretched(body, 1.2)
@@ -79,6 +142,8 @@ def test_no_contact_and_bad_input():
     assert default_wall_penalty(body) > 1e3  # 1e3 over a cell size below R0
     with pytest.raises(ParameterError, match="penalty"):
         wall_contact(u, body, [Wall((0.0, 1.5), (0.0, -1.0))], 0.0)
+    with pytest.raises(ParameterError, match="delta"):
+        wall_contact(u, body, [Wall((0.0, 1.5), (0.0, -1.0))], 1e3, smoothing=-1.0)
     with pytest.raises(ParameterError, match="coordinates"):
         wall_contact(u, body, [Wall((0.0, 0.0, 1.5), (0.0, 0.0, -1.0))], 1e3)
     outline = surface_outline(u, body)

@@ -3,16 +3,19 @@
 Post-processing only.  The rigid frictionless walls of :class:`swellgrow.fem.solve.Wall`
 act on the surface through the penalty law of :func:`swellgrow.fem.forms.residual`: on
 the part of the surface behind a wall (gap ``g = (x - point) . n < 0``, ``x = X + u``
-the current position) the nominal traction is ``k (-g) n`` per unit reference area,
-``k`` the penalty in ``G/R0`` per unit penetration.  This module integrates that same
-law over the surface of a state (the displacement ``u`` an output carries in
-``FemOutput.fields["u"]``); it adds no physics of its own.
+the current position) the nominal traction is ``k r_delta(-g) n`` per unit reference
+area, ``k`` the penalty in ``G/R0`` per unit penetration and ``r_delta``
+(:func:`wall_push`) the penetration, blended C1 over a width ``delta`` at ``g = 0``
+(``delta = 0``: the plain ``max(-g, 0)``).  :func:`wall_push` is that law, used by the
+residual and here alike; this module integrates it over the surface of a state (the
+displacement ``u`` an output carries in ``FemOutput.fields["u"]``); it adds no physics
+of its own.
 
 * contact area ``A_c``: the current area of the surface behind a wall,
   ``int J |F^-T N| [g < 0] dA`` (Nanson's formula, ``F`` the full 3x3 deformation
   gradient of :class:`~swellgrow.fem.kinematics.Kinematics`, so that the axisymmetric hoop
   stretch is in it), in units of ``R0^2``;
-* normal force ``F_c = int k max(-g, 0) dA`` (reference area), units ``G R0^2``;
+* normal force ``F_c = int k r_delta(-g) dA`` (reference area), units ``G R0^2``;
 * mean contact pressure ``F_c / A_c`` in units of ``G``.
 
 Both integrals are of the whole body: the axisymmetric half-disc's revolution
@@ -52,6 +55,7 @@ __all__ = [
     "surface_outline",
     "surface_points",
     "wall_contact",
+    "wall_push",
 ]
 
 #: quadrature degree of the contact integrals (the indicator jumps inside a facet)
@@ -81,6 +85,37 @@ class ContactState:
     mean_pressure: float
     max_penetration: float
     per_wall: tuple[tuple[float, float], ...]
+
+
+def wall_push(gap: Any, delta: float = 0.0) -> Any:
+    """The penalty's effective penetration ``r_delta(d)`` of a gap ``g`` (``d = -g``), in UFL.
+
+    ``delta = 0``: ``max(d, 0)``, the plain penalty (kinked at ``d = 0``).  ``delta > 0``:
+    ``0`` for ``d <= 0``, ``d^2/(2 delta)`` for ``0 < d < delta``, ``d - delta/2`` beyond:
+    continuous with its slope (C1), exactly zero out of contact (so a body that has not
+    touched a wall solves the free problem exactly), and within ``delta/2`` of the plain
+    law everywhere (it tends to it as ``delta -> 0``).  The wall's traction is
+    ``penalty * r_delta`` per unit reference area.
+
+    Parameters
+    ----------
+    gap
+        The gap ``(x - point) . n`` (UFL), units of ``R0``.
+    delta
+        The blend width, units of ``R0``, ``>= 0``.
+
+    Raises
+    ------
+    ParameterError
+        For a ``delta`` that is not a finite number ``>= 0``.
+    """
+    if not (isinstance(delta, (int, float)) and math.isfinite(delta) and delta >= 0.0):
+        raise ParameterError(f"wall smoothing: delta must be finite and >= 0, got {delta!r}")
+    if delta == 0.0:
+        return ufl.conditional(ufl.lt(gap, 0.0), -gap, 0.0)
+    delta = float(delta)
+    inner = ufl.conditional(ufl.gt(gap, -delta), gap * gap / (2.0 * delta), -gap - 0.5 * delta)
+    return ufl.conditional(ufl.lt(gap, 0.0), inner, 0.0)
 
 
 def _wall_vectors(walls: Sequence[Any], gdim: int) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -115,7 +150,9 @@ def default_wall_penalty(body: Any) -> float:
     return 1e3 / hmin
 
 
-def wall_contact(u: Any, body: Any, walls: Sequence[Any], penalty: float) -> ContactState:
+def wall_contact(
+    u: Any, body: Any, walls: Sequence[Any], penalty: float, smoothing: float = 0.0
+) -> ContactState:
     """Contact area, force and mean pressure of the displacement ``u`` against ``walls``.
 
     Parameters
@@ -131,6 +168,9 @@ def wall_contact(u: Any, body: Any, walls: Sequence[Any], penalty: float) -> Con
     penalty
         The run's wall penalty (``G/R0`` per unit penetration; see
         :func:`default_wall_penalty`).
+    smoothing
+        The run's blend width ``delta`` of the penalty law (``FemOptions.wall_smoothing``,
+        units of ``R0``; :func:`wall_push`).
 
     Returns
     -------
@@ -139,7 +179,8 @@ def wall_contact(u: Any, body: Any, walls: Sequence[Any], penalty: float) -> Con
     Raises
     ------
     ParameterError
-        For a penalty that is not a positive finite number, or a wall of the wrong size.
+        For a penalty that is not a positive finite number, a smoothing that is not finite
+        and ``>= 0``, or a wall of the wrong size.
     """
     if not (isinstance(penalty, (int, float)) and math.isfinite(penalty) and penalty > 0):
         raise ParameterError(f"wall_contact: penalty must be finite and > 0, got {penalty!r}")
@@ -165,7 +206,7 @@ def wall_contact(u: Any, body: Any, walls: Sequence[Any], penalty: float) -> Con
         gap = ufl.dot(x - ufl.as_vector(point.tolist()), ufl.as_vector(normal.tolist()))
         behind = ufl.conditional(ufl.lt(gap, 0.0), 1.0, 0.0)
         area = fem.form(behind * nanson * kin.weight * ds)
-        force = fem.form(penalty * behind * (-gap) * kin.weight * ds)
+        force = fem.form(penalty * wall_push(gap, smoothing) * kin.weight * ds)
         a, f = (
             factor * mesh.comm.allreduce(fem.assemble_scalar(form), op=MPI.SUM)
             for form in (area, force)

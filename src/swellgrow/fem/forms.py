@@ -186,6 +186,7 @@ def residual(
     walls=(),
     ds_walls=None,
     wall_penalty=None,
+    wall_smoothing=0.0,
 ):
     """The residual form of the coupled problem (see the module docstring).
 
@@ -208,9 +209,15 @@ def residual(
         The consistent state at fixed growth: ``G = G_fixed`` replaces the growth law,
         and for transient diffusion ``m = m_fixed`` replaces the mass balance (the
         initial condition eq:initialconds).
-    walls, ds_walls, wall_penalty
+    walls, ds_walls, wall_penalty, wall_smoothing
         Rigid frictionless walls ``(point, normal)`` acting on ``ds_walls`` by a penalty
-        ``wall_penalty`` (units of ``G/R0``) on the penetration.
+        ``wall_penalty`` (units of ``G/R0`` per ``R0``): the nominal traction is
+        ``k r_delta(d) n`` per reference area, ``d = -g`` the penetration
+        (:func:`swellgrow.fem.contact.wall_push`).  ``wall_smoothing`` is the width
+        ``delta`` (units of ``R0``) of its C1 quadratic blend at ``d = 0``; ``0`` is the
+        plain penalty ``k max(d, 0)``, whose kink makes Newton cycle when many surface
+        nodes cross ``g = 0`` at once.  Either way the traction is exactly zero out of
+        contact.
     dx
         The body's cells (all cells, or those of ``"body"`` next to a medium).
     """
@@ -227,10 +234,12 @@ def residual(
     res += pressure * ufl.dot(c.J * ufl.inv(c.F).T * N, v3) * wt * ds_surface
     if walls:
         x3 = kin.vector3(ufl.SpatialCoordinate(w.function_space.mesh)) + kin.vector3(u)
+        from swellgrow.fem.contact import wall_push  # the one contact law, shared
+
         for point, normal in walls:
             n = ufl.as_vector(normal)
             gap = ufl.dot(x3 - ufl.as_vector(point), n)
-            push = ufl.conditional(ufl.lt(gap, 0.0), -gap, 0.0)
+            push = wall_push(gap, wall_smoothing)
             res -= wall_penalty * push * ufl.dot(n, v3) * wt * ds_walls
 
     # volume constraint

@@ -144,6 +144,9 @@ class FemOptions:
     ``wall_penalty``: the penalty of the walls in units of ``G/R0`` per unit
     penetration, ``None`` for ``1e3`` over the smallest surface element size, which
     keeps the penetration below ``1e-3`` of an element at a contact pressure ``G``.
+    ``wall_smoothing``: the width (units of ``R0`` of penetration) of the C1 blend of the
+    penalty law at first contact (:func:`swellgrow.fem.contact.wall_push`), ``0`` for the
+    plain penalty ``k max(-g, 0)``.
 
     ``quadrature_degree``: of every cell integral (4 integrates the Q2 residual of a
     straight cell to about the discretisation error; curved cells and the axisymmetric
@@ -158,6 +161,7 @@ class FemOptions:
     petsc_options: Mapping[str, Any] = field(default_factory=dict)
     check_stability: bool = True
     wall_penalty: float | None = None
+    wall_smoothing: float = 0.0
     quadrature_degree: int = 4
 
 
@@ -337,6 +341,7 @@ class FemSolver:
             walls=walls,
             ds_walls=ds_surface,
             wall_penalty=penalty,
+            wall_smoothing=options.wall_smoothing,
         )
         self.G_fixed = fem.Function(V)  # only its G and m parts are used
         _, _, _, m_fixed, G_fix = ufl.split(self.G_fixed)[:nf]

@@ -73,6 +73,8 @@ WALLS_PARAMETERS: dict[str, Any] = {
     "level_axisymmetric": 1,
     "level_box": 0,
     "penalty": 1.5e3,
+    "box_smoothing": 1e-3,
+    "box_dt_max": None,
     "rtol": 1e-5,
     "shape_days": (0.0, 1.0, 2.0, 3.0, 4.0),
     "convergence_day": 2.0,
@@ -82,7 +84,8 @@ WALLS_PARAMETERS: dict[str, Any] = {
     "convergence_level": 1,
     "spherical_cells": 200,
 }
-"""The study's runs: gap over ``r_0``, days, mesh levels, penalty (``G/R0`` per ``R0``)."""
+"""The study's runs: gap over ``r_0``, days, mesh levels, penalty (``G/R0`` per ``R0``),
+the box's blend width of the penalty law (``R0``) and its largest step (``tau_g``)."""
 
 
 @dataclass
@@ -93,7 +96,8 @@ class WallsRun:
     without contact), ``clearance`` the distance (um) from the body to the nearest wall,
     negative when it penetrates (the penalty's penetration); ``outlines`` the current
     surface outline (um) at the days of ``shape_days`` (axisymmetric: ``(r, z)``; 3D:
-    the section ``y = 0`` as ``(x, z)``).
+    the section ``y = 0`` as ``(x, z)``); ``Jg_mean``, ``Js_mean`` the volume averages of
+    ``J^g`` and ``J^s``; ``smoothing`` the penalty law's blend width (``R0``).
     """
 
     case: str
@@ -105,6 +109,9 @@ class WallsRun:
     contact_area: np.ndarray
     mean_pressure: np.ndarray
     clearance: np.ndarray
+    Jg_mean: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    Js_mean: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    smoothing: float = 0.0
     outlines: dict[float, np.ndarray] = field(default_factory=dict)
     complete: bool = True
     message: str = ""
@@ -162,6 +169,8 @@ def run_walls(
     rtol: float = WALLS_PARAMETERS["rtol"],
     name: str = WALLS_PARAMETERS["parameter_set"],
     petsc_options: Mapping[str, Any] | None = None,
+    smoothing: float = 0.0,
+    dt_max: float | None = None,
 ) -> WallsRun:
     """Run ``case`` (``'free'``, ``'plates'`` or ``'box'``) of the study to ``t_end_days``.
 
@@ -189,6 +198,11 @@ def run_walls(
         The tumor parameter set.
     petsc_options
         Merged over the solver's PETSc options (``FemOptions.petsc_options``).
+    smoothing
+        The blend width ``delta`` of the penalty law, units of ``R0``
+        (``FemOptions.wall_smoothing``; 0: the plain penalty).
+    dt_max
+        The solver's largest step, units of ``tau_g`` (``None``: its default).
 
     Returns
     -------
@@ -249,17 +263,33 @@ def run_walls(
         u = out.fields["u"]
         pts = surface_points(u, body)
         if walls:
-            c = wall_contact(u, body, walls, penalty)
+            c = wall_contact(u, body, walls, penalty, smoothing)
             area, mean, clear = c.area, c.mean_pressure, -c.max_penetration
         else:
             area, mean = 0.0, math.nan
             clear = math.nan if not len(pts) else float(L - np.max(np.abs(pts)))
-        rows.append((day, out.row["J_over_J0"], out.row["growth_rate_mean"], area, mean, clear))
+        rows.append(
+            (
+                day,
+                out.row["J_over_J0"],
+                out.row["growth_rate_mean"],
+                area,
+                mean,
+                clear,
+                out.row["Jg_mean"],
+                out.row["Js_mean"],
+            )
+        )
         if round(day, 9) in keep:
             outlines[round(day, 9)] = surface_outline(u, body) * R0_um
 
+    extra = {} if dt_max is None else {"dt_max": float(dt_max)}
     options = FemOptions(
-        rtol=rtol, wall_penalty=float(penalty), petsc_options=dict(petsc_options or {})
+        rtol=rtol,
+        wall_penalty=float(penalty),
+        wall_smoothing=float(smoothing),
+        petsc_options=dict(petsc_options or {}),
+        **extra,
     )
     complete, message, events, stats = True, "", {}, {}
     try:
@@ -277,7 +307,7 @@ def run_walls(
         complete, message = False, str(exc)
         if exc.partial is not None:
             events, stats = dict(exc.partial.events), dict(exc.partial.stats)
-    arr = np.array(rows, dtype=float).reshape(-1, 6)
+    arr = np.array(rows, dtype=float).reshape(-1, 8)
     # the solver records t_end and the first unstable state too: keep the output days
     on_day = np.array([np.min(np.abs(np.array(days) - d)) < 1e-9 for d in arr[:, 0]], bool)
     arr = arr[on_day] if arr.size else arr
@@ -291,6 +321,9 @@ def run_walls(
         contact_area=arr[:, 3] * R0_um**2,
         mean_pressure=arr[:, 4],
         clearance=arr[:, 5] * R0_um,
+        Jg_mean=arr[:, 6],
+        Js_mean=arr[:, 7],
+        smoothing=float(smoothing),
         outlines=outlines,
         complete=complete,
         message=message,
@@ -340,9 +373,11 @@ def build_walls(params: Mapping[str, Any] = WALLS_PARAMETERS) -> FigureData:
         Panels (a) ``J/J0`` against days, (b) contact area, (c) mean contact pressure over
         ``P_h``, (d) growth rate of the body volume against ``P/P_h``, (e) outlines between
         the plates, (f) the box's section ``y = 0``, (g) ``J/J0`` and contact area at
-        ``convergence_day`` against the mesh level, (h) against the penalty.  Tables
-        ``walls_series``, ``walls_shape_plates``, ``walls_shape_box``,
-        ``walls_convergence``.
+        ``convergence_day`` against the mesh level, (h) against the penalty, (i) the
+        box's ``J/J0`` with its bound, mean ``J^g`` and ``J^s``, (j) the box's mean contact
+        pressure over ``P_h`` and mean growth rate.  Tables ``walls_series``,
+        ``walls_shape_plates``, ``walls_shape_box``, ``walls_box``,
+        ``walls_convergence_mesh``, ``walls_convergence_penalty``.
     """
     p = dict(WALLS_PARAMETERS, **dict(params))
     gap = float(p["gap"])
@@ -367,6 +402,8 @@ def build_walls(params: Mapping[str, Any] = WALLS_PARAMETERS) -> FigureData:
             penalty=penalty,
             t_end_days=float(p["box_t_end_days"]),
             shape_days=shape_days,
+            smoothing=float(p["box_smoothing"]),
+            dt_max=None if p["box_dt_max"] is None else float(p["box_dt_max"]),
             **common,
         ),
     }
@@ -380,7 +417,8 @@ def build_walls(params: Mapping[str, Any] = WALLS_PARAMETERS) -> FigureData:
         f"walls at {ref.wall_um:.5g} um from the centre = (1 + {gap:g}) r_0, r_0 the swollen "
         "radius at t = 0; rigid, frictionless, penalty (G/R0 per R0 of penetration) "
         f"{runs['plates'].penalty:.4g} (plates), {runs['box'].penalty:.4g} (box)"
-        + (" = the solver's default 1e3/h_min" if penalty is None else ""),
+        + (" = the solver's default 1e3/h_min" if penalty is None else "")
+        + f"; the box's penalty law blended C1 over a penetration {runs['box'].smoothing:g} R0",
         f"meshes: axisymmetric level {lev_ax}, box (3D octant) level {lev_box}; rtol {p['rtol']:g}",
     )
     series = Table(
@@ -444,6 +482,53 @@ def build_walls(params: Mapping[str, Any] = WALLS_PARAMETERS) -> FigureData:
             + f", {run.stats.get('dofs', 0)} dofs, {run.stats.get('steps', 0)} steps, "
             f"{run.stats.get('wall_time', 0.0):.3g} s"
         )
+
+    box = runs["box"]
+    box_tab = Table(
+        stem="walls_box",
+        figure="walls",
+        panel="i-j",
+        title="Tumor spheroid in the rigid box: volume, growth and contact pressure over days",
+        columns=(
+            Column("day", "time", "day", "t"),
+            Column("J_over_J0", "body volume over its value at t = 0", symbol=r"J/J_0"),
+            Column("J_bound", "the cube's volume over the body's at t = 0", symbol=r"J/J_0"),
+            Column("Jg_mean", "volume average of J^g (reference volume)", symbol=r"J^g"),
+            Column("Js_mean", "volume average of J^s (reference volume)", symbol=r"J^s"),
+            Column("growth_rate_mean", "J^g-weighted mean growth rate Gamma (solver)", "1/day"),
+            Column("P_over_Ph", "mean contact pressure (normal force / contact area) over P_h"),
+        ),
+        parameters=base,
+        equations=("eq:volgrowthlaw", "eq:gammabar_dimlss", "eq:Th_sol"),
+        provenance=str(p["provenance"]),
+    )
+    j_bound = math.nan
+    if len(box.J_over_J0):
+        # the cube over the consistent initial body: V(0) = J0 V_dry, J/J0 = V / V(0)
+        r0_um = box.wall_um / (1.0 + gap)
+        j_bound = (2.0 * box.wall_um) ** 3 / (4.0 * math.pi / 3.0 * r0_um**3)
+    for i, d in enumerate(box.days):
+        pm = box.mean_pressure[i]
+        box_tab.add_row(
+            d,
+            box.J_over_J0[i],
+            j_bound,
+            box.Jg_mean[i],
+            box.Js_mean[i],
+            box.growth_rate_mean[i],
+            (0.0 if not math.isfinite(pm) else pm) / P_h,
+        )
+    if not box.complete:
+        box_tab.skip(f"box after day {box.days[-1] if len(box.days) else 0:g}", box.message)
+    st = box.stats
+    box_tab.notes.append(
+        f"J_bound = (2 L)^3 / (4 pi r_0^3 / 3) with L = {box.wall_um:.5g} um the wall distance "
+        "and r_0 the free-swollen radius (the consistent initial body is 0.6 % smaller in "
+        f"radius, so the reachable bound is about 2 % above it); solver: {st.get('dofs', 0)} "
+        f"dofs, {st.get('steps', 0)} steps, {st.get('rejected', 0)} rejected, "
+        f"{st.get('newton_failures', 0)} Newton failures, {st.get('newton_iterations', 0)} "
+        f"Newton iterations, {st.get('wall_time', 0.0):.4g} s"
+    )
 
     shapes = {}
     for name, label in (("plates", "r, z"), ("box", "x, z (section y = 0)")):
@@ -583,15 +668,9 @@ def build_walls(params: Mapping[str, Any] = WALLS_PARAMETERS) -> FigureData:
         Panel(
             "g",
             (
-                Layer(conv["mesh"], "level", "J_over_J0", style="points", label=r"$J/J_0$"),
-                Layer(
-                    conv["mesh"],
-                    "level",
-                    "contact_area",
-                    style="points",
-                    label="area",
-                    axis="right",
-                ),
+                # lines (the axis colours C0 and C1): ungrouped markers would both be black
+                Layer(conv["mesh"], "level", "J_over_J0", label=r"$J/J_0$"),
+                Layer(conv["mesh"], "level", "contact_area", label="area", axis="right"),
             ),
             "mesh level",
             r"$J/J_0$",
@@ -601,21 +680,40 @@ def build_walls(params: Mapping[str, Any] = WALLS_PARAMETERS) -> FigureData:
         Panel(
             "h",
             (
-                Layer(conv["penalty"], "penalty", "J_over_J0", style="points", label=r"$J/J_0$"),
-                Layer(
-                    conv["penalty"],
-                    "penalty",
-                    "contact_area",
-                    style="points",
-                    label="area",
-                    axis="right",
-                ),
+                # lines (the axis colours C0 and C1): ungrouped markers would both be black
+                Layer(conv["penalty"], "penalty", "J_over_J0", label=r"$J/J_0$"),
+                Layer(conv["penalty"], "penalty", "contact_area", label="area", axis="right"),
             ),
             r"penalty ($G/R_0^2$)",
             r"$J/J_0$",
             xscale="log",
             title=f"penalty, day {cday:g}",
             ylabel_right=r"contact area ($\mu$m$^2$)",
+        ),
+    )
+    panels = panels + (
+        Panel(
+            "i",
+            (
+                Layer(box_tab, "day", "J_over_J0", label=r"$J/J_0$"),
+                Layer(box_tab, "day", "J_bound", label=r"cube / body at $t = 0$"),
+                Layer(box_tab, "day", "Jg_mean", label=r"mean $J^g$"),
+                Layer(box_tab, "day", "Js_mean", label=r"mean $J^s$"),
+            ),
+            day_label,
+            "volume ratios",
+            title="in the box: volume and growth",
+        ),
+        Panel(
+            "j",
+            (
+                Layer(box_tab, "day", "P_over_Ph", label=r"$P/P_h$"),
+                Layer(box_tab, "day", "growth_rate_mean", label=r"mean $\Gamma$", axis="right"),
+            ),
+            day_label,
+            r"mean contact pressure / $P_h$",
+            title="in the box: pressure and growth rate",
+            ylabel_right=r"mean growth rate $\Gamma$ (1/day)",
         ),
     )
     return FigureData("walls", "Tumor spheroid growing against rigid walls (FEM)", panels, ncols=2)
