@@ -66,6 +66,38 @@ def test_axisymmetric_mesh_is_a_spheroid_of_the_unit_ball_volume():
 
 
 @pytest.mark.parametrize(
+    "options",
+    [{"aspect": 1.0}, {"aspect": 0.5}, {"aspect": 2.0, "c_over_a": 0.25}],
+)
+def test_3d_mesh_is_an_ellipsoid_of_the_unit_ball_volume(options):
+    from dolfinx.mesh import entities_to_geometry
+
+    body = build_mesh("inclusion", "3d", 0, geometry_degree=2, options=options)
+    assert set(body.regions) == {"body", "medium"}
+    assert set(body.boundaries) == {"surface", "outer", "symmetry_x", "symmetry_y", "symmetry_z"}
+    assert body.mesh.topology.cell_name() == "hexahedron"
+    assert body.symmetry_fraction == 0.125
+    # a b c = 1: the octant of the unit ball's volume (level 0, Q2); the matrix to 50
+    assert _measure(body, "body") == pytest.approx(math.pi / 6, rel=3e-4)
+    assert _measure(body, "medium") == pytest.approx(math.pi / 6 * (50.0**3 - 1.0), rel=3e-4)
+    axes = np.array(semi_axes("3d", options["aspect"], options.get("c_over_a", 1.0)))
+    assert np.prod(axes) == pytest.approx(1.0)
+    # the interface's geometry nodes lie exactly on the ellipsoid, the outer ones on the sphere
+    tdim = body.mesh.topology.dim
+    body.mesh.topology.create_connectivity(tdim - 1, tdim)
+    x = body.mesh.geometry.x
+    for name, scale, radius in (("surface", axes, 1.0), ("outer", np.ones(3), 50.0)):
+        facets = body.facet_tags.find(body.boundaries[name])
+        nodes = np.unique(entities_to_geometry(body.mesh, tdim - 1, facets))
+        rho = np.linalg.norm(x[nodes] / scale, axis=1)
+        assert np.max(np.abs(rho - radius)) < 1e-12 * radius
+    u = fem.Function(fem.functionspace(body.mesh, ("Lagrange", 2, (3,))))
+    shape = inclusion_shape(body, u)
+    got = (shape["x_extent"], shape["y_extent"], shape["z_extent"])
+    assert got == pytest.approx(tuple(axes), rel=1e-4)
+
+
+@pytest.mark.parametrize(
     "dimension, options",
     [
         ("plane_strain", {"aspect": 0.0}),
@@ -73,7 +105,10 @@ def test_axisymmetric_mesh_is_a_spheroid_of_the_unit_ball_volume():
         ("plane_strain", {"B_over_A": 1.5}),
         ("plane_strain", {"radius": 3.0}),
         ("plane_strain", {"aspect": "2"}),
-        ("3d", {}),
+        ("plane_strain", {"c_over_a": 1.0}),
+        ("3d", {"c_over_a": 0.0}),
+        ("3d", {"c_over_a": 20.0}),
+        ("3d", {"depth": 1.0}),
     ],
 )
 def test_bad_options_raise(dimension, options):

@@ -67,8 +67,13 @@ def inclusion_scenario(
     aspect: float,
     refinement: int,
     dimension: str = "plane_strain",
+    c_over_a: float | None = None,
 ) -> dict[str, Any]:
-    """The scenario mapping of one run (the layout of examples/fem/inclusion_*.toml)."""
+    """The scenario mapping of one run (the layout of examples/fem/inclusion_*.toml).
+
+    ``c_over_a`` (3D only; ``None``: the builder's default 1, the spheroid about ``y``) is
+    the third semi-axis over the first.
+    """
     n_out = max(1, round(params["t_end"] / params["dt"]))
     # the FEM's time-integration tolerances ([solver]; unset: the fem defaults)
     solver = {k: float(params[k]) for k in ("rtol", "atol") if params.get(k) is not None}
@@ -81,7 +86,11 @@ def inclusion_scenario(
             "shape": "inclusion",
             "dimension": dimension,
             "refinement": int(refinement),
-            "options": {"aspect": float(aspect), "B_over_A": float(params["B_over_A"])},
+            "options": {
+                "aspect": float(aspect),
+                "B_over_A": float(params["B_over_A"]),
+                **({} if c_over_a is None else {"c_over_a": float(c_over_a)}),
+            },
             "medium": {"Gc_over_G": float(Gc_over_G), "n": float(params["n"])},
         },
         "time": {
@@ -97,26 +106,31 @@ def run_inclusion(
     aspect: float,
     refinement: int,
     dimension: str = "plane_strain",
+    c_over_a: float | None = None,
 ) -> dict[str, Any]:
     """One FEM run: times, ``J/J0``, aspect ratio, and how it ended.
 
     Returns
     -------
     dict
-        ``t``, ``J_over_J0``, ``aspect`` (arrays at the outputs reached), ``complete``,
+        ``t``, ``J_over_J0``, ``aspect`` (arrays at the outputs reached; 3D also
+        ``c_over_a``, the current third over first semi-axis), ``complete``,
         ``message``, ``instability_time`` (``None`` if stable throughout), ``law``
-        (the run's :class:`~swellgrow.physics.law.Law`), ``mesh`` (its description).
+        (the run's :class:`~swellgrow.physics.law.Law`), ``mesh`` (its description),
+        ``stats`` (the solver's counters: ``dofs``, ``steps``, ``wall_time``, ...).
     """
     from swellgrow.fem.mesh_inclusion import inclusion_shape
     from swellgrow.models.fem import fem_parameters, solve_fem_scenario
     from swellgrow.scenario.load import parse_scenario
 
-    scn = parse_scenario(inclusion_scenario(params, Gc_over_G, aspect, refinement, dimension))
+    scn = parse_scenario(
+        inclusion_scenario(params, Gc_over_G, aspect, refinement, dimension, c_over_a)
+    )
     law, _, _ = fem_parameters(scn)
-    shapes: dict[float, float] = {}
+    shapes: dict[float, dict[str, float]] = {}
 
     def on_output(out: Any) -> None:
-        shapes[float(out.t)] = inclusion_shape(out.body, out.fields["u"])["aspect"]
+        shapes[float(out.t)] = inclusion_shape(out.body, out.fields["u"])
 
     try:
         res = solve_fem_scenario(scn, on_output=on_output)
@@ -127,15 +141,21 @@ def run_inclusion(
         if res is None:
             raise
     t = np.asarray(res.t, dtype=float)
+
+    def measured(key: str) -> np.ndarray:
+        return np.array([shapes.get(float(ti), {}).get(key, math.nan) for ti in t])
+
     return {
         "t": t,
         "J_over_J0": np.asarray(res.series["J_over_J0"], dtype=float),
-        "aspect": np.array([shapes.get(float(ti), math.nan) for ti in t]),
+        "aspect": measured("aspect"),
+        **({"c_over_a": measured("c_over_a")} if dimension == "3d" else {}),
         "complete": complete and bool(res.complete),
         "message": message or res.message,
         "instability_time": res.events.get("instability_time"),
         "law": law,
         "mesh": res.parameters.get("mesh_description", ""),
+        "stats": dict(getattr(res, "stats", {}) or {}),
     }
 
 
