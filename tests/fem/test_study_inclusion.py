@@ -4,6 +4,9 @@
 * a circular inclusion stays circular and follows the 1D cylindrical calculation
   (swellgrow.numerics.cylindrical_inclusion) within 1 % (coarse here, tighter slow);
 * an elliptical one is rounded by the matrix;
+* 3D octant: the mesh is the ellipsoid of the unit ball's volume (interface nodes exactly
+  on it); a sphere stays spherical and follows the uniform model; the spheroid equals the
+  axisymmetric one (slow);
 * the figure builds and reads cleanly; the example scenario is the figure's run.
 """
 
@@ -152,6 +155,33 @@ def test_circular_inclusion_converged_against_1d(gc):
     assert roundness < 1e-6
 
 
+def test_3d_sphere_stays_spherical_and_follows_the_uniform_model():
+    from swellgrow.figures.fem_inclusion import _uniform_medium  # noqa: PLC0415
+
+    run = run_inclusion(_params(t_end=0.5, dt=0.5), 10.0, 1.0, 0, "3d")
+    assert run["complete"], run["message"]
+    ref = _uniform_medium(INCLUSION_PARAMETERS, 10.0, run["t"])
+    assert np.max(np.abs(run["J_over_J0"] / ref - 1.0)) < 1e-3
+    # level 0: the octant's blocks make x, y and z alike to the geometry error only
+    assert np.max(np.abs(run["aspect"] - 1.0)) < 1e-4
+    assert np.max(np.abs(run["c_over_a"] - 1.0)) < 1e-4
+
+
+@pytest.mark.slow
+def test_3d_spheroid_equals_the_axisymmetric_one():
+    p = _params(t_end=4.0, dt=1.0)
+    octant = run_inclusion(p, 10.0, 0.5, 0, "3d")
+    axi = run_inclusion(p, 10.0, 0.5, 0, "axisymmetric")
+    assert octant["complete"], octant["message"]
+    assert axi["complete"], axi["message"]
+    assert np.allclose(octant["t"], axi["t"])
+    # measured: 2e-5 in J/J0 and in the aspect ratio at t = 4 (J/J0 = 30.8)
+    assert np.max(np.abs(octant["J_over_J0"] / axi["J_over_J0"] - 1.0)) < 2e-4
+    assert np.max(np.abs(octant["aspect"] - axi["aspect"])) < 2e-4
+    # and it stays a spheroid about y: c = a
+    assert np.max(np.abs(octant["c_over_a"] - 1.0)) < 1e-4
+
+
 def test_confinement_rounds_an_elliptical_inclusion():
     run = run_inclusion(_params(t_end=1.0, dt=0.5), 10.0, 2.0, 0)
     assert run["complete"], run["message"]
@@ -181,6 +211,18 @@ def test_examples_are_the_figures_runs(name, dimension, aspect, level):
     assert scn.time.t_end == ref.time.t_end
 
 
+def test_3d_example_is_the_figures_triaxial_run():
+    scn = load_scenario(EXAMPLES / "inclusion_ellipsoid_3d.toml")
+    p = INCLUSION_PARAMETERS
+    aspect, c_over_a = p["triaxial"]
+    ref = parse_scenario(
+        inclusion_scenario(p, 10.0, aspect, p["octant_refinement"], "3d", c_over_a=c_over_a)
+    )
+    assert scn.geometry == ref.geometry
+    assert scn.material == ref.material
+    assert scn.time.t_end == ref.time.t_end
+
+
 def test_figure_builds_and_reads_cleanly():
     from tests.test_figure_quality import check_readable  # noqa: PLC0415
 
@@ -194,10 +236,21 @@ def test_figure_builds_and_reads_cleanly():
             refinement=0,
             check_refinement=1,
             spheroid_refinement=0,
+            octant_t_end=0.25,
         )
     )
     tables = {t.stem: t for t in fig.tables}
-    assert set(tables) == {f"inclusion_{p}" for p in ("a", "a_1d", "b", "c", "d", "e", "f")}
+    stems = ("a", "a_1d", "b", "c", "d", "e", "e_3d", "f", "g", "h")
+    assert set(tables) == {f"inclusion_{p}" for p in stems}
+    # the 3D octant is the axisymmetric spheroid (both level 0 here)
+    assert np.all(tables["inclusion_g"].column("elongation_diff") < 1e-3)
+    assert np.all(tables["inclusion_g"].column("J_rel_diff") < 1e-3)
+    # the triaxial one starts 2 : 1 : 1/2 and both ratios fall (rounded)
+    h = tables["inclusion_h"]
+    for pair in (1.0, 2.0):
+        ratio = h.column("ratio")[h.column("pair") == pair]
+        assert ratio[0] == pytest.approx(2.0, rel=1e-3)
+        assert np.all(np.diff(ratio) < 0)
     for stem in ("inclusion_c", "inclusion_f"):
         assert np.all(tables[stem].column("abs_rel_diff") < 0.01)
         assert np.all(tables[stem].column("aspect_minus_1") < 1e-5)

@@ -20,7 +20,12 @@ The figure:
 * (e) 3D: a prolate spheroid (axisymmetric about its long axis, ``a^2 b = 1``): long over
   short axis against time;
 * (f) its check: a sphere in the matrix against the uniform model in a medium
-  (:mod:`swellgrow.models.uniform`, eq:Tb_shell with ``B/A = inf``).
+  (:mod:`swellgrow.models.uniform`, eq:Tb_shell with ``B/A = inf``);
+* (g) the same spheroid as a full 3D octant (``dimension = "3d"``, hexahedra: the
+  axisymmetric model's check, and a stability check that sees non-axisymmetric modes):
+  long over short axis and ``J/J0`` against the axisymmetric run (also drawn on (e));
+* (h) a triaxial ellipsoid (``a : b : c`` from ``aspect = a/b`` and ``c_over_a``,
+  ``a b c = 1``), which no axisymmetric model can do: its axis ratios against time.
 
 A run whose per-step stability check (on, the solver's default) finds a negative
 eigenvalue stops there; the curve then ends at the onset, and the CSV header says when.
@@ -57,8 +62,17 @@ INCLUSION_PARAMETERS: dict[str, Any] = {
     "check_refinement": 2,
     "spheroid_aspect": 0.5,
     "spheroid_refinement": 1,
+    "octant_Gc_over_G": (10.0,),
+    "octant_refinement": 0,
+    "octant_t_end": 4.0,
+    "triaxial": (2.0, 0.25),
 }
-"""The study's material, geometry, stiffness ratios, times (``tau_g``) and mesh levels."""
+"""The study's material, geometry, stiffness ratios, times (``tau_g``) and mesh levels.
+
+The 3D octant runs (panels g, h) are at ``octant_Gc_over_G``, mesh level
+``octant_refinement``, to ``octant_t_end``; ``triaxial`` is ``(a/b, c/a)`` of the triaxial
+ellipsoid (``(2, 0.25)``: semi-axes 2 : 1 : 1/2, already ``a b c = 1``), ``None`` for none.
+"""
 
 
 def inclusion_scenario(
@@ -185,6 +199,22 @@ def _uniform_medium(params: Mapping[str, Any], Gc_over_G: float, t: np.ndarray) 
     return np.asarray(res.series["J_over_J0"], dtype=float)
 
 
+def _triaxial_axes(tri: Any) -> tuple[float, ...]:
+    from swellgrow.fem.mesh_inclusion import semi_axes
+
+    return semi_axes("3d", float(tri[0]), float(tri[1]))
+
+
+def _cost(run: Mapping[str, Any]) -> str:
+    st = run.get("stats") or {}
+    if not st:
+        return ""
+    return (
+        f", {st.get('dofs')} dofs, {st.get('steps')} steps, "
+        f"{float(st.get('wall_time', math.nan)):.0f} s wall"
+    )
+
+
 def _ended(run: Mapping[str, Any], what: str) -> list[str]:
     if run["complete"]:
         return [f"{what}: complete, stable throughout (per-step stability check on)"]
@@ -306,8 +336,10 @@ def build_inclusion(params: Mapping[str, Any] = INCLUSION_PARAMETERS) -> FigureD
         Column("abs_rel_diff", "|J_fem/J_uniform - 1|"),
         Column("aspect_minus_1", "|aspect - 1| of the FEM sphere"),
     )
+    spheroids: dict[float, dict[str, Any]] = {}
     for gc in gcs:
         sph = run_inclusion(params, gc, sph_aspect, sph_level, "axisymmetric")
+        spheroids[gc] = sph
         ball = run_inclusion(params, gc, 1.0, sph_level, "axisymmetric")
         te.notes += _ended(sph, f"G_c/G = {gc:g} ({sph['mesh']})")
         tf.notes += _ended(ball, f"G_c/G = {gc:g}, sphere")
@@ -318,8 +350,71 @@ def build_inclusion(params: Mapping[str, Any] = INCLUSION_PARAMETERS) -> FigureD
             if t > 0:
                 tf.add_row(t, gc, j, ju, max(abs(j / ju - 1.0), 1e-16), max(abs(a - 1.0), 1e-16))
 
+    # the full 3D octant: the same spheroid (the axisymmetric model's check), and a
+    # triaxial ellipsoid
+    oct_level = int(params["octant_refinement"])
+    oct_gcs = tuple(float(g) for g in params["octant_Gc_over_G"])
+    oct_params = {**params, "t_end": float(params["octant_t_end"])}
+    te3 = table(
+        "inclusion_e_3d",
+        "e",
+        f"3D octant (hexahedra, level {oct_level}) of the same spheroid: long over short axis",
+        Column("elongation", "long over short semi-axis (second moments)"),
+        Column("J_over_J0", "volume ratio of the spheroid"),
+    )
+    tg = table(
+        "inclusion_g",
+        "g",
+        f"3D octant (level {oct_level}) against the axisymmetric spheroid (level {sph_level})",
+        Column("elongation_diff", "|long/short(3D) - long/short(axisymmetric)|"),
+        Column("J_rel_diff", "|J/J0(3D) / J/J0(axisymmetric) - 1|"),
+    )
+    tri = params.get("triaxial")
+    th = table(
+        "inclusion_h",
+        "h",
+        "triaxial ellipsoid (3D octant, level "
+        f"{oct_level}"
+        + (
+            f", dry semi-axes {' : '.join(f'{v:.3g}' for v in _triaxial_axes(tri))}, a b c = 1)"
+            if tri
+            else ")"
+        )
+        + ": current axis ratios from the second moments",
+        Column("pair", "which ratio: 1 = a/b (x over y), 2 = b/c (y over z)"),
+        Column("ratio", "current semi-axis ratio"),
+        Column("J_over_J0", "volume ratio of the ellipsoid"),
+    )
+    for gc in oct_gcs:
+        octant = run_inclusion(oct_params, gc, sph_aspect, oct_level, "3d")
+        te3.notes += _ended(octant, f"G_c/G = {gc:g} ({octant['mesh']}{_cost(octant)})")
+        axi = spheroids.get(gc)
+        if axi is None:
+            axi = run_inclusion(oct_params, gc, sph_aspect, sph_level, "axisymmetric")
+        ref = dict(zip(axi["t"], zip(axi["aspect"], axi["J_over_J0"], strict=True), strict=True))
+        tg.notes += _ended(axi, f"G_c/G = {gc:g}, axisymmetric")
+        for t, a, j in zip(octant["t"], octant["aspect"], octant["J_over_J0"], strict=True):
+            te3.add_row(t, gc, max(a, 1.0 / a), j)
+            if t > 0 and t in ref:
+                a_ax, j_ax = ref[t]
+                d_el = abs(max(a, 1.0 / a) - max(a_ax, 1.0 / a_ax))
+                tg.add_row(t, gc, max(d_el, 1e-16), max(abs(j / j_ax - 1.0), 1e-16))
+            elif t > 0:
+                tg.skip(f"G_c/G = {gc:g}, t = {t:g}", "the axisymmetric run stopped before")
+        if tri:
+            run = run_inclusion(oct_params, gc, tri[0], oct_level, "3d", c_over_a=tri[1])
+            th.notes += _ended(run, f"G_c/G = {gc:g} ({run['mesh']}{_cost(run)})")
+            for t, a, ca, j in zip(
+                run["t"], run["aspect"], run["c_over_a"], run["J_over_J0"], strict=True
+            ):
+                th.add_row(t, gc, 1.0, a, j)
+                th.add_row(t, gc, 2.0, 1.0 / (a * ca), j)
+
     def gc_legend(key: tuple[float, ...]) -> str:
         return f"$G_c/G = {key[0]:g}$"
+
+    def pair_legend(key: tuple[float, ...]) -> str:
+        return f"{'$a/b$' if key[1] == 1.0 else '$b/c$'}, $G_c/G = {key[0]:g}$"
 
     ref_layer = Layer(ta_ref, "t", "J_over_J0", ("Gc_over_G",), style="points", label="1D circle")
     panels = (
@@ -357,7 +452,17 @@ def build_inclusion(params: Mapping[str, Any] = INCLUSION_PARAMETERS) -> FigureD
         ),
         Panel(
             "e",
-            (Layer(te, "t", "elongation", ("Gc_over_G",), legend=gc_legend),),
+            (
+                Layer(te, "t", "elongation", ("Gc_over_G",), legend=gc_legend),
+                Layer(
+                    te3,
+                    "t",
+                    "elongation",
+                    ("Gc_over_G",),
+                    style="points",
+                    label=f"3D octant (level {oct_level})",
+                ),
+            ),
             "$t/\\tau_g$",
             "long / short axis",
             title="3D spheroid (axisymmetric)",
@@ -371,9 +476,36 @@ def build_inclusion(params: Mapping[str, Any] = INCLUSION_PARAMETERS) -> FigureD
             ylim=_DIFF_RANGE,
             title="check: sphere against uniform model",
         ),
+        Panel(
+            "g",
+            (
+                Layer(
+                    tg,
+                    "t",
+                    "elongation_diff",
+                    ("Gc_over_G",),
+                    style="points",
+                    legend=gc_legend,
+                    label="long/short",
+                ),
+                Layer(tg, "t", "J_rel_diff", ("Gc_over_G",), style="points", label="$J/J_0$"),
+            ),
+            "$t/\\tau_g$",
+            "|3D octant - axisymmetric|",
+            yscale="log",
+            ylim=_DIFF_RANGE,
+            title="check: 3D octant against axisymmetric",
+        ),
+        Panel(
+            "h",
+            (Layer(th, "t", "ratio", ("Gc_over_G", "pair"), legend=pair_legend),),
+            "$t/\\tau_g$",
+            "semi-axis ratio",
+            title="triaxial ellipsoid (3D octant)",
+        ),
     )
     return FigureData(
         "inclusion",
-        "An elliptical inclusion growing in a confining matrix (plane strain, FEM)",
+        "An elliptical inclusion growing in a confining matrix (plane strain and 3D, FEM)",
         panels,
     )
