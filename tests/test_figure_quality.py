@@ -117,6 +117,22 @@ def _legends(fig) -> list[tuple[str, object, object]]:
     return [(n, leg, ax) for n, leg, ax in out if leg is not None]
 
 
+def _x_twins(fig, ax) -> list:
+    """The axes that show ``ax``'s x axis to a reader: those sharing it, and those of
+    the same column of the figure with the same x range and scale (a column of panels
+    labelled once, at the bottom)."""
+    box = ax.get_position()
+    column = [
+        a
+        for a in fig.axes
+        if not _is_colorbar(a)
+        and np.allclose(a.get_position().intervalx, box.intervalx)
+        and np.allclose(a.get_xlim(), ax.get_xlim())
+        and a.get_xscale() == ax.get_xscale()
+    ]
+    return [*ax.get_shared_x_axes().get_siblings(ax), *column]
+
+
 def _overlap(a, b) -> bool:
     return min(a.x1, b.x1) - max(a.x0, b.x0) > TOUCH and min(a.y1, b.y1) - max(a.y0, b.y0) > TOUCH
 
@@ -176,8 +192,7 @@ def check_readable(fig) -> None:
             if not (ax.get_ylabel() or ax.get_xlabel()):
                 problems.append(f"colour bar {k} has no label")
             continue
-        twins = ax.get_shared_x_axes().get_siblings(ax)
-        if not any(a.get_xlabel() for a in twins):
+        if not any(a.get_xlabel() for a in _x_twins(fig, ax)):
             problems.append(f"axes {k} has no x label")
         if not ax.get_ylabel():
             problems.append(f"axes {k} has no y label")
@@ -206,6 +221,23 @@ def test_the_check_finds_overlaps_crowded_legends_and_missing_labels() -> None:
     assert "no x label" in message
     assert "outside the figure" in message
     assert "overlaps" in message
+
+
+def test_a_column_labelled_once_needs_the_same_x_range_in_every_panel() -> None:
+    from swellgrow.io.plots import new_figure
+
+    fig = new_figure((3.0, 4.0))
+    top, bottom = fig.subplots(2, 1)
+    for a in (top, bottom):
+        a.plot([0, 1], [0, 1])
+        a.set_ylabel("y")
+        a.set_xlim(0, 1)
+    bottom.set_xlabel("x")
+    fig.subplots_adjust(left=0.25, bottom=0.15, hspace=0.3)
+    check_readable(fig)  # the bottom label names the x axis of both
+    top.set_xlim(0, 2)  # now the top panel's x axis is another one, unlabelled
+    with pytest.raises(AssertionError, match="axes 0 has no x label"):
+        check_readable(fig)
 
 
 # ---------------------------------------------------------------------------

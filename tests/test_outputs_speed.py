@@ -459,7 +459,8 @@ def test_profiles_figure_draws_one_collection_per_panel_with_gaps_at_non_finite_
     panels = [a for a in fig.axes if getattr(a, "_colorbar", None) is None]
     assert len(panels) == 2 * 3  # two fields, against R, r and the depth
     for a in panels:
-        (lines,) = [c for c in a.collections if isinstance(c, LineCollection)]
+        curves = [c for c in a.collections if c.get_gid() != "grid"]
+        (lines,) = [c for c in curves if isinstance(c, LineCollection)]
         segments = [path.vertices for path in lines.get_paths()]  # NaNs kept
         assert len(segments) == len(t) and all(len(seg) == len(R) for seg in segments)
         # the point that was NaN or inf is a gap (NaN), the others are drawn as given

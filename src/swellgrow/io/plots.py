@@ -291,12 +291,19 @@ def profiles_figure(summary: dict[str, Any], title: str):
 
     Each output time is one curve, coloured by time on one colour bar: a legend of
     every time would not fit (a tumor run has 41) and a colour cycle repeats.  The
-    panels of a column share their x axis and those of a row their y axis (the same
-    field), so the tick labels are drawn once per column and per row.
+    panels of a column have the same x range and those of a row the same y range (the
+    same field); the ticks and their labels are drawn on the outer panels only (the
+    left column and the bottom row) and every panel has the same grid at those ticks.
+
+    Why not matplotlib's ``sharex``/``sharey``: shared axes share their tick locator,
+    so every one of the 18 panels still makes and draws its own ticks (about 300 tick
+    objects, each a few lines and texts), which was most of the drawing time of
+    ``run --out`` (benchmarks/outputs.py).  The limits are set once here instead.
     """
     import numpy as np
     from matplotlib import cm, colors
     from matplotlib.collections import LineCollection
+    from matplotlib.ticker import NullLocator
 
     t = _floats(summary["t"])
     R = _array(summary["R"])
@@ -310,39 +317,53 @@ def profiles_figure(summary: dict[str, Any], title: str):
     views.append(("depth", r"depth below the surface $1 - R/R_0$"))
     fields = [f for f in PROFILE_LABELS if f in prof]
     fig = new_figure((4.3 * len(views) + 1.1, 1.95 * len(fields) + 1.25))
-    ax = fig.subplots(len(fields), len(views), squeeze=False, sharex="col", sharey="row")
+    ax = fig.subplots(len(fields), len(views), squeeze=False)
     norm = colors.Normalize(min(t), max(t) if max(t) > min(t) else min(t) + 1.0)
     cmap = cm.viridis
     tint = [cmap(norm(ti)) for ti in t]
+    last = len(fields) - 1
     for i, key in enumerate(fields):
         rows = prof[key]  # (time, R)
         # the points drawn decide the scale (the others are gaps in the curves)
         drawn = rows[np.isfinite(rows)]
         log = key == "Jg" and drawn.size > 0 and bool(drawn.min() > 0)
         log = log and bool(drawn.max() <= _LOG_AXIS_MAX)
-        if log:  # once for the row: its panels share the y axis
-            ax[i, 0].set_yscale("log")
         for j, (view, xlabel) in enumerate(views):
             a = ax[i, j]
+            if log:
+                a.set_yscale("log")
+            if view == "depth":
+                a.set_xscale("log")
             xs = r_now if view == "r" else np.broadcast_to(R if view == "R" else depth, rows.shape)
             points = np.stack([xs, rows], axis=-1)  # (time, R, 2): one curve per time
             # a point that is not finite is left out: NaN breaks the curve there
             points[~np.isfinite(points).all(axis=-1)] = np.nan
             a.add_collection(LineCollection(points, colors=tint, linewidths=1.1))
-            a.grid(alpha=0.3)
-            if i == len(fields) - 1:
+            a.autoscale_view()
+            if i == last:
                 a.set_xlabel(xlabel)
+            else:
+                a.xaxis.set_major_locator(NullLocator())
+            if j > 0:
+                a.yaxis.set_major_locator(NullLocator())
             # the words once per row; the symbol names the axis in the other columns
             a.set_ylabel(PROFILE_LABELS[key] if j == 0 else _symbol(PROFILE_LABELS[key]))
+            for axis in (a.xaxis, a.yaxis):
+                if axis.get_scale() == "log" or axis.get_major_locator().__class__ is NullLocator:
+                    _no_minor_ticks(axis)
+    # one range per row and per column: the union of the panels' own (autoscaled) ones
+    for i in range(len(fields)):
+        lo, hi = _union(a.get_ylim() for a in ax[i])
+        for a in ax[i]:
+            a.set_ylim(lo, hi)
     for j, (view, _) in enumerate(views):
-        if view == "depth":  # once for the column: its panels share the x axis
-            ax[0, j].set_xscale("log")
-            ax[0, j].invert_xaxis()  # the surface on the right, as in the other columns
-    for a in ax.flat:
-        a.autoscale_view()
-        for axis in (a.xaxis, a.yaxis):
-            if axis.get_scale() == "log":
-                _no_minor_ticks(axis)
+        lo, hi = _union(a.get_xlim() for a in ax[:, j])
+        for a in ax[:, j]:
+            # the depth decreases to the right: the surface on the right, as elsewhere
+            a.set_xlim((hi, lo) if view == "depth" else (lo, hi))
+    for i in range(len(fields)):
+        for j in range(len(views)):
+            _grid(ax[i, j], ax[last, j].xaxis, ax[i, 0].yaxis)
     width, height = fig.get_size_inches()
     # fixed margins in inches: a layout engine would draw this large figure twice
     fig.subplots_adjust(
@@ -358,6 +379,41 @@ def profiles_figure(summary: dict[str, Any], title: str):
     fig.colorbar(mappable, cax=bar, label=time_label(summary.get("t_unit", "tau_g")))
     fit_suptitle(fig, title)
     return fig
+
+
+def _union(limits) -> tuple[float, float]:
+    """The smallest range holding every ``(lo, hi)`` of ``limits`` (either order)."""
+    pairs = [sorted(pair) for pair in limits]
+    return min(p[0] for p in pairs), max(p[1] for p in pairs)
+
+
+def _grid(a, xaxis, yaxis) -> None:
+    """Draw on ``a`` the grid at the major ticks of ``xaxis`` and ``yaxis`` (those of the
+    outer panels of its column and row): one artist instead of a grid line per tick."""
+    from matplotlib.collections import LineCollection
+
+    segments = []
+    for axis, transform, along in (
+        (xaxis, a.get_xaxis_transform(), lambda v: [(v, 0.0), (v, 1.0)]),
+        (yaxis, a.get_yaxis_transform(), lambda v: [(0.0, v), (1.0, v)]),
+    ):
+        lo, hi = sorted(axis.get_view_interval())
+        ticks = [v for v in axis.get_majorticklocs() if lo <= v <= hi]
+        if ticks:
+            segments.append((transform, [along(v) for v in ticks]))
+    for transform, lines in segments:
+        a.add_collection(
+            LineCollection(
+                lines,
+                transform=transform,
+                colors="#b0b0b0",
+                linewidths=0.8,
+                alpha=0.3,
+                zorder=1.0,
+                gid="grid",
+            ),
+            autolim=False,
+        )
 
 
 def _symbol(label: str) -> str:
