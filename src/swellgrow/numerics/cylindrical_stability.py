@@ -358,7 +358,7 @@ def _assemble(base: CylBase, n: int, nodes: NDArray):
 
 
 def _centre(n: int, nd: int) -> NDArray:
-    """``Z`` mapping the free dofs to all: ``U_0 = V_0 = 0`` (``n >= 2``), ``V_0 = -U_0`` (``n = 1``)."""
+    """``Z``: free dofs to all, ``U_0 = V_0 = 0`` (``n >= 2``) or ``V_0 = -U_0`` (``n = 1``)."""
     if n >= 2:
         return np.eye(nd)[:, 2:]
     Z = np.eye(nd)[:, [0, *range(2, nd)]]
@@ -397,14 +397,17 @@ def margin(
     K, B, C, M = _assemble(base, int(n), np.asarray(nodes, dtype=float))
     Zc = _centre(int(n), K.shape[0])
     K, B, M = Zc.T @ K @ Zc, B @ Zc, Zc.T @ M @ Zc
-    # null space of B and a right inverse; well conditioned (orthonormal from the SVD)
-    Uu, sv, Vt = np.linalg.svd(B, full_matrices=True)
-    rank = int((sv > sv[0] * 1e-13).sum())
-    Y = Vt[rank:].T
-    R = Vt[:rank].T / sv[:rank]  # B R = Uu[:, :rank]
-    # p = Uu[:, :rank]^T B u: its energy p^T Cp^-1 p with Cp = Uu^T C Uu
-    Ur = Uu[:, :rank]
-    Cinv = np.linalg.inv(Ur.T @ C @ Ur)
+    # null space of B and a right inverse from a QR of B^T (rows scaled to unit norm, which
+    # rescales p and C alike): B Y = 0, B R = I, Y orthonormal
+    d = 1.0 / np.linalg.norm(B, axis=1)
+    Bs = d[:, None] * B
+    Q, Rq = sla.qr(Bs.T, mode="full")
+    rank = Bs.shape[0]
+    if not np.abs(np.diag(Rq)).min() > 1e-12 * np.abs(np.diag(Rq)).max():
+        raise ConvergenceError("margin: the discrete constraint is rank deficient", partial=None)
+    Y = Q[:, rank:]
+    R = Q[:, :rank] @ sla.solve_triangular(Rq[:rank], np.eye(rank), trans="T")
+    Cinv = np.linalg.inv(d[:, None] * C * d[None, :])
     T = np.hstack([Y, R])
     Kt, Mt = T.T @ K @ T, T.T @ M @ T
     Kt, Mt = 0.5 * (Kt + Kt.T), 0.5 * (Mt + Mt.T)
