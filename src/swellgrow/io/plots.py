@@ -135,15 +135,17 @@ def _save(fig, out_dir: Path, name: str, files: ResultSet | None) -> Path:
     3: ``savefig``'s RGBA at level 6 takes about twice as long to encode (a quarter of
     the time of ``profiles.png``) for a file only a few per cent smaller.
     """
-    import numpy as np
     from PIL import Image  # a dependency of matplotlib
 
     target = files.path(name) if files is not None else atomic_path(Path(out_dir) / name)
     fig.set_dpi(DPI)
     fig.canvas.draw()
-    rgb = np.asarray(fig.canvas.buffer_rgba())[..., :3]
+    size = fig.canvas.get_width_height()
+    # the canvas' RGBA buffer as it is (PIL drops the alpha in C; a numpy slice of it
+    # is not contiguous and was copied once more in Python)
+    rgba = Image.frombuffer("RGBA", size, fig.canvas.buffer_rgba(), "raw", "RGBA", 0, 1)
     with target as tmp:
-        Image.fromarray(rgb).save(tmp, format="png", compress_level=3, dpi=(DPI, DPI))
+        rgba.convert("RGB").save(tmp, format="png", compress_level=3, dpi=(DPI, DPI))
     return Path(out_dir) / name
 
 
