@@ -168,3 +168,32 @@ def test_bad_input():
         cs.interface_stiffness(b, 3, np.linspace(0.0, 2.0, 8))  # no node at r = 1
     with pytest.raises(ParameterError):
         cs.base_states(LAW, 1.0, [0.0], B_over_A=math.inf)
+
+
+@pytest.mark.parametrize("Gc", [1.0, 10.0])
+def test_spatial_tangents_of_the_prestressed_state(Gc):
+    # a_ijkl - a_jikl = delta_ik T_jl - delta_jk T_il (the Cauchy stress T is symmetric), for
+    # the inclusion (its in-plane T = -P I) and the matrix rim (T_rr, T_TT of the cavity)
+    b = _state(Gc, 3.0)
+    eye = np.eye(2)
+
+    def identity(a, T):
+        lhs = a - a.transpose(1, 0, 2, 3)
+        rhs = np.einsum("ik,jl->ijkl", eye, T) - np.einsum("jk,il->ijkl", eye, T)
+        return np.abs(lhs - rhs).max() / np.abs(a).max()
+
+    a_in, _ = cs._inclusion_tangent(b)
+    assert identity(a_in, -b.pressure * eye) < 1e-10
+    Trr, Ttt, lam = b.matrix_stress(np.array([1.0, 2.0]))
+    am = cs._matrix_tangent(b, np.array([1.0, 2.0]))
+    for j in range(2):
+        assert identity(am[j], np.diag([Trr[j], Ttt[j]])) < 1e-10
+        # neo-Hookean: a = G_c d_ik B_jl + q_m (d_ij d_kl - d_il d_jk)
+        Bm = np.diag([lam[j] ** -2, lam[j] ** 2])
+        qm = Trr[j] - Gc / lam[j] ** 2
+        closed = Gc * np.einsum("ik,jl->ijkl", eye, Bm) + qm * (
+            np.einsum("ij,kl->ijkl", eye, eye) - np.einsum("il,jk->ijkl", eye, eye)
+        )
+        assert np.abs(am[j] - closed).max() < 1e-10 * np.abs(closed).max()
+    # the inclusion's drained tangent is stable in the bulk: positive shear a_rTrT
+    assert a_in[0, 1, 0, 1] > 0

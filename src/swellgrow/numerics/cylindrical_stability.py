@@ -262,6 +262,7 @@ def radial_mesh(
     inclusion).  ``stretch``: the matrix's hoop stretch ``lambda_a`` at the interface, whose
     short waves decay radially over ``a/(n lambda_a^2)`` (the Stroh root ``p ~ i
     lambda_a^2`` of the stretched matrix), so the mesh must be that much finer there.
+    Towards the outer surface the cells shrink again to ``h0 b`` (its stretch is about 1).
     ``b = nan``: the inclusion only.
     """
     if h0 is None:
@@ -277,9 +278,15 @@ def radial_mesh(
     inner.append(0.0)
     nodes = inner[::-1]
     if math.isfinite(b):
+        # graded towards the outer surface too (its waves have length b/n there): the
+        # smallest eigenvalue of a short wave is that surface's, ~ G_c n^2/b^2
+        hb = h0 * stretch**2 * b
         h = h0
-        while nodes[-1] + 1.5 * h < b:
-            nodes.append(nodes[-1] + h)
+        while True:
+            step = min(h, hb + (ratio - 1.0) * (b - nodes[-1]))
+            if nodes[-1] + 1.5 * step >= b:
+                break
+            nodes.append(nodes[-1] + step)
             h *= ratio
         nodes.append(b)
     return np.asarray(nodes)
