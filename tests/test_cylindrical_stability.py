@@ -197,3 +197,15 @@ def test_spatial_tangents_of_the_prestressed_state(Gc):
         assert np.abs(am[j] - closed).max() < 1e-10 * np.abs(closed).max()
     # the inclusion's drained tangent is stable in the bulk: positive shear a_rTrT
     assert a_in[0, 1, 0, 1] > 0
+
+
+def test_short_wave_margin_is_the_outer_surface_rayleigh_wave():
+    # the smallest eigenvalue of a short wave lives on the traction-free outer surface: at
+    # t = 0 (stress-free, incompressible matrix) lambda -> G_c xi_R (n/b)^2 with xi_R the
+    # incompressible Rayleigh root of xi^3 - 8 xi^2 + 24 xi - 16 = 0, approached as 1/n
+    roots = np.roots([1.0, -8.0, 24.0, -16.0])
+    xi = float(next(r.real for r in roots if abs(r.imag) < 1e-12 and 0 < r.real < 1))
+    b = _state(1.0, 0.0, 5.0)
+    d = {n: cs.margin(b, n) * b.b**2 / (n * n * b.Gc * xi) - 1.0 for n in (100, 200)}
+    assert 0 < d[200] < 0.025
+    assert d[100] / d[200] == pytest.approx(2.0, rel=0.1)
