@@ -192,6 +192,11 @@ def test_after_contact_the_plates_hold_the_body(coarse_plates):
     assert -plates.clearance[end] < 0.5, plates.clearance
     # the body spreads sideways: its volume no longer follows the free sphere
     assert abs(plates.J_over_J0[end] / free.J_over_J0[end] - 1.0) > 1e-5
+    # Newton stays quadratic in contact: the walls' term has one quadrature in the residual
+    # and its Jacobian (with UFL's estimated degrees, 30 and 42, it took 170 iterations for
+    # 26 solves to day 1.25 at k = 1.5e3; 57 for 23 at this k with the fixed degree 8)
+    stats = plates.stats
+    assert stats["newton_iterations"] < 3.5 * stats["solves"], stats
     # the outline at day 1 is round, the plates' gap holds it
     outline = plates.outlines.get(1.0)
     assert outline is not None and np.max(np.abs(outline[:, 1])) < plates.wall_um + 0.5

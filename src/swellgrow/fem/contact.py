@@ -50,6 +50,8 @@ from swellgrow.errors import ParameterError
 from swellgrow.fem.kinematics import Kinematics
 
 __all__ = [
+    "QUADRATURE_DEGREE",
+    "WALL_QUADRATURE_DEGREE",
     "ContactState",
     "default_wall_penalty",
     "surface_outline",
@@ -60,6 +62,11 @@ __all__ = [
 
 #: quadrature degree of the contact integrals (the indicator jumps inside a facet)
 QUADRATURE_DEGREE = 12
+
+#: quadrature degree of the walls' term in the residual (and so in its Jacobian): fixed,
+#: because UFL's estimate differs between a form and its derivative, and with the kink of
+#: the contact law inside a facet the two then disagree about the contact set
+WALL_QUADRATURE_DEGREE = 8
 
 
 @dataclass(frozen=True)

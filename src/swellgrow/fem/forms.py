@@ -215,9 +215,10 @@ def residual(
         ``k r_delta(d) n`` per reference area, ``d = -g`` the penetration
         (:func:`swellgrow.fem.contact.wall_push`).  ``wall_smoothing`` is the width
         ``delta`` (units of ``R0``) of its C1 quadratic blend at ``d = 0``; ``0`` is the
-        plain penalty ``k max(d, 0)``, whose kink makes Newton cycle when many surface
-        nodes cross ``g = 0`` at once.  Either way the traction is exactly zero out of
-        contact.
+        plain penalty ``k max(d, 0)``.  Either way the traction is exactly zero out of
+        contact.  The wall integral has its own fixed quadrature degree
+        (:data:`swellgrow.fem.contact.WALL_QUADRATURE_DEGREE`), the same in the residual
+        and in its Jacobian.
     dx
         The body's cells (all cells, or those of ``"body"`` next to a medium).
     """
@@ -234,7 +235,12 @@ def residual(
     res += pressure * ufl.dot(c.J * ufl.inv(c.F).T * N, v3) * wt * ds_surface
     if walls:
         x3 = kin.vector3(ufl.SpatialCoordinate(w.function_space.mesh)) + kin.vector3(u)
-        from swellgrow.fem.contact import wall_push  # the one contact law, shared
+        from swellgrow.fem.contact import WALL_QUADRATURE_DEGREE, wall_push  # one law, shared
+
+        # a fixed degree: an estimated one differs between this residual and its Jacobian
+        # (30 and 42 for the surface integral on the P2 octant), so each saw its own contact
+        # set inside the facets and Newton converged only linearly after contact (measured)
+        ds_walls = ds_walls(degree=WALL_QUADRATURE_DEGREE)
 
         for point, normal in walls:
             n = ufl.as_vector(normal)
