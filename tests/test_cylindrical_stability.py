@@ -168,6 +168,8 @@ def test_bad_input():
         cs.interface_stiffness(b, 3, np.linspace(0.0, 2.0, 8))  # no node at r = 1
     with pytest.raises(ParameterError):
         cs.base_states(LAW, 1.0, [0.0], B_over_A=math.inf)
+    with pytest.raises(ParameterError):
+        cs.base_states(LAW, 1.0, [0.0], Kc_over_Gc=math.inf)
 
 
 @pytest.mark.parametrize("Gc", [1.0, 10.0])

@@ -35,9 +35,16 @@ at the outer radius ``b``; ``U = V = 0`` at the centre (``n >= 2``) or ``V = -U`
 eigenvalue (the large ``beta`` never enters an eigenvalue computation): the coordinates
 are a null-space basis of the discrete constraint plus its values.
 
-The margin of mode ``n`` is the smallest eigenvalue of ``K x = lambda M x`` with ``M =
-int |du|^2 dA`` (current area): a Rayleigh quotient in ``G/a^2``.  A short-wave mode has
-``lambda ~ n^2``: ``lambda/n^2`` is the scale-free margin.
+The margin of mode ``n`` (:func:`margin`) is the smallest eigenvalue of ``K x = lambda M
+x`` with ``M = int |du|^2 dA`` (current area): a Rayleigh quotient in ``G/a^2``.  A short
+wave has ``lambda ~ n^2``; when the interface is stable the smallest one lives on the
+traction-free outer surface (``lambda -> G_c xi_R n^2/b^2``, ``xi_R = 0.9126`` the
+incompressible Rayleigh wave), so the interface has its own measure,
+:func:`interface_stiffness`: the body's stiffness with the interface displacement held
+(a 2x2 Schur complement, the discrete Dirichlet-to-Neumann map), ``~ n Z_min`` below.
+
+The matrices are dense (a few hundred unknowns): on a machine shared by several processes
+one BLAS thread is much faster (``swellgrow.models.spherical.one_blas_thread``).
 
 The short-wave limit ``n -> inf`` is the bonded interface of two prestressed half-spaces
 (:func:`interface_impedance`): the Stroh solutions ``u = w exp(i k (x + p y))`` of each
@@ -91,7 +98,7 @@ class CylBase:
     law
         The inclusion's Law (``k = K/G``).
     Gc, Kc
-        ``G_c/G`` and ``K_c/G`` of the matrix (``Kc = inf``: incompressible).
+        ``G_c/G`` and ``K_c/G`` of the matrix (``Kc`` finite: nearly incompressible).
     lam_a
         Hoop stretch of the interface from the swollen state (``sqrt(J/J0)``).
     b
@@ -118,7 +125,7 @@ class CylBase:
 
     @property
     def pressure(self) -> float:
-        """``P/G`` of the matrix on the inclusion (``B/A`` from ``b``)."""
+        """``P/G``: the matrix's pressure on the inclusion, ``-T_rr`` at ``r = a``."""
         return -float(self.matrix_stress(np.array([1.0]))[0][0]) if self.Gc > 0 else 0.0
 
     def matrix_stress(self, r: NDArray) -> tuple[NDArray, NDArray, NDArray]:
@@ -156,6 +163,8 @@ def base_states(
             f"B/A must be finite and > 1 here (a free outer surface), got {B_over_A}"
         )
     Kc = (law.k if Kc_over_Gc is None else Kc_over_Gc) * Gc_over_G
+    if Gc_over_G > 0 and not (math.isfinite(Kc) and Kc > 0):
+        raise ParameterError(f"K_c/G_c must be finite and > 0 (the FEM's is K/G), got {Kc}")
     t_eval = np.concatenate([[0.0], times[times > 0]])
     run = cylindrical_inclusion(law, Gc_over_G, t_eval, B_over_A=B_over_A)
     lam_f = swollen_stretch(law)
