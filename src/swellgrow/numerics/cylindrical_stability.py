@@ -195,7 +195,11 @@ def base_states(
         )
         if Gc_over_G > 0:  # the bond carries the traction: T_11 = -P of the closed form
             P = float(matrix_pressure(lam_a, Gc_over_G, B_over_A))
-            assert abs(st.pressure - P) <= 1e-8 * max(1.0, P)
+            if not abs(st.pressure - P) <= 1e-8 * max(1.0, P):
+                raise ConvergenceError(
+                    f"inclusion and matrix pressures differ at t = {t}: {st.pressure} vs {P}",
+                    partial=out,
+                )
     return out
 
 
