@@ -15,7 +15,9 @@ run: the solve alone, and the command with ``--no-plots``):
    a fresh process (so the first imports and the first figure's font and mathtext
    set-up are paid where the command pays them): the import of swellgrow, reading
    the scenario, the solve, the result table, each file written, the manifest,
-   the import of h5netcdf and ``results.nc``, the import of matplotlib and each PNG;
+   the import of h5netcdf and ``results.nc``, the import of matplotlib and each PNG,
+   and the exit of the process (the interpreter's teardown, with the exit handler
+   the command registers: :func:`swellgrow.cli.main.skip_final_collection`);
 2. the whole command in a fresh process, as a user runs it: ``run --out`` with and
    without ``--no-plots``, ``run --json`` (start-up and solve, no files), and the
    start-up alone (``--version``, ``run --help``, against ``python -c pass``);
@@ -106,6 +108,9 @@ def phases_once(scenario_path: Path, folder: Path) -> dict[str, float]:
         return results, load_scenario, solve
 
     R, load_scenario, solve = clock("import swellgrow (cli, scenario, solve, io)", imports)
+    from swellgrow.cli.main import skip_final_collection
+
+    skip_final_collection()  # as `run` does: the process exit is measured too
     from swellgrow.io.atomic import ResultSet
     from swellgrow.io.jsonout import dumps_lines
     from swellgrow.io.present import result_dict
@@ -158,7 +163,10 @@ def phases(scenario: Path, repeat: int, folder: Path) -> dict[str, float]:
         res = subprocess.run(args, capture_output=True, text=True, check=False)
         if res.returncode != 0:
             raise SystemExit(f"the phases worker failed:\n{res.stderr}")
-        runs.append(json.loads(res.stdout.splitlines()[-1]))
+        ended = time.time()  # the worker's own stamp is its last act before exiting
+        run = json.loads(res.stdout.splitlines()[-1])
+        run["process exit"] = ended - run.pop("end")
+        runs.append(run)
     return {name: float(np.median([r[name] for r in runs])) for name in runs[0]}
 
 
@@ -172,7 +180,8 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     if args.phases_worker:
         scenario, folder = map(Path, args.phases_worker)
-        print(json.dumps(phases_once(scenario, folder)))
+        t = phases_once(scenario, folder)
+        print(json.dumps(dict(t, end=time.time())), flush=True)
         return 0
     repeat = 1 if args.quick else max(args.repeat, 1)
     load_before = os.getloadavg()

@@ -180,6 +180,31 @@ def test_help_and_version_import_neither_the_figures_nor_scipy():
     assert res.stdout.strip() == "[]"
 
 
+def test_run_freezes_its_objects_at_exit_once_and_after_the_files_are_complete(tmp_path, small):
+    # the final collection of a run's objects took longer than the solve; an exit
+    # handler registered once (however often a process runs the command) skips it
+    out = tmp_path / "out"
+    res = _python(
+        f"""
+        import atexit, contextlib, gc, io
+        from swellgrow.cli.main import main
+        from swellgrow.io.atomic import check_manifest
+        frozen, registered, register = gc.get_freeze_count(), [], atexit.register
+        atexit.register = lambda f, *a, **k: (registered.append(f), register(f, *a, **k))[1]
+        with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+            for _ in range(2):
+                assert main(["run", {str(small)!r}, "--out", {str(out)!r}, "--overwrite",
+                             "--no-plots"]) == 0
+        assert check_manifest({str(out)!r}) == []  # complete before the exit handlers
+        assert gc.get_freeze_count() == frozen  # nothing frozen while the process works
+        atexit._run_exitfuncs()
+        print(registered.count(gc.freeze), gc.get_freeze_count() > frozen)
+        """
+    )
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.split() == ["1", "True"]
+
+
 def test_reproduce_still_checks_and_lists_the_figure_names(capsys):
     from swellgrow.figures import FIGURES
 

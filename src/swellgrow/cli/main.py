@@ -553,9 +553,34 @@ def _agreed(world: World, check: Any) -> Any:
     return value
 
 
+def skip_final_collection() -> None:
+    """Let this process end without the garbage collector visiting every object first.
+
+    At exit the interpreter collects the objects a run leaves (the figures, the
+    arrays, the modules of scipy, h5py and matplotlib): 0.15-0.3 s of ``run --out``
+    for tumor case A, more than the solve (benchmarks/outputs.py).  An exit handler
+    that calls :func:`gc.freeze` moves them out of the collector's reach; the memory
+    goes back with the process.  Every result file is closed (and synced) before the
+    command returns, and the other exit handlers still run.  Registered once per
+    process, so calling the command line in a long-lived process (tests, a notebook)
+    only makes that process's own exit quicker.
+    """
+    global _FREEZE_AT_EXIT
+    if not _FREEZE_AT_EXIT:
+        import atexit
+        import gc
+
+        atexit.register(gc.freeze)
+        _FREEZE_AT_EXIT = True
+
+
+_FREEZE_AT_EXIT = False
+
+
 def _cmd_run(args: argparse.Namespace) -> int:
     from swellgrow.errors import ParameterError, RunInterrupted
 
+    skip_final_collection()
     if args.resume:
         if args.scenario or args.checkpoint_every is not None:
             raise ParameterError("--resume DIR takes no scenario file and no --checkpoint-every")
