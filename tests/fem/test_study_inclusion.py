@@ -169,7 +169,9 @@ def test_3d_sphere_stays_spherical_and_follows_the_uniform_model():
 
 @pytest.mark.slow
 def test_3d_spheroid_equals_the_axisymmetric_one():
-    p = _params(t_end=4.0, dt=1.0)
+    # outputs every 0.25 for both: the adaptive steps then differ little, so their time
+    # errors (about 5e-4 at t = 4 with outputs every 1.0) cancel
+    p = _params(t_end=4.0, dt=0.25)
     octant = run_inclusion(p, 10.0, 0.5, 0, "3d")
     axi = run_inclusion(p, 10.0, 0.5, 0, "axisymmetric")
     assert octant["complete"], octant["message"]
