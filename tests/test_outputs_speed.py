@@ -459,6 +459,22 @@ def test_a_result_with_its_own_to_xarray_is_written_by_it(tmp_path, small):
         assert list(ds.data_vars) == ["only"] and ds["only"].values.tolist() == [1.0, 2.0]
 
 
+def _grid_at(a) -> tuple[list[float], list[float]]:
+    """The grid lines drawn on panel ``a``: the x of the vertical ones, the y of the others."""
+    xs, ys = [], []
+    for c in a.collections:
+        if c.get_gid() == "grid":
+            for path in c.get_paths():
+                (x0, y0), (x1, _) = path.vertices
+                (xs if x0 == x1 else ys).append(float(x0 if x0 == x1 else y0))
+    return sorted(xs), sorted(ys)
+
+
+def _ticks_in_view(axis) -> list[float]:
+    lo, hi = sorted(axis.get_view_interval())
+    return sorted(float(v) for v in axis.get_majorticklocs() if lo <= v <= hi)
+
+
 def test_profiles_figure_draws_one_collection_per_panel_with_gaps_at_non_finite_points():
     pytest.importorskip("matplotlib")
     from matplotlib.collections import LineCollection
@@ -500,3 +516,12 @@ def test_profiles_figure_draws_one_collection_per_panel_with_gaps_at_non_finite_
     assert len(jg_row) == 3
     fig.canvas.draw()
     assert all(len(a.yaxis.get_minorticklocs()) == 0 for a in jg_row)
+    # ticks on the outer panels only (left column, bottom row); every panel has the
+    # grid at the ticks of its row and column as drawn
+    rows = [panels[k : k + 3] for k in range(0, len(panels), 3)]
+    for i, row in enumerate(rows):
+        for j, a in enumerate(row):
+            assert bool(len(a.xaxis.get_majorticklocs())) == (i == len(rows) - 1)
+            assert bool(len(a.yaxis.get_majorticklocs())) == (j == 0)
+            assert a.get_xlim() == rows[-1][j].get_xlim() and a.get_ylim() == row[0].get_ylim()
+            assert _grid_at(a) == (_ticks_in_view(rows[-1][j].xaxis), _ticks_in_view(row[0].yaxis))

@@ -363,9 +363,6 @@ def profiles_figure(summary: dict[str, Any], title: str):
         for a in ax[:, j]:
             # the depth decreases to the right: the surface on the right, as elsewhere
             a.set_xlim((hi, lo) if view == "depth" else (lo, hi))
-    for i in range(len(fields)):
-        for j in range(len(views)):
-            _grid(ax[i, j], ax[last, j].xaxis, ax[i, 0].yaxis)
     width, height = fig.get_size_inches()
     # fixed margins in inches: a layout engine would draw this large figure twice
     fig.subplots_adjust(
@@ -376,6 +373,10 @@ def profiles_figure(summary: dict[str, Any], title: str):
         hspace=0.12,
         wspace=0.22,
     )
+    # after the layout: how many ticks an axis gets depends on its length
+    for i in range(len(fields)):
+        for j in range(len(views)):
+            _grid(ax[i, j], ax[last, j].xaxis, ax[i, 0].yaxis)
     bar = fig.add_axes((1 - 1.0 / width, 0.25, 0.18 / width, 0.5))
     mappable = cm.ScalarMappable(norm=norm, cmap=cmap)
     fig.colorbar(mappable, cax=bar, label=time_label(summary.get("t_unit", "tau_g")))
