@@ -235,23 +235,41 @@ def test_plates_converge_under_mesh_and_penalty_refinement():
 
 
 @pytest.mark.slow
-def test_box_fills_the_cube_and_its_contact_pressure_rises():
-    """The 3D octant in the rigid cube (level 0, k = 1.5e3) to day 1.75, the body then filling it.
+def test_box_fills_the_cube_then_its_pressure_rises_and_growth_slows():
+    """The 3D octant in the rigid cube (level 0) to day 1.85, as the figure runs it.
 
-    The run stops beyond (Newton fails at t = 1.804 tau_g = 1.86 days, measured), before the
-    pressure could approach P_h: what this test holds is the run up to there.
+    The figure's box: penalty k = 1.5e3, the C1 blend 1e-3 R0, outputs every 0.05 days
+    (measured: 54 steps, 1 Newton failure, 190 Newton iterations, 346 s).  Once the cube
+    is full (day 1.75) the body can grow only by expelling fluid: J^s falls, the contact
+    pressure climbs and the mean growth rate falls (measured: P/P_h 0.032, 0.072, 0.133
+    and Gamma 0.784, 0.748, 0.687 per day at days 1.75, 1.8, 1.85).  Beyond, Newton fails
+    at t = 1.825-1.83 tau_g (the cube's edges).
     """
-    box = run_walls("box", level=0, penalty=1.5e3, t_end_days=1.75, dt_days=0.25)
+    from swellgrow.figures.fem_walls import WALLS_PARAMETERS as P
+
+    box = run_walls(
+        "box",
+        level=P["level_box"],
+        penalty=P["penalty"],
+        t_end_days=P["box_t_end_days"],
+        dt_days=P["box_dt_days"],
+        smoothing=P["box_smoothing"],
+        petsc_options=P["box_petsc_options"],
+    )
     assert box.complete, box.message
-    # the body cannot outgrow the cube: J/J0 <= V_cube / V(t = 0); V(0) is about
-    # 4 pi r_0^3 / 3 (the consistent initial state is 0.6 % smaller in radius: 3 % margin)
+    # the body cannot outgrow the cube but by the penalty's penetration: J/J0 <= V_cube /
+    # V(0); V(0) is about 4 pi r_0^3 / 3 (the consistent initial state is 0.6 % smaller in
+    # radius), and the walls let in about A_c d (2 um at the edges at day 1.85): 6 % margin
     r0 = box.wall_um / 1.3
     bound = (2.0 * box.wall_um) ** 3 / (4.0 * math.pi / 3.0 * r0**3)
-    assert box.J_over_J0[-1] > 0.95 * bound  # nearly full at day 1.75
-    assert box.J_over_J0.max() < 1.03 * bound
+    full = np.flatnonzero(box.J_over_J0 > 0.98 * bound)
+    assert full.size and box.J_over_J0.max() < 1.06 * bound, (box.J_over_J0, bound)
     touching = box.contact_area > 0.0
-    assert touching[-1] and not touching[3]  # contact from day 1
-    area = box.contact_area[touching]
-    assert (np.diff(area) > 0).all(), area
-    p = box.mean_pressure[touching] / box.P_h
-    assert p[-1] > p[-2] > 0.0 and p[-1] < 1.0, p
+    assert touching[-1] and not touching[int(round(0.9 / P["box_dt_days"]))]
+    last = slice(full[0], None)  # from the day the cube is full
+    p = box.mean_pressure[last] / box.P_h
+    assert (np.diff(p) > 0).all() and p[-1] > 3 * p[0] and p[-1] < 1.0, p
+    gamma = box.growth_rate_mean[last]
+    assert (np.diff(gamma) < 0).all() and gamma[-1] < 0.95 * gamma[0], gamma
+    assert (np.diff(box.Js_mean[last]) < 0).all()  # fluid is expelled
+    assert (np.diff(box.Jg_mean[last]) > 0).all()  # while the body still grows

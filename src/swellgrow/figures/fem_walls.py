@@ -68,13 +68,15 @@ WALLS_PARAMETERS: dict[str, Any] = {
     "parameter_set": "tumor",
     "gap": 0.3,
     "t_end_days": 4.0,
-    "box_t_end_days": 1.75,
+    "box_t_end_days": 1.85,
+    "box_dt_days": 0.05,
     "dt_days": 0.25,
     "level_axisymmetric": 1,
     "level_box": 0,
     "penalty": 1.5e3,
     "box_smoothing": 1e-3,
     "box_dt_max": None,
+    "box_petsc_options": {},
     "rtol": 1e-5,
     "shape_days": (0.0, 1.0, 2.0, 3.0, 4.0),
     "convergence_day": 2.0,
@@ -85,7 +87,9 @@ WALLS_PARAMETERS: dict[str, Any] = {
     "spherical_cells": 200,
 }
 """The study's runs: gap over ``r_0``, days, mesh levels, penalty (``G/R0`` per ``R0``),
-the box's blend width of the penalty law (``R0``) and its largest step (``tau_g``)."""
+the box's blend width of the penalty law (``R0``), its output step (days), largest step
+(``tau_g``) and PETSc options (``{}``: the solver's full Newton step; a backtracking line
+search was measured to get no further, docs/fem_studies.md)."""
 
 
 @dataclass
@@ -404,7 +408,8 @@ def build_walls(params: Mapping[str, Any] = WALLS_PARAMETERS) -> FigureData:
             shape_days=shape_days,
             smoothing=float(p["box_smoothing"]),
             dt_max=None if p["box_dt_max"] is None else float(p["box_dt_max"]),
-            **common,
+            petsc_options=dict(p["box_petsc_options"] or {}),
+            **dict(common, dt_days=float(p["box_dt_days"])),
         ),
     }
     ref = runs["plates"]
