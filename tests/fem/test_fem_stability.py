@@ -26,7 +26,7 @@ from scipy.special import expit
 import swellgrow.fem.solve as fem_solve
 from swellgrow.errors import ParameterError
 from swellgrow.fem.meshes import build_mesh
-from swellgrow.fem.solve import FemOptions, FemProblem, FemSolver
+from swellgrow.fem.solve import FemOptions, FemProblem, FemSolver, Wall
 from swellgrow.fem.stability import (
     biot_equibiaxial_stretch,
     stability_check,
@@ -108,6 +108,68 @@ def test_bad_arguments_are_refused(law_eps):
         stability_check(sol, response="wet")
     with pytest.raises(ParameterError, match="positive integer"):
         stability_check(sol, n=0)
+
+
+def _tangent_matrix(sol: FemSolver):
+    from dolfinx.fem.petsc import assemble_matrix
+
+    from swellgrow.fem.stability import _tangent_form
+
+    K = assemble_matrix(fem.form(_tangent_form(sol, "drained")))
+    K.assemble()
+    return K
+
+
+def test_the_tangent_includes_the_walls_penalty_stiffness(law_eps):
+    # the free-swollen sphere (stretch lam) between plates z = +-0.9 lam: in contact on
+    # the caps Z > 0.9 of the dry unit sphere.  The walls add the Hessian of the penalty
+    # energy, k (n . du)(n . v) on the contact set: symmetric, positive semi-definite,
+    # and on the axial translation e_z it is k times the weighted contact area (weight r,
+    # two caps of area 2 pi (1 - Z0) each): 2 k (1 - Z0)
+    law, _ = law_eps
+    body = build_mesh("sphere", "axisymmetric", 0)
+    lam, z0, k = free_stretch(law), 0.9, 50.0
+    states = {}
+    for name, wall in (("free", None), ("contact", z0 * lam), ("apart", 1.2 * lam)):
+        walls = (
+            () if wall is None else (Wall((0.0, wall), (0.0, -1.0)), Wall((0.0, -wall), (0.0, 1.0)))
+        )
+        sol = FemSolver(
+            FemProblem(law, 0.0, walls=walls),
+            body,
+            ConstantPressure(0.0),
+            FemOptions(wall_penalty=k),
+        )
+        sol.uniform_guess()  # the same state for all three: only the walls differ
+        states[name] = (sol, _tangent_matrix(sol))
+    sol, K0 = states["free"]
+    D = states["contact"][1].copy()
+    D.axpy(-1.0, K0)
+    apart = states["apart"][1].copy()
+    apart.axpy(-1.0, K0)
+    assert apart.norm() <= 1e-14 * K0.norm()  # walls out of reach change nothing
+    Dt = D.copy()
+    Dt.transpose()
+    Dt.axpy(-1.0, D)
+    assert D.norm() > 0.0 and Dt.norm() <= 1e-12 * D.norm()
+    # semi-definite: the quadratic form of random vectors and of the axial translation
+    x = D.createVecRight()
+    y = D.createVecLeft()
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        x.array[:] = rng.standard_normal(x.local_size)
+        D.mult(x, y)
+        assert y.dot(x) >= -1e-12 * D.norm() * x.norm() ** 2
+    _, dofs_z = sol.V.sub(0).sub(1).collapse()
+    x.set(0.0)
+    x.array[np.asarray(dofs_z)] = 1.0
+    D.mult(x, y)
+    # the contact edge cuts the coarse facets (the law's kink inside them): measured -5.1 %
+    # on level 0, +5.2 % on level 1, +2.0 % on level 2 (first order, not monotone)
+    np.testing.assert_allclose(y.dot(x), 2.0 * k * (1.0 - z0), rtol=0.08)
+    # and a check along a run now includes the contact (it used to refuse walls)
+    rep = stability_check(states["contact"][0], count_only=True)
+    assert rep.inertia[1] == 0
 
 
 # ---------------------------------------------------------------- Biot's limit
@@ -317,7 +379,7 @@ import dolfinx_solver  # noqa: F401
 import tomllib
 from mpi4py import MPI
 from swellgrow.fem.meshes import build_mesh
-from swellgrow.fem.solve import FemOptions, FemProblem, FemSolver
+from swellgrow.fem.solve import FemOptions, FemProblem, FemSolver, Wall
 from swellgrow.fem.stability import stability_check
 from swellgrow.models.fem import fem_parameters
 from swellgrow.models.loading import ConstantPressure
@@ -348,7 +410,7 @@ import dolfinx_solver  # noqa: F401
 import resource
 from mpi4py import MPI
 from swellgrow.fem.meshes import build_mesh
-from swellgrow.fem.solve import FemOptions, FemProblem, FemSolver
+from swellgrow.fem.solve import FemOptions, FemProblem, FemSolver, Wall
 from swellgrow.fem.stability import stability_check
 from swellgrow.models.loading import ConstantPressure
 from swellgrow.physics.law import Law

@@ -343,6 +343,11 @@ class FemSolver:
             wall_penalty=penalty,
             wall_smoothing=options.wall_smoothing,
         )
+        #: the walls' part of the residual's arguments (the stability check's tangent
+        #: includes the contact's penalty stiffness)
+        self.wall_arguments = {
+            key: common[key] for key in ("walls", "ds_walls", "wall_penalty", "wall_smoothing")
+        }
         self.G_fixed = fem.Function(V)  # only its G and m parts are used
         _, _, _, m_fixed, G_fix = ufl.split(self.G_fixed)[:nf]
         # a given flux (eq:flux_Bc) enters the mass balance's weak form as + j dm / g
@@ -822,7 +827,7 @@ def solve_fem(
         the approach to a bifurcation looks like (the tangent turning singular): say how
         close the smallest eigenvalue is to zero, so the failure is not a bare one.
         """
-        if not options.check_stability or problem.walls:
+        if not options.check_stability:
             return ""
         from swellgrow.fem.stability import stability_check
 
@@ -988,7 +993,7 @@ def solve_fem(
         if burst_time is not None and not loading.burst and t >= burst_time:
             loading.burst = True
             hist_t, hist_x = [t], [sol.w.x.array.copy()]  # the load jumps: restart at BDF1
-        if options.check_stability and not problem.walls:
+        if options.check_stability:
             check_stability(t, hist_t[-2] if len(hist_t) > 1 else 0.0)
         if progress is not None:
             progress(t)

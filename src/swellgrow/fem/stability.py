@@ -29,7 +29,11 @@ algebraic criterion, never by a Newton failure:
   ``(q, s)`` block has one negative direction per ``q`` unknown), and for ``K/G = inf``
   the number of ``q`` unknowns too (a saddle point with a full-rank constraint).
   The rigid axial translation the solver pins at one node leaves the inertia of the
-  rest unchanged (the energy is translation invariant).
+  rest unchanged (the energy is translation invariant).  A body against walls
+  (eq:traction_Bc replaced by the walls' penalty) has the penalty energy's Hessian in
+  its tangent, positive semi-definite; there the pinned translation is resisted, and
+  removing that one unknown can hide at most one negative eigenvalue (Cauchy
+  interlacing).
 * **eigenvalues.**  The few smallest eigenvalues ``omega^2`` of
   ``K x = omega^2 M x`` with ``M`` the mass matrix of the displacement on the reference
   body (zero on ``q`` and ``s``, which are condensed): the squared frequencies of the
@@ -185,11 +189,6 @@ def _tangent_form(solver: Any, response: str):
         [v[i] for i in range(gdim)] + [c.Jg * dq, s_weight * ds_, 0.0] + zero_G + medium
     )
     surface = solver.body.boundaries["surface"]
-    if solver.problem.walls:
-        raise ParameterError(
-            "stability_check: bodies against walls are not supported (the contact "
-            "penalty is not stored on the solver)"
-        )
     res = forms.residual(
         law,
         kin,
@@ -205,6 +204,9 @@ def _tangent_form(solver: Any, response: str):
         static=True,
         G_fixed=G,
         m_fixed=m,
+        # the walls' penalty energy k R(-g) has the symmetric, positive semi-definite
+        # Hessian k R'(-g) (n . du)(n . v): contact can only stiffen the body
+        **solver.wall_arguments,
     )
     if solver.has_medium:
         res = res + solver.medium_residual(tests)
@@ -302,7 +304,7 @@ def stability_check(
     Raises
     ------
     ParameterError
-        For a bad ``n`` or ``response``, or a body against walls.
+        For a bad ``n`` or ``response``.
     ConvergenceError
         When SLEPc finds none of the eigenvalues.
     """
