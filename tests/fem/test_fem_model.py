@@ -273,12 +273,25 @@ def test_sealed_surface_from_the_scenario_keeps_the_volume():
 
 
 def test_solver_keys_and_fem_options_reach_the_fem_options(fake):
-    """``[solver] dt_max, check_stability, wall_penalty`` and ``fem_options`` set FemOptions."""
+    """``[solver] dt_max, check_stability, wall_penalty, wall_smoothing`` and ``fem_options``
+    set FemOptions."""
     scn = copy.deepcopy(BASE)
-    scn["solver"] = {"rtol": 1e-5, "dt_max": 0.05, "check_stability": False, "wall_penalty": 40.0}
+    scn["solver"] = {
+        "rtol": 1e-5,
+        "dt_max": 0.05,
+        "check_stability": False,
+        "wall_penalty": 40.0,
+        "wall_smoothing": 1e-3,
+    }
     solve(parse_scenario(scn))
     options = fake.calls[-1]["options"]
     assert (options.dt_max, options.check_stability, options.wall_penalty) == (0.05, False, 40.0)
+    assert options.wall_smoothing == 1e-3
+    for bad in (-1e-3, 2.0, "wide"):
+        scn_bad = copy.deepcopy(scn)
+        scn_bad["solver"]["wall_smoothing"] = bad
+        with pytest.raises(ParameterError, match="solver.wall_smoothing"):
+            parse_scenario(scn_bad)
     assert options.rtol == 1e-5
     # the keyword overrides the scenario (a figure or a script tuning one run)
     solve(parse_scenario(scn), fem_options={"dt_max": 0.01, "quadrature_degree": 6})
@@ -288,7 +301,7 @@ def test_solver_keys_and_fem_options_reach_the_fem_options(fake):
         solve(parse_scenario(scn), fem_options={"dt_min": 0.01})
 
 
-@pytest.mark.parametrize("key", ["dt_max", "check_stability", "wall_penalty"])
+@pytest.mark.parametrize("key", ["dt_max", "check_stability", "wall_penalty", "wall_smoothing"])
 def test_fem_solver_keys_are_refused_by_the_spherical_model(key):
     scn = copy.deepcopy(BASE)
     scn["model"] = "spherical"

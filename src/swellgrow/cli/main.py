@@ -309,7 +309,7 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
             "             [geometry.options] (film, inclusion), [geometry.medium] Gc_over_G, n\n"
             "             (a bonded confining medium: film, inclusion, mesh)   (fem)\n"
             "  [solver] rtol, atol, fixed_step, order (1-3; spherical), dt_max,\n"
-            "           check_stability (bool), wall_penalty (fem)\n"
+            "           check_stability (bool), wall_penalty, wall_smoothing (fem)\n"
             "result files: written atomically; manifest.json, written last, lists every file\n"
             "  of the set with its SHA-256 (a folder without it holds an unfinished write).\n"
             "exit status: 0 success, 2 bad scenario or arguments, 3 solver failure,\n"

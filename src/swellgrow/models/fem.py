@@ -298,6 +298,7 @@ def solve_fem_scenario(
             ("dt_max", sv.dt_max),
             ("check_stability", sv.check_stability),
             ("wall_penalty", sv.wall_penalty),
+            ("wall_smoothing", sv.wall_smoothing),
         )
         if v is not None
     }

@@ -353,6 +353,13 @@ def _solver(sec: _Section | None) -> SolverSpec:
             low_open=True,
             allowed="a penalty > 0 (units of G/R0 per unit penetration)",
         ),
+        wall_smoothing=sec.number(
+            "wall_smoothing",
+            default=None,
+            low=0,
+            high=1,
+            allowed="0 <= width <= 1 (units of R0 of penetration; 0: the plain penalty)",
+        ),
     )
     sec.finish()
     return spec
@@ -471,6 +478,7 @@ def _parse_dimensionless(data: Mapping[str, Any], base_dir: str | Path | None = 
         "solver.dt_max": solver.dt_max is not None,
         "solver.check_stability": solver.check_stability is not None,
         "solver.wall_penalty": solver.wall_penalty is not None,
+        "solver.wall_smoothing": solver.wall_smoothing is not None,
         "stability": stability is not None,
     }
     for name in OPTIONAL_SCENARIO_KEYS:

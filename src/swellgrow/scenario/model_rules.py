@@ -24,12 +24,18 @@ OPTIONAL_SCENARIO_KEYS = (
     "solver.dt_max",
     "solver.check_stability",
     "solver.wall_penalty",
+    "solver.wall_smoothing",
     "stability",
 )
 
 
 #: The [solver] keys of the finite-element model's stepper and contact.
-FEM_SOLVER_KEYS = ("solver.dt_max", "solver.check_stability", "solver.wall_penalty")
+FEM_SOLVER_KEYS = (
+    "solver.dt_max",
+    "solver.check_stability",
+    "solver.wall_penalty",
+    "solver.wall_smoothing",
+)
 
 
 @dataclass(frozen=True)

@@ -136,10 +136,12 @@ class SolverSpec:
     fixed_step: float | None = None
     order: int | None = None
     #: fem model only: the largest time step (tau_g), the per-step stability check, and
-    #: the wall penalty (G/R0 per unit penetration); ``None``: the fem defaults
+    #: the wall penalty (G/R0 per unit penetration) and the width of its C1 blend at first
+    #: contact (R0 of penetration); ``None``: the fem defaults
     dt_max: float | None = None
     check_stability: bool | None = None
     wall_penalty: float | None = None
+    wall_smoothing: float | None = None
 
 
 @dataclass(frozen=True)
