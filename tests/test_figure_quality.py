@@ -290,6 +290,57 @@ def test_grouped_markers_take_their_curve_colour_and_one_legend_entry() -> None:
     assert not any("A/B" in label for label in labels)
 
 
+def test_grouped_markers_without_their_curves_get_colours_and_legend_entries() -> None:
+    from swellgrow.figures.output import Column, FigureData, Layer, Panel, Table
+
+    cols = (
+        Column("t", "time", symbol="t"),
+        Column("g", "group", symbol="g"),
+        Column("e", "error"),
+    )
+    curves = Table("s_a", "s", "a", "curves", cols)
+    errors = Table("s_b", "s", "b", "errors", cols)
+    lone = Table("s_c", "s", "c", "a third group", cols)
+    for g in (1.0, 10.0):
+        for t in (0.0, 1.0):
+            curves.add_row(t, g, 1.0 + g * t)
+            errors.add_row(t, g, 1e-3 * g)
+    lone.add_row(0.5, 100.0, 5.0)
+    fig = draw_figure(
+        FigureData(
+            "s",
+            "synthetic",
+            (
+                Panel("a", (Layer(curves, "t", "e", ("g",)),), "t", "e"),
+                # markers only: each group its colour in group order and a legend entry
+                Panel("b", (Layer(errors, "t", "e", ("g",), style="points"),), "t", "e"),
+                # curves of g = 1, 10 and a marker of g = 100: not a curve's colour
+                Panel(
+                    "c",
+                    (
+                        Layer(curves, "t", "e", ("g",)),
+                        Layer(lone, "t", "e", ("g",), style="points"),
+                    ),
+                    "t",
+                    "e",
+                ),
+            ),
+        )
+    )
+    a, b, c = fig.axes[:3]
+    assert [ln.get_color() for ln in a.get_lines()] == ["C0", "C1"]
+    markers_b = [ln for ln in b.get_lines() if len(ln.get_xdata())]
+    assert [ln.get_color() for ln in markers_b] == ["C0", "C1"]
+    assert len({ln.get_marker() for ln in markers_b}) == 2
+    labels = [t.get_text() for leg in fig.legends for t in leg.get_texts()]
+    labels += [t.get_text() for x in fig.axes if x.get_legend() for t in x.get_legend().get_texts()]
+    assert any("10" in label and "100" not in label for label in labels)
+    marker_c = [ln for ln in c.get_lines() if ln.get_linestyle() == "None" and len(ln.get_xdata())]
+    assert [ln.get_color() for ln in marker_c] == ["C2"]
+    assert any("100" in label for label in labels)
+    check_readable(fig)
+
+
 def test_fig11b_puts_phi_and_gamma_on_their_own_axes() -> None:
     fig = draw_figure(FIGURES["fig11"].build())
     ylabels = [a.get_ylabel() for a in fig.axes]

@@ -255,7 +255,9 @@ class Layer:
     style
         ``'line'`` for curves, ``'points'`` for markers.  Grouped markers take the
         colour of the curve with the same group values on the panel, a marker shape of
-        their own, and one legend entry (``label``) for the whole layer.
+        their own, and one legend entry (``label``) for the whole layer; on a panel
+        without such curves each group gets the next colour of the panel's cycle (in
+        group order) and a legend entry of its own (as grouped curves do).
     label
         Legend text for a layer without ``group_by`` (and for a grouped marker layer);
         ignored for grouped curves.
@@ -421,14 +423,33 @@ def _draw_panel(ax, panel: Panel, tagged: bool) -> list:
         yi = layer.table.names.index(layer.y)
         groups = list(layer.table.groups(layer.group_by))
         if layer.style == "points" and layer.group_by:
+            # markers with no curve of their group on the panel (a panel of errors only)
+            # name their groups themselves: the next colours of the panel's cycle, in group
+            # order (on a panel without curves the colours curves of the same groups get
+            # elsewhere), and a legend entry each
+            alone = not any((layer.group_by, key) in colours for key, _ in groups)
             for k, (key, rows) in enumerate(groups):
-                colour = colours.get((layer.group_by, key), "k")
+                if alone:
+                    colour = f"C{cycle % 10}"
+                    cycle += 1
+                else:
+                    colour = colours.get((layer.group_by, key), "k")
                 marker = _MARKERS[k % len(_MARKERS)]
                 target.plot(
-                    rows[:, xi], rows[:, yi], marker, ms=4.5, mfc="none", mew=1.2, color=colour
+                    rows[:, xi],
+                    rows[:, yi],
+                    marker,
+                    ms=4.5,
+                    mfc="none",
+                    mew=1.2,
+                    color=colour,
+                    label=_legend_label(layer, key) if alone else None,
                 )
-            # one legend entry for the layer: the colours already name the curves
-            target.plot([], [], "o", ms=4.5, mfc="none", mew=1.2, color="0.3", label=layer.label)
+            if not alone:
+                # one legend entry for the layer: the colours already name the curves
+                target.plot(
+                    [], [], "o", ms=4.5, mfc="none", mew=1.2, color="0.3", label=layer.label
+                )
             continue
         for k, (key, rows) in enumerate(groups):
             label = _legend_label(layer, key)
