@@ -22,9 +22,9 @@ mirror image:
   spherical model (``model = "spherical"``) with the same groups.
 
 ``r_0`` is the swollen radius of the free-swelling state at ``t = 0``, ``(1/phi_f)^(1/3)
-R0``.  The solver does no stability check on a body against walls (its tangent check
-refuses walls), so the wall runs report no ``instability_time``; the free runs keep the
-check on and stop where it flips.
+R0``.  Every run keeps the solver's per-step stability check on (against walls its
+tangent includes the penalty's stiffness) and stops where it flips, with the
+``instability_time`` in its events.
 """
 
 from __future__ import annotations
