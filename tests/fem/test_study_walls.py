@@ -258,10 +258,11 @@ def test_box_fills_the_cube_then_its_pressure_rises_and_growth_slows():
     )
     assert box.complete, box.message
     # the body cannot outgrow the cube but by the penalty's penetration: J/J0 <= V_cube /
-    # V(0); V(0) is about 4 pi r_0^3 / 3 (the consistent initial state is 0.6 % smaller in
-    # radius), and the walls let in about A_c d (2 um at the edges at day 1.85): 6 % margin
-    r0 = box.wall_um / 1.3
-    bound = (2.0 * box.wall_um) ** 3 / (4.0 * math.pi / 3.0 * r0**3)
+    # V(0) = 4.271, passed by the volume behind the walls (measured 4.482 at day 1.85: the
+    # traction k d acts per reference area, and the surface is stretched about 7 times in
+    # area, so per current area the penalty is about 7 times softer, d about 2 um)
+    bound = box.cube_bound()
+    assert bound == pytest.approx(4.271, rel=1e-3)
     full = np.flatnonzero(box.J_over_J0 > 0.98 * bound)
     assert full.size and box.J_over_J0.max() < 1.06 * bound, (box.J_over_J0, bound)
     touching = box.contact_area > 0.0

@@ -125,6 +125,15 @@ class WallsRun:
     wall_um: float = math.nan
     tau_g_days: float = math.nan
     R0_um: float = math.nan
+    #: the body's volume at t = 0 over the dry one (the consistent initial state)
+    J0: float = math.nan
+
+    def cube_bound(self) -> float:
+        """The cube's volume over the body's at ``t = 0``: the largest ``J/J0`` in the box
+        but for the penalty's penetration (``nan`` unless the run is the box)."""
+        if self.case != "box":
+            return math.nan
+        return (2.0 * self.wall_um) ** 3 / (self.J0 * 4.0 * math.pi / 3.0 * self.R0_um**3)
 
     def at(self, day: float, key: str) -> float:
         """The value of series ``key`` at output day ``day`` (``nan`` if not reached)."""
@@ -307,10 +316,12 @@ def run_walls(
             on_output=on_output,
         )
         events, stats = dict(run.events), dict(run.stats)
+        J0 = float(run.J0)
     except ConvergenceError as exc:
-        complete, message = False, str(exc)
+        complete, message, J0 = False, str(exc), math.nan
         if exc.partial is not None:
             events, stats = dict(exc.partial.events), dict(exc.partial.stats)
+            J0 = float(getattr(exc.partial, "J0", math.nan))
     arr = np.array(rows, dtype=float).reshape(-1, 8)
     # the solver records t_end and the first unstable state too: keep the output days
     on_day = np.array([np.min(np.abs(np.array(days) - d)) < 1e-9 for d in arr[:, 0]], bool)
@@ -337,6 +348,7 @@ def run_walls(
         wall_um=L * R0_um,
         tau_g_days=tau_day,
         R0_um=R0_um,
+        J0=J0,
     )
 
 
@@ -507,11 +519,8 @@ def build_walls(params: Mapping[str, Any] = WALLS_PARAMETERS) -> FigureData:
         equations=("eq:volgrowthlaw", "eq:gammabar_dimlss", "eq:Th_sol"),
         provenance=str(p["provenance"]),
     )
-    j_bound = math.nan
-    if len(box.J_over_J0):
-        # the cube over the consistent initial body: V(0) = J0 V_dry, J/J0 = V / V(0)
-        r0_um = box.wall_um / (1.0 + gap)
-        j_bound = (2.0 * box.wall_um) ** 3 / (4.0 * math.pi / 3.0 * r0_um**3)
+    # the cube over the consistent initial body: V(0) = J0 V_dry, J/J0 = V / V(0)
+    j_bound = box.cube_bound()
     for i, d in enumerate(box.days):
         pm = box.mean_pressure[i]
         box_tab.add_row(
@@ -527,9 +536,10 @@ def build_walls(params: Mapping[str, Any] = WALLS_PARAMETERS) -> FigureData:
         box_tab.skip(f"box after day {box.days[-1] if len(box.days) else 0:g}", box.message)
     st = box.stats
     box_tab.notes.append(
-        f"J_bound = (2 L)^3 / (4 pi r_0^3 / 3) with L = {box.wall_um:.5g} um the wall distance "
-        "and r_0 the free-swollen radius (the consistent initial body is 0.6 % smaller in "
-        f"radius, so the reachable bound is about 2 % above it); solver: {st.get('dofs', 0)} "
+        f"J_bound = (2 L)^3 / (J0 4 pi R0^3 / 3) with L = {box.wall_um:.5g} um the wall "
+        f"distance and J0 = {box.J0:.6g} the initial body's volume over the dry one (J/J0 "
+        "passes it by the penalty's penetration); solver: "
+        f"{st.get('dofs', 0)} "
         f"dofs, {st.get('steps', 0)} steps, {st.get('rejected', 0)} rejected, "
         f"{st.get('newton_failures', 0)} Newton failures, {st.get('newton_iterations', 0)} "
         f"Newton iterations, {st.get('wall_time', 0.0):.4g} s"
