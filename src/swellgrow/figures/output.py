@@ -580,7 +580,8 @@ def draw_figure(figure: FigureData):
         legend_width = max(legend_width, leg.get_window_extent(renderer).width / fig.dpi)
     twin = any(layer.axis == "right" for p in figure.panels for layer in p.layers)
     right = _RIGHT + (0.55 if twin else 0.0) + (legend_width + 0.15 if rows else 0.0)
-    wspace = _WSPACE + (0.55 if twin else 0.0)
+    # two twin-axis panels side by side: the right label of one and the left of the next
+    wspace = _WSPACE + (1.0 if twin else 0.0)
     # fixed margins in inches instead of a layout engine: a layout engine draws the
     # figure twice, which doubles the cost of the PNG
     width += right - _RIGHT
