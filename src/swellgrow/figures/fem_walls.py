@@ -352,6 +352,13 @@ def run_walls(
     )
 
 
+def _stability_note(instability_time: float | None, checks: int, tau_day: float) -> str:
+    """What a run's per-step stability check found, for a table's notes."""
+    if instability_time is not None:
+        return f", instability_time {instability_time * tau_day:.4g} day"
+    return f", stable ({checks} checks)" if checks else ", stability not checked"
+
+
 def spherical_run(
     days: Sequence[float], *, n_cells: int = 200, name: str = "tumor"
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -491,11 +498,7 @@ def build_walls(params: Mapping[str, Any] = WALLS_PARAMETERS) -> FigureData:
                 if math.isfinite(contact)
                 else ""
             )
-            + (
-                f", instability_time {ev * tau_day:.4g} day"
-                if ev is not None
-                else (", stability not checked (walls)" if name != "free" else ", stable")
-            )
+            + _stability_note(ev, run.stats.get("stability_checks", 0), tau_day)
             + f", {run.stats.get('dofs', 0)} dofs, {run.stats.get('steps', 0)} steps, "
             f"{run.stats.get('wall_time', 0.0):.3g} s"
         )

@@ -351,7 +351,7 @@ def profiles_figure(summary: dict[str, Any], title: str):
             # the words once per row; the symbol names the axis in the other columns
             a.set_ylabel(PROFILE_LABELS[key] if j == 0 else _symbol(PROFILE_LABELS[key]))
             for axis in (a.xaxis, a.yaxis):
-                if axis.get_scale() == "log" or axis.get_major_locator().__class__ is NullLocator:
+                if axis.get_scale() == "log" or isinstance(axis.get_major_locator(), NullLocator):
                     _no_minor_ticks(axis)
     # one range per row and per column: the union of the panels' own (autoscaled) ones
     for i in range(len(fields)):
