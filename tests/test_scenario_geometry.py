@@ -174,6 +174,41 @@ def test_3d_walls_need_three_coordinates():
     assert g.walls[0].normal == (-1.0, 0.0)
 
 
+BOX_WALLS = [
+    {"point": [2.0 * (j == i) for j in range(3)], "normal": [-1.0 * (j == i) for j in range(3)]}
+    for i in range(3)
+]
+
+
+def test_wall_rounding_is_read_and_defaults_to_sharp():
+    g = parse_scenario(scenario(dimension="3d", walls=BOX_WALLS)).geometry
+    assert g.wall_rounding == 0.0
+    g = parse_scenario(scenario(dimension="3d", walls=BOX_WALLS, wall_rounding=0.5)).geometry
+    assert g.wall_rounding == 0.5
+
+
+@pytest.mark.parametrize(
+    "extra, match",
+    [
+        ({"wall_rounding": 0.5}, r"^geometry\.wall_rounding: rounds the walls' box: give"),
+        (
+            {"wall_rounding": -0.1, "walls": BOX_WALLS},
+            r"^geometry\.wall_rounding: .*a radius >= 0",
+        ),
+        (
+            {
+                "wall_rounding": 0.5,
+                "walls": BOX_WALLS[:1] + [{"point": [2, 2, 0], "normal": [-1, -1, 0]}],
+            },
+            r"^geometry\.wall_rounding: needs walls whose normals are orthogonal or opposite",
+        ),
+    ],
+)
+def test_wall_rounding_needs_a_box_of_walls(extra, match):
+    with pytest.raises(ScenarioError, match=match):
+        parse_scenario(scenario(dimension="3d", **extra))
+
+
 def test_mesh_path_is_relative_to_the_scenario_file(tmp_path, monkeypatch):
     (tmp_path / "meshes").mkdir()
     msh = tmp_path / "meshes" / "body.msh"

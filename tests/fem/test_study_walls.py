@@ -70,6 +70,69 @@ def test_contact_of_a_stretched_sphere_is_a_spherical_cap(dimension):
     np.testing.assert_allclose(shares, np.broadcast_to(shares[0], shares.shape), rtol=rtol)
 
 
+def _box(w):
+    """The octant's walls x, y, z = w."""
+    return [
+        Wall(tuple(w * (j == i) for j in range(3)), tuple(-1.0 * (j == i) for j in range(3)))
+        for i in range(3)
+    ]
+
+
+def test_rounded_box_contact_of_a_stretched_sphere():
+    """The rounded box against the stretched sphere: flat caps as the sharp cube, a ball at rho = w.
+
+    Caps of radius ``sqrt(2 lam delta - delta^2) = 0.9`` stay on the faces' flat part
+    (``|x_j| < w - rho``) for ``rho = 0.2``: the same integrands as the sharp cube (equal to
+    round-off).  With ``rho = w`` the rounded box is the ball of radius ``w``: the
+    penetration is ``lam - w`` everywhere, the area the whole current sphere ``4 pi lam^2``
+    and the force ``k (lam - w)`` over the unit reference sphere, ``4 pi k (lam - w)``.
+    """
+    body = build_mesh("sphere", "3d", 1)
+    lam, delta, k = 1.5, 0.3, 1e3
+    u = _stretched(body, lam)
+    w = lam - delta
+    sharp = wall_contact(u, body, _box(w), k)
+    flat = wall_contact(u, body, _box(w), k, rounding=0.2)
+    assert flat.area == pytest.approx(sharp.area, rel=1e-12)
+    assert flat.force == pytest.approx(sharp.force, rel=1e-12)
+    assert flat.max_penetration == pytest.approx(sharp.max_penetration, rel=1e-12)
+    assert len(flat.per_wall) == 1
+    ball = wall_contact(u, body, _box(w), k, rounding=w)
+    assert ball.max_penetration == pytest.approx(delta, rel=1e-9)
+    # the P2 surface approximates the sphere: the quadrature sees it to the mesh error
+    assert ball.area == pytest.approx(4 * math.pi * lam**2, rel=5e-3)
+    assert ball.force == pytest.approx(4 * math.pi * k * delta, rel=5e-3)
+    with pytest.raises(ParameterError, match="rounding"):
+        wall_contact(u, body, _box(w), k, rounding=-0.1)
+
+
+def test_rounded_gap_gradient_is_its_automatic_derivative():
+    """The hand-written gradient of :func:`rounded_gap` against UFL's derivative of its gap."""
+    import ufl
+    from dolfinx import fem
+    from dolfinx.mesh import create_box
+    from mpi4py import MPI
+
+    from swellgrow.fem.contact import rounded_gap
+
+    mesh = create_box(MPI.COMM_SELF, [[0.0, 0.0, 0.0], [3.0, 3.0, 3.0]], [6, 6, 6])
+    walls = [(p.point, p.normal) for p in _box(2.0)]
+    x = ufl.variable(ufl.SpatialCoordinate(mesh))
+    dx = ufl.dx(domain=mesh, metadata={"quadrature_degree": 6})
+    for rho in (0.0, 0.5, 1.5):
+        gap, grad = rounded_gap(x, walls, rho)
+        err = ufl.diff(gap, x) - grad
+        # where some wall is within rho (elsewhere the gap is the constant rho)
+        near = ufl.conditional(ufl.lt(gap, rho - 1e-6), 1.0, 0.0)
+        mismatch = fem.assemble_scalar(fem.form(near * ufl.dot(err, err) * dx))
+        covered = fem.assemble_scalar(fem.form(near * dx))
+        assert covered > 1.0  # the test sees the faces, edges and corner
+        assert mismatch < 1e-20
+        # a unit normal wherever it acts
+        unit = fem.assemble_scalar(fem.form(near * (ufl.dot(grad, grad) - 1.0) ** 2 * dx))
+        assert unit < 1e-20
+
+
 def _cap_force(k, lam, depth, delta):
     """Force of one cap of penetration ``depth`` under the C1-blended law of width ``delta``.
 

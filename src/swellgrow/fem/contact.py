@@ -48,12 +48,14 @@ from mpi4py import MPI
 
 from swellgrow.errors import ParameterError
 from swellgrow.fem.kinematics import Kinematics
+from swellgrow.fem.obstacles import check_wall_rounding, rounded_gap_values
 
 __all__ = [
     "QUADRATURE_DEGREE",
     "WALL_QUADRATURE_DEGREE",
     "ContactState",
     "default_wall_penalty",
+    "rounded_gap",
     "surface_outline",
     "surface_points",
     "wall_contact",
@@ -125,6 +127,54 @@ def wall_push(gap: Any, delta: float = 0.0) -> Any:
     return ufl.conditional(ufl.lt(gap, 0.0), inner, 0.0)
 
 
+def rounded_gap(x: Any, walls: Sequence[tuple[Any, Any]], rounding: float) -> tuple[Any, Any]:
+    """The gap to a box of walls whose edges and corners are rounded, and its gradient (UFL).
+
+    The admissible region is the intersection of the half-spaces ``(x - p_i) . n_i >= 0``
+    with its edges and corners rounded to the radius ``rho``: the points within ``rho`` of
+    the region's inward offset by ``rho``.  With ``q_i = max(rho - g_i, 0)`` (``g_i`` the
+    gap of wall ``i``), the gap is ``g = rho - |q|`` and ``grad g = sum_i q_i n_i / |q|``
+    (exact for walls whose normals are orthogonal or opposite, as in a box), for points
+    within ``rho`` of a wall; farther from every wall it reads ``rho`` (the law needs only
+    its sign and its value behind the surface).  On a face
+    (one ``q_i > 0``) ``g = g_i``: the plane wall; at an edge or corner ``g`` is the
+    distance to the rounded surface, negative behind it.  With ``rho = 0`` the force
+    ``k r(-g) grad g`` is the sum of the plane walls' forces for the plain law (the
+    penetration vector's length is what ``|q|`` measures).
+
+    Parameters
+    ----------
+    x
+        The current position, a UFL 3-vector, units of ``R0``.
+    walls
+        ``(point, unit normal)`` 3-vectors of the walls.
+    rounding
+        ``rho``, units of ``R0``, ``>= 0``.
+
+    Returns
+    -------
+    gap, gradient
+        UFL expressions; the gap has the sign convention of the plane walls (``< 0``
+        behind).  A tiny floor (``1e-9 rho``, or ``1e-12``) in ``|q|`` keeps the gradient
+        finite where no wall is within ``rho``; there the law's push is zero.
+    """
+    rho = check_wall_rounding([n for _, n in walls], rounding)
+    qs, terms = [], []
+    for point, normal in walls:
+        n = ufl.as_vector(list(normal))
+        g = ufl.dot(x - ufl.as_vector(list(point)), n)
+        q = ufl.max_value(rho - g, 0.0)
+        qs.append(q)
+        terms.append(q * n)
+    floor = (1e-9 * rho if rho > 0.0 else 1e-12) ** 2
+    length = ufl.sqrt(sum(q * q for q in qs) + floor)
+    return rho - length, sum(terms) / length
+
+
+def _pad3(v: np.ndarray) -> list[float]:
+    return [float(c) for c in v] + [0.0] * (3 - len(v))
+
+
 def _wall_vectors(walls: Sequence[Any], gdim: int) -> list[tuple[np.ndarray, np.ndarray]]:
     out = []
     for wl in walls:
@@ -158,7 +208,12 @@ def default_wall_penalty(body: Any) -> float:
 
 
 def wall_contact(
-    u: Any, body: Any, walls: Sequence[Any], penalty: float, smoothing: float = 0.0
+    u: Any,
+    body: Any,
+    walls: Sequence[Any],
+    penalty: float,
+    smoothing: float = 0.0,
+    rounding: float = 0.0,
 ) -> ContactState:
     """Contact area, force and mean pressure of the displacement ``u`` against ``walls``.
 
@@ -178,6 +233,10 @@ def wall_contact(
     smoothing
         The run's blend width ``delta`` of the penalty law (``FemOptions.wall_smoothing``,
         units of ``R0``; :func:`wall_push`).
+    rounding
+        The radius of the walls' rounded edges and corners (``FemProblem.wall_rounding``,
+        units of ``R0``; :func:`rounded_gap`).  With a rounding the walls are one obstacle:
+        ``per_wall`` has one entry.
 
     Returns
     -------
@@ -187,7 +246,8 @@ def wall_contact(
     ------
     ParameterError
         For a penalty that is not a positive finite number, a smoothing that is not finite
-        and ``>= 0``, or a wall of the wrong size.
+        and ``>= 0``, a rounding that is not finite and ``>= 0`` or whose walls are not a
+        box, or a wall of the wrong size.
     """
     if not (isinstance(penalty, (int, float)) and math.isfinite(penalty) and penalty > 0):
         raise ParameterError(f"wall_contact: penalty must be finite and > 0, got {penalty!r}")
@@ -209,8 +269,14 @@ def wall_contact(
     factor = kin.volume_factor / body.symmetry_fraction
     x = X + u
     per_wall = []
-    for point, normal in vecs:
-        gap = ufl.dot(x - ufl.as_vector(point.tolist()), ufl.as_vector(normal.tolist()))
+    if rounding > 0.0:
+        x3 = kin.vector3(X) + kin.vector3(u)
+        v3 = [(_pad3(p), _pad3(n)) for p, n in vecs]
+        gaps = [rounded_gap(x3, v3, rounding)[0]]
+    else:
+        check_wall_rounding([], rounding)
+        gaps = [ufl.dot(x - ufl.as_vector(p.tolist()), ufl.as_vector(n.tolist())) for p, n in vecs]
+    for gap in gaps:
         behind = ufl.conditional(ufl.lt(gap, 0.0), 1.0, 0.0)
         area = fem.form(behind * nanson * kin.weight * ds)
         force = fem.form(penalty * wall_push(gap, smoothing) * kin.weight * ds)
@@ -222,7 +288,10 @@ def wall_contact(
     area_total = sum(a for a, _ in per_wall)
     force_total = sum(f for _, f in per_wall)
     pts = surface_points(u, body)
-    pen = [float(np.max(-((pts - p) @ n))) if len(pts) else -math.inf for p, n in vecs]
+    if rounding > 0.0:
+        pen = [float(np.max(-rounded_gap_values(pts, vecs, rounding)))] if len(pts) else []
+    else:
+        pen = [float(np.max(-((pts - p) @ n))) if len(pts) else -math.inf for p, n in vecs]
     penetration = mesh.comm.allreduce(max(pen, default=-math.inf), op=MPI.MAX)
     mean = force_total / area_total if area_total > 0.0 else math.nan
     return ContactState(area_total, force_total, mean, penetration, tuple(per_wall))

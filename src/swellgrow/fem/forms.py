@@ -187,6 +187,7 @@ def residual(
     ds_walls=None,
     wall_penalty=None,
     wall_smoothing=0.0,
+    wall_rounding=0.0,
 ):
     """The residual form of the coupled problem (see the module docstring).
 
@@ -219,6 +220,10 @@ def residual(
         contact.  The wall integral has its own fixed quadrature degree
         (:data:`swellgrow.fem.contact.WALL_QUADRATURE_DEGREE`), the same in the residual
         and in its Jacobian.
+    wall_rounding
+        ``rho > 0``: the walls are one box whose edges and corners are rounded to the
+        radius ``rho`` (units of ``R0``; :func:`swellgrow.fem.contact.rounded_gap`), the
+        traction ``k r_delta(-g) grad g`` of its gap ``g``; ``0``: each wall on its own.
     dx
         The body's cells (all cells, or those of ``"body"`` next to a medium).
     """
@@ -235,14 +240,19 @@ def residual(
     res += pressure * ufl.dot(c.J * ufl.inv(c.F).T * N, v3) * wt * ds_surface
     if walls:
         x3 = kin.vector3(ufl.SpatialCoordinate(w.function_space.mesh)) + kin.vector3(u)
-        from swellgrow.fem.contact import WALL_QUADRATURE_DEGREE, wall_push  # one law, shared
+        # one law, shared with the post-processing
+        from swellgrow.fem.contact import WALL_QUADRATURE_DEGREE, rounded_gap, wall_push
 
         # a fixed degree: an estimated one differs between this residual and its Jacobian
         # (30 and 42 for the surface integral on the P2 octant), so each saw its own contact
         # set inside the facets and Newton converged only linearly after contact (measured)
         ds_walls = ds_walls(degree=WALL_QUADRATURE_DEGREE)
 
-        for point, normal in walls:
+        if wall_rounding > 0.0:
+            gap, n = rounded_gap(x3, walls, wall_rounding)
+            push = wall_push(gap, wall_smoothing)
+            res -= wall_penalty * push * ufl.dot(n, v3) * wt * ds_walls
+        for point, normal in walls if wall_rounding == 0.0 else ():
             n = ufl.as_vector(normal)
             gap = ufl.dot(x3 - ufl.as_vector(point), n)
             push = wall_push(gap, wall_smoothing)

@@ -109,6 +109,10 @@ class FemProblem:
         ``(mu - mu_0^f)/mu*`` of the initial state of a transient run (eq:initialconds).
     walls
         Rigid frictionless walls acting on the surface.
+    wall_rounding
+        The radius (units of ``R0``) to which the edges and corners of the walls' box are
+        rounded (:func:`swellgrow.fem.contact.rounded_gap`; the walls' normals must be
+        orthogonal or opposite); ``0``: sharp, each wall on its own.
     fluxes
         ``(boundary name, j)``: the outward diffusive volume flux ``j`` per unit dry
         reference area (eq:flux_Bc) in units of ``D/R0``, on boundaries where ``mu`` is
@@ -126,6 +130,7 @@ class FemProblem:
     mu_surface: float | None = 0.0
     mu_initial: float = 0.0
     walls: tuple[Wall, ...] = ()
+    wall_rounding: float = 0.0
     fluxes: tuple[tuple[str, float], ...] = ()
     medium: Medium | None = None
 
@@ -323,6 +328,9 @@ class FemSolver:
         tests = ufl.TestFunction(V)
         # forms.residual works in 3-vectors: a 2D wall's point and normal get a zero third
         walls = tuple((_as3(wl.point, "point"), _unit3(wl.normal)) for wl in problem.walls)
+        from swellgrow.fem.contact import check_wall_rounding
+
+        check_wall_rounding([n for _, n in walls], problem.wall_rounding)
         penalty = options.wall_penalty
         if walls and penalty is None:
             h = dolfinx.cpp.mesh.h(
@@ -342,11 +350,13 @@ class FemSolver:
             ds_walls=ds_surface,
             wall_penalty=penalty,
             wall_smoothing=options.wall_smoothing,
+            wall_rounding=problem.wall_rounding,
         )
         #: the walls' part of the residual's arguments (the stability check's tangent
         #: includes the contact's penalty stiffness)
         self.wall_arguments = {
-            key: common[key] for key in ("walls", "ds_walls", "wall_penalty", "wall_smoothing")
+            key: common[key]
+            for key in ("walls", "ds_walls", "wall_penalty", "wall_smoothing", "wall_rounding")
         }
         self.G_fixed = fem.Function(V)  # only its G and m parts are used
         _, _, _, m_fixed, G_fix = ufl.split(self.G_fixed)[:nf]

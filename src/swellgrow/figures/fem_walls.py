@@ -37,6 +37,7 @@ from typing import Any
 import numpy as np
 
 from swellgrow.errors import ConvergenceError, ParameterError
+from swellgrow.fem.obstacles import rounded_box_volume
 from swellgrow.figures.output import SOLVER_ERRORS, Column, FigureData, Layer, Panel, Table
 from swellgrow.figures.tumor import SECONDS_PER_DAY, tumor_groups, tumor_scenario
 from swellgrow.scenario.load import parse_scenario
@@ -101,7 +102,8 @@ class WallsRun:
     negative when it penetrates (the penalty's penetration); ``outlines`` the current
     surface outline (um) at the days of ``shape_days`` (axisymmetric: ``(r, z)``; 3D:
     the section ``y = 0`` as ``(x, z)``); ``Jg_mean``, ``Js_mean`` the volume averages of
-    ``J^g`` and ``J^s``; ``smoothing`` the penalty law's blend width (``R0``).
+    ``J^g`` and ``J^s``; ``smoothing`` the penalty law's blend width (``R0``);
+    ``rounding_um`` the radius of the box's rounded edges and corners (um).
     """
 
     case: str
@@ -116,6 +118,7 @@ class WallsRun:
     Jg_mean: np.ndarray = field(default_factory=lambda: np.zeros(0))
     Js_mean: np.ndarray = field(default_factory=lambda: np.zeros(0))
     smoothing: float = 0.0
+    rounding_um: float = 0.0
     outlines: dict[float, np.ndarray] = field(default_factory=dict)
     complete: bool = True
     message: str = ""
@@ -133,7 +136,8 @@ class WallsRun:
         but for the penalty's penetration (``nan`` unless the run is the box)."""
         if self.case != "box":
             return math.nan
-        return (2.0 * self.wall_um) ** 3 / (self.J0 * 4.0 * math.pi / 3.0 * self.R0_um**3)
+        box = rounded_box_volume((self.wall_um,) * 3, self.rounding_um)
+        return box / (self.J0 * 4.0 * math.pi / 3.0 * self.R0_um**3)
 
     def at(self, day: float, key: str) -> float:
         """The value of series ``key`` at output day ``day`` (``nan`` if not reached)."""
@@ -184,6 +188,8 @@ def run_walls(
     petsc_options: Mapping[str, Any] | None = None,
     smoothing: float = 0.0,
     dt_max: float | None = None,
+    rounding: float = 0.0,
+    check_stability: bool = True,
 ) -> WallsRun:
     """Run ``case`` (``'free'``, ``'plates'`` or ``'box'``) of the study to ``t_end_days``.
 
@@ -216,6 +222,12 @@ def run_walls(
         (``FemOptions.wall_smoothing``; 0: the plain penalty).
     dt_max
         The solver's largest step, units of ``tau_g`` (``None``: its default).
+    rounding
+        The radius of the box's rounded edges and corners over ``r_0``
+        (``FemProblem.wall_rounding``; 0: a sharp cube).
+    check_stability
+        The solver's per-step stability check (``FemOptions.check_stability``); off, a
+        run goes on along the symmetric branch past a flip.
 
     Returns
     -------
@@ -265,6 +277,7 @@ def run_walls(
         )
     else:
         walls = ()
+    rho = float(rounding) * r0
     body = build_mesh(**scn.geometry.mesh_arguments())
     penalty = default_wall_penalty(body) if penalty is None else float(penalty)
     keep = {round(float(d), 9) for d in shape_days}
@@ -276,7 +289,7 @@ def run_walls(
         u = out.fields["u"]
         pts = surface_points(u, body)
         if walls:
-            c = wall_contact(u, body, walls, penalty, smoothing)
+            c = wall_contact(u, body, walls, penalty, smoothing, rho)
             area, mean, clear = c.area, c.mean_pressure, -c.max_penetration
         else:
             area, mean = 0.0, math.nan
@@ -302,12 +315,13 @@ def run_walls(
         wall_penalty=float(penalty),
         wall_smoothing=float(smoothing),
         petsc_options=dict(petsc_options or {}),
+        check_stability=bool(check_stability),
         **extra,
     )
     complete, message, events, stats = True, "", {}, {}
     try:
         run = solve_fem(
-            FemProblem(law, eps, walls=walls),
+            FemProblem(law, eps, walls=walls, wall_rounding=rho),
             body,
             ConstantPressure(0.0),
             t_end=t_out[-1],
@@ -339,6 +353,7 @@ def run_walls(
         Jg_mean=arr[:, 6],
         Js_mean=arr[:, 7],
         smoothing=float(smoothing),
+        rounding_um=rho * R0_um,
         outlines=outlines,
         complete=complete,
         message=message,

@@ -155,6 +155,7 @@ def _geometry_record(scn: Scenario) -> dict[str, Any]:
         size=list(g.size) if g.size is not None else None,
         path=g.path,
         walls=[dict(point=list(w.point), normal=list(w.normal)) for w in g.walls],
+        wall_rounding=g.wall_rounding,
         surface_cells=g.surface_cells,
         surface_mu_bar=g.surface_mu_bar,
         surface_flux=g.surface_flux,
@@ -278,6 +279,7 @@ def solve_fem_scenario(
         mu_surface=scn.geometry.surface_mu_bar,  # None: a given flux instead (eq:flux_Bc)
         mu_initial=scn.diffusion.initial_mu_bar,
         walls=tuple(fem_solve.Wall(point=w.point, normal=w.normal) for w in scn.geometry.walls),
+        wall_rounding=scn.geometry.wall_rounding,
         fluxes=(
             (("surface", scn.geometry.surface_flux),)
             if scn.geometry.surface_flux not in (None, 0.0)

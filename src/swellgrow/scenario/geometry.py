@@ -12,6 +12,8 @@ length of the dimensionless theory (section 4.5)::
     grading = 10.0               # optional: size ratio of the inner to the surface cells
     # surface_cells = 400        # instead of refinement/grading (2D): near-square cells
     semi_axes = [1.0, 1.0, 1.5]  # ellipsoid: along x, y, z (axisymmetric: a = b, z the axis)
+    # wall_rounding = 0.5        # optional: the walls below are one box, its edges and
+                                 # corners rounded to this radius (normals orthogonal or opposite)
 
     [[geometry.walls]]           # a rigid frictionless plane; the body stays on the side
     point = [0.0, -1.2]          # the normal points to
@@ -96,7 +98,9 @@ class GeometrySpec:
     surface of a surface-resolved 2D mesh (``None``: the level-``refinement`` mesh);
     ``semi_axes`` the ellipsoid's (``None`` otherwise); ``size`` the slab's
     ``(W, D, H)``; ``path`` the absolute path of a ``.msh`` file; ``walls`` the rigid
-    planes.  The diffusion condition of the surface (eq:mu_Bc or eq:flux_Bc):
+    planes; ``wall_rounding`` the radius to which the box they make is rounded at its
+    edges and corners (0: sharp, each wall on its own).  The diffusion condition of the
+    surface (eq:mu_Bc or eq:flux_Bc):
     ``surface_mu_bar`` the chemical potential ``(mu - mu_0^f)/mu*`` held there (default
     0, the bath), or ``surface_flux`` the outward diffusive volume flux per unit dry area
     in units of ``D/R0`` (then ``mu`` is free there; 0 seals the body).
@@ -113,6 +117,7 @@ class GeometrySpec:
     size: tuple[float, float, float] | None = None
     path: str | None = None
     walls: tuple[WallSpec, ...] = ()
+    wall_rounding: float = 0.0
     surface_cells: int | None = None
     surface_mu_bar: float | None = 0.0
     surface_flux: float | None = None
@@ -174,6 +179,7 @@ def parse_geometry(sec: Any, base_dir: str | Path | None = None) -> GeometrySpec
     path = _path(sec, shape, base_dir)
     n_coord = 3 if dimension == "3d" else 2
     walls = _walls(sec, dimension, n_coord) if sec.has("walls") else ()
+    wall_rounding = _wall_rounding(sec, walls) if sec.has("wall_rounding") else 0.0
     surface_mu_bar, surface_flux = _surface_condition(sec)
     options = _options(sec, shape)
     medium = _medium(sec, shape)
@@ -187,6 +193,7 @@ def parse_geometry(sec: Any, base_dir: str | Path | None = None) -> GeometrySpec
         size=size,
         path=path,
         walls=walls,
+        wall_rounding=wall_rounding,
         surface_cells=surface_cells,
         surface_mu_bar=surface_mu_bar,
         surface_flux=surface_flux,
@@ -339,6 +346,21 @@ def _vector(table: Any, key: str, n: int, dimension: str) -> tuple[float, ...]:
     if not isinstance(raw, list) or len(raw) != n:
         raise table.error(key, f"expected {n} numbers {names} ({dimension}), got {short_repr(raw)}")
     return tuple(float(table.check_number(key, v, i)) for i, v in enumerate(raw))
+
+
+def _wall_rounding(sec: Any, walls: tuple[WallSpec, ...]) -> float:
+    # the check of the walls' normals lives with the gap it guards (no DOLFINx there)
+    from swellgrow.errors import ParameterError
+    from swellgrow.fem.obstacles import check_wall_rounding
+
+    rho = sec.number("wall_rounding", low=0, allowed="a radius >= 0 in units of R0")
+    if not walls:
+        raise sec.error("wall_rounding", "rounds the walls' box: give [[geometry.walls]]")
+    try:
+        check_wall_rounding([w.normal for w in walls], rho)
+    except ParameterError as exc:
+        raise sec.error("wall_rounding", str(exc).removeprefix("wall rounding: ")) from None
+    return float(rho)
 
 
 def _walls(sec: Any, dimension: str, n: int) -> tuple[WallSpec, ...]:
