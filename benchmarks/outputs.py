@@ -18,9 +18,14 @@ run: the solve alone, and the command with ``--no-plots``):
    the import of h5netcdf and ``results.nc``, the import of matplotlib and each PNG,
    and the exit of the process (the interpreter's teardown, with the exit handler
    the command registers: :func:`swellgrow.cli.main.skip_final_collection`);
+   The phase in parentheses is what a plot worker (:class:`swellgrow.io.plots.PlotWorker`)
+   spends on ``profiles.png`` once it has the data: its layout is made beforehand;
 2. the whole command in a fresh process, as a user runs it: ``run --out`` with and
    without ``--no-plots``, ``run --json`` (start-up and solve, no files), and the
    start-up alone (``--version``, ``run --help``, against ``python -c pass``);
+   ``run --out`` also with the plots forced in-process, into one worker process
+   and into one worker per plot (``SWELLGROW_PLOT_WORKER`` = 0, 1, 2; the command
+   itself starts one worker when a core is idle);
 3. the size of every file of the result folder (what ``du -b DIR/*`` prints).
 """
 
@@ -46,10 +51,12 @@ COMMAND = [sys.executable, "-m", "swellgrow"]
 TARGET = 2.0
 
 
-def command(args) -> float:
-    """Wall time of the command ``args`` in a fresh process (its output discarded)."""
+def command(args, env: dict[str, str] | None = None) -> float:
+    """Wall time of the command ``args`` in a fresh process (its output discarded), with
+    the environment variables ``env`` set in it."""
     t0 = time.perf_counter()
-    res = subprocess.run(args, capture_output=True, text=True, check=False)
+    environ = dict(os.environ, **(env or {}))
+    res = subprocess.run(args, capture_output=True, text=True, check=False, env=environ)
     seconds = time.perf_counter() - t0
     if res.returncode != 0:
         raise SystemExit(f"{' '.join(map(str, args))} failed:\n{res.stderr}")
@@ -77,10 +84,20 @@ def end_to_end(scenario: Path, repeat: int) -> dict[str, float]:
             ],
             "swellgrow run FILE --out DIR": [*COMMAND, "run", str(scenario), "--out", str(folder)],
         }
+        # the plots drawn in-process and by the plot worker whatever the load (the
+        # command itself starts the worker only when a core is idle)
+        forced = {
+            "  ... plots in-process": "0",
+            "  ... plot worker (1 process)": "1",
+            "  ... plot workers (1 per plot)": "2",
+        }
+        for name in forced:
+            variants[name] = variants["swellgrow run FILE --out DIR"]
         for _ in range(repeat):
             for name, args in variants.items():
                 shutil.rmtree(folder, ignore_errors=True)
-                times.setdefault(name, []).append(command(args))
+                env = {"SWELLGROW_PLOT_WORKER": forced[name]} if name in forced else None
+                times.setdefault(name, []).append(command(args, env))
     return {name: float(np.median(v)) for name, v in times.items()}
 
 
@@ -151,6 +168,16 @@ def phases_once(scenario_path: Path, folder: Path) -> dict[str, float]:
     if "profiles" in d:
         fig = lambda: plots.profiles_figure(full, title + " - profiles")  # noqa: E731
         clock("profiles.png", lambda: plots._save(fig(), folder, "profiles.png", files))
+        # what a plot worker does once it has the data: the layout was made before
+        views = plots._profile_views("r" in d["profiles"])
+        layout = plots._ProfilesLayout(
+            [f for f in plots.PROFILE_LABELS if f in d["profiles"]], views
+        )
+        fig = lambda: plots.profiles_figure(full, title + " - profiles", layout=layout)  # noqa: E731
+        clock(
+            "  (profiles.png, layout made beforehand)",
+            lambda: plots._save(fig(), folder, "profiles.png", files),
+        )
     return t
 
 
@@ -168,6 +195,11 @@ def phases(scenario: Path, repeat: int, folder: Path) -> dict[str, float]:
         run["process exit"] = ended - run.pop("end")
         runs.append(run)
     return {name: float(np.median([r[name] for r in runs])) for name in runs[0]}
+
+
+def _sum(t: dict[str, float]) -> float:
+    """The sum of the phases the command runs (not the alternatives in parentheses)."""
+    return sum(v for k, v in t.items() if not k.lstrip().startswith("("))
 
 
 def main(argv=None) -> int:
@@ -203,7 +235,7 @@ def main(argv=None) -> int:
         "solve_seconds": base,
         # the key of earlier versions of this script (tests/test_benchmarks.py reads it)
         "phases": {**t, "solve (baseline)": base},
-        "sum_of_phases": sum(t.values()),
+        "sum_of_phases": _sum(t),
         "commands": whole,
         "run_out_seconds": total,
         "run_out_over_no_plots": total / no_plots,
@@ -220,7 +252,7 @@ def main(argv=None) -> int:
     print("phases of run --out, each run in a fresh process   seconds   x solve  x no-plots")
     for name, seconds in t.items():
         print(f"  {name:<46} {seconds:>7.3f}  {seconds / base:>7.2f}  {seconds / no_plots:>8.2f}")
-    print(f"  {'sum of the phases':<46} {sum(t.values()):>7.3f}")
+    print(f"  {'sum of the phases':<46} {_sum(t):>7.3f}  (but those in parentheses)")
     print("whole commands, each in a fresh process")
     for name, seconds in whole.items():
         print(f"  {name:<46} {seconds:>7.3f}  {seconds / base:>7.2f}  {seconds / no_plots:>8.2f}")

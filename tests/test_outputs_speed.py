@@ -238,7 +238,7 @@ def test_overwriting_with_no_plots_removes_the_old_plots(tmp_path, small, capsys
 
     out = tmp_path / "out"
 
-    def fake_plots(summary, out_dir, *, files=None):  # a PNG without drawing one
+    def fake_plots(summary, out_dir, *, files=None, worker=None):  # a PNG without drawing one
         assert "profiles" in summary  # the plots get the profiles, summary.json does not
         path = Path(out_dir) / "timeseries.png"
         path.write_bytes(b"png")
@@ -525,3 +525,76 @@ def test_profiles_figure_draws_one_collection_per_panel_with_gaps_at_non_finite_
             assert bool(len(a.yaxis.get_majorticklocs())) == (j == 0)
             assert a.get_xlim() == rows[-1][j].get_xlim() and a.get_ylim() == row[0].get_ylim()
             assert _grid_at(a) == (_ticks_in_view(rows[-1][j].xaxis), _ticks_in_view(row[0].yaxis))
+
+
+# ------------------------------------------------------------------ plot worker
+def _small_summary(small) -> dict:
+    from swellgrow.io.present import result_dict
+
+    scn = load_scenario(small)
+    return dict(result_dict(solve(scn), scn), scenario=scn.source)
+
+
+def test_a_plot_worker_draws_the_same_pngs_as_in_process(small):
+    pytest.importorskip("matplotlib")
+    from swellgrow.io.plots import PLOTS, PlotWorker, _pngs
+
+    summary = _small_summary(small)
+    here = list(_pngs(summary))
+    assert [name for name, _ in here] == list(PLOTS)
+    for groups in ((PLOTS,), tuple((name,) for name in PLOTS)):  # one process, one per plot
+        worker = PlotWorker(groups)
+        worker.submit(summary)
+        assert worker.pngs() == here  # byte for byte, in the order of PLOTS
+
+
+def test_a_plot_worker_that_fails_or_is_not_used_gives_none_and_ends(small, tmp_path):
+    pytest.importorskip("matplotlib")
+    from swellgrow.io.plots import PlotWorker, plot_summary
+
+    summary = _small_summary(small)
+    worker = PlotWorker()
+    procs = [d._proc for d in worker._procs]
+    worker.close()  # never given a summary: it ends, nothing left running
+    assert all(p.poll() is not None for p in procs)
+    assert worker.pngs() is None
+    bad = dict(summary, profiles={"Jg": "not a table"})
+    broken = PlotWorker()
+    broken.submit(bad)  # fails in the worker
+    assert broken.pngs() is None
+    # plot_summary then draws in-process, which tells why
+    with pytest.raises(ValueError):
+        plot_summary(bad, tmp_path, worker=PlotWorker())
+    paths = plot_summary(summary, tmp_path, worker=PlotWorker())
+    assert [p.name for p in paths] == ["timeseries.png", "profiles.png"]
+
+
+def test_run_draws_the_same_plots_with_and_without_the_worker(tmp_path, small, monkeypatch):
+    pytest.importorskip("matplotlib")
+    images = {}
+    for how in ("0", "1"):
+        monkeypatch.setenv("SWELLGROW_PLOT_WORKER", how)
+        out = tmp_path / how
+        res = subprocess.run(
+            [sys.executable, "-m", "swellgrow", "run", str(small), "--out", str(out)],
+            capture_output=True,
+            text=True,
+            check=False,
+        )
+        assert res.returncode == 0, res.stderr
+        assert check_manifest(out) == []
+        images[how] = {p.name: p.read_bytes() for p in sorted(out.glob("*.png"))}
+    assert set(images["1"]) == {"timeseries.png", "profiles.png"}
+    assert images["0"] == images["1"]
+
+
+def test_a_prepared_profiles_layout_is_used_only_if_it_fits(small):
+    pytest.importorskip("matplotlib")
+    from swellgrow.io.plots import PROFILE_LABELS, _profile_views, _ProfilesLayout, profiles_figure
+
+    summary = _small_summary(small)
+    fitting = _ProfilesLayout(list(PROFILE_LABELS), _profile_views(True))
+    assert profiles_figure(summary, "p", layout=fitting) is fitting.fig
+    other = _ProfilesLayout(["Jg"], _profile_views(False))
+    fig = profiles_figure(summary, "p", layout=other)
+    assert fig is not other.fig and len(fig.axes) == len(fitting.fig.axes)

@@ -306,6 +306,7 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
             "             'inclusion'), dimension ('axisymmetric' | 'plane_strain' | '3d'),\n"
             "             refinement, grading, surface_cells, semi_axes, size, path,\n"
             "             surface_mu_bar | surface_flux, [[geometry.walls]] point, normal,\n"
+            "             wall_rounding (the walls' box with rounded edges, radius in R0),\n"
             "             [geometry.options] (film, inclusion), [geometry.medium] Gc_over_G, n\n"
             "             (a bonded confining medium: film, inclusion, mesh)   (fem)\n"
             "  [solver] rtol, atol, fixed_step, order (1-3; spherical), dt_max,\n"
@@ -630,6 +631,60 @@ class _FieldOutput:
 
 
 def _run(args: argparse.Namespace) -> int:
+    plotter = _start_plotter(args)
+    try:
+        return _run_with(args, plotter)
+    finally:
+        if plotter is not None:
+            plotter.close()  # unused (no plots after all, or the run stopped): ends it
+
+
+def _start_plotter(args: argparse.Namespace) -> Any:
+    """A :class:`swellgrow.io.plots.PlotWorker` if this command will draw the run plots.
+
+    Started first, before the imports of the solver, so that its own imports (matplotlib)
+    are done on another core by the time the plots are drawn.  Not under an MPI
+    launcher of several processes (every rank would start one) and not when the
+    environment variable ``SWELLGROW_PLOT_WORKER=0`` asks for the plots in-process.
+    """
+    if args.no_plots or (args.out is None and args.resume is None):
+        return None
+    how = os.environ.get("SWELLGROW_PLOT_WORKER", "auto")
+    if how == "0" or (how == "auto" and not _idle_core()):
+        return None
+    world: World = getattr(args, "world", None) or World(0, 1)
+    if world.size > 1:
+        return None
+    from swellgrow.io.plots import PLOTS, PlotWorker
+
+    return PlotWorker(tuple((name,) for name in PLOTS) if how == "2" else (PLOTS,))
+
+
+def _idle_core() -> bool:
+    """Whether a core is free for a plot worker: more CPUs than running processes.
+
+    On a machine whose cores are all busy a second process only shares them (the
+    plots took 0.3-1 s longer that way, measured with a run on the other core); this
+    command's own process is one of the running ones Linux counts in
+    ``/proc/loadavg`` (elsewhere: whether there are two CPUs at all).
+    """
+    try:
+        cpus = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        cpus = os.cpu_count() or 1
+    if cpus < 2:
+        return False
+    try:
+        with open("/proc/loadavg", encoding="ascii") as fh:
+            fields = fh.read().split()
+        running = int(fields[3].split("/")[0])  # this process included
+        recent = float(fields[0])
+    except (OSError, ValueError, IndexError):
+        return True
+    return running < cpus and recent < cpus
+
+
+def _run_with(args: argparse.Namespace, plotter: Any) -> int:
     from swellgrow.cli.progress import ProgressLine
     from swellgrow.errors import RunInterrupted
     from swellgrow.io.checkpoint import read_checkpoint, write_checkpoint
@@ -654,6 +709,12 @@ def _run(args: argparse.Namespace) -> int:
     if world.comm is not None and world.size > 1:
         out_dir = world.comm.bcast(out_dir, root=0)  # field files are written by all ranks
     fields = None
+    if plotter is not None and (
+        out_dir is None or getattr(get_model(scenario.model), "field_output", False)
+    ):
+        # a field-output (FEM) run takes minutes: its plots are drawn in-process
+        plotter.close()
+        plotter = None
     if out_dir is not None and getattr(get_model(scenario.model), "field_output", False):
         # field files are written by every rank together (collective), the rest by rank 0
         fields = _FieldOutput(out_dir, scenario.time.t_end, plots=not args.no_plots)
@@ -726,6 +787,7 @@ def _run(args: argparse.Namespace) -> int:
                 warn=_warn,
                 plots=not args.no_plots,
                 guard=_deferred_signals,
+                plotter=plotter,
             )
         except KeyboardInterrupt:
             raise RunInterrupted(

@@ -19,12 +19,14 @@ from pathlib import Path
 from typing import Any
 
 from swellgrow.errors import SwellgrowError
-from swellgrow.io.atomic import ResultSet, atomic_path
+from swellgrow.io.atomic import ResultSet, atomic_open
 
 __all__ = [
     "INSTALL_HINT",
     "PARAMETER_SYMBOLS",
+    "PLOTS",
     "PROFILE_LABELS",
+    "PlotWorker",
     "SERIES_LABELS",
     "fit_suptitle",
     "math_label",
@@ -126,26 +128,43 @@ def _no_minor_ticks(axis) -> None:
 
 #: Resolution of the run plots (8 pt text is 12 pixels high).
 DPI = 110
+#: The run plots, in the order they are drawn (``profiles.png`` for a model with profiles).
+PLOTS = ("timeseries.png", "profiles.png")
 
 
 def _save(fig, out_dir: Path, name: str, files: ResultSet | None) -> Path:
-    """Save ``fig`` as ``out_dir/name`` atomically (and into ``files``' manifest if given).
+    """Save ``fig`` as ``out_dir/name`` atomically (and into ``files``' manifest if given)."""
+    return _write_png(_png_bytes(fig), out_dir, name, files)
 
-    The figure is drawn once and its pixels written as an opaque RGB PNG at zlib level
-    3: ``savefig``'s RGBA at level 6 takes about twice as long to encode (a quarter of
+
+def _png_bytes(fig) -> bytes:
+    """``fig`` drawn once at :data:`DPI`, as the bytes of an opaque RGB PNG at zlib level 3.
+
+    ``savefig``'s RGBA at level 6 takes about twice as long to encode (a quarter of
     the time of ``profiles.png``) for a file only a few per cent smaller.
     """
+    import io
+
     from PIL import Image  # a dependency of matplotlib
 
-    target = files.path(name) if files is not None else atomic_path(Path(out_dir) / name)
     fig.set_dpi(DPI)
     fig.canvas.draw()
     size = fig.canvas.get_width_height()
     # the canvas' RGBA buffer as it is (PIL drops the alpha in C; a numpy slice of it
     # is not contiguous and was copied once more in Python)
     rgba = Image.frombuffer("RGBA", size, fig.canvas.buffer_rgba(), "raw", "RGBA", 0, 1)
-    with target as tmp:
-        rgba.convert("RGB").save(tmp, format="png", compress_level=3, dpi=(DPI, DPI))
+    out = io.BytesIO()
+    rgba.convert("RGB").save(out, format="png", compress_level=3, dpi=(DPI, DPI))
+    return out.getvalue()
+
+
+def _write_png(data: bytes, out_dir: Path, name: str, files: ResultSet | None) -> Path:
+    """Write the PNG ``data`` as ``out_dir/name`` atomically (into ``files`` if given)."""
+    if files is not None:
+        files.write(name, lambda fh: fh.write(data), binary=True)
+    else:
+        with atomic_open(Path(out_dir) / name, "wb") as fh:
+            fh.write(data)
     return Path(out_dir) / name
 
 
@@ -217,19 +236,235 @@ def time_label(unit: str) -> str:
 
 
 def plot_summary(
-    summary: dict[str, Any], out_dir: Path, *, files: ResultSet | None = None
+    summary: dict[str, Any],
+    out_dir: Path,
+    *,
+    files: ResultSet | None = None,
+    worker: PlotWorker | None = None,
 ) -> list[Path]:
     """Draw the standard plots of a run summary into ``out_dir``; returns the PNG paths.
 
-    Each PNG is written atomically; with ``files`` it joins that result set.
+    Each PNG is written atomically; with ``files`` it joins that result set.  With a
+    ``worker`` (:class:`PlotWorker`) the figures are drawn by it (given ``summary``
+    now unless :meth:`PlotWorker.submit` gave it already); if it fails they are drawn
+    here, so the result is the same either way.
     """
+    drawn = None
+    if worker is not None:
+        worker.submit(summary)
+        drawn = worker.pngs()
+    if drawn is None:
+        drawn = _pngs(summary)
+    return [_write_png(data, out_dir, name, files) for name, data in drawn]
+
+
+def _pngs(summary: dict[str, Any], names: tuple[str, ...] = PLOTS, layout=None):
+    """``(name, PNG bytes)`` of the run plots ``names`` of ``summary``, one at a time
+    (``layout``: of the profiles, see :func:`profiles_figure`)."""
     summary = _numbers(summary)
     title = run_title(summary)
-    paths = [_save(timeseries_figure(summary), out_dir, "timeseries.png", files)]
-    if "profiles" in summary:  # only a model with profiles writes them
-        fig = profiles_figure(summary, title + " - profiles")
-        paths.append(_save(fig, out_dir, "profiles.png", files))
-    return paths
+    if "timeseries.png" in names:
+        yield "timeseries.png", _png_bytes(timeseries_figure(summary))
+    if "profiles.png" in names and "profiles" in summary:  # a model with profiles
+        fig = profiles_figure(summary, title + " - profiles", layout=layout)
+        yield "profiles.png", _png_bytes(fig)
+
+
+class PlotWorker:
+    """Processes that draw the run plots while ``run --out`` does the rest.
+
+    The two PNGs of a tumor run took as long as everything else of ``run --out``
+    (importing matplotlib 0.4-0.6 s, laying out and rasterising 24 panels about 1 s,
+    all in Python), while the machine's other core was idle.  The command starts
+    the worker before its own imports: it imports matplotlib and parses the math
+    text of the labels while the command imports scipy and solves, then draws the
+    figures from the summary (:meth:`submit`) while the command writes the CSV,
+    JSON and NetCDF files.  It sends the PNG bytes back and the command writes them
+    into its result set, so the files and the manifest are those drawn in-process.
+
+    A worker that cannot start, fails or is interrupted gives ``None``
+    (:meth:`pngs`) and the caller draws in-process (which reports a missing
+    matplotlib as before).  Closing the command's input ends an idle worker, so a
+    command that stops early leaves no process behind.
+
+    Parameters
+    ----------
+    groups
+        The plots (of :data:`PLOTS`) each process draws: one process per group.
+    """
+
+    def __init__(self, groups: tuple[tuple[str, ...], ...] = (PLOTS,)) -> None:
+        self._procs = [p for p in (_Drawer(names) for names in groups) if p.alive]
+        self._submitted = False
+
+    def submit(self, summary: dict[str, Any]) -> None:
+        """Give the processes the ``summary`` to draw (once; later calls do nothing)."""
+        import pickle
+
+        if self._submitted or not self._procs:
+            return
+        self._submitted = True
+        data = pickle.dumps(summary, protocol=pickle.HIGHEST_PROTOCOL)
+        for proc in self._procs:
+            proc.send(data)
+
+    def pngs(self) -> list[tuple[str, bytes]] | None:
+        """``(name, PNG bytes)`` in :data:`PLOTS` order, or ``None`` if a process failed."""
+        if not self._submitted or not self._procs:
+            self.close()
+            return None
+        replies = [proc.reply() for proc in self._procs]
+        self.close()
+        if any(r is None for r in replies):
+            return None
+        drawn = dict(item for reply in replies for item in reply)
+        return [(name, drawn[name]) for name in PLOTS if name in drawn]
+
+    def close(self) -> None:
+        """End the processes (those still running) and release their pipes."""
+        procs, self._procs = self._procs, []
+        for proc in procs:
+            proc.close()
+
+
+class _Drawer:
+    """One process of a :class:`PlotWorker`: draws the plots ``names`` (``python -c``)."""
+
+    def __init__(self, names: tuple[str, ...]) -> None:
+        import subprocess
+        import sys
+
+        self._sender: Any = None
+        code = "from swellgrow.io.plots import _serve; _serve()"
+        try:
+            self._proc: Any = subprocess.Popen(
+                [sys.executable, "-c", code, *names],
+                stdin=subprocess.PIPE,
+                stdout=subprocess.PIPE,
+                env=_child_env(),
+            )
+        except OSError:
+            self._proc = None
+
+    @property
+    def alive(self) -> bool:
+        return self._proc is not None
+
+    def send(self, data: bytes) -> None:
+        """Send ``data`` from a thread: the process reads it only once its imports are
+        done, and the command goes on writing its files meanwhile."""
+        import threading
+
+        self._sender = threading.Thread(target=self._write, args=(data,), daemon=True)
+        self._sender.start()
+
+    def _write(self, data: bytes) -> None:
+        try:
+            self._proc.stdin.write(data)
+            self._proc.stdin.close()
+        except (OSError, ValueError, AttributeError):  # it ended: reply() says so
+            pass
+
+    def reply(self) -> list[tuple[str, bytes]] | None:
+        import pickle
+
+        if self._proc is None or self._sender is None:
+            return None
+        try:
+            out = self._proc.stdout.read()
+            self._proc.wait()
+            self._sender.join()
+            reply = pickle.loads(out) if self._proc.returncode == 0 and out else None
+        except (OSError, pickle.UnpicklingError, EOFError, ValueError):
+            reply = None
+        if not isinstance(reply, dict) or "pngs" not in reply:
+            return None
+        return list(reply["pngs"])
+
+    def close(self) -> None:
+        proc, self._proc = self._proc, None
+        if proc is None:
+            return
+        for pipe in (proc.stdin, proc.stdout):
+            try:
+                pipe.close()
+            except OSError:
+                pass
+        if proc.poll() is None:
+            proc.kill()
+        proc.wait()
+
+
+def _child_env() -> dict[str, str]:
+    """The environment of a :class:`PlotWorker`: this one, with swellgrow importable.
+
+    The folder holding this process's ``swellgrow`` package goes first on
+    ``PYTHONPATH``, so the worker imports the same code however this process found it.
+    """
+    import os
+
+    import swellgrow
+
+    env = dict(os.environ)
+    root = str(Path(swellgrow.__file__).resolve().parents[1])
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (root, env.get("PYTHONPATH")) if p)
+    return env
+
+
+def _serve() -> None:
+    """The body of a :class:`PlotWorker` (``python -c``; the plot names in ``sys.argv``).
+
+    Imports matplotlib and warms its caches, reads one pickled summary from stdin,
+    draws, and writes one pickled reply to stdout: ``{"pngs": [(name, bytes), ...]}``
+    or ``{"error": text}``.  An empty input (the command stopped) ends it quietly.
+    """
+    import os
+    import pickle
+    import signal
+    import sys
+
+    # Ctrl-C reaches the whole process group: the command decides what happens, and
+    # the worker ends with its input
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    names = tuple(sys.argv[1:]) or PLOTS
+    layout = None
+    try:
+        _warm_up()
+        if "profiles.png" in names:  # the layout of a spherical run's profiles
+            layout = _ProfilesLayout(list(PROFILE_LABELS), _profile_views(True))
+    except Exception:  # noqa: BLE001 - a missing matplotlib shows when drawn in-process
+        os._exit(1)
+    data = sys.stdin.buffer.read()
+    if not data:
+        os._exit(0)
+    try:
+        reply: dict[str, Any] = {"pngs": list(_pngs(pickle.loads(data), names, layout))}
+    except Exception as exc:  # noqa: BLE001 - reported by drawing in-process
+        reply = {"error": f"{type(exc).__name__}: {exc}"}
+    sys.stdout.buffer.write(pickle.dumps(reply, protocol=pickle.HIGHEST_PROTOCOL))
+    sys.stdout.buffer.flush()
+    # the worker's objects go with the process: no teardown, no final collection
+    os._exit(0 if "pngs" in reply else 1)
+
+
+def _warm_up() -> None:
+    """Import matplotlib and lay out the plots' texts once, while there is no data yet.
+
+    The math text of the labels and of the log decades is parsed once per text, size
+    and resolution (matplotlib caches it): this figure has the same texts at the same
+    size at :data:`DPI`, so the plots find them parsed, and the fonts loaded.
+    """
+    fig = new_figure((2.0, 9.0))
+    fig.set_dpi(DPI)
+    labels = [*SERIES_LABELS.values(), *PROFILE_LABELS.values(), time_label("tau_g")]
+    labels += [_symbol(v) for v in PROFILE_LABELS.values()]
+    for k, label in enumerate(labels):
+        fig.text(0.02, k / len(labels), label)
+    a = fig.add_axes((0.6, 0.05, 0.3, 0.9))
+    a.set_yscale("log")
+    a.set_ylim(1e-6, 1e6)  # every decade labelled: the ticks of the log rows and columns
+    _no_minor_ticks(a.yaxis)
+    fig.canvas.draw()
 
 
 def _numbers(summary: dict[str, Any]) -> dict[str, Any]:
@@ -288,7 +523,7 @@ def timeseries_figure(summary: dict[str, Any]):
     return fig
 
 
-def profiles_figure(summary: dict[str, Any], title: str):
+def profiles_figure(summary: dict[str, Any], title: str, *, layout: _ProfilesLayout | None = None):
     """The profiles of a summary: one row per field, columns against R, r and the rim depth.
 
     Each output time is one curve, coloured by time on one colour bar: a legend of
@@ -301,6 +536,10 @@ def profiles_figure(summary: dict[str, Any], title: str):
     so every one of the 18 panels still makes and draws its own ticks (about 300 tick
     objects, each a few lines and texts), which was most of the drawing time of
     ``run --out`` (benchmarks/outputs.py).  The limits are set once here instead.
+
+    ``layout`` is a :class:`_ProfilesLayout` made beforehand (a :class:`PlotWorker`
+    makes one while it waits for the data); it is used if it has these fields and
+    views, else a new one is made.
     """
     import numpy as np
     from matplotlib import cm, colors
@@ -313,13 +552,11 @@ def profiles_figure(summary: dict[str, Any], title: str):
     r_now = prof.get("r")
     # the dry reference sphere is R/R0 <= 1; the depth of a cell centre below its surface
     depth = np.maximum(1.0 - R, 1e-300)
-    views = [("R", r"reference radius $R/R_0$")]
-    if r_now is not None:
-        views.append(("r", r"current radius $r/R_0$"))
-    views.append(("depth", r"depth below the surface $1 - R/R_0$"))
+    views = _profile_views(r_now is not None)
     fields = [f for f in PROFILE_LABELS if f in prof]
-    fig = new_figure((4.3 * len(views) + 1.1, 1.95 * len(fields) + 1.25))
-    ax = fig.subplots(len(fields), len(views), squeeze=False)
+    if layout is None or layout.key != (tuple(fields), tuple(views)):
+        layout = _ProfilesLayout(fields, views)
+    fig, ax = layout.fig, layout.ax
     norm = colors.Normalize(min(t), max(t) if max(t) > min(t) else min(t) + 1.0)
     cmap = cm.viridis
     tint = [cmap(norm(ti)) for ti in t]
@@ -330,26 +567,18 @@ def profiles_figure(summary: dict[str, Any], title: str):
         drawn = rows[np.isfinite(rows)]
         log = key == "Jg" and drawn.size > 0 and bool(drawn.min() > 0)
         log = log and bool(drawn.max() <= _LOG_AXIS_MAX)
-        for j, (view, xlabel) in enumerate(views):
+        for j, (view, _) in enumerate(views):
             a = ax[i, j]
             if log:
-                a.set_yscale("log")
-            if view == "depth":
-                a.set_xscale("log")
+                a.set_yscale("log")  # (which sets the scale's own locators)
+            if j > 0:
+                a.yaxis.set_major_locator(NullLocator())
             xs = r_now if view == "r" else np.broadcast_to(R if view == "R" else depth, rows.shape)
             points = np.stack([xs, rows], axis=-1)  # (time, R, 2): one curve per time
             # a point that is not finite is left out: NaN breaks the curve there
             points[~np.isfinite(points).all(axis=-1)] = np.nan
             a.add_collection(LineCollection(points, colors=tint, linewidths=1.1))
             a.autoscale_view()
-            if i == last:
-                a.set_xlabel(xlabel)
-            else:
-                a.xaxis.set_major_locator(NullLocator())
-            if j > 0:
-                a.yaxis.set_major_locator(NullLocator())
-            # the words once per row; the symbol names the axis in the other columns
-            a.set_ylabel(PROFILE_LABELS[key] if j == 0 else _symbol(PROFILE_LABELS[key]))
             for axis in (a.xaxis, a.yaxis):
                 if axis.get_scale() == "log" or isinstance(axis.get_major_locator(), NullLocator):
                     _no_minor_ticks(axis)
@@ -363,25 +592,66 @@ def profiles_figure(summary: dict[str, Any], title: str):
         for a in ax[:, j]:
             # the depth decreases to the right: the surface on the right, as elsewhere
             a.set_xlim((hi, lo) if view == "depth" else (lo, hi))
-    width, height = fig.get_size_inches()
-    # fixed margins in inches: a layout engine would draw this large figure twice
-    fig.subplots_adjust(
-        left=1.0 / width,
-        right=1 - 1.25 / width,
-        bottom=0.6 / height,
-        top=1 - 0.55 / height,
-        hspace=0.12,
-        wspace=0.22,
-    )
     # after the layout: how many ticks an axis gets depends on its length
     for i in range(len(fields)):
         for j in range(len(views)):
             _grid(ax[i, j], ax[last, j].xaxis, ax[i, 0].yaxis)
-    bar = fig.add_axes((1 - 1.0 / width, 0.25, 0.18 / width, 0.5))
     mappable = cm.ScalarMappable(norm=norm, cmap=cmap)
-    fig.colorbar(mappable, cax=bar, label=time_label(summary.get("t_unit", "tau_g")))
+    fig.colorbar(mappable, cax=layout.bar, label=time_label(summary.get("t_unit", "tau_g")))
     fit_suptitle(fig, title)
     return fig
+
+
+def _profile_views(has_r: bool) -> list[tuple[str, str]]:
+    """The columns of the profiles figure: ``(view, x label)``."""
+    views = [("R", r"reference radius $R/R_0$")]
+    if has_r:
+        views.append(("r", r"current radius $r/R_0$"))
+    views.append(("depth", r"depth below the surface $1 - R/R_0$"))
+    return views
+
+
+class _ProfilesLayout:
+    """The panels of a profiles figure before its data: what does not depend on them.
+
+    One row per field of ``fields``, one column per view of ``views``
+    (:func:`_profile_views`), with the labels, the log depth axis, the ticks of
+    the outer panels only, the fixed margins and the colour bar's place.  About a
+    third of the figure's time, which a :class:`PlotWorker` spends before the data
+    come.  Used once, by :func:`profiles_figure`.
+    """
+
+    def __init__(self, fields: list[str], views: list[tuple[str, str]]) -> None:
+        from matplotlib.ticker import NullLocator
+
+        self.key = (tuple(fields), tuple(views))
+        fig = new_figure((4.3 * len(views) + 1.1, 1.95 * len(fields) + 1.25))
+        ax = fig.subplots(len(fields), len(views), squeeze=False)
+        last = len(fields) - 1
+        for i, key in enumerate(fields):
+            for j, (view, xlabel) in enumerate(views):
+                a = ax[i, j]
+                if view == "depth":
+                    a.set_xscale("log")
+                if i == last:
+                    a.set_xlabel(xlabel)
+                else:
+                    a.xaxis.set_major_locator(NullLocator())
+                # the words once per row; the symbol names the axis in the other columns
+                label = PROFILE_LABELS[key]
+                a.set_ylabel(label if j == 0 else _symbol(label))
+        width, height = fig.get_size_inches()
+        # fixed margins in inches: a layout engine would draw this large figure twice
+        fig.subplots_adjust(
+            left=1.0 / width,
+            right=1 - 1.25 / width,
+            bottom=0.6 / height,
+            top=1 - 0.55 / height,
+            hspace=0.12,
+            wspace=0.22,
+        )
+        self.bar = fig.add_axes((1 - 1.0 / width, 0.25, 0.18 / width, 0.5))
+        self.fig, self.ax = fig, ax
 
 
 def _union(limits) -> tuple[float, float]:

@@ -23,7 +23,7 @@ import csv
 import math
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from swellgrow import __version__
 from swellgrow.io.atomic import MANIFEST, ResultSet, atomic_open, is_temporary
@@ -36,6 +36,9 @@ from swellgrow.io.columns import (
 )
 from swellgrow.io.jsonout import dumps, dumps_lines
 from swellgrow.io.present import result_dict
+
+if TYPE_CHECKING:
+    from swellgrow.io.plots import PlotWorker
 
 __all__ = [
     "OWNED",
@@ -183,6 +186,7 @@ def write_results(
     extras: bool = True,
     plots: bool = True,
     guard: Callable[[], contextlib.AbstractContextManager] = contextlib.nullcontext,
+    plotter: PlotWorker | None = None,
 ) -> list[Path]:
     """Write the result files into ``out_dir`` (created if needed); returns their paths.
 
@@ -196,11 +200,27 @@ def write_results(
     A file of an earlier result that this result does not have (``profiles.*`` of
     a spherical run in a folder now written by a uniform one, or the PNGs of a run
     written again without plots) is removed, so the folder holds one result only.
+
+    A ``plotter`` (:class:`swellgrow.io.plots.PlotWorker`, started by the caller
+    early) draws the PNGs in a second process while the other files are written
+    here; it is closed when this returns, whether or not it was used.
     """
+    try:
+        return _write_results(out_dir, result, scenario, warn, extras, plots, guard, plotter)
+    finally:
+        if plotter is not None:
+            plotter.close()
+
+
+def _write_results(out_dir, result, scenario, warn, extras, plots, guard, plotter) -> list[Path]:
     from swellgrow.errors import SwellgrowError
 
     d = result_dict(result, scenario)
     summary = summary_dict(d, scenario.source)
+    # the plots draw the profiles too: from the dict, not from summary.json
+    drawn = dict(d, scenario=scenario.source, version=__version__)
+    if plotter is not None and extras and plots and d["t"]:
+        plotter.submit(drawn)  # drawn there while the files below are written here
     files = ResultSet(
         out_dir,
         meta={"swellgrow_version": __version__, "model": d["model"], "complete": d["complete"]},
@@ -223,8 +243,10 @@ def write_results(
     def png() -> None:
         from swellgrow.io.plots import plot_summary  # matplotlib only when it is used
 
-        # the plots draw the profiles too: from the dict, not from summary.json
-        plot_summary(dict(d, scenario=scenario.source, version=__version__), out_dir, files=files)
+        if plotter is None:
+            plot_summary(drawn, out_dir, files=files)
+        else:
+            plot_summary(drawn, out_dir, files=files, worker=plotter)
 
     for make in (netcdf, png) if plots else (netcdf,):
         try:
