@@ -598,3 +598,13 @@ def test_a_prepared_profiles_layout_is_used_only_if_it_fits(small):
     other = _ProfilesLayout(["Jg"], _profile_views(False))
     fig = profiles_figure(summary, "p", layout=other)
     assert fig is not other.fig and len(fig.axes) == len(fitting.fig.axes)
+
+
+def test_prepared_layouts_draw_the_same_pngs(small):
+    pytest.importorskip("matplotlib")
+    from swellgrow.io.plots import PLOTS, _layouts, _pngs, _TimeseriesLayout, timeseries_figure
+
+    summary = _small_summary(small)
+    assert list(_pngs(summary, PLOTS, _layouts(PLOTS))) == list(_pngs(summary))
+    days = _TimeseriesLayout("day")  # another time unit: not used
+    assert timeseries_figure(summary, layout=days) is not days.fig

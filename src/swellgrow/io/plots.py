@@ -42,8 +42,12 @@ __all__ = [
 INSTALL_HINT = 'pip install "swellgrow[plot]"'
 
 
-def new_figure(size: tuple[float, float], *, what: str = "plots", note: str = ""):
+def new_figure(
+    size: tuple[float, float], *, what: str = "plots", note: str = "", dpi: float | None = None
+):
     """A matplotlib ``Figure`` of ``size`` inches on the Agg canvas (no GUI, no pyplot state).
+
+    ``dpi``: its resolution (matplotlib's default if not given).
 
     Raises
     ------
@@ -57,7 +61,7 @@ def new_figure(size: tuple[float, float], *, what: str = "plots", note: str = ""
     except ImportError:
         tail = f" ({note})" if note else ""
         raise SwellgrowError(f"{what} need matplotlib: {INSTALL_HINT}{tail}") from None
-    fig = Figure(figsize=size)
+    fig = Figure(figsize=size, dpi=dpi)
     FigureCanvasAgg(fig)
     return fig
 
@@ -82,7 +86,9 @@ def fit_suptitle(fig, text: str, *, y: float = 0.98, fontsize: float = 12.0, pad
 
 
 def _figure(nrows: int, ncols: int, size: tuple[float, float]):
-    fig = new_figure(size)
+    # at the resolution it is saved at: a change of it makes a new renderer, which
+    # lays out the texts again
+    fig = new_figure(size, dpi=DPI)
     return fig, fig.subplots(nrows, ncols, squeeze=False)
 
 
@@ -258,16 +264,29 @@ def plot_summary(
     return [_write_png(data, out_dir, name, files) for name, data in drawn]
 
 
-def _pngs(summary: dict[str, Any], names: tuple[str, ...] = PLOTS, layout=None):
+def _pngs(summary: dict[str, Any], names: tuple[str, ...] = PLOTS, layouts=None):
     """``(name, PNG bytes)`` of the run plots ``names`` of ``summary``, one at a time
-    (``layout``: of the profiles, see :func:`profiles_figure`)."""
+    (``layouts``: prepared ones by plot name, see :func:`_layouts`)."""
+    layouts = layouts or {}
     summary = _numbers(summary)
     title = run_title(summary)
     if "timeseries.png" in names:
-        yield "timeseries.png", _png_bytes(timeseries_figure(summary))
+        fig = timeseries_figure(summary, layout=layouts.get("timeseries.png"))
+        yield "timeseries.png", _png_bytes(fig)
     if "profiles.png" in names and "profiles" in summary:  # a model with profiles
-        fig = profiles_figure(summary, title + " - profiles", layout=layout)
+        fig = profiles_figure(summary, title + " - profiles", layout=layouts.get("profiles.png"))
         yield "profiles.png", _png_bytes(fig)
+
+
+def _layouts(names: tuple[str, ...]) -> dict[str, Any]:
+    """Layouts of the plots ``names`` for the usual case (time in tau_g; a spherical
+    run's profiles), which a :class:`PlotWorker` makes while it waits for the data."""
+    layouts: dict[str, Any] = {}
+    if "timeseries.png" in names:
+        layouts["timeseries.png"] = _TimeseriesLayout("tau_g")
+    if "profiles.png" in names:
+        layouts["profiles.png"] = _ProfilesLayout(list(PROFILE_LABELS), _profile_views(True))
+    return layouts
 
 
 class PlotWorker:
@@ -327,6 +346,10 @@ class PlotWorker:
             proc.close()
 
 
+#: How long a :class:`PlotWorker` may draw before it counts as failed (seconds).
+_REPLY_SECONDS = 600.0
+
+
 class _Drawer:
     """One process of a :class:`PlotWorker`: draws the plots ``names`` (``python -c``)."""
 
@@ -370,13 +393,15 @@ class _Drawer:
 
         if self._proc is None or self._sender is None:
             return None
+        import subprocess
+
         try:
-            out = self._proc.stdout.read()
-            self._proc.wait()
-            self._sender.join()
+            self._sender.join()  # it has closed the worker's input
+            self._proc.stdin = None
+            out, _ = self._proc.communicate(timeout=_REPLY_SECONDS)
             reply = pickle.loads(out) if self._proc.returncode == 0 and out else None
-        except (OSError, pickle.UnpicklingError, EOFError, ValueError):
-            reply = None
+        except (OSError, subprocess.TimeoutExpired, pickle.UnpicklingError, EOFError, ValueError):
+            reply = None  # (a worker that hangs is killed by close())
         if not isinstance(reply, dict) or "pngs" not in reply:
             return None
         return list(reply["pngs"])
@@ -387,7 +412,8 @@ class _Drawer:
             return
         for pipe in (proc.stdin, proc.stdout):
             try:
-                pipe.close()
+                if pipe is not None:
+                    pipe.close()
             except OSError:
                 pass
         if proc.poll() is None:
@@ -427,18 +453,16 @@ def _serve() -> None:
     # the worker ends with its input
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     names = tuple(sys.argv[1:]) or PLOTS
-    layout = None
     try:
         _warm_up()
-        if "profiles.png" in names:  # the layout of a spherical run's profiles
-            layout = _ProfilesLayout(list(PROFILE_LABELS), _profile_views(True))
+        layouts = _layouts(names)
     except Exception:  # noqa: BLE001 - a missing matplotlib shows when drawn in-process
         os._exit(1)
     data = sys.stdin.buffer.read()
     if not data:
         os._exit(0)
     try:
-        reply: dict[str, Any] = {"pngs": list(_pngs(pickle.loads(data), names, layout))}
+        reply: dict[str, Any] = {"pngs": list(_pngs(pickle.loads(data), names, layouts))}
     except Exception as exc:  # noqa: BLE001 - reported by drawing in-process
         reply = {"error": f"{type(exc).__name__}: {exc}"}
     sys.stdout.buffer.write(pickle.dumps(reply, protocol=pickle.HIGHEST_PROTOCOL))
@@ -448,22 +472,15 @@ def _serve() -> None:
 
 
 def _warm_up() -> None:
-    """Import matplotlib and lay out the plots' texts once, while there is no data yet.
+    """Import matplotlib, build its math text parser and load the fonts, before the data.
 
-    The math text of the labels and of the log decades is parsed once per text, size
-    and resolution (matplotlib caches it): this figure has the same texts at the same
-    size at :data:`DPI`, so the plots find them parsed, and the fonts loaded.
+    What the first figure of a process pays once: the parsed texts themselves are
+    cached per renderer (per figure), so parsing the labels here would not help.
     """
-    fig = new_figure((2.0, 9.0))
-    fig.set_dpi(DPI)
-    labels = [*SERIES_LABELS.values(), *PROFILE_LABELS.values(), time_label("tau_g")]
-    labels += [_symbol(v) for v in PROFILE_LABELS.values()]
-    for k, label in enumerate(labels):
-        fig.text(0.02, k / len(labels), label)
-    a = fig.add_axes((0.6, 0.05, 0.3, 0.9))
-    a.set_yscale("log")
-    a.set_ylim(1e-6, 1e6)  # every decade labelled: the ticks of the log rows and columns
-    _no_minor_ticks(a.yaxis)
+    fig = new_figure((2.0, 1.0), dpi=DPI)
+    fig.text(
+        0.0, 0.5, r"time $\bar{J}_0^g/\Gamma\,\tau_\theta\,(\mu - \mu^*)\,\mathdefault{10^{-5}}$"
+    )
     fig.canvas.draw()
 
 
@@ -485,42 +502,64 @@ def run_title(summary: dict[str, Any]) -> str:
     return title
 
 
-def timeseries_figure(summary: dict[str, Any]):
-    """The time series of a run summary (the figure of ``timeseries.png``)."""
+#: The panels of the time series: ``(series, scale)`` (a log one only if positive).
+_SERIES_PANELS = (
+    ("J_over_J0", "log"),
+    ("Js_mean", "linear"),
+    ("Jg_mean", "log"),
+    ("pressure", "linear"),
+    ("growth_rate_mean", "linear"),
+)
+
+
+def timeseries_figure(summary: dict[str, Any], *, layout: _TimeseriesLayout | None = None):
+    """The time series of a run summary (the figure of ``timeseries.png``).
+
+    ``layout``: a :class:`_TimeseriesLayout` made beforehand for this time unit, or
+    ``None`` (a new one).
+    """
     summary = _numbers(summary)
     t = summary["t"]
-    tl = time_label(summary.get("t_unit", "tau_g"))
-    fig, ax = _figure(2, 3, (14, 7.5))
-    panels = [
-        ("J_over_J0", "log"),
-        ("Js_mean", "linear"),
-        ("Jg_mean", "log"),
-        ("pressure", "linear"),
-        ("growth_rate_mean", "linear"),
-    ]
-    for a, (key, scale) in zip(ax.flat, panels, strict=False):
+    unit = summary.get("t_unit", "tau_g")
+    if layout is None or layout.unit != unit:
+        layout = _TimeseriesLayout(unit)
+    for a, (key, scale) in zip(layout.axes, _SERIES_PANELS, strict=True):
         label = SERIES_LABELS[key]
         if scale == "log" and min(summary[key]) > 0:
             _log_panel(a, t, summary[key], label, marker="o", ms=3)
         else:
             a.plot(t, summary[key], marker="o", ms=3)
             a.set_ylabel(label)
-        a.set_xlabel(tl)
         a.grid(alpha=0.3)
-    fig.delaxes(ax.flat[-1])
-    width, height = fig.get_size_inches()
-    # fixed margins in inches, wide enough for the tick and axis labels: tight_layout
-    # would draw the whole figure once more only to measure them
-    fig.subplots_adjust(
-        left=0.95 / width,
-        right=1 - 0.25 / width,
-        bottom=0.65 / height,
-        top=1 - 0.6 / height,
-        hspace=0.32,
-        wspace=0.3,
-    )
-    fit_suptitle(fig, run_title(summary))
-    return fig
+    fit_suptitle(layout.fig, run_title(summary))
+    return layout.fig
+
+
+class _TimeseriesLayout:
+    """The panels of a time series figure before its data (see :class:`_ProfilesLayout`):
+    the figure, its five panels with their time axes, the fixed margins, the ticks."""
+
+    def __init__(self, unit: str) -> None:
+        self.unit = unit
+        fig, ax = _figure(2, 3, (14, 7.5))
+        self.axes = list(ax.flat[: len(_SERIES_PANELS)])
+        for a in self.axes:
+            a.set_xlabel(time_label(unit))
+        fig.delaxes(ax.flat[-1])
+        width, height = fig.get_size_inches()
+        # fixed margins in inches, wide enough for the tick and axis labels: tight_layout
+        # would draw the whole figure once more only to measure them
+        fig.subplots_adjust(
+            left=0.95 / width,
+            right=1 - 0.25 / width,
+            bottom=0.65 / height,
+            top=1 - 0.6 / height,
+            hspace=0.32,
+            wspace=0.3,
+        )
+        for a in self.axes:
+            _make_ticks(a)
+        self.fig = fig
 
 
 def profiles_figure(summary: dict[str, Any], title: str, *, layout: _ProfilesLayout | None = None):
@@ -577,7 +616,7 @@ def profiles_figure(summary: dict[str, Any], title: str, *, layout: _ProfilesLay
             points = np.stack([xs, rows], axis=-1)  # (time, R, 2): one curve per time
             # a point that is not finite is left out: NaN breaks the curve there
             points[~np.isfinite(points).all(axis=-1)] = np.nan
-            a.add_collection(LineCollection(points, colors=tint, linewidths=1.1))
+            a.add_collection(LineCollection(points, edgecolors=tint, linewidths=1.1))
             a.autoscale_view()
             for axis in (a.xaxis, a.yaxis):
                 if axis.get_scale() == "log" or isinstance(axis.get_major_locator(), NullLocator):
@@ -600,6 +639,24 @@ def profiles_figure(summary: dict[str, Any], title: str, *, layout: _ProfilesLay
     fig.colorbar(mappable, cax=layout.bar, label=time_label(summary.get("t_unit", "tau_g")))
     fit_suptitle(fig, title)
     return fig
+
+
+#: Ticks an axis of a prepared layout gets beforehand (:func:`_make_ticks`).
+_TICKS = 10
+
+
+def _make_ticks(a) -> None:
+    """Create the tick objects of the axes ``a`` that will have ticks, before its data.
+
+    matplotlib makes them when it first draws an axis, as many as its locator gives
+    (each tick two lines, a grid line and two texts, about 1 ms): a layout made
+    beforehand has them ready, and the draw only moves and labels them.
+    """
+    from matplotlib.ticker import NullLocator
+
+    for axis in (a.xaxis, a.yaxis):
+        if not isinstance(axis.get_major_locator(), NullLocator):
+            axis.get_major_ticks(_TICKS)
 
 
 def _profile_views(has_r: bool) -> list[tuple[str, str]]:
@@ -625,7 +682,7 @@ class _ProfilesLayout:
         from matplotlib.ticker import NullLocator
 
         self.key = (tuple(fields), tuple(views))
-        fig = new_figure((4.3 * len(views) + 1.1, 1.95 * len(fields) + 1.25))
+        fig = new_figure((4.3 * len(views) + 1.1, 1.95 * len(fields) + 1.25), dpi=DPI)
         ax = fig.subplots(len(fields), len(views), squeeze=False)
         last = len(fields) - 1
         for i, key in enumerate(fields):
@@ -637,9 +694,12 @@ class _ProfilesLayout:
                     a.set_xlabel(xlabel)
                 else:
                     a.xaxis.set_major_locator(NullLocator())
+                if j > 0:
+                    a.yaxis.set_major_locator(NullLocator())
                 # the words once per row; the symbol names the axis in the other columns
                 label = PROFILE_LABELS[key]
                 a.set_ylabel(label if j == 0 else _symbol(label))
+                _make_ticks(a)
         width, height = fig.get_size_inches()
         # fixed margins in inches: a layout engine would draw this large figure twice
         fig.subplots_adjust(
@@ -679,7 +739,7 @@ def _grid(a, xaxis, yaxis) -> None:
             LineCollection(
                 lines,
                 transform=transform,
-                colors="#b0b0b0",
+                edgecolors="#b0b0b0",
                 linewidths=0.8,
                 alpha=0.3,
                 zorder=1.0,
