@@ -273,8 +273,8 @@ def test_sealed_surface_from_the_scenario_keeps_the_volume():
 
 
 def test_solver_keys_and_fem_options_reach_the_fem_options(fake):
-    """``[solver] dt_max, check_stability, wall_penalty, wall_smoothing`` and ``fem_options``
-    set FemOptions."""
+    """``[solver] dt_max, check_stability, after_instability, wall_penalty, wall_smoothing``
+    and ``fem_options`` set FemOptions."""
     scn = copy.deepcopy(BASE)
     scn["solver"] = {
         "rtol": 1e-5,
@@ -282,11 +282,17 @@ def test_solver_keys_and_fem_options_reach_the_fem_options(fake):
         "check_stability": False,
         "wall_penalty": 40.0,
         "wall_smoothing": 1e-3,
+        "after_instability": "continue",
     }
     solve(parse_scenario(scn))
     options = fake.calls[-1]["options"]
     assert (options.dt_max, options.check_stability, options.wall_penalty) == (0.05, False, 40.0)
     assert options.wall_smoothing == 1e-3
+    assert options.after_instability == "continue"
+    scn_bad = copy.deepcopy(scn)
+    scn_bad["solver"]["after_instability"] = "ignore"
+    with pytest.raises(ParameterError, match="solver.after_instability"):
+        parse_scenario(scn_bad)
     for bad in (-1e-3, 2.0, "wide"):
         scn_bad = copy.deepcopy(scn)
         scn_bad["solver"]["wall_smoothing"] = bad
@@ -301,11 +307,14 @@ def test_solver_keys_and_fem_options_reach_the_fem_options(fake):
         solve(parse_scenario(scn), fem_options={"dt_min": 0.01})
 
 
-@pytest.mark.parametrize("key", ["dt_max", "check_stability", "wall_penalty", "wall_smoothing"])
+@pytest.mark.parametrize(
+    "key", ["dt_max", "check_stability", "after_instability", "wall_penalty", "wall_smoothing"]
+)
 def test_fem_solver_keys_are_refused_by_the_spherical_model(key):
     scn = copy.deepcopy(BASE)
     scn["model"] = "spherical"
     del scn["geometry"]
-    scn["solver"] = {key: False if key == "check_stability" else 0.1}
+    value = {"check_stability": False, "after_instability": "stop"}.get(key, 0.1)
+    scn["solver"] = {key: value}
     with pytest.raises(ParameterError, match=f"solver.{key}: applies to the fem model only"):
         parse_scenario(scn)

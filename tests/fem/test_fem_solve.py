@@ -20,7 +20,7 @@ import ufl
 from dolfinx import fem
 from scipy.special import expit
 
-from swellgrow.errors import ConvergenceError
+from swellgrow.errors import ConvergenceError, ParameterError
 from swellgrow.fem.meshes import build_mesh
 from swellgrow.fem.solve import FemOptions, FemProblem, FemSolver, solve_fem
 from swellgrow.models.loading import ConstantPressure
@@ -211,6 +211,34 @@ def test_loss_of_stability_stops_the_run_and_keeps_the_results():
     assert ev["stable_until"] < ev["instability_time"] <= partial.t[-1]
     assert ev["instability_time"] - ev["stable_until"] < 0.05
     assert np.all(np.isfinite(partial.series["J_over_J0"]))
+
+    # after_instability = "continue": the same onset, recorded, and the run goes on to t_end
+    # along the symmetric branch, its message saying so; the states before are the same
+    cont = solve_fem(
+        FemProblem(p.law, p.eps),
+        build_mesh("sphere", "axisymmetric", 1),
+        ConstantPressure(0.0),
+        t_end=2.25,
+        output_times=[1.0, 1.75, 2.25],
+        options=FemOptions(rtol=1e-5, atol=1e-5, after_instability="continue"),
+    )
+    assert cont.complete and "went on along the symmetric branch" in cont.message
+    assert cont.events["instability_time"] == ev["instability_time"]
+    assert cont.events["stable_until"] == ev["stable_until"]
+    np.testing.assert_allclose(cont.t, [0.0, 1.0, 1.75, 2.25])
+    np.testing.assert_allclose(
+        cont.series["J_over_J0"][:3], partial.series["J_over_J0"][:3], rtol=1e-12
+    )
+    assert cont.series["J_over_J0"][3] > cont.series["J_over_J0"][2]
+    with pytest.raises(ParameterError, match="after_instability"):
+        solve_fem(
+            FemProblem(p.law, p.eps),
+            build_mesh("sphere", "axisymmetric", 0),
+            ConstantPressure(0.0),
+            t_end=0.1,
+            output_times=[0.1],
+            options=FemOptions(after_instability="go on"),
+        )
 
 
 def _transient_run(half_disc, fluxes, t_end=0.2):

@@ -144,7 +144,11 @@ class FemOptions:
     steps, about 2e-3 at ``t = 5`` of free growth under fast diffusion with the
     defaults (``J`` is cubic in ``F^g``).  ``check_stability``: the inertia of the
     frozen-growth tangent after every accepted step (:mod:`swellgrow.fem.stability`),
-    about as costly as one Newton iteration.
+    about as costly as one Newton iteration.  ``after_instability``: where the check
+    flips, ``"stop"`` (a ``ConvergenceError``, the results so far kept) or
+    ``"continue"``: the onset is bisected and recorded in the events as for a stop
+    (``instability_time``, ``stable_until``), the run goes on along the symmetric branch,
+    unstable from there (no more checks), and its ``message`` says so.
 
     ``wall_penalty``: the penalty of the walls in units of ``G/R0`` per unit
     penetration, ``None`` for ``1e3`` over the smallest surface element size, which
@@ -165,6 +169,7 @@ class FemOptions:
     max_steps: int = 5000
     petsc_options: Mapping[str, Any] = field(default_factory=dict)
     check_stability: bool = True
+    after_instability: str = "stop"
     wall_penalty: float | None = None
     wall_smoothing: float = 0.0
     quadrature_degree: int = 4
@@ -797,6 +802,10 @@ def solve_fem(
     if not (math.isfinite(t_end) and t_end > 0):
         raise ParameterError(f"t_end must be finite and > 0, got {t_end!r}")
     outs = sorted({float(t) for t in output_times if 0.0 < float(t) <= t_end} | {float(t_end)})
+    if options.after_instability not in ("stop", "continue"):
+        raise ParameterError(
+            f"after_instability must be 'stop' or 'continue', got {options.after_instability!r}"
+        )
     wall0 = _time.perf_counter()
     sol = FemSolver(problem, body, loading, options)
     stats = sol.stats
@@ -805,10 +814,14 @@ def solve_fem(
         events.update(contact_time=None, burst_time=None)
     rows: list[dict[str, float]] = []
     times: list[float] = []
-    state: dict[str, float] = {}
+    state: dict[str, Any] = {}  # J0, and the note of a passed instability
 
     def run(complete: bool, message: str) -> FemRun:
         stats["wall_time"] = _time.perf_counter() - wall0
+        note = state.get("unstable_note")
+        if note and note not in message:
+            # a failure after a passed instability: on the unstable branch, say so
+            message = f"{message}; before that, {note.removeprefix('fem: ')}"
         series = {k: np.array([r[k] for r in rows]) for k in SERIES}
         ev = dict(events)
         if getattr(loading, "shell", None) is not None:
@@ -899,8 +912,6 @@ def solve_fem(
         events["instability_time"] = t_unstable
         events["stable_until"] = prev
         events["instability_mode"] = rep.mode_l  # Legendre degree (axisymmetric bodies)
-        if not times or times[-1] != t:
-            record(t)  # the first unstable state is kept, marked by the message
         mode = ""
         if rep.mode_l is not None:
             mode = f", mode l = {rep.mode_l} (wavelength {rep.wavelength:.3g} R0 on the surface)"
@@ -915,12 +926,23 @@ def solve_fem(
             if len(rep.eigenvalues)
             else " (the eigensolver found none of them: mode unknown)"
         )
-        msg = (
+        lost = (
             f"fem: the symmetric solution lost stability between t = {prev:.6g} and "
             f"t = {t_unstable:.6g} tau_g (bisected in the step to t = {t:.6g}; "
             f"{rep.response} tangent at frozen growth: {rep.n_negative} "
-            f"negative eigenvalue(s){smallest}{mode}){limited}; the results up to "
-            f"t = {t:.6g} are kept, the last one on the unstable symmetric branch"
+            f"negative eigenvalue(s){smallest}{mode}){limited}"
+        )
+        if options.after_instability == "continue":
+            state["unstable_note"] = (
+                f"{lost}; the run went on along the symmetric branch (after_instability = "
+                f"'continue'): its results after t = {prev:.6g} are on that branch, unstable"
+            )
+            return
+        if not times or times[-1] != t:
+            record(t)  # the first unstable state is kept, marked by the message
+        msg = (
+            f"{lost}; the results up to t = {t:.6g} are kept, the last one on the unstable "
+            "symmetric branch"
         )
         raise ConvergenceError(msg, time=t, partial=run(False, msg))
 
@@ -1003,7 +1025,7 @@ def solve_fem(
         if burst_time is not None and not loading.burst and t >= burst_time:
             loading.burst = True
             hist_t, hist_x = [t], [sol.w.x.array.copy()]  # the load jumps: restart at BDF1
-        if options.check_stability:
+        if options.check_stability and "unstable_note" not in state:
             check_stability(t, hist_t[-2] if len(hist_t) > 1 else 0.0)
         if progress is not None:
             progress(t)
@@ -1013,7 +1035,7 @@ def solve_fem(
             record(t)
             i_out += 1
         h = h_next
-    return run(True, "")
+    return run(True, state.get("unstable_note", ""))
 
 
 def output_fields(sol: FemSolver) -> dict[str, Any]:

@@ -299,6 +299,7 @@ def solve_fem_scenario(
             ("atol", sv.atol),
             ("dt_max", sv.dt_max),
             ("check_stability", sv.check_stability),
+            ("after_instability", sv.after_instability),
             ("wall_penalty", sv.wall_penalty),
             ("wall_smoothing", sv.wall_smoothing),
         )

@@ -332,6 +332,10 @@ def _mesh(sec: _Section | None) -> MeshSpec:
     return spec
 
 
+#: ``[solver] after_instability`` (fem): what a run does where its stability check flips
+AFTER_INSTABILITY = ("stop", "continue")
+
+
 def _solver(sec: _Section | None) -> SolverSpec:
     if sec is None:
         return SolverSpec()
@@ -346,6 +350,7 @@ def _solver(sec: _Section | None) -> SolverSpec:
             "dt_max", default=None, low=0, low_open=True, allowed="a step > 0 (units of tau_g)"
         ),
         check_stability=sec.boolean("check_stability", None),
+        after_instability=sec.string("after_instability", AFTER_INSTABILITY, None),
         wall_penalty=sec.number(
             "wall_penalty",
             default=None,
@@ -477,6 +482,7 @@ def _parse_dimensionless(data: Mapping[str, Any], base_dir: str | Path | None = 
         "solver.order": solver.order is not None,
         "solver.dt_max": solver.dt_max is not None,
         "solver.check_stability": solver.check_stability is not None,
+        "solver.after_instability": solver.after_instability is not None,
         "solver.wall_penalty": solver.wall_penalty is not None,
         "solver.wall_smoothing": solver.wall_smoothing is not None,
         "stability": stability is not None,

@@ -23,6 +23,7 @@ OPTIONAL_SCENARIO_KEYS = (
     "solver.order",
     "solver.dt_max",
     "solver.check_stability",
+    "solver.after_instability",
     "solver.wall_penalty",
     "solver.wall_smoothing",
     "stability",
@@ -33,6 +34,7 @@ OPTIONAL_SCENARIO_KEYS = (
 FEM_SOLVER_KEYS = (
     "solver.dt_max",
     "solver.check_stability",
+    "solver.after_instability",
     "solver.wall_penalty",
     "solver.wall_smoothing",
 )
