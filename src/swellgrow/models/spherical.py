@@ -28,7 +28,6 @@ from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
 import numpy as np
-from scipy.special import expit
 
 from swellgrow.errors import (
     ConvergenceError,
@@ -39,12 +38,12 @@ from swellgrow.models.base import MAX_CHECKPOINTS, Result, checkpoint_times
 from swellgrow.models.loading import Loading, build_loading
 from swellgrow.models.material_groups import growth_groups
 from swellgrow.numerics import spherical_fv as fv
-from swellgrow.numerics import spherical_stability as stab
 from swellgrow.numerics.bdf import BDF, BDFOptions, IntegratorState
 from swellgrow.numerics.mesh import RadialMesh
 from swellgrow.physics import limits as L
 from swellgrow.physics.law import NEO_HOOKEAN, free_swelling_logit
 from swellgrow.physics.mixing import mu_mix_bar
+from swellgrow.physics.special import expit
 from swellgrow.scenario.model_rules import MODEL_RULES
 from swellgrow.scenario.schema import Scenario, StabilitySpec
 
@@ -739,6 +738,9 @@ class SphericalDriver:
 
     def _stability_margins(self, n: int) -> np.ndarray:
         """Margins ``(n, n_ells)`` of the first ``n`` saved states (computed once each)."""
+        # imported here, not with the module: only a run with a [stability] check needs it
+        from swellgrow.numerics import spherical_stability as stab
+
         drained = self.scn.stability.drained
         ip = ROW_SCALARS.index("pressure")
         with one_blas_thread():

@@ -61,7 +61,6 @@ from functools import lru_cache
 
 import numpy as np
 import scipy.linalg as sla
-from scipy.special import eval_legendre
 
 from swellgrow.errors import ConvergenceError, ParameterError
 from swellgrow.physics.law import Law
@@ -314,6 +313,10 @@ def angular_integrals(ell: int) -> np.ndarray:
     """
     if ell < 0:
         raise ParameterError(f"mode degree must be >= 0, got {ell}")
+    # imported here, not with the module: scipy.special is slow to import and only a
+    # stability check needs it (once per degree: the result is cached)
+    from scipy.special import eval_legendre
+
     x, w = np.polynomial.legendre.leggauss(ell + 2)
     p = eval_legendre(ell, x)
     pm = eval_legendre(ell - 1, x) if ell >= 1 else np.zeros_like(x)

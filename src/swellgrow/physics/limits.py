@@ -47,7 +47,6 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.special import expit
 
 from swellgrow.errors import (
     GrowthInfeasibleError,
@@ -59,6 +58,7 @@ from swellgrow.physics.growth_laws import PositivePartGrowth
 from swellgrow.physics.mixing import fg_mix_bar, log1m_plus_x
 from swellgrow.physics.ops import TENSOR
 from swellgrow.physics.roots import brentq
+from swellgrow.physics.special import expit
 
 __all__ = [
     "CHI_RANGE",
