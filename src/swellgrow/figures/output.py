@@ -569,12 +569,16 @@ def draw_figure(figure: FigureData):
     renderer = fig.canvas.get_renderer()
     legend_width = 0.0
     for row, items in rows.items():
-        last = axes[min(len(axes), (row + 1) * ncols) - 1][-1]
+        pair = axes[min(len(axes), (row + 1) * ncols) - 1]
+        last = pair[-1]
         leg = last.legend(
             [h for h, _ in items],
             [label for _, label in items],
             loc="upper left",
-            bbox_to_anchor=(1.02 + (0.12 if len(axes[-1]) > 1 else 0.0), 1.0),
+            # past the right axis's ticks and label when the row's last panel has one (it
+            # looked at the figure's last panel, so a row of twin axes above a last panel
+            # without one put the legend on its ticks)
+            bbox_to_anchor=(1.02 + (0.12 if len(pair) > 1 else 0.0), 1.0),
             fontsize="small",
         )
         legend_width = max(legend_width, leg.get_window_extent(renderer).width / fig.dpi)
