@@ -148,8 +148,8 @@ def test_walls_are_normalised():
             r"^geometry\.walls\[0\]\.normal\[1\]: expected a number",
         ),
         (
-            {"walls": [{"point": [1, 0], "normal": [-1, 0]}]},
-            r"^geometry\.walls\[0\]\.normal: .*perpendicular to the axis",
+            {"walls": [{"point": [1, 0], "normal": [-1, 1]}]},
+            r"^geometry\.walls\[0\]\.normal: .*perpendicular to the axis.* or a cylinder",
         ),
         ({"R0": 1.0}, r"^geometry\.R0: unknown key"),
         (
@@ -185,6 +185,14 @@ def test_wall_rounding_is_read_and_defaults_to_sharp():
     assert g.wall_rounding == 0.0
     g = parse_scenario(scenario(dimension="3d", walls=BOX_WALLS, wall_rounding=0.5)).geometry
     assert g.wall_rounding == 0.5
+    # axisymmetric: the plates z = +-2 and the cylinder r = 2, rounded to 2: a ball
+    cavity = [
+        {"point": [0, -2], "normal": [0, 1]},
+        {"point": [0, 2], "normal": [0, -1]},
+        {"point": [2, 0], "normal": [-1, 0]},
+    ]
+    g = parse_scenario(scenario(walls=cavity, wall_rounding=2.0)).geometry
+    assert g.walls[2].normal == (-1.0, 0.0) and g.wall_rounding == 2.0
 
 
 @pytest.mark.parametrize(

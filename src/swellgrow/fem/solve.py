@@ -83,7 +83,11 @@ PETSC_DEFAULTS: dict[str, Any] = {
 
 @dataclass(frozen=True)
 class Wall:
-    """A rigid frictionless plane: the body stays where ``(x - point) . normal >= 0``."""
+    """A rigid frictionless wall: the body stays where ``(x - point) . normal >= 0``.
+
+    A plane; of an axisymmetric body, with the normal ``(+-1, 0)`` in ``(r, z)``, the
+    cylinder ``r = point[0]`` about the axis.
+    """
 
     point: tuple[float, ...]
     normal: tuple[float, ...]

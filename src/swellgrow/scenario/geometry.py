@@ -31,7 +31,9 @@ whole surface (the half-disc's arc from pole to pole, the quarter disc's arc, th
 slab's top): a boundary layer of near-square cells over a coarse core, for short
 surface waves.  The meshes are those of
 ``swellgrow.fem.meshes.build_mesh`` (its docstring lists the cells per level).
-Points and normals have the coordinates of the mesh: ``(r, z)`` axisymmetric,
+Points and normals have the coordinates of the mesh: ``(r, z)`` axisymmetric (where
+a wall is a plane ``z = const`` or, with the normal ``[-1, 0]`` or ``[1, 0]``, the
+cylinder ``r = const``),
 ``(x, y)`` in plane strain, ``(x, y, z)`` in 3D; a wall acts on the meshed part of
 a symmetric body, so it is mirrored by the symmetry planes.
 """
@@ -379,13 +381,13 @@ def _walls(sec: Any, dimension: str, n: int) -> tuple[WallSpec, ...]:
         if not length > 0:
             raise table.error("normal", "must not be zero (it says which side the body is on)")
         normal = tuple(v / length for v in normal)
-        if dimension == "axisymmetric" and normal[0] != 0.0:
-            # a line of the (r, z) half-plane off the z direction is a cone or a
-            # cylinder about the axis, not a plane
+        if dimension == "axisymmetric" and normal[0] != 0.0 and normal[1] != 0.0:
+            # a line of the (r, z) half-plane oblique to the axis is a cone about it
             raise table.error(
                 "normal",
-                f"{short_repr(list(normal))}: a plane wall of an axisymmetric body is "
-                "perpendicular to the axis, normal = [0, 1] or [0, -1]",
+                f"{short_repr(list(normal))}: a wall of an axisymmetric body is a plane "
+                "perpendicular to the axis (normal = [0, 1] or [0, -1]) or a cylinder about "
+                "it (normal = [-1, 0]: the body inside r = point[0]; [1, 0]: outside)",
             )
         walls.append(WallSpec(point=point, normal=normal))
     return tuple(walls)
