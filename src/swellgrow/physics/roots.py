@@ -69,17 +69,19 @@ def _nan_raising(f: Callable[..., Any]) -> Callable[..., Any]:
     """``f`` raising the ``ValueError`` :func:`scipy.optimize.brentq` raises on a NaN."""
     import numpy as np
 
+    calls = 0
+
     def checked(x: float, *args: Any) -> Any:
+        nonlocal calls
         fx = f(x, *args)
-        checked.calls += 1  # type: ignore[attr-defined]
+        calls += 1
         if np.isnan(fx):
             err = ValueError(f"The function value at x={x} is NaN; solver cannot continue.")
-            err._x = x  # type: ignore[attr-defined]
-            err._function_calls = checked.calls  # type: ignore[attr-defined]
+            err._x = x  # type: ignore[attr-defined]  # as SciPy's error carries them
+            err._function_calls = calls  # type: ignore[attr-defined]
             raise err
         return fx
 
-    checked.calls = 0  # type: ignore[attr-defined]
     return checked
 
 

@@ -1,8 +1,8 @@
 """Special functions of :mod:`scipy.special`, imported on first use.
 
-``scipy.special`` adds about 0.1 s to the import of swellgrow (0.3 s when
-``scipy.linalg`` is not loaded yet, which it imports), paid by every command even
-when no special function is evaluated; here it is imported on the first call, and the
+``scipy.special`` takes about 0.06 s to import once ``scipy.linalg`` is loaded (0.3 s
+from nothing), which every command paid with swellgrow's modules even when no special
+function is evaluated; here it is imported on the first call, and the
 very same ufunc is then called (same results to the last bit).
 """
 
