@@ -485,3 +485,48 @@ def test_sobol_plot_reads_cleanly() -> None:
     ticks = [t.get_text() for a in fig.axes for t in a.get_xticklabels()]
     assert "Gc_over_G" not in ticks and r"$G_c/G$" in ticks
     assert not any(math.isnan(len(a.get_title())) for a in fig.axes)
+
+
+def test_a_shared_legend_needs_each_label_to_look_the_same_on_every_panel() -> None:
+    """Two panels with the same labels in different colours keep their own legends.
+
+    The walls figure's last row had the cavity and the capsule as C0, C1 on one panel and
+    the cavity, the box and the capsule as C0, C1, C2 on the other: the row's one legend
+    took the first panel's colours, so it named the box's curve "capsule" on the second.
+    """
+    from swellgrow.figures.output import Column, FigureData, Layer, Panel, Table
+
+    cols = (Column("t", "time", symbol="t"), Column("g", "group", symbol="g"), Column("y", "y"))
+    two, three = Table("l_a", "l", "a", "two", cols), Table("l_b", "l", "b", "three", cols)
+    for t in (0.0, 1.0):
+        for g in (1.0, 2.0):
+            two.add_row(t, g, g + t)
+        for g in (1.0, 3.0, 2.0):  # the 2 comes third: its colour differs from panel (a)'s
+            three.add_row(t, g, g - t)
+
+    def build(second: Table):
+        panels = (
+            Panel("a", (Layer(two, "t", "y", ("g",)),), "t", "y"),
+            Panel("b", (Layer(second, "t", "y", ("g",)),), "t", "y"),
+        )
+        return draw_figure(FigureData("l", "legends", panels, ncols=2))
+
+    def named(fig) -> dict[str, str]:
+        """Each legend text with the colour of its handle, over every legend drawn."""
+        out: dict[str, set] = {}
+        for leg in fig.legends + [a.get_legend() for a in fig.axes if a.get_legend()]:
+            for text, handle in zip(leg.get_texts(), leg.legend_handles, strict=True):
+                out.setdefault(text.get_text(), set()).add(str(handle.get_color()))
+        return out
+
+    fig = build(three)
+    assert all(ax.get_legend() is not None for ax in fig.axes[:2])  # not merged
+    for ax in fig.axes[:2]:
+        leg = ax.get_legend()
+        for text, handle in zip(leg.get_texts(), leg.legend_handles, strict=True):
+            curve = next(ln for ln in ax.get_lines() if ln.get_label() == text.get_text())
+            assert handle.get_color() == curve.get_color()
+    # the same labels in the same colours still share one legend
+    fig = build(two)
+    assert len(named(fig)) == 2 and all(len(c) == 1 for c in named(fig).values())
+    check_readable(fig)

@@ -510,10 +510,31 @@ def _handles(axes) -> list[tuple[object, str]]:
     return [(h, label) for label, h in seen.items()]
 
 
+def _look(handle: object) -> tuple:
+    """What a reader tells a legend entry by: colour, line style, marker."""
+    from matplotlib.colors import to_rgba
+
+    def get(name: str) -> object:
+        method = getattr(handle, f"get_{name}", None)
+        return method() if method is not None else None
+
+    colour = get("color")
+    return (None if colour is None else to_rgba(colour), get("linestyle"), get("marker"))
+
+
 def _share(entries: list[list[tuple[object, str]]]) -> bool:
-    """Whether every panel's legend has at least one entry that all the others have."""
+    """Whether every panel's legend has at least one entry that all the others have, and
+    every label looks the same wherever it is (a shared legend shows one look per label:
+    a label drawn in another colour on another panel would be named wrongly there)."""
     labels = [{label for _, label in e} for e in entries]
-    return all(labels) and bool(set.intersection(*labels))
+    if not (all(labels) and bool(set.intersection(*labels))):
+        return False
+    looks: dict[str, tuple] = {}
+    for e in entries:
+        for h, label in e:
+            if looks.setdefault(label, _look(h)) != _look(h):
+                return False
+    return True
 
 
 def _union(entries: list[list[tuple[object, str]]]) -> list[tuple[object, str]]:
