@@ -45,6 +45,7 @@ def test_study_examples_parse() -> None:
         "inclusion_plane_strain.toml",
         "walls_axisymmetric.toml",
         "walls_box_3d.toml",
+        "walls_cavity.toml",
     }
     for path in STUDIES:
         assert load_scenario(path).model == "fem"

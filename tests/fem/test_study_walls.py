@@ -337,3 +337,128 @@ def test_box_fills_the_cube_then_its_pressure_rises_and_growth_slows():
     assert (np.diff(gamma) < 0).all() and gamma[-1] < 0.95 * gamma[0], gamma
     assert (np.diff(box.Js_mean[last]) < 0).all()  # fluid is expelled
     assert (np.diff(box.Jg_mean[last]) > 0).all()  # while the body still grows
+
+
+def _growth_against_pressure(cav, cap, low, high):
+    """Relative differences of the cavity's mean Gamma from the capsule's at equal P/P_h."""
+    after = cap.P_over_Ph > 0.0
+    pc, gc = cap.P_over_Ph[after], cap.growth_rate_mean[after]
+    assert np.all(np.diff(pc) > 0.0)  # the capsule's pressure rises monotonically
+    P = cav.mean_pressure / cav.P_h
+    pick = np.isfinite(P) & (P > low) & (P < high)
+    assert pick.sum() >= 3, P
+    gamma = cav.growth_rate_mean[pick]
+    return np.abs(gamma / np.interp(P[pick], pc, gc) - 1.0)
+
+
+def test_cavity_pressure_rises_towards_P_h_and_growth_slows_as_in_the_capsule():
+    """The sphere in a rigid spherical cavity (level 0) against the spherical model in a capsule.
+
+    The cavity is the walls z = +-L, r = L rounded to L.  Before contact the run is the
+    free spherical model's; after it the body can grow only by expelling fluid, its
+    pressure climbs towards P_h and its mean growth rate falls.  The penalty acts per
+    reference area, so the FEM cavity gives way by the penetration (J/J0 passes the bound
+    by a few per cent) and its pressure rises a little later in time than in the stiff
+    capsule; at equal pressure the growth rate is the capsule's (measured on level 0 within
+    0.2 % for P/P_h from 0.3 to 0.9, on levels 1 and 2 within 2 % up to 0.99).  The stability
+    check flips soon after contact in the mesh's short surface wave (l = 7, 12, 24 on levels
+    0, 1, 2); the run goes on along the spherically symmetric branch.
+    """
+    from swellgrow.figures.fem_walls import capsule_run
+
+    cav = run_walls(
+        "cavity",
+        level=0,
+        penalty=6e3,
+        t_end_days=1.4,
+        dt_days=0.1,
+        smoothing=1e-3,
+        after_instability="continue",
+    )
+    assert cav.complete, cav.message
+    assert cav.events["instability_time"] is not None
+    assert "went on along the symmetric branch" in cav.message
+    before = cav.contact_area == 0.0
+    assert before[:9].all() and not before[-1]
+    days, j_sph = spherical_run(cav.days[before].tolist())
+    np.testing.assert_allclose(cav.J_over_J0[before], j_sph, rtol=5e-3)
+    # the cavity: a ball of radius L = (1 + gap) r_0 (its volume over the initial body's)
+    L = cav.wall_um / cav.R0_um
+    assert cav.cube_bound() == pytest.approx(L**3 / cav.J0, rel=1e-12)
+    assert cav.rounding_um == pytest.approx(cav.wall_um, rel=1e-12)
+    # the pressure climbs towards P_h, the growth rate falls
+    P = cav.mean_pressure[~before] / cav.P_h
+    assert np.all(np.diff(P) > 0.0) and 0.85 < P[-1] < 1.0, P
+    assert np.all(np.diff(cav.growth_rate_mean[~before]) < 0.0)
+    assert cav.growth_rate_mean[-1] < 0.15 * cav.growth_rate_mean[0]
+    # the penalty's give: J/J0 past the bound by a few per cent, not more
+    assert 1.0 < cav.J_over_J0[-1] / cav.cube_bound() < 1.06
+    cap = capsule_run(np.round(np.arange(0.0, 1.801, 0.01), 3).tolist(), n_cells=100)
+    assert cap.J_bound == pytest.approx(cav.cube_bound(), rel=2e-3)  # own initial states
+    assert cap.P_over_Ph[-1] > 0.99  # the capsule reaches P_h
+    assert np.max(_growth_against_pressure(cav, cap, 0.3, 0.9)) < 0.01  # measured 1.6e-3
+
+
+@pytest.mark.slow
+def test_cavity_reaches_P_h_and_its_growth_rate_is_the_capsules():
+    """Level 2, the figure's cavity run: to day 4, the pressure at P_h, growth stopped."""
+    from swellgrow.figures.fem_walls import WALLS_PARAMETERS as P
+    from swellgrow.figures.fem_walls import capsule_run
+
+    cav = run_walls(
+        "cavity",
+        level=P["level_cavity"],
+        penalty=P["cavity_penalty"],
+        t_end_days=P["cavity_t_end_days"],
+        dt_days=P["cavity_dt_days"],
+        smoothing=P["box_smoothing"],
+        after_instability="continue",
+    )
+    assert cav.complete, cav.message
+    assert cav.mean_pressure[-1] / cav.P_h > 0.99
+    assert cav.growth_rate_mean[-1] < 0.01
+    cap = capsule_run(np.round(np.arange(0.0, 4.001, 0.01), 3).tolist())
+    assert np.max(_growth_against_pressure(cav, cap, 0.2, 0.97)) < 0.03
+
+
+def test_figure_builds_and_reads_cleanly():
+    """The walls figure with short, coarse runs: every table and panel, readable."""
+    from tests.test_figure_quality import check_readable  # noqa: PLC0415
+
+    from swellgrow.figures.fem_walls import build_walls
+    from swellgrow.figures.output import draw_figure
+
+    fig = build_walls(
+        dict(
+            t_end_days=1.25,
+            dt_days=0.25,
+            level_axisymmetric=0,
+            shape_days=(0.0, 0.25),
+            box_t_end_days=0.25,
+            box_dt_days=0.25,
+            level_cavity=0,
+            cavity_t_end_days=1.2,
+            cavity_dt_days=0.1,
+            convergence_day=1.25,
+            convergence_levels=(0,),
+            convergence_penalties=(8e2, 1.6e3, 3.2e3),
+            convergence_level=0,
+            convergence_mesh_penalty=3.2e3,
+            penalty=3.2e3,
+            spherical_cells=100,
+        )
+    )
+    tables = {t.stem: t for t in fig.tables}
+    stems = ("series", "box", "cavity", "growth_pressure", "shape_plates", "shape_box")
+    assert {f"walls_{s}" for s in stems} | {
+        "walls_convergence_mesh",
+        "walls_convergence_penalty",
+    } == set(tables)
+    # the cavity's and the capsule's growth rates fall as their pressures rise
+    g = tables["walls_growth_pressure"]
+    for case in (4.0, 5.0):
+        rows = g.column("case") == case
+        assert rows.sum() >= 2
+        order = np.argsort(g.column("P_over_Ph")[rows])
+        assert np.all(np.diff(g.column("growth_rate_mean")[rows][order]) < 0.0)
+    check_readable(draw_figure(fig))

@@ -18,13 +18,19 @@ mirror image:
   ``z = 0`` of the two-wall problem);
 * ``box``: the 3D octant (symmetry planes ``x, y, z = 0``) with walls
   ``x, y, z = (1 + gap) r_0``: a rigid cube of side ``2 (1 + gap) r_0``;
+* ``cavity``: the axisymmetric half-disc in the ball of radius ``(1 + gap) r_0`` (the
+  plates ``z = +-L`` and the cylinder ``r = L`` rounded to the radius ``L``), where the
+  pressure can reach ``P_h``; its reference is the spherical model in a capsule far stiffer
+  than the tumor (:func:`capsule_run`);
 * ``free``: the axisymmetric sphere without walls, the finite-element reference; and the
   spherical model (``model = "spherical"``) with the same groups.
 
 ``r_0`` is the swollen radius of the free-swelling state at ``t = 0``, ``(1/phi_f)^(1/3)
 R0``.  Every run keeps the solver's per-step stability check on (against walls its
 tangent includes the penalty's stiffness) and stops where it flips, with the
-``instability_time`` in its events.
+``instability_time`` in its events; the cavity's flips at contact in the shortest surface
+wave its mesh carries, and it goes on along the symmetric branch
+(``after_instability = "continue"``), as its notes say.
 """
 
 from __future__ import annotations
@@ -42,7 +48,16 @@ from swellgrow.figures.output import SOLVER_ERRORS, Column, FigureData, Layer, P
 from swellgrow.figures.tumor import SECONDS_PER_DAY, tumor_groups, tumor_scenario
 from swellgrow.scenario.load import parse_scenario
 
-__all__ = ["CASES", "WALLS_PARAMETERS", "WallsRun", "build_walls", "run_walls", "spherical_run"]
+__all__ = [
+    "CASES",
+    "WALLS_PARAMETERS",
+    "CapsuleRun",
+    "WallsRun",
+    "build_walls",
+    "capsule_run",
+    "run_walls",
+    "spherical_run",
+]
 
 #: the runs of the study, by name: their id in the CSV files and their dimension
 CASES: dict[str, tuple[int, str]] = {
@@ -50,6 +65,7 @@ CASES: dict[str, tuple[int, str]] = {
     "free": (1, "axisymmetric"),
     "plates": (2, "axisymmetric"),
     "box": (3, "3d"),
+    "cavity": (4, "axisymmetric"),
 }
 _NAMES = {i: name for name, (i, _) in CASES.items()}
 _LABELS = {
@@ -57,6 +73,8 @@ _LABELS = {
     1: "FEM, free",
     2: "FEM, between plates",
     3: "FEM, in a box",
+    4: "FEM, in a spherical cavity",
+    5: "spherical model, rigid capsule",
 }
 
 WALLS_PARAMETERS: dict[str, Any] = {
@@ -78,6 +96,12 @@ WALLS_PARAMETERS: dict[str, Any] = {
     "box_smoothing": 1e-3,
     "box_dt_max": None,
     "box_petsc_options": {},
+    "level_cavity": 2,
+    "cavity_t_end_days": 3.0,
+    "cavity_dt_days": 0.05,
+    "cavity_penalty": 3e3,
+    "capsule_Gc_over_G": 1e4,
+    "capsule_B_over_A": 2.0,
     "rtol": 1e-5,
     "shape_days": (0.0, 1.0, 2.0, 3.0, 4.0),
     "convergence_day": 2.0,
@@ -90,7 +114,9 @@ WALLS_PARAMETERS: dict[str, Any] = {
 """The study's runs: gap over ``r_0``, days, mesh levels, penalty (``G/R0`` per ``R0``),
 the box's blend width of the penalty law (``R0``), its output step (days), largest step
 (``tau_g``) and PETSc options (``{}``: the solver's full Newton step; a backtracking line
-search was measured to get no further, docs/fem_studies.md)."""
+search was measured to get no further, docs/fem_studies.md); the spherical cavity's mesh
+level, end, output step and penalty, and the stiff capsule of its spherical-model
+reference (``G_c/G``, ``B/A``)."""
 
 
 @dataclass
@@ -132,9 +158,9 @@ class WallsRun:
     J0: float = math.nan
 
     def cube_bound(self) -> float:
-        """The cube's volume over the body's at ``t = 0``: the largest ``J/J0`` in the box
-        but for the penalty's penetration (``nan`` unless the run is the box)."""
-        if self.case != "box":
+        """The box's (or cavity's) volume over the body's at ``t = 0``: the largest ``J/J0``
+        in it but for the penalty's penetration (``nan`` for the other runs)."""
+        if self.case not in ("box", "cavity"):
             return math.nan
         box = rounded_box_volume((self.wall_um,) * 3, self.rounding_um)
         return box / (self.J0 * 4.0 * math.pi / 3.0 * self.R0_um**3)
@@ -190,6 +216,7 @@ def run_walls(
     dt_max: float | None = None,
     rounding: float = 0.0,
     check_stability: bool = True,
+    after_instability: str = "stop",
 ) -> WallsRun:
     """Run ``case`` (``'free'``, ``'plates'`` or ``'box'``) of the study to ``t_end_days``.
 
@@ -228,6 +255,9 @@ def run_walls(
     check_stability
         The solver's per-step stability check (``FemOptions.check_stability``); off, a
         run goes on along the symmetric branch past a flip.
+    after_instability
+        ``FemOptions.after_instability``: ``"stop"`` at a flip of the check, or
+        ``"continue"`` along the symmetric branch (the onset in ``events``).
 
     Returns
     -------
@@ -241,8 +271,10 @@ def run_walls(
     ParameterError
         For an unknown case or a gap that is not positive.
     """
-    if case not in ("free", "plates", "box"):
-        raise ParameterError(f"walls: case must be 'free', 'plates' or 'box', got {case!r}")
+    if case not in ("free", "plates", "box", "cavity"):
+        raise ParameterError(
+            f"walls: case must be 'free', 'plates', 'box' or 'cavity', got {case!r}"
+        )
     if not (math.isfinite(gap) and gap > 0):
         raise ParameterError(f"walls: gap must be finite and > 0, got {gap!r}")
     # the finite elements are imported on use: the figure registry needs no DOLFINx
@@ -270,6 +302,14 @@ def run_walls(
     L = (1.0 + gap) * r0
     if case == "plates":
         walls = (Wall((0.0, -L), (0.0, 1.0)), Wall((0.0, L), (0.0, -1.0)))
+    elif case == "cavity":
+        # the walls z = +-L and the cylinder r = L, rounded to L: the ball of radius L
+        walls = (
+            Wall((0.0, -L), (0.0, 1.0)),
+            Wall((0.0, L), (0.0, -1.0)),
+            Wall((L, 0.0), (-1.0, 0.0)),
+        )
+        rounding = 1.0 + gap
     elif case == "box":
         walls = tuple(
             Wall(tuple(L * (j == i) for j in range(3)), tuple(-1.0 * (j == i) for j in range(3)))
@@ -316,6 +356,7 @@ def run_walls(
         wall_smoothing=float(smoothing),
         petsc_options=dict(petsc_options or {}),
         check_stability=bool(check_stability),
+        after_instability=after_instability,
         **extra,
     )
     complete, message, events, stats = True, "", {}, {}
@@ -329,7 +370,7 @@ def run_walls(
             options=options,
             on_output=on_output,
         )
-        events, stats = dict(run.events), dict(run.stats)
+        events, stats, message = dict(run.events), dict(run.stats), run.message
         J0 = float(run.J0)
     except ConvergenceError as exc:
         complete, message, J0 = False, str(exc), math.nan
@@ -388,6 +429,75 @@ def spherical_run(
     return np.asarray(res.t) * tau_day, np.asarray(res.J_over_J0)
 
 
+@dataclass
+class CapsuleRun:
+    """The spherical model in a nearly rigid capsule of the cavity's size (days, over ``P_h``).
+
+    ``J_over_J0`` the body volume over its initial value, ``P_over_Ph`` the capsule's
+    pressure on the body over ``P_h`` (the spherical model's ``pressure``),
+    ``growth_rate_mean`` the mean growth rate ``Gamma`` (1/day), ``J_bound`` the cavity's
+    volume over the body's at ``t = 0``; ``contact_day`` the first contact.
+    """
+
+    days: np.ndarray
+    J_over_J0: np.ndarray
+    P_over_Ph: np.ndarray
+    growth_rate_mean: np.ndarray
+    J_bound: float
+    contact_day: float
+    Gc_over_G: float
+    B_over_A: float
+
+
+def capsule_run(
+    days: Sequence[float],
+    *,
+    gap: float = WALLS_PARAMETERS["gap"],
+    Gc_over_G: float = 1e4,
+    B_over_A: float = 2.0,
+    n_cells: int = 200,
+    name: str = "tumor",
+) -> CapsuleRun:
+    """Tumor case A (spherical model) in a neo-Hookean capsule of inner radius ``(1 + gap) r_0``.
+
+    The 1D reference of the ``cavity`` run: a capsule far stiffer than the tumor
+    (``G_c/G = 1e4``, ``B/A = 2``: its inner radius gives way by about ``P/(4 G_c)``,
+    0.1 % at ``P_h``) touched when the body's volume reaches the cavity's
+    (``[loading.shell] Jc_over_J0``: ``(1 + gap)^3 / phi_f`` dry volumes over the model's
+    own initial volume).
+    """
+    from swellgrow.solve import solve
+
+    _, grp = tumor_groups(name)
+    tau_day = float(grp.tau_g) / SECONDS_PER_DAY
+    src = tumor_scenario("A", [d / tau_day for d in days], name=name)
+    src["mesh"]["n_cells"] = int(n_cells)
+    free = solve(parse_scenario(dict(src, time={"t_end": 1e-3, "output": [0.0, 1e-3]})))
+    J0 = float(free.J_bar[0])
+    cavity = (1.0 + float(gap)) ** 3 / float(free.parameters["phi_free"])
+    src["loading"] = {
+        "shell": {
+            "Gc_over_G": float(Gc_over_G),
+            "B_over_A": float(B_over_A),
+            "n": 0.0,
+            "Jc_over_J0": cavity / J0,
+        }
+    }
+    res = solve(parse_scenario(src))
+    P_h = float(res.parameters["P_homeostatic"])
+    contact = res.events.get("contact_time")
+    return CapsuleRun(
+        days=np.asarray(res.t) * tau_day,
+        J_over_J0=np.asarray(res.J_over_J0),
+        P_over_Ph=np.asarray(res.pressure) / P_h,
+        growth_rate_mean=np.asarray(res.growth_rate_mean) / tau_day,
+        J_bound=cavity / J0,
+        contact_day=math.nan if contact is None else float(contact) * tau_day,
+        Gc_over_G=float(Gc_over_G),
+        B_over_A=float(B_over_A),
+    )
+
+
 def _legend(key: tuple[float, ...]) -> str:
     return _LABELS[int(key[0])]
 
@@ -413,8 +523,11 @@ def build_walls(params: Mapping[str, Any] = WALLS_PARAMETERS) -> FigureData:
         the plates, (f) the box's section ``y = 0``, (g) ``J/J0`` and contact area at
         ``convergence_day`` against the mesh level, (h) against the penalty, (i) the
         box's ``J/J0`` with its bound, mean ``J^g`` and ``J^s``, (j) the box's mean contact
-        pressure over ``P_h`` and mean growth rate.  Tables ``walls_series``,
-        ``walls_shape_plates``, ``walls_shape_box``, ``walls_box``,
+        pressure over ``P_h`` and mean growth rate, (k) the spherical cavity's and the
+        capsule's (spherical model) pressure against days, (l) the mean growth
+        rate against the mean contact pressure over ``P_h`` in the cavity, the capsule
+        and the box.  Tables ``walls_series``, ``walls_shape_plates``, ``walls_shape_box``,
+        ``walls_box``, ``walls_cavity``, ``walls_growth_pressure``,
         ``walls_convergence_mesh``, ``walls_convergence_penalty``.
     """
     p = dict(WALLS_PARAMETERS, **dict(params))
@@ -446,6 +559,17 @@ def build_walls(params: Mapping[str, Any] = WALLS_PARAMETERS) -> FigureData:
             **dict(common, dt_days=float(p["box_dt_days"])),
         ),
     }
+    # the sphere in a rigid spherical cavity: its pressure reaches towards P_h; the run
+    # goes on past its stability check's flip (a short wave the mesh sets, in the notes)
+    runs["cavity"] = run_walls(
+        "cavity",
+        level=int(p["level_cavity"]),
+        penalty=float(p["cavity_penalty"]),
+        t_end_days=float(p["cavity_t_end_days"]),
+        smoothing=float(p["box_smoothing"]),
+        after_instability="continue",
+        **dict(common, dt_days=float(p["cavity_dt_days"])),
+    )
     ref = runs["plates"]
     P_h, R0, tau_day = ref.P_h, ref.R0_um, ref.tau_g_days
     G_pa = float(tumor_groups(str(p["parameter_set"]))[0].values()["G"])
@@ -455,10 +579,13 @@ def build_walls(params: Mapping[str, Any] = WALLS_PARAMETERS) -> FigureData:
         "as the spherical model derives it)",
         f"walls at {ref.wall_um:.5g} um from the centre = (1 + {gap:g}) r_0, r_0 the swollen "
         "radius at t = 0; rigid, frictionless, penalty (G/R0 per R0 of penetration) "
-        f"{runs['plates'].penalty:.4g} (plates), {runs['box'].penalty:.4g} (box)"
+        f"{runs['plates'].penalty:.4g} (plates), {runs['box'].penalty:.4g} (box), "
+        f"{runs['cavity'].penalty:.4g} (cavity: the walls z = +-L, r = L rounded to L, the "
+        "ball of radius L)"
         + (" = the solver's default 1e3/h_min" if penalty is None else "")
         + f"; the box's penalty law blended C1 over a penetration {runs['box'].smoothing:g} R0",
-        f"meshes: axisymmetric level {lev_ax}, box (3D octant) level {lev_box}; rtol {p['rtol']:g}",
+        f"meshes: axisymmetric level {lev_ax}, box (3D octant) level {lev_box}, cavity "
+        f"(axisymmetric) level {int(p['level_cavity'])}; rtol {p['rtol']:g}",
     )
     series = Table(
         stem="walls_series",
@@ -466,7 +593,7 @@ def build_walls(params: Mapping[str, Any] = WALLS_PARAMETERS) -> FigureData:
         panel="a-d",
         title="Tumor spheroid against rigid walls: volume, contact area and pressure over days",
         columns=(
-            Column("case", "0 spherical model, 1 FEM free, 2 FEM plates, 3 FEM box"),
+            Column("case", "0 spherical model, 1 FEM free, 2 FEM plates, 3 FEM box, 4 FEM cavity"),
             Column("day", "time", "day", "t"),
             Column("J_over_J0", "body volume over its value at t = 0", symbol=r"J/J_0"),
             Column("growth_rate", "d ln(J/J0)/dt by central differences of the outputs", "1/day"),
@@ -561,6 +688,88 @@ def build_walls(params: Mapping[str, Any] = WALLS_PARAMETERS) -> FigureData:
         f"dofs, {st.get('steps', 0)} steps, {st.get('rejected', 0)} rejected, "
         f"{st.get('newton_failures', 0)} Newton failures, {st.get('newton_iterations', 0)} "
         f"Newton iterations, {st.get('wall_time', 0.0):.4g} s"
+    )
+
+    cav = runs["cavity"]
+    cav_tab = Table(
+        stem="walls_cavity",
+        figure="walls",
+        panel="k",
+        title="Tumor spheroid in a rigid spherical cavity: FEM and the spherical model",
+        columns=(
+            Column("case", "4 FEM cavity (penalty walls), 5 spherical model in a stiff capsule"),
+            Column("day", "time", "day", "t"),
+            Column("J_over_J0", "body volume over its value at t = 0", symbol=r"J/J_0"),
+            Column("J_bound", "the cavity's volume over the body's at t = 0", symbol=r"J/J_0"),
+            Column("P_over_Ph", "mean contact pressure on the body over P_h"),
+            Column("growth_rate_mean", "J^g-weighted mean growth rate Gamma (solver)", "1/day"),
+        ),
+        parameters=base,
+        equations=("eq:volgrowthlaw", "eq:gammabar_dimlss", "eq:Th_sol", "eq:Tb_shell"),
+        provenance=str(p["provenance"]),
+    )
+    growth_tab = Table(
+        stem="walls_growth_pressure",
+        figure="walls",
+        panel="l",
+        title="Mean growth rate against the mean contact pressure over P_h, after contact",
+        columns=(
+            Column("case", "3 FEM box, 4 FEM cavity, 5 spherical model in a stiff capsule"),
+            Column("P_over_Ph", "mean contact pressure on the body over P_h"),
+            Column("growth_rate_mean", "J^g-weighted mean growth rate Gamma (solver)", "1/day"),
+        ),
+        parameters=base,
+        equations=("eq:volgrowthlaw", "eq:gammabar_dimlss", "eq:Th_sol"),
+        provenance=str(p["provenance"]),
+    )
+    for i, d in enumerate(cav.days):
+        pm = cav.mean_pressure[i]
+        pm = 0.0 if not math.isfinite(pm) else pm / P_h
+        cav_tab.add_row(4, d, cav.J_over_J0[i], cav.cube_bound(), pm, cav.growth_rate_mean[i])
+        if pm > 0.0:
+            growth_tab.add_row(4, pm, cav.growth_rate_mean[i])
+    if not cav.complete:
+        cav_tab.skip(f"cavity after day {cav.days[-1] if len(cav.days) else 0:g}", cav.message)
+    for i in range(len(box.days)):
+        pm = box.mean_pressure[i]
+        if math.isfinite(pm) and pm > 0.0:
+            growth_tab.add_row(3, pm / P_h, box.growth_rate_mean[i])
+    try:
+        cap = capsule_run(
+            _days(float(p["cavity_t_end_days"]), float(p["cavity_dt_days"])),
+            gap=gap,
+            Gc_over_G=float(p["capsule_Gc_over_G"]),
+            B_over_A=float(p["capsule_B_over_A"]),
+            n_cells=int(p["spherical_cells"]),
+            name=str(p["parameter_set"]),
+        )
+        for i, d in enumerate(cap.days):
+            cav_tab.add_row(
+                5, d, cap.J_over_J0[i], cap.J_bound, cap.P_over_Ph[i], cap.growth_rate_mean[i]
+            )
+            if cap.P_over_Ph[i] > 0.0:
+                growth_tab.add_row(5, cap.P_over_Ph[i], cap.growth_rate_mean[i])
+        cav_tab.notes.append(
+            f"capsule: G_c/G = {cap.Gc_over_G:g}, B/A = {cap.B_over_A:g}, neo-Hookean, touched "
+            f"at day {cap.contact_day:.4g} (J/J0 = {cap.J_bound:.5g}); its pressure at the "
+            f"last day {cap.days[-1]:g}: {cap.P_over_Ph[-1]:.4g} P_h"
+        )
+    except SOLVER_ERRORS as exc:
+        cav_tab.skip("spherical model in the capsule", exc)
+    ev = cav.events
+    cst = cav.stats
+    cav_tab.notes.append(
+        f"FEM cavity: {cst.get('dofs', 0)} dofs, {cst.get('steps', 0)} steps, "
+        f"{cst.get('newton_failures', 0)} Newton failures, {cst.get('wall_time', 0.0):.4g} s; "
+        + (
+            f"the stability check flipped at t = {ev['instability_time']:.5g} tau_g (day "
+            f"{ev['instability_time'] * tau_day:.4g}, mode l = {ev.get('instability_mode')}); "
+            "the run went on along the spherically symmetric branch (after_instability = "
+            "'continue'), so the later rows are on that branch"
+            if ev.get("instability_time") is not None
+            else "stable at every step"
+        )
+        + (f"; stopped: {cav.message}" if not cav.complete else "")
     )
 
     shapes = {}
@@ -747,6 +956,20 @@ def build_walls(params: Mapping[str, Any] = WALLS_PARAMETERS) -> FigureData:
             r"mean contact pressure / $P_h$",
             title="in the box: pressure and growth rate",
             ylabel_right=r"mean growth rate $\Gamma$ (1/day)",
+        ),
+        Panel(
+            "k",
+            (Layer(cav_tab, "day", "P_over_Ph", ("case",), legend=_legend),),
+            day_label,
+            r"mean contact pressure / $P_h$",
+            title="in a spherical cavity",
+        ),
+        Panel(
+            "l",
+            (Layer(growth_tab, "P_over_Ph", "growth_rate_mean", ("case",), legend=_legend),),
+            r"mean contact pressure / $P_h$",
+            r"mean growth rate $\Gamma$ (1/day)",
+            title="growth slows as the pressure nears $P_h$",
         ),
     )
     return FigureData("walls", "Tumor spheroid growing against rigid walls (FEM)", panels, ncols=2)
