@@ -22,6 +22,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 __all__ = ["brentq"]
 
 #: The defaults of :func:`scipy.optimize.brentq`.
@@ -67,8 +69,6 @@ def _load_compiled() -> Any:
 
 def _nan_raising(f: Callable[..., Any]) -> Callable[..., Any]:
     """``f`` raising the ``ValueError`` :func:`scipy.optimize.brentq` raises on a NaN."""
-    import numpy as np
-
     calls = 0
 
     def checked(x: float, *args: Any) -> Any:
