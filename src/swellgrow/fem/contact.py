@@ -48,7 +48,7 @@ from mpi4py import MPI
 
 from swellgrow.errors import ParameterError
 from swellgrow.fem.kinematics import Kinematics
-from swellgrow.fem.obstacles import check_wall_rounding, rounded_gap_values
+from swellgrow.physics.walls import check_wall_rounding, rounded_gap_values
 
 __all__ = [
     "QUADRATURE_DEGREE",

@@ -43,9 +43,9 @@ from typing import Any
 import numpy as np
 
 from swellgrow.errors import ConvergenceError, ParameterError
-from swellgrow.fem.obstacles import rounded_box_volume
 from swellgrow.figures.output import SOLVER_ERRORS, Column, FigureData, Layer, Panel, Table
 from swellgrow.figures.tumor import SECONDS_PER_DAY, tumor_groups, tumor_scenario
+from swellgrow.physics.walls import rounded_box_volume
 from swellgrow.scenario.load import parse_scenario
 
 __all__ = [

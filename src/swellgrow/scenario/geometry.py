@@ -45,6 +45,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from swellgrow.errors import ParameterError
+from swellgrow.physics.walls import check_wall_rounding
 from swellgrow.scenario.units import short_repr
 
 __all__ = ["DIMENSIONS", "SHAPES", "GeometrySpec", "MediumSpec", "WallSpec", "parse_geometry"]
@@ -351,10 +353,6 @@ def _vector(table: Any, key: str, n: int, dimension: str) -> tuple[float, ...]:
 
 
 def _wall_rounding(sec: Any, walls: tuple[WallSpec, ...]) -> float:
-    # the check of the walls' normals lives with the gap it guards (no DOLFINx there)
-    from swellgrow.errors import ParameterError
-    from swellgrow.fem.obstacles import check_wall_rounding
-
     rho = sec.number("wall_rounding", low=0, allowed="a radius >= 0 in units of R0")
     if not walls:
         raise sec.error("wall_rounding", "rounds the walls' box: give [[geometry.walls]]")
