@@ -1,4 +1,4 @@
-"""The rounded box of rigid walls (:mod:`swellgrow.fem.obstacles`, no DOLFINx needed).
+"""The rounded box of rigid walls (:mod:`swellgrow.physics.walls`, no DOLFINx needed).
 
 Its gap against the distances it stands for (a face, an edge's quarter cylinder, a
 corner's ball), its volume against Steiner's formula's limits and a sampled volume, and
@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from swellgrow.errors import ParameterError
-from swellgrow.fem.obstacles import check_wall_rounding, rounded_box_volume, rounded_gap_values
+from swellgrow.physics.walls import check_wall_rounding, rounded_box_volume, rounded_gap_values
 
 A = 2.0
 #: the octant's three walls x, y, z = A (normals into the body)

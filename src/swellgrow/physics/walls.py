@@ -1,9 +1,11 @@
-"""The geometry of the rigid walls: a box whose edges and corners are rounded.
+"""The geometry of rigid walls: a box whose edges and corners are rounded.
 
-No DOLFINx here (the figures and the scenario checks use it without the ``fem`` extra):
-the numpy side of :func:`swellgrow.fem.contact.rounded_gap`, which is the UFL form the
-solver's residual uses, and the volume of the rounded box (the bound of a body that
-fills it).
+The walls are part of the boundary-value problem (they replace the traction condition
+eq:traction_Bc where the body touches them); this module holds their geometry in numpy,
+for the scenario checks, the figures and the post-processing: the gap of the rounded box
+(:func:`rounded_gap_values`, the numpy side of :func:`swellgrow.fem.contact.rounded_gap`,
+the UFL form the finite-element residual uses), the check that the walls make a box, and
+the volume of the rounded box (the bound of a body that fills it).
 """
 
 from __future__ import annotations
