@@ -971,7 +971,8 @@ def solve_fem(
     while i_out < len(outs):
         if stats["steps"] >= options.max_steps:
             msg = f"fem: {options.max_steps} steps reached at t = {t:.6g} before t_end"
-            raise ConvergenceError(msg, time=t, partial=run(False, msg))
+            partial = run(False, msg)
+            raise ConvergenceError(partial.message, time=t, partial=partial)
         target = outs[i_out]
         if burst_time is not None and not loading.burst and t < burst_time < target:
             target = burst_time
@@ -1013,7 +1014,8 @@ def solve_fem(
                     f"({'Newton did not converge' if not ok else 'local error too large'})"
                     + stop_diagnosis()
                 )
-                raise ConvergenceError(msg, time=t, partial=run(False, msg))
+                partial = run(False, msg)  # its message adds a passed instability's note
+                raise ConvergenceError(partial.message, time=t, partial=partial)
             continue
         stats["steps"] += 1
         t = t_new
