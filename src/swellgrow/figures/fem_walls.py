@@ -966,7 +966,17 @@ def build_walls(params: Mapping[str, Any] = WALLS_PARAMETERS) -> FigureData:
         ),
         Panel(
             "l",
-            (Layer(growth_tab, "P_over_Ph", "growth_rate_mean", ("case",), legend=_legend),),
+            (
+                # the cavity's and the capsule's curves lie on top of each other: own styles
+                Layer(
+                    growth_tab,
+                    "P_over_Ph",
+                    "growth_rate_mean",
+                    ("case",),
+                    legend=_legend,
+                    distinct=True,
+                ),
+            ),
             r"mean contact pressure / $P_h$",
             r"mean growth rate $\Gamma$ (1/day)",
             title="growth slows as the pressure nears $P_h$",
