@@ -131,6 +131,50 @@ def test_shapes_that_do_not_broadcast_are_refused():
         L.phi_eq([0.0, 1.0], CHI, G)
 
 
+def test_fast_diffusion_limits_broadcasts_into_one_record_of_arrays():
+    got = L.fast_diffusion_limits(CHI, [[G], [1e-3]], eta=0.9, pb=[[0.0], [5.0]])
+    for name, value in got.as_dict().items():
+        assert isinstance(value, np.ndarray) and value.shape == (2, 3), name
+    for i, (g, pb) in enumerate(((G, 0.0), (1e-3, 5.0))):
+        for j, chi in enumerate(CHI):
+            one = L.fast_diffusion_limits(float(chi), g, eta=0.9, pb=pb).as_dict()
+            assert {n: float(v[i, j]) for n, v in got.as_dict().items()} == one
+    # without a pressure its fields stay None; a scalar call gives floats as before
+    free = L.fast_diffusion_limits(CHI, G, eta=[0.5, 0.9, 0.95])
+    assert free.pressure is None and free.growth_rate is None and free.phi_crit.shape == (3,)
+    assert type(L.fast_diffusion_limits(np.float64(0.6), G, eta=0.9).phi_crit) is float
+    with pytest.raises(GrowthInfeasibleError, match=r"fast_diffusion_limits at index \(1,\)"):
+        L.fast_diffusion_limits(0.6, G, eta=[0.9, 1.2])
+    with pytest.raises(ParameterError, match="do not broadcast together"):
+        L.fast_diffusion_limits(CHI, G, eta=[0.5, 0.9])
+
+
+def test_logit_helpers_broadcast_their_material_parameters():
+    x = L.LogitState.at(np.array([-3.0, -1.5]))
+    k = np.array([1e4, np.inf])
+    np.testing.assert_array_equal(
+        L.ln_je_logit(x, 0.6, G, k),
+        [
+            L.ln_je_logit(L.LogitState.at(np.array([s])), 0.6, G, kk)[0]
+            for s, kk in zip((-3.0, -1.5), k, strict=True)
+        ],
+    )
+    fg = L.fg_uniform_logit(x, 0.6, -0.4, G, k)
+    ref = [
+        L.fg_uniform_logit(L.LogitState.at(np.array([s])), 0.6, -0.4, G, kk)[0]
+        for s, kk in zip((-3.0, -1.5), k, strict=True)
+    ]
+    np.testing.assert_allclose(fg, ref, rtol=4 * np.finfo(float).eps, atol=0)
+    assert np.all(np.isfinite(fg))  # k = inf is not inf * 0
+    crit = L.phi_crit_logit(CHI, DMU0, G, np.inf)
+    assert crit.shape == (3,)
+    assert [float(c) for c in crit] == [
+        L.phi_crit_logit(float(c), float(d), G, np.inf) for c, d in zip(CHI, DMU0, strict=True)
+    ]
+    eq = L.phi_eq_logit([[0.0], [10.0]], CHI, G, np.inf)
+    assert eq.shape == (2, 3) and eq[1, 2] == L.phi_eq_logit(10.0, float(CHI[2]), G, np.inf)
+
+
 STAR_MODULES = [
     "swellgrow.physics.limits",
     "swellgrow.physics.confinement",

@@ -26,12 +26,15 @@ polished with Brent's method; the stable equilibrium (and the critical fraction 
 eq:Th_sol) is the largest root, where the function crosses from positive to
 negative.
 
-Arrays.  Every closed form below (not :func:`fast_diffusion_limits`, which returns
-one record) takes numpy arrays (or lists) for its parameters and broadcasts them
-against each other with numpy's rules: ``phi_crit(np.array([0.55, 0.6]), dmu0, g)``
-is an array of two values.  Scalars in give a ``float`` out, as before.  An element
-that is out of range raises the scalar call's error, prefixed by the function, the
-element's index in the broadcast shape and its values.
+Arrays.  Every closed form below takes numpy arrays (or lists) for its parameters
+and broadcasts them against each other with numpy's rules:
+``phi_crit(np.array([0.55, 0.6]), dmu0, g)`` is an array of two values, and
+:func:`fast_diffusion_limits` then returns one record whose fields are arrays of the
+broadcast shape.  Scalars in give a ``float`` out, as before.  An element that is out
+of range raises the scalar call's error, prefixed by the function, the element's index
+in the broadcast shape and its values.  The logit helpers (``*_logit``) take arrays
+too: the state ``x`` is an array already, and their material parameters broadcast
+with it (the roots ``phi_crit_logit`` and ``phi_eq_logit`` element by element).
 """
 
 from __future__ import annotations
@@ -267,9 +270,10 @@ def _fg_mix(x: LogitState, chi: float) -> np.ndarray:
 
 def ln_je_logit(x: LogitState, chi: float, g: float, k: float) -> np.ndarray:
     """``ln Je`` from diffusion equilibrium ``mu^mix = K ln(Je) phi`` (uniform state)."""
-    if math.isinf(k):
+    if np.ndim(k) == 0 and math.isinf(k):
         return np.zeros_like(x.phi)
-    return _mu_mix(x, chi) / (x.phi * g * k)
+    # an incompressible element (k = inf) of an array k gives finite / inf = 0 exactly
+    return _mu_mix(x, chi) / (x.phi * g * np.asarray(k, dtype=float))
 
 
 def fg_uniform_logit(x: LogitState, chi: float, dmu0: float, g: float, k: float) -> np.ndarray:
@@ -277,7 +281,11 @@ def fg_uniform_logit(x: LogitState, chi: float, dmu0: float, g: float, k: float)
     ln_je = ln_je_logit(x, chi, g, k)
     ln_jes = ln_je - x.lnphi
     mech = ln_jes - 0.5 * np.expm1(2.0 / 3.0 * ln_jes)
-    if not math.isinf(k):
+    if np.ndim(k) > 0:
+        # k = inf elements: ln Je = 0 there, and their term is 0 (not inf * 0)
+        kk = np.asarray(k, dtype=float)
+        mech = mech - 0.5 * np.where(np.isinf(kk), 0.0, kk) * ln_je**2
+    elif not math.isinf(k):
         mech = mech - 0.5 * k * ln_je**2
     return dmu0 + _fg_mix(x, chi) + g * mech
 
@@ -496,6 +504,7 @@ def _infeasible(chi: float, g: float, dmu0_bar: float, k: float = INF) -> Growth
     )
 
 
+@_broadcasts("chi", "dmu0_bar", "g", "k")
 @lru_cache(maxsize=4096)
 def phi_crit_logit(chi: float, dmu0_bar: float, g: float, k: float) -> float:
     """Logit of :func:`phi_crit`.
@@ -560,6 +569,7 @@ def phi_crit(
     return float(expit(phi_crit_logit(chi, dmu0_bar, g, k)))
 
 
+@_broadcasts("pb", "chi", "g", "k")
 @lru_cache(maxsize=4096)
 def phi_eq_logit(pb: float, chi: float, g: float, k: float) -> float:
     """Logit of :func:`phi_eq` (cached: the free state is needed again and again)."""
@@ -712,6 +722,66 @@ class FastDiffusionLimits:
 
 
 def fast_diffusion_limits(
+    chi: ArrayLike,
+    g: ArrayLike,
+    *,
+    eta: ArrayLike | None = None,
+    dmu0_bar: ArrayLike | None = None,
+    pb: ArrayLike | None = None,
+    k: ArrayLike = INF,
+) -> FastDiffusionLimits:
+    """Evaluate every limit of section 5.1-5.2 for one material (and a pressure).
+
+    Parameters
+    ----------
+    chi, g
+        Flory-Huggins parameter and ``G/mu*``.
+    eta, dmu0_bar
+        The conversion energy, one of the two: ``eta = Delta mu_0 / Delta mu_0^crit``
+        (:func:`dmu0_crit`) or ``Delta mu_0/mu*``.
+    pb
+        An applied pressure ``P_b/G``: adds the equilibrium there and its growth rate.
+    k
+        ``K/G`` (``inf``: incompressible).
+
+    Any of them may be an array: they broadcast together (numpy's rules), and every
+    field of the record is then an array of the broadcast shape (the fields of
+    ``pb`` stay ``None`` without it).  An infeasible element raises its error with
+    its index and values.
+    """
+    given = {"chi": chi, "g": g, "eta": eta, "dmu0_bar": dmu0_bar, "pb": pb, "k": k}
+    arrays = [name for name, v in given.items() if v is not None and _is_array(v)]
+    if not arrays:
+        return _fast_diffusion_limits_one(**{n: _scalar(v) for n, v in given.items()})
+    try:
+        values = np.broadcast_arrays(*(np.asarray(given[n], dtype=float) for n in arrays))
+    except ValueError:
+        shapes = ", ".join(f"{n} {np.shape(given[n])}" for n in arrays)
+        raise ParameterError(
+            f"fast_diffusion_limits: the array arguments do not broadcast together ({shapes})"
+        ) from None
+    shape = values[0].shape
+    call = {n: _scalar(v) for n, v in given.items()}
+    records = []
+    for idx in np.ndindex(shape):
+        for n, v in zip(arrays, values, strict=True):
+            call[n] = float(v[idx])
+        try:
+            records.append(_fast_diffusion_limits_one(**call))
+        except SwellgrowError as exc:
+            where = ", ".join(f"{n} = {call[n]!r}" for n in arrays)
+            raise type(exc)(f"fast_diffusion_limits at index {idx} ({where}): {exc}") from None
+    fields: dict[str, Any] = {}
+    for name in FastDiffusionLimits.__dataclass_fields__:
+        column = [getattr(r, name) for r in records]
+        if records and column[0] is None:
+            fields[name] = None
+        else:
+            fields[name] = np.array(column, dtype=float).reshape(shape)
+    return FastDiffusionLimits(**fields)
+
+
+def _fast_diffusion_limits_one(
     chi: float,
     g: float,
     *,
@@ -720,7 +790,7 @@ def fast_diffusion_limits(
     pb: float | None = None,
     k: float = INF,
 ) -> FastDiffusionLimits:
-    """Evaluate every limit of section 5.1-5.2 for one material (and a pressure)."""
+    """:func:`fast_diffusion_limits` for scalar arguments."""
     _check_g(g, allow_zero=False)
     dmu0, eta_val = conversion_energy(chi, g, eta=eta, dmu0_bar=dmu0_bar)
     if eta_val >= 1:
