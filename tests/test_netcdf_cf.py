@@ -155,3 +155,48 @@ def test_concat_over_runs_keeps_each_runs_scenario():
     # the concatenation quantifies too, and survives a round trip through the selection
     assert both.pint.quantify()["chi"].data.dimensionless
     assert float(both.sel(run=1)["chi"]) == 0.6
+
+
+def test_concat_keeps_the_named_choices_and_switches_of_each_run():
+    """Runs that differ only in a named choice or a switch (material.mobility,
+    diffusion.transient, mesh.n_cells) stay told apart through xr.concat, as flags
+    with their CF meanings; the file written holds the same."""
+    runs = []
+    for mobility, transient, n_cells in (("one", False, 8), ("js_minus_1", True, 12)):
+        data = dict(
+            SCENARIOS["spherical"],
+            material=dict(MATERIAL, mobility=mobility),
+            diffusion={"tau_g_over_tau_d": 10.0, "transient": transient},
+            mesh={"n_cells": n_cells},
+        )
+        scn = parse_scenario(data)
+        runs.append(solve(scn).to_xarray(scn))
+    both = xr.concat(runs, dim="run", join="outer")
+    meanings = both["mobility"].attrs["flag_meanings"].split()
+    codes = both["mobility"].values.astype(int)
+    assert [meanings[c] for c in codes] == ["one", "js_minus_1"]
+    np.testing.assert_array_equal(both["mobility"].attrs["flag_values"], range(len(meanings)))
+    np.testing.assert_array_equal(both["transient"].values, [0.0, 1.0])
+    np.testing.assert_array_equal(both["n_cells"].values, [8.0, 12.0])
+    solid = both["solid"]  # the same in both: stays a scalar, and means neo_hookean
+    assert solid.dims == () and solid.attrs["flag_meanings"].split()[int(solid)] == "neo_hookean"
+    assert both.pint.quantify()["mobility"].data.dimensionless
+
+
+def test_the_uniform_model_has_no_diffusion_switch_or_radial_mesh():
+    scn = parse_scenario(SCENARIOS["uniform"])
+    ds = solve(scn).to_xarray(scn)
+    # its scenario has the [diffusion] and [mesh] defaults, which it does not read
+    assert np.isnan(float(ds["transient"])) and np.isnan(float(ds["n_cells"]))
+
+
+def test_flags_survive_the_file(written):
+    kind, scn, _, ds = written
+    meanings = ds["mobility"].attrs["flag_meanings"].split()
+    assert meanings[int(ds["mobility"])] == scn.material.mobility
+    assert ds["solid"].attrs["flag_meanings"].split()[int(ds["solid"])] == scn.material.solid
+    if kind.startswith("spherical"):
+        assert float(ds["n_cells"]) == scn.mesh.n_cells
+        assert float(ds["transient"]) == float(scn.diffusion.transient)
+    else:
+        assert np.isnan(float(ds["n_cells"])) and np.isnan(float(ds["transient"]))

@@ -28,6 +28,7 @@ __all__ = [
     "Result",
     "SCENARIO_COORDS",
     "checkpoint_times",
+    "flag_meanings",
     "presented",
     "scenario_coordinates",
     "strict_dumps",
@@ -132,7 +133,9 @@ class Result:
         ``time`` and ``R``); and one scalar coordinate per scenario parameter (see
         :data:`SCENARIO_COORDS`: ``chi``, ``G_over_mustar``, ``eta``,
         ``tau_g_over_tau_d``, ``K_over_G``, ``pressure_over_G``, ...; ``NaN`` where
-        the scenario leaves it undefined), so that ``xr.concat(runs, dim="run")``
+        the scenario leaves it undefined; ``transient`` 1 or 0, ``n_cells``, and the
+        named choices ``solid`` and ``mobility`` as CF flags, their codes explained by
+        ``flag_values`` and ``flag_meanings``), so that ``xr.concat(runs, dim="run")``
         keeps each run's scenario.  Every variable and coordinate has ``long_name``
         and ``units`` (and ``description``, the same text); the global attribute
         ``Conventions`` is ``"CF-1.10"``.
@@ -178,8 +181,13 @@ class Result:
                 # the current radius is where a profile sits, not a field: a coordinate
                 target, key = (coords, "r") if name == "r" else (data_vars, f"profile_{name}")
                 target[key] = (("time", "R"), values, _attrs(cols.get(name, name)))
+        flags = flag_meanings()
         for name, (value, text) in scenario_coordinates(d, scenario).items():
-            coords[name] = ((), value, _attrs(text, "s" if name == "tau_g_seconds" else "1"))
+            attrs_ = _attrs(text, "s" if name == "tau_g_seconds" else "1")
+            if name in flags:
+                attrs_["flag_values"] = np.arange(len(flags[name]), dtype=float)
+                attrs_["flag_meanings"] = " ".join(flags[name])
+            coords[name] = ((), value, attrs_)
         version = sys.modules["swellgrow"].__version__
         attrs = {
             "Conventions": "CF-1.10",
@@ -226,7 +234,25 @@ SCENARIO_COORDS: dict[str, str] = {
     "shell_n": "shell Mooney-Rivlin weight n (NaN: no shell)",
     "Jc_over_J0": "volume ratio at contact with the shell, J_c / J_0 (NaN: no shell)",
     "tau_g_seconds": "growth time scale tau_g in seconds (NaN: dimensionless scenario)",
+    "transient": "transient diffusion (1: eq:reacdiff_dimlss; 0: equilibrated; NaN: none)",
+    "n_cells": "cells of the spherical model's radial mesh (NaN: no radial mesh)",
+    "solid": "solid free energy, as a flag (flag_values, flag_meanings)",
+    "mobility": "mobility law h(Js) of eq:mstardef, as a flag (flag_values, flag_meanings)",
 }
+
+
+def flag_meanings() -> dict[str, tuple[str, ...]]:
+    """The choices of the flag coordinates of :data:`SCENARIO_COORDS`, in code order.
+
+    A name-valued scenario key (``material.solid``, ``material.mobility``) is kept as a
+    number so that the result stays numeric (pint-xarray quantifies it, the NetCDF
+    writer needs no string encoding); its code ``i`` means ``choices[i]`` (CF's
+    ``flag_values`` and ``flag_meanings``).
+    """
+    from swellgrow.physics.growth_laws import MOBILITY
+    from swellgrow.physics.law import SOLIDS
+
+    return {"solid": tuple(SOLIDS), "mobility": tuple(MOBILITY)}
 
 
 def _attrs(text: str, units: str = "1") -> dict[str, str]:
@@ -304,6 +330,17 @@ def scenario_coordinates(d: dict[str, Any], scenario: Any) -> dict[str, tuple[fl
     out["shell_n"] = _number(getattr(shell, "n", None))
     out["Jc_over_J0"] = _number(getattr(shell, "Jc_over_J0", None))
     out["tau_g_seconds"] = _number(getattr(units, "tau_g_seconds", None))
+    # every scenario carries [diffusion] and [mesh] defaults; only the models that
+    # read them say so (the uniform model has no diffusion, only the spherical one a
+    # radial mesh)
+    model = d.get("model")
+    transient = getattr(diff, "transient", None) if model != "uniform" else None
+    out["transient"] = math.nan if transient is None else float(bool(transient))
+    mesh = getattr(scenario, "mesh", None) if model == "spherical" else None
+    out["n_cells"] = _number(getattr(mesh, "n_cells", None))
+    for key, choices in flag_meanings().items():
+        name = getattr(mat, key, None)
+        out[key] = float(choices.index(name)) if name in choices else math.nan
     return {key: (out[key], SCENARIO_COORDS[key]) for key in SCENARIO_COORDS}
 
 
