@@ -171,7 +171,9 @@ class WallsRun:
         return float(getattr(self, key)[hit[0]]) if hit.size else math.nan
 
     def contact_day(self) -> float:
-        """First day the body reaches a wall: the clearance's zero, linear between outputs."""
+        """First day a surface *node* reaches a wall: the clearance's zero, linear between
+        outputs.  The curved facets between the nodes can touch earlier: the contact area,
+        integrated at quadrature points, can be positive at earlier outputs."""
         c = self.clearance
         for i in range(1, len(c)):
             if c[i - 1] > 0.0 >= c[i]:
@@ -633,7 +635,7 @@ def build_walls(params: Mapping[str, Any] = WALLS_PARAMETERS) -> FigureData:
             f"J/J0 at the end {run.J_over_J0[-1]:.5g}"
             + (
                 (
-                    f", first contact at day {contact:.4g}"
+                    f", a surface node reaches a wall at day {contact:.4g}"
                     if name != "free"
                     else f", would reach the walls' position at day {contact:.4g}"
                 )
