@@ -218,10 +218,16 @@ def test_imperfect_film_selects_the_predicted_wavelength():
 @pytest.mark.slow
 def test_wrinkling_figure_converged():
     """The figure at its default (converged) parameters: every onset and wavelength within
-    15 % of the theory, at G_f/G_s = 50, 100, 200, for both imperfections and both levels."""
+    15 % of the theory, at G_f/G_s = 50, 100, 200; at 50, both imperfections and both
+    levels within 15 % and within one admissible wave number of each other."""
     from tests.test_figure_quality import check_readable  # noqa: PLC0415
 
-    from swellgrow.figures.fem_wrinkling import build_wrinkling
+    from swellgrow.figures.fem_wrinkling import (
+        WRINKLING_PARAMETERS,
+        build_wrinkling,
+        dominant_wave,
+        predict_wrinkling_for,
+    )
     from swellgrow.figures.output import draw_figure
 
     fig = build_wrinkling()
@@ -230,7 +236,20 @@ def test_wrinkling_figure_converged():
     assert len(a.rows) == 3 and len(b.rows) == 3, (a.skipped, b.skipped)
     assert np.all(np.abs(a.column("rel_diff")) < 0.15)
     assert np.all(np.abs(b.column("rel_diff")) < 0.15)
-    # panel (d): the same wavelength for every imperfection and mesh level
+    # panel (d): each run's top (the trigger at the check level, every imperfection at
+    # the figure's level).  The rollers admit the waves 2W/n only and the critical
+    # strain is flat in n, so the runs may pick either neighbour of the predicted n
+    # (docs/fem_studies.md); they must not be further apart than that.
     d = tables["wrinkling_d"]
     assert {k for k, _ in d.groups(("run",))} == {(0.0,), (1.0,), (2.0,)}
+    params = WRINKLING_PARAMETERS
+    width = params["film"]["width"]
+    ell = predict_wrinkling_for(params, params["post_ratio"]).wavelength_ref(1.0)
+    ns = []
+    for _, rows in d.groups(("run",)):
+        wave = dominant_wave(rows[:, 1] * ell, rows[:, 2], width)
+        assert wave["share"] > 0.8
+        assert wave["wavelength"] == pytest.approx(ell, rel=0.15)
+        ns.append(wave["n"])
+    assert max(ns) - min(ns) <= 1, ns
     check_readable(draw_figure(fig))
