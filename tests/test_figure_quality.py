@@ -463,6 +463,10 @@ def test_fit_plots_read_cleanly(n: int) -> None:
         check_readable(fig)
     text = " ".join(a.get_ylabel() + a.get_xlabel() for f in figures.values() for a in f.axes)
     assert "Jg_mean" not in text and not re.search(r"(?<!\\)tau_g", text)
+    # a long condition is wrapped over its panel, not cut: the reader sees all of it
+    titles = [a.get_title().replace("\n", " ") for a in figures["fit_curves.png"].axes]
+    for ds in result.datasets:
+        assert f"{ds['name']}: {ds['condition']}" in titles
 
 
 def test_sobol_plot_reads_cleanly() -> None:

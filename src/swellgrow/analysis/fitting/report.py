@@ -207,9 +207,23 @@ def _estimate(p: Any) -> str:
     return f"{math_label(p.name)} = {p.estimate:.4g}{_unit(p)}"
 
 
-def _panel_title(ax: Any, text: str, limit: int = 48) -> None:
-    """A panel title cut to one line that fits over the panel (the full text is in fit.json)."""
-    ax.set_title(text if len(text) <= limit else text[: limit - 3].rstrip() + "...", fontsize=9)
+def _panel_title(ax: Any, text: str, limit: int = 48, lines: int = 2) -> None:
+    """A panel title that fits over the panel: wrapped into at most ``lines`` lines of
+    ``limit`` characters, and only then cut (the full text is in fit.json).  Math text
+    (``$...$``) is not wrapped, since a break inside it would not parse."""
+    if len(text) <= limit:
+        ax.set_title(text, fontsize=9)
+        return
+    if "$" in text:
+        ax.set_title(text[: limit - 3].rstrip() + "...", fontsize=9)
+        return
+    import textwrap
+
+    parts = textwrap.wrap(text, limit)
+    if len(parts) > lines:
+        parts = parts[:lines]
+        parts[-1] = parts[-1][: limit - 3].rstrip() + "..."
+    ax.set_title("\n".join(parts), fontsize=9)
 
 
 def plot_fit(result: FitResult, out_dir: str | Path) -> list[Path]:
