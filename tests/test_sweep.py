@@ -519,3 +519,18 @@ def test_config_files_with_a_byte_order_mark_are_read(tmp_path):
     path = tmp_path / "c.toml"
     path.write_bytes(b"\xef\xbb\xbfmodel = 'uniform'\n")
     assert read_toml(path, "sweep") == {"model": "uniform"}
+
+
+def test_sweep_progress_lines_give_an_eta_and_a_final_frame(monkeypatch, capsys):
+    from swellgrow.cli import analysis_commands
+
+    clock = iter([100.0, 110.0, 120.0, 140.0])  # the start, then after 1, 2 and 4 points
+    monkeypatch.setattr(analysis_commands.time, "perf_counter", lambda: next(clock))
+    progress = analysis_commands._Progress()
+    for done in (1, 2, 4):
+        progress(done, 4)
+    lines = capsys.readouterr().err.splitlines()
+    # 10 s a point so far: 3 points left take 30 s; then 2 left at 10 s each
+    assert lines[0].strip() == "1/4 points (0.10 points/s, 10s, ETA 30s)"
+    assert lines[1].strip() == "2/4 points (0.10 points/s, 20s, ETA 20s)"
+    assert lines[2].strip() == "4/4 points (0.10 points/s, done in 40s)"

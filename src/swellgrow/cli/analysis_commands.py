@@ -190,16 +190,28 @@ def add_sweep_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser
 
 
 class _Progress:
+    """The sweep's progress: a line about every 5 % of the points, with the wall time
+    so far and an ETA (the points' mean cost so far times the points left); the last
+    line says ``done in`` the total time."""
+
     def __init__(self) -> None:
         self.t0 = time.perf_counter()
         self.last = -1
 
     def __call__(self, done: int, total: int) -> None:
+        from swellgrow.cli.progress import format_duration
+
         step = max(1, total // 20)
         if done == total or done // step != self.last:
             self.last = done // step
-            rate = done / max(time.perf_counter() - self.t0, 1e-9)
-            _stderr(f"  {done}/{total} points ({rate:.2f} points/s)")
+            elapsed = time.perf_counter() - self.t0
+            rate = done / max(elapsed, 1e-9)
+            if done >= total:
+                when = f"done in {format_duration(elapsed)}"
+            else:
+                left = (total - done) / rate if done else float("inf")
+                when = f"{format_duration(elapsed)}, ETA {format_duration(left)}"
+            _stderr(f"  {done}/{total} points ({rate:.2f} points/s, {when})")
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
