@@ -147,6 +147,9 @@ def test_fast_diffusion_limits_broadcasts_into_one_record_of_arrays():
         L.fast_diffusion_limits(0.6, G, eta=[0.9, 1.2])
     with pytest.raises(ParameterError, match="do not broadcast together"):
         L.fast_diffusion_limits(CHI, G, eta=[0.5, 0.9])
+    # a bad element gets the scalar call's check, named by its index
+    with pytest.raises(ParameterError, match=r"index \(1,\) \(chi = 'x'\): chi must be a number"):
+        L.fast_diffusion_limits(np.array([0.6, "x"], dtype=object), G, eta=0.9)
 
 
 def test_logit_helpers_broadcast_their_material_parameters():

@@ -754,7 +754,7 @@ def fast_diffusion_limits(
     if not arrays:
         return _fast_diffusion_limits_one(**{n: _scalar(v) for n, v in given.items()})
     try:
-        values = np.broadcast_arrays(*(np.asarray(given[n], dtype=float) for n in arrays))
+        values = np.broadcast_arrays(*(np.asarray(given[n]) for n in arrays))
     except ValueError:
         shapes = ", ".join(f"{n} {np.shape(given[n])}" for n in arrays)
         raise ParameterError(
@@ -765,7 +765,7 @@ def fast_diffusion_limits(
     records = []
     for idx in np.ndindex(shape):
         for n, v in zip(arrays, values, strict=True):
-            call[n] = float(v[idx])
+            call[n] = _scalar(v[idx])  # checked by the scalar call, as every closed form
         try:
             records.append(_fast_diffusion_limits_one(**call))
         except SwellgrowError as exc:
