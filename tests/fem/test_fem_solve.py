@@ -241,6 +241,13 @@ def test_loss_of_stability_stops_the_run_and_keeps_the_results():
         )
 
 
+def test_the_scenario_reads_the_words_the_solver_takes_after_an_instability():
+    from swellgrow.fem.solve import AFTER_INSTABILITY
+    from swellgrow.scenario.load import AFTER_INSTABILITY as SCENARIO_WORDS
+
+    assert SCENARIO_WORDS == AFTER_INSTABILITY  # two layers, one vocabulary
+
+
 def _transient_run(half_disc, fluxes, t_end=0.2):
     scn = scenario(ratio=100.0)
     p, _ = _parameters(scn)

@@ -248,13 +248,16 @@ def residual(
         # set inside the facets and Newton converged only linearly after contact (measured)
         ds_walls = ds_walls(degree=WALL_QUADRATURE_DEGREE)
 
+        # (gap, its gradient) of each obstacle: the rounded box is one, else every wall
         if wall_rounding > 0.0:
-            gap, n = rounded_gap(x3, walls, wall_rounding)
-            push = wall_push(gap, wall_smoothing)
-            res -= wall_penalty * push * ufl.dot(n, v3) * wt * ds_walls
-        for point, normal in walls if wall_rounding == 0.0 else ():
-            n = ufl.as_vector(normal)
-            gap = ufl.dot(x3 - ufl.as_vector(point), n)
+            obstacles = [rounded_gap(x3, walls, wall_rounding)]
+        else:
+            normals = [ufl.as_vector(normal) for _, normal in walls]
+            obstacles = [
+                (ufl.dot(x3 - ufl.as_vector(point), n), n)
+                for (point, _), n in zip(walls, normals, strict=True)
+            ]
+        for gap, n in obstacles:
             push = wall_push(gap, wall_smoothing)
             res -= wall_penalty * push * ufl.dot(n, v3) * wt * ds_walls
 

@@ -51,8 +51,10 @@ from swellgrow.fem.forms import Medium
 from swellgrow.fem.kinematics import Kinematics
 from swellgrow.physics.law import Law, free_swelling_logit
 from swellgrow.physics.ops import DIAGONAL
+from swellgrow.physics.walls import check_wall_rounding
 
 __all__ = [
+    "AFTER_INSTABILITY",
     "SERIES",
     "FemOptions",
     "FemOutput",
@@ -68,6 +70,10 @@ __all__ = [
 SERIES = ("J_over_J0", "Js_mean", "Jg_mean", "pressure", "growth_rate_mean")
 
 #: PETSc options of every Newton solve (``FemOptions.petsc_options`` is merged over them).
+#: What :class:`FemOptions` ``after_instability`` may say (the scenario's ``[solver]``
+#: key, :data:`swellgrow.scenario.load.AFTER_INSTABILITY`, reads the same words).
+AFTER_INSTABILITY = ("stop", "continue")
+
 PETSC_DEFAULTS: dict[str, Any] = {
     "snes_type": "newtonls",
     "snes_linesearch_type": "basic",
@@ -337,8 +343,6 @@ class FemSolver:
         tests = ufl.TestFunction(V)
         # forms.residual works in 3-vectors: a 2D wall's point and normal get a zero third
         walls = tuple((_as3(wl.point, "point"), _unit3(wl.normal)) for wl in problem.walls)
-        from swellgrow.fem.contact import check_wall_rounding
-
         check_wall_rounding([n for _, n in walls], problem.wall_rounding)
         penalty = options.wall_penalty
         if walls and penalty is None:
@@ -806,7 +810,7 @@ def solve_fem(
     if not (math.isfinite(t_end) and t_end > 0):
         raise ParameterError(f"t_end must be finite and > 0, got {t_end!r}")
     outs = sorted({float(t) for t in output_times if 0.0 < float(t) <= t_end} | {float(t_end)})
-    if options.after_instability not in ("stop", "continue"):
+    if options.after_instability not in AFTER_INSTABILITY:
         raise ParameterError(
             f"after_instability must be 'stop' or 'continue', got {options.after_instability!r}"
         )

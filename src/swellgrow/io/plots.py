@@ -390,11 +390,10 @@ class _Drawer:
 
     def reply(self) -> list[tuple[str, bytes]] | None:
         import pickle
+        import subprocess
 
         if self._proc is None or self._sender is None:
             return None
-        import subprocess
-
         try:
             self._sender.join()  # it has closed the worker's input
             self._proc.stdin = None

@@ -243,10 +243,7 @@ def _write_results(out_dir, result, scenario, warn, extras, plots, guard, plotte
     def png() -> None:
         from swellgrow.io.plots import plot_summary  # matplotlib only when it is used
 
-        if plotter is None:
-            plot_summary(drawn, out_dir, files=files)
-        else:
-            plot_summary(drawn, out_dir, files=files, worker=plotter)
+        plot_summary(drawn, out_dir, files=files, worker=plotter)
 
     for make in (netcdf, png) if plots else (netcdf,):
         try:

@@ -43,7 +43,7 @@ import functools
 import inspect
 import math
 from collections.abc import Callable
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, astuple, dataclass
 from functools import lru_cache
 from numbers import Real
 from typing import Any
@@ -170,7 +170,9 @@ def _scalar(x: Any) -> Any:
     return x
 
 
-def _broadcasts(*names: str, vectorised: tuple[str, ...] = (), outputs: int = 1) -> Callable:
+def _broadcasts(
+    *names: str, vectorised: tuple[str, ...] = (), outputs: int = 1, name: str | None = None
+) -> Callable:
     """Let a scalar closed form take arrays for its arguments ``names``.
 
     Array arguments are broadcast together (numpy rules) and the function is called
@@ -179,11 +181,13 @@ def _broadcasts(*names: str, vectorised: tuple[str, ...] = (), outputs: int = 1)
     arrays: when only they are arrays it is called once, directly.  The roots behind
     these functions are bracketed one parameter set at a time, so the loop is the
     computation, not an overhead.  ``outputs``: how many floats the function returns
-    (the arrays of an empty broadcast shape).
+    (the arrays of an empty broadcast shape); ``name`` the function's name in the errors
+    (its own by default).
     """
 
     def wrap(func: Callable) -> Callable:
         sig = inspect.signature(func)
+        label = name or func.__name__
         looped = set(names)
         every = (*names, *vectorised)
 
@@ -201,7 +205,7 @@ def _broadcasts(*names: str, vectorised: tuple[str, ...] = (), outputs: int = 1)
             except ValueError:
                 shapes = ", ".join(f"{k} {np.shape(call[k])}" for k in arrays)
                 raise ParameterError(
-                    f"{func.__name__}: the array arguments do not broadcast together ({shapes})"
+                    f"{label}: the array arguments do not broadcast together ({shapes})"
                 ) from None
             shape = values[0].shape
             outs: list[np.ndarray] | None = None
@@ -212,7 +216,7 @@ def _broadcasts(*names: str, vectorised: tuple[str, ...] = (), outputs: int = 1)
                     res = func(**call)
                 except SwellgrowError as exc:
                     where = ", ".join(f"{k} = {call[k]!r}" for k in arrays)
-                    raise type(exc)(f"{func.__name__} at index {idx} ({where}): {exc}") from None
+                    raise type(exc)(f"{label} at index {idx} ({where}): {exc}") from None
                 res = res if isinstance(res, tuple) else (res,)
                 if outs is None:
                     outs = [np.empty(shape) for _ in res]
@@ -749,42 +753,39 @@ def fast_diffusion_limits(
     ``pb`` stay ``None`` without it).  An infeasible element raises its error with
     its index and values.
     """
-    given = {"chi": chi, "g": g, "eta": eta, "dmu0_bar": dmu0_bar, "pb": pb, "k": k}
-    arrays = [name for name, v in given.items() if v is not None and _is_array(v)]
-    if not arrays:
-        return _fast_diffusion_limits_one(**{n: _scalar(v) for n, v in given.items()})
-    try:
-        values = np.broadcast_arrays(*(np.asarray(given[n]) for n in arrays))
-    except ValueError:
-        shapes = ", ".join(f"{n} {np.shape(given[n])}" for n in arrays)
-        raise ParameterError(
-            f"fast_diffusion_limits: the array arguments do not broadcast together ({shapes})"
-        ) from None
-    shape = values[0].shape
-    call = {n: _scalar(v) for n, v in given.items()}
-    records = []
-    for idx in np.ndindex(shape):
-        for n, v in zip(arrays, values, strict=True):
-            call[n] = _scalar(v[idx])  # checked by the scalar call, as every closed form
-        try:
-            records.append(_fast_diffusion_limits_one(**call))
-        except SwellgrowError as exc:
-            where = ", ".join(f"{n} = {call[n]!r}" for n in arrays)
-            raise type(exc)(f"fast_diffusion_limits at index {idx} ({where}): {exc}") from None
-    fields: dict[str, Any] = {}
-    for name in FastDiffusionLimits.__dataclass_fields__:
-        column = [getattr(r, name) for r in records]
-        if records and column[0] is None:
-            fields[name] = None
-        else:
-            fields[name] = np.array(column, dtype=float).reshape(shape)
+    args = (chi, g, eta, dmu0_bar, pb, k)
+    if not any(map(_is_array, args)):
+        return _fast_diffusion_limits_one(*map(_scalar, args))
+    fields = dict(zip(_LIMIT_FIELDS, _limit_fields(*args), strict=True))
+    if pb is None:  # the record's convention: no pressure, no fields of it
+        fields.update(dict.fromkeys(_PRESSURE_FIELDS))
     return FastDiffusionLimits(**fields)
+
+
+#: The fields of :class:`FastDiffusionLimits`, and those only a pressure ``pb`` gives.
+_LIMIT_FIELDS = tuple(FastDiffusionLimits.__dataclass_fields__)
+_PRESSURE_FIELDS = ("pressure", "phi_eq", "Js_eq", "growth_rate")
+
+
+@_broadcasts(
+    "chi",
+    "g",
+    "eta",
+    "dmu0_bar",
+    "pb",
+    "k",
+    outputs=len(_LIMIT_FIELDS),
+    name="fast_diffusion_limits",
+)
+def _limit_fields(chi, g, eta, dmu0_bar, pb, k) -> tuple[float, ...]:
+    """The record's fields for one element (``NaN`` for those of an absent ``pb``)."""
+    rec = _fast_diffusion_limits_one(chi, g, eta, dmu0_bar, pb, k)
+    return tuple(math.nan if v is None else float(v) for v in astuple(rec))
 
 
 def _fast_diffusion_limits_one(
     chi: float,
     g: float,
-    *,
     eta: float | None = None,
     dmu0_bar: float | None = None,
     pb: float | None = None,

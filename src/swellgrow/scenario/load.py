@@ -333,6 +333,7 @@ def _mesh(sec: _Section | None) -> MeshSpec:
 
 
 #: ``[solver] after_instability`` (fem): what a run does where its stability check flips
+#: (the words of ``swellgrow.fem.solve.AFTER_INSTABILITY``, which this layer may not import)
 AFTER_INSTABILITY = ("stop", "continue")
 
 
