@@ -455,8 +455,8 @@ def capsule_run(
     days: Sequence[float],
     *,
     gap: float = WALLS_PARAMETERS["gap"],
-    Gc_over_G: float = 1e4,
-    B_over_A: float = 2.0,
+    Gc_over_G: float = WALLS_PARAMETERS["capsule_Gc_over_G"],
+    B_over_A: float = WALLS_PARAMETERS["capsule_B_over_A"],
     n_cells: int = 200,
     name: str = "tumor",
 ) -> CapsuleRun:
