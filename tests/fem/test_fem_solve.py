@@ -248,6 +248,23 @@ def test_the_scenario_reads_the_words_the_solver_takes_after_an_instability():
     assert SCENARIO_WORDS == AFTER_INSTABILITY  # two layers, one vocabulary
 
 
+def test_the_element_pair_is_a_solver_choice_with_a_default_per_cell_type():
+    import basix
+
+    from swellgrow.fem.solve import ELEMENT_PAIRS, element_pair
+    from swellgrow.scenario.load import ELEMENT_PAIRS as SCENARIO_PAIRS
+
+    assert SCENARIO_PAIRS == ELEMENT_PAIRS
+    assert element_pair(None, basix.CellType.quadrilateral) == "Q2-P1disc"
+    assert element_pair(None, basix.CellType.hexahedron) == "Q2-P1disc"
+    assert element_pair(None, basix.CellType.triangle) == "Q2-Q1"
+    assert element_pair("Q2-Q1", basix.CellType.quadrilateral) == "Q2-Q1"
+    with pytest.raises(ParameterError, match="not inf-sup stable"):
+        element_pair("Q2-P1disc", basix.CellType.tetrahedron)
+    with pytest.raises(ParameterError, match="must be one of"):
+        element_pair("Q1-P0", basix.CellType.quadrilateral)
+
+
 def _transient_run(half_disc, fluxes, t_end=0.2):
     scn = scenario(ratio=100.0)
     p, _ = _parameters(scn)

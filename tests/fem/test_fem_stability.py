@@ -1,8 +1,9 @@
 """The stability check of a finite-element equilibrium against closed forms and limits.
 
 * the free-swollen stress-free sphere is stable: its lowest squared frequency (the
-  ``l = 2`` spheroidal mode) converges under refinement, drained below undrained, and
-  the tangent has exactly as many negative eigenvalues as constraint unknowns;
+  ``l = 2`` spheroidal mode) converges under refinement, drained (conforming: from
+  above) below undrained, and the tangent has exactly as many negative eigenvalues as
+  constraint unknowns;
 * Biot's limit: a disc swollen stress free and then compressed equibiaxially by growth
   (a homogeneous state the mesh represents exactly) turns unstable, undrained, where an
   incompressible neo-Hookean half-space does (Biot's equation solved numerically);
@@ -93,12 +94,17 @@ def test_free_swollen_sphere_is_stable_with_a_converging_margin(law_eps):
             assert rep.asymmetry < 1e-12
             assert rep.mode_l == 2  # the fundamental spheroidal mode of a free ball
             assert not rep.mesh_limited and rep.surface_cells == 16 * 2**ref // 2
-        # the drained energy is the undrained one minimised over the swelling
-        assert np.all(drained.eigenvalues <= undrained.eigenvalues + 1e-10)
-        lowest.append(drained.eigenvalues[0])
-    d1, d2 = abs(lowest[1] - lowest[0]), abs(lowest[2] - lowest[1])
-    assert lowest[2] > 1.0
-    assert d2 < 0.5 * d1 and d2 < 1e-3 * lowest[2]
+        lowest.append((drained.eigenvalues[0], undrained.eigenvalues[0]))
+    drained, undrained = np.array(lowest).T
+    # the drained check is conforming (Rayleigh-Ritz on refined meshes): from above,
+    # monotonically; the drained energy is the undrained one minimised over the
+    # swelling, which the resolved meshes show (level 0 is 5e-4 stiff)
+    assert np.all(np.diff(drained) < 0)
+    assert drained[1:].max() < undrained[1:].min()
+    for values in (drained, undrained):
+        d1, d2 = abs(values[1] - values[0]), abs(values[2] - values[1])
+        assert values[2] > 1.0
+        assert d2 < 0.5 * d1 and d2 < 1e-3 * values[2]
 
 
 def test_bad_arguments_are_refused(law_eps):
@@ -182,59 +188,127 @@ def test_biot_equation_gives_the_known_thresholds():
     assert math.sqrt(xi) == pytest.approx(0.544, abs=1e-3)
 
 
-def test_equibiaxially_compressed_disc_loses_stability_at_biot_threshold(law_eps, monkeypatch):
-    """A disc (axisymmetric slab) on a sliding base, its side held at the dry radius:
-    growth ``c g`` in the plane, ``c = 1/stretch_free``, makes the swollen state stress
-    free at ``g = 1`` and compresses it equibiaxially by ``1/g`` (relative to the swollen
-    state) for ``g > 1``; the undrained response is incompressible neo-Hookean in
-    ``Fe``, so the surface turns unstable at ``1/g`` = Biot's equibiaxial stretch.
+def compressed_disc(law, ref: int, variant: str, pair: str | None = None):
+    """A disc (axisymmetric slab, 1 wide and 0.5 thick) on a sliding base, and its growth.
 
-    The side roller is held at the dry radius here (``_plane`` -> 0), the configuration
-    the check was validated in: with the roller where the free-swollen disc puts it
-    (the solver's default, radius ``lambda_f``) and in-plane growth ``g``, the same
-    elastic state flips between ``1/g = 0.741`` and ``0.714``, before Biot's 0.666, at
-    levels 1 and 2 alike: not understood (docs/fem.md, open questions)."""
-    law, _ = law_eps
-    monkeypatch.setattr(FemSolver, "_plane", lambda self, *args: 0.0)
-    body = build_mesh("slab", "axisymmetric", 1, size=(1.0, 1.0, 0.5), grading=1.0)
-    sol = FemSolver(FemProblem(law, 0.0), body, ConstantPressure(0.0), FemOptions())
+    ``variant = "free"``: the side roller where the free-swollen disc puts it (the
+    solver's default, radius ``lambda_f``) and in-plane growth ``g``; ``"dry"``: the
+    roller held at the dry radius and in-plane growth ``c g``, ``c = 1/lambda_f``.  Both
+    make the swollen state stress free at ``g = 1`` and compress it equibiaxially by
+    ``1/g`` (relative to the swollen state) for ``g > 1``: the same elastic state on
+    current bodies of widths ``lambda_f`` and 1.  Returns the solver at ``g = 1`` and
+    ``go(g0, g1)``, the static continuation from ``g0`` to ``g1``.
+    """
+    body = build_mesh("slab", "axisymmetric", ref, size=(1.0, 1.0, 0.5), grading=1.0)
+    options = FemOptions(element_pair=pair)
+    c = 1.0
+    if variant == "dry":
+        plane = FemSolver._plane
+        FemSolver._plane = lambda self, *args: 0.0
+        try:
+            sol = FemSolver(FemProblem(law, 0.0), body, ConstantPressure(0.0), options)
+        finally:
+            FemSolver._plane = plane
+        c = 1.0 / free_stretch(law)
+    else:
+        sol = FemSolver(FemProblem(law, 0.0), body, ConstantPressure(0.0), options)
     sol.initial_state()
-    c = 1.0 / free_stretch(law)
-    sol.uniform_guess()  # then u_r = 0 (side held) and u_z = the free stretch
-    Vu, _ = sol.V.sub(0).collapse()
-    u = fem.Function(Vu)
-    u.interpolate(lambda X: np.vstack([0.0 * X[0], (1.0 / c - 1.0) * X[1]]))
-    sol.w.sub(0).interpolate(u)
+    sol.uniform_guess()
+    if variant == "dry":  # u_r = 0 (side held), u_z = the free stretch
+        Vu, _ = sol.V.sub(0).collapse()
+        u = fem.Function(Vu)
+        u.interpolate(lambda X: np.vstack([0.0 * X[0], (1.0 / c - 1.0) * X[1]]))
+        sol.w.sub(0).interpolate(u)
 
     def growth(g):
-        a = c * g
-        return lambda X: np.vstack(
-            [
-                np.full(X.shape[1], a),
-                0 * X[0],
-                0 * X[0],
-                np.ones(X.shape[1]),
-                np.full(X.shape[1], a),
-            ]
-        )
+        def values(X):
+            a = np.full(X.shape[1], c * g)
+            return np.vstack([a, 0 * X[0], 0 * X[0], np.ones(X.shape[1]), a])
 
-    continue_to(sol, growth, 1.0, 1.0, 1)
-    rep = stability_check(sol, n=2, response="undrained")
-    assert rep.stable
+        return values
+
+    def go(g0: float, g1: float) -> None:
+        continue_to(sol, growth, g0, g1, max(1, int(abs(g1 - g0) / 0.05)))
+
+    go(1.0, 1.0)
+    return sol, go
+
+
+@pytest.mark.parametrize(
+    "variant, response", [("free", "undrained"), ("free", "drained"), ("dry", "drained")]
+)
+def test_equibiaxially_compressed_disc_loses_stability_at_biot_threshold(
+    law_eps, variant, response
+):
+    """Stable at 1.5 % less compression than Biot's equibiaxial stretch, unstable at 1.5 %
+    more.  The undrained response is incompressible neo-Hookean in ``Fe`` (Biot's own
+    question); the drained check (conforming, flipping late) meets it within 1.3 % at
+    level 1, converging (the slow test below)."""
+    law, _ = law_eps
+    sol, go = compressed_disc(law, 1, variant)
+    assert sol.element_pair == "Q2-P1disc"  # the default on quadrilaterals
+    assert stability_check(sol, n=2, response=response).stable
     biot = biot_equibiaxial_stretch()
     g_stable, g_unstable = 1.0 / (1.015 * biot), 1.0 / (0.985 * biot)
-    continue_to(sol, growth, 1.0, g_stable, 10)
-    stable = stability_check(sol, n=2, response="undrained")
-    continue_to(sol, growth, g_stable, g_unstable, 2)
-    unstable = stability_check(sol, n=2, response="undrained")
+    go(1.0, g_stable)
+    stable = stability_check(sol, n=2, response=response)
+    go(g_stable, g_unstable)
+    unstable = stability_check(sol, n=2, response=response)
     assert stable.stable and stable.eigenvalues[0] > 0
     assert not unstable.stable and unstable.n_negative >= 1
     assert unstable.eigenvalues[0] < 0  # the lowest eigenvalue found is the negative one
 
 
+def _disc_threshold(law, ref: int, variant: str, response: str, pair=None) -> float:
+    """The elastic stretch ``1/g`` at which the compressed disc's check flips (bisection)."""
+    sol, go = compressed_disc(law, ref, variant, pair)
+    lo, hi = 1.0, 1.0 / (0.9 * biot_equibiaxial_stretch())
+    good = (sol.w.x.array.copy(), lo)
+    while hi - lo > 2e-4:
+        mid = 0.5 * (lo + hi)
+        sol.w.x.array[:] = good[0]
+        go(good[1], mid)
+        if stability_check(sol, count_only=True, response=response).stable:
+            lo, good = mid, (sol.w.x.array.copy(), mid)
+        else:
+            hi = mid
+    return 2.0 / (lo + hi)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("variant", ["free", "dry"])
+def test_drained_disc_threshold_converges_from_the_late_side(law_eps, variant):
+    """Levels 1-3 (measured: free 0.6595, 0.6617, 0.6621; dry 0.6573, 0.6617, 0.6620)."""
+    law, _ = law_eps
+    biot = biot_equibiaxial_stretch()
+    flips = np.array([_disc_threshold(law, ref, variant, "drained") for ref in (1, 2, 3)])
+    print(variant, flips)
+    assert np.all(flips < biot)  # conforming: never before the continuum
+    assert np.all(np.diff(flips) > 0)  # monotonically towards it
+    assert abs(flips[0] / biot - 1) < 0.015 and np.all(abs(flips[1:] / biot - 1) < 0.01)
+
+
+@pytest.mark.slow
+def test_undrained_disc_threshold_is_biot_on_every_level(law_eps):
+    """Q2-P1disc, the free-swollen roller (measured 0.6651 on levels 1-3); the Taylor-Hood
+    pair flips before Biot's, in grid-scale modes (measured 0.742, docs/fem.md)."""
+    law, _ = law_eps
+    biot = biot_equibiaxial_stretch()
+    for ref in (1, 2, 3):
+        assert _disc_threshold(law, ref, "free", "undrained") == pytest.approx(biot, rel=3e-3)
+    assert _disc_threshold(law, 1, "free", "undrained", "Q2-Q1") > 1.1 * biot
+
+
 # ---------------------------------------------------------------- a grown layer
-def test_tangentially_grown_layer_turns_unstable_in_a_surface_mode(law_eps):
-    """``F^g = e_R e_R + lam (I - e_R e_R)`` in ``R > 0.9`` of the dry unit sphere."""
+def test_tangentially_grown_layer_stays_stable_while_milder_than_biot(law_eps):
+    """``F^g = e_R e_R + lam (I - e_R e_R)`` in ``R > 0.9`` of the dry unit sphere.
+
+    The layer's hoop stretch falls from 1 to 0.80 at ``lam = 1.35``, short of Biot's
+    0.666 for a layer as stiff as its substrate: the continuum is stable.  The mixed
+    drained check of the Taylor-Hood pair flipped here in the graded mesh's shortest
+    surface wave before ``lam = 1.4``; the conforming drained check and the Q2-P1disc
+    undrained one must not.  (Newton finds no equilibrium on this mesh past
+    ``lam = 1.36``, with both checks still stable: docs/fem.md, known limits.)"""
     law, _ = law_eps
     sol = free_swollen(law, build_mesh("sphere", "axisymmetric", 1))
 
@@ -248,23 +322,15 @@ def test_tangentially_grown_layer_turns_unstable_in_a_surface_mode(law_eps):
 
         return f
 
-    continue_to(sol, growth, 1.0, 1.25, 5)
-    before = stability_check(sol, n=2)
-    stretch_before = surface_stretches(sol)["hoop"]
-    assert before.stable
-    # small steps: past the bifurcation Newton may jump to a buckled branch
-    lam, after = 1.25, before
-    while after.stable and lam < 1.4:
-        continue_to(sol, growth, lam, lam + 0.005, 1)
-        lam += 0.005
-        after = stability_check(sol, n=2)
-    stretch_after = surface_stretches(sol)["hoop"]
-    assert not after.stable and after.n_negative >= 1 and after.eigenvalues[0] < 0
-    assert stretch_after < stretch_before < 1.0  # the layer is compressed in the surface
-    assert after.mode_l is not None and after.mode_l >= 8  # a short surface wave
-    # on this graded mesh the first unstable wave is the shortest one it carries
-    assert after.mesh_limited
-    assert after.wavelength_dry == pytest.approx(2 * math.pi / after.mode_l)
+    hoop = [surface_stretches(sol)["hoop"]]
+    for lam0, lam1 in ((1.0, 1.25), (1.25, 1.3), (1.3, 1.35)):
+        continue_to(sol, growth, lam0, lam1, 5)
+        for response in ("drained", "undrained"):
+            rep = stability_check(sol, n=1, response=response)
+            assert rep.stable and rep.eigenvalues[0] > 0
+        hoop.append(surface_stretches(sol)["hoop"])
+    assert np.all(np.diff(hoop) < 0)  # the layer is compressed in the surface
+    assert biot_equibiaxial_stretch() < hoop[-1] < 0.81
 
 
 # ---------------------------------------------------------------- the example run
@@ -324,54 +390,6 @@ def test_example_sphere_along_the_run(law_eps):
         for t in times:
             rep, st = found[t]
             print(f"ref {ref} t {t}: stable {rep.stable} {rep.eigenvalues} l {rep.mode_l} {st}")
-
-
-def _disc_threshold(law, ref: int, grading: float) -> float:
-    """The elastic stretch ``1/g`` at which the compressed disc turns unstable (bisection).
-
-    The side roller held at the dry radius, as in
-    :func:`test_equibiaxially_compressed_disc_loses_stability_at_biot_threshold`.
-    """
-    body = build_mesh("slab", "axisymmetric", ref, size=(1.0, 1.0, 0.5), grading=grading)
-    plane = FemSolver._plane
-    FemSolver._plane = lambda self, *args: 0.0
-    try:
-        sol = FemSolver(FemProblem(law, 0.0), body, ConstantPressure(0.0), FemOptions())
-    finally:
-        FemSolver._plane = plane
-    sol.initial_state()
-    c = 1.0 / free_stretch(law)
-    sol.uniform_guess()
-    Vu, _ = sol.V.sub(0).collapse()
-    u = fem.Function(Vu)
-    u.interpolate(lambda X: np.vstack([0.0 * X[0], (1.0 / c - 1.0) * X[1]]))
-    sol.w.sub(0).interpolate(u)
-
-    def growth(g):
-        a = c * g
-        n = lambda X: np.full(X.shape[1], a)  # noqa: E731
-        return lambda X: np.vstack([n(X), 0 * X[0], 0 * X[0], np.ones(X.shape[1]), n(X)])
-
-    lo, hi = 1.0, 1.0 / (0.9 * biot_equibiaxial_stretch())
-    continue_to(sol, growth, 1.0, 1.0, 1)
-    good = (sol.w.x.array.copy(), lo)
-    while hi - lo > 2e-4:
-        mid = 0.5 * (lo + hi)
-        sol.w.x.array[:] = good[0]
-        continue_to(sol, growth, good[1], mid, max(1, int((mid - good[1]) / 0.05)))
-        if stability_check(sol, n=1, response="undrained").stable:
-            lo, good = mid, (sol.w.x.array.copy(), mid)
-        else:
-            hi = mid
-    return 2.0 / (lo + hi)
-
-
-@pytest.mark.slow
-def test_disc_threshold_converges_to_biot_on_a_uniform_mesh(law_eps):
-    law, _ = law_eps
-    biot = biot_equibiaxial_stretch()
-    errors = [abs(_disc_threshold(law, ref, 1.0) - biot) for ref in (1, 2)]
-    assert errors[1] < 0.6 * errors[0] and errors[1] < 5e-3 * biot
 
 
 MPI_SCRIPT = """

@@ -55,6 +55,7 @@ from swellgrow.physics.walls import check_wall_rounding
 
 __all__ = [
     "AFTER_INSTABILITY",
+    "ELEMENT_PAIRS",
     "SERIES",
     "FemOptions",
     "FemOutput",
@@ -73,6 +74,13 @@ SERIES = ("J_over_J0", "Js_mean", "Jg_mean", "pressure", "growth_rate_mean")
 #: What :class:`FemOptions` ``after_instability`` may say (the scenario's ``[solver]``
 #: key, :data:`swellgrow.scenario.load.AFTER_INSTABILITY`, reads the same words).
 AFTER_INSTABILITY = ("stop", "continue")
+
+#: The element pairs of displacement and volumetric stress (``FemOptions.element_pair``):
+#: ``"Q2-P1disc"``, the default on quadrilaterals and hexahedra, takes ``q`` (and a
+#: medium's ``p``) discontinuous and linear in each cell (DPC1); ``"Q2-Q1"`` is the
+#: Taylor-Hood pair (continuous ``q``), the only one on triangles and tetrahedra
+#: (``P2-P1``).  Why the default: docs/fem.md, "Element pair".
+ELEMENT_PAIRS = ("Q2-P1disc", "Q2-Q1")
 
 PETSC_DEFAULTS: dict[str, Any] = {
     "snes_type": "newtonls",
@@ -170,6 +178,10 @@ class FemOptions:
     ``quadrature_degree``: of every cell integral (4 integrates the Q2 residual of a
     straight cell to about the discretisation error; curved cells and the axisymmetric
     weight make no degree exact).
+
+    ``element_pair``: one of :data:`ELEMENT_PAIRS`; ``None`` for ``"Q2-P1disc"`` on
+    quadrilateral and hexahedral meshes and ``"Q2-Q1"`` (Taylor-Hood) on simplices, where
+    ``P2-P1disc`` is not stable on general meshes.
     """
 
     rtol: float = 1e-5
@@ -183,6 +195,7 @@ class FemOptions:
     wall_penalty: float | None = None
     wall_smoothing: float = 0.0
     quadrature_degree: int = 4
+    element_pair: str | None = None
 
 
 @dataclass
@@ -258,6 +271,27 @@ def free_swelling_stretch(law: Law) -> tuple[float, float, float]:
     return phi, q, (je / phi) ** (1.0 / 3.0)
 
 
+def element_pair(name: str | None, cell: Any) -> str:
+    """The element pair of :class:`FemOptions` ``element_pair`` on cells of type ``cell``.
+
+    Raises
+    ------
+    ParameterError
+        For a name not in :data:`ELEMENT_PAIRS`, or ``"Q2-P1disc"`` on simplices.
+    """
+    simplex = cell in (basix.CellType.triangle, basix.CellType.tetrahedron)
+    if name is None:
+        return "Q2-Q1" if simplex else "Q2-P1disc"
+    if name not in ELEMENT_PAIRS:
+        raise ParameterError(f"element_pair must be one of {ELEMENT_PAIRS}, got {name!r}")
+    if simplex and name == "Q2-P1disc":
+        raise ParameterError(
+            "element_pair 'Q2-P1disc' needs quadrilateral or hexahedral cells: P2-P1disc is "
+            "not inf-sup stable on general triangle and tetrahedron meshes; use 'Q2-Q1'"
+        )
+    return name
+
+
 #: Local error over (corrector - predictor) of BDF1 and BDF2 at equal steps.
 _MILNE = {1: 1.0 / 3.0, 2: 2.0 / 11.0}
 
@@ -308,10 +342,15 @@ class FemSolver:
         if gdim != kin.gdim:
             raise ParameterError(f"a {body.dimension} run needs a {kin.gdim}D mesh, got {gdim}D")
         cell = mesh.basix_cell()
+        self.element_pair = element_pair(options.element_pair, cell)
         P2 = basix.ufl.element("Lagrange", cell, 2, shape=(gdim,))
         P1 = basix.ufl.element("Lagrange", cell, 1)
         PG = basix.ufl.element("Lagrange", cell, 1, shape=(len(kin.components),))
-        elements = [P2, P1, P1, P1, PG] + ([P1] if self.has_medium else [])
+        if self.element_pair == "Q2-P1disc":
+            Pq = basix.ufl.element(basix.ElementFamily.DPC, cell, 1, discontinuous=True)
+        else:
+            Pq = P1
+        elements = [P2, Pq, P1, P1, PG] + ([Pq] if self.has_medium else [])
         self.V = V = fem.functionspace(mesh, basix.ufl.mixed_element(elements))
         self.w = fem.Function(V, name="state")
         self.w_n = fem.Function(V)
@@ -447,6 +486,7 @@ class FemSolver:
         self.V0 = self._integral("V")
         self.stats = dict(
             dofs=self.dofs,
+            element_pair=self.element_pair,
             ranks=self.comm.size,
             steps=0,
             rejected=0,
@@ -922,7 +962,13 @@ def solve_fem(
         events["instability_mode"] = rep.mode_l  # Legendre degree (axisymmetric bodies)
         mode = ""
         if rep.mode_l is not None:
-            mode = f", mode l = {rep.mode_l} (wavelength {rep.wavelength:.3g} R0 on the surface)"
+            # l = 0 (radial) has no wavelength
+            where = (
+                ""
+                if rep.wavelength is None
+                else f" (wavelength {rep.wavelength:.3g} R0 on the surface)"
+            )
+            mode = f", mode l = {rep.mode_l}{where}"
         limited = (
             "; the mode is the shortest wave this mesh carries along the surface, so this is a "
             "discretisation limit until a mesh refined along the surface confirms it"

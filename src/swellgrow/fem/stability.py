@@ -5,29 +5,35 @@ at frozen growth ``F^g`` (growth is slow: ``tau_g`` against the elastic and diff
 response, so the growth state does not move during the instability), by an exact
 algebraic criterion, never by a Newton failure:
 
-* **the tangent.**  The second variation of the frozen-state problem with respect to
-  the displacement ``u`` and the volumetric stress ``q`` (undrained: the swelling ``s``
-  held, i.e. ``Js`` fixed), or to ``(u, q, s)`` with the chemical potential ``m`` held
-  (drained: ``mu`` at its current value, the solvent free to move).  It is the
-  ``ufl.derivative`` of the solver's own residual (:func:`swellgrow.fem.forms.residual`,
-  eq:linmombal with the follower pressure of eq:traction_Bc, the volume constraint of
-  eq:Fdecomp and the chemical potential eq:mu_spec), with its rows weighted so that it
-  is the Hessian of a potential: the volume-constraint row by ``Jg`` and the
-  chemical-potential row by ``-Jg Js`` (``S = Jg (M + q I) F^-T`` is the ``F``-derivative
-  of ``Jg (W + q (ln J - ln Jg - s))``).  The weights are positive-definite row scalings
-  of equations that hold pointwise, so they do not change the solution set; they only
-  make the matrix symmetric.  Its remaining asymmetry (round-off, and the load
-  stiffness of a follower pressure, symmetric on a closed surface) is measured and
-  reported.
+* **the tangent.**  The second variation of the frozen-state problem.  *Undrained*
+  (the swelling ``s`` held, i.e. ``Js`` fixed): in the displacement ``u`` and the
+  volumetric stress ``q``, the ``ufl.derivative`` of the solver's own residual
+  (:func:`swellgrow.fem.forms.residual`, eq:linmombal with the follower pressure of
+  eq:traction_Bc and the volume constraint of eq:Fdecomp) with the constraint row
+  weighted by ``Jg`` so that it is the Hessian of a potential (``S = Jg (M + q I) F^-T``
+  is the ``F``-derivative of ``Jg (W + q (ln J - ln Jg - s))``; a positive row scaling
+  of an equation that holds pointwise changes no solution).  *Drained* (the chemical
+  potential ``m`` held, the solvent free to move, eq:mu_spec): in ``u`` alone, with
+  ``q`` and ``s`` condensed at each quadrature point (:func:`_condensed`) instead of
+  in their discrete spaces.  The drained question is then asked on a conforming
+  displacement space, with no discrete pressure that could make grid-scale modes
+  spuriously soft (the mixed tangent does, in the large-strain states of a growing
+  body: docs/fem.md, "Element pair"), and its drained bulk modulus is the osmotic one,
+  finite for ``K = inf``, so nothing locks.  The remaining asymmetry of either
+  (round-off, and the load stiffness of a follower pressure, symmetric on a closed
+  surface) is measured and reported.
 * **inertia.**  Sylvester's law of inertia with the Haynsworth additivity
   ``In(K) = In(K_pp) + In(K_uu - K_up K_pp^-1 K_pu)``: the number of negative
-  eigenvalues of the condensed stiffness (the energy of a displacement with ``q`` (and
-  ``s``) at their optimum) is ``n_neg(K) - n_neg(K_pp)``, both counted by MUMPS's
-  ``LDL^T`` (``MatGetInertia``).  A stable saddle point has exactly ``n_neg(K_pp)``
-  negative eigenvalues: the number of ``q`` unknowns (for ``K/G`` finite, where
-  ``K_qq = -Jg/k`` times a mass matrix is negative definite; for drained, where the
-  ``(q, s)`` block has one negative direction per ``q`` unknown), and for ``K/G = inf``
-  the number of ``q`` unknowns too (a saddle point with a full-rank constraint).
+  eigenvalues of the condensed stiffness (the energy of a displacement with the
+  constraint fields at their optimum) is ``n_neg(K) - n_neg(K_pp)``, ``n_neg(K)`` by
+  MUMPS's ``LDL^T`` (``MatGetInertia``).  ``n_neg(K_pp)`` is not factorised but known:
+  a stable saddle point has one negative eigenvalue per constraint unknown (``q``
+  undrained, and a confining medium's pressure ``p`` either way), for ``K/G`` finite
+  (``K_qq = -Jg/k`` times a mass matrix) and for ``K/G = inf`` (a full-rank
+  constraint) alike; a factorisation of ``K_pp`` reads the tiny cell-wise pivots
+  ``-Jg/k`` of a discontinuous ``q`` as null and miscounts.  Drained, the pointwise
+  2x2 block of ``(q, s)`` has one negative direction where ``K/G`` is large, so the
+  displacement-only matrix carries the count itself.
   The rigid axial translation the solver pins at one node leaves the inertia of the
   rest unchanged (the energy is translation invariant).  A body against walls
   (eq:traction_Bc replaced by the walls' penalty) has the penalty energy's Hessian in
@@ -36,7 +42,7 @@ algebraic criterion, never by a Newton failure:
   interlacing).
 * **eigenvalues.**  The few smallest eigenvalues ``omega^2`` of
   ``K x = omega^2 M x`` with ``M`` the mass matrix of the displacement on the reference
-  body (zero on ``q`` and ``s``, which are condensed): the squared frequencies of the
+  body (zero on the constraint fields, which are condensed): the squared frequencies of the
   frozen body at unit density, in units of ``G/(rho R0^2)``, which compare across
   meshes.  SLEPc, shift-and-invert with MUMPS; the rigid translation (unpinned here so
   that a point constraint does not lower the spectrum) is deflated.
@@ -49,17 +55,20 @@ Drained or undrained: a slowly growing body is loaded on the growth time ``tau_g
 the solvent crosses a mode's wavelength ``lambda`` in ``tau_d (lambda/R0)^2``, far
 shorter when ``tau_g/tau_d >> 1``, so the onset under growth is the **drained** one
 (the default).  The drained energy is the undrained one minimised over the swelling,
-so drained eigenvalues are at most the undrained ones: undrained stability is
+so drained eigenvalues are at most the undrained ones (on one mesh, up to the
+difference of the pointwise and the discrete condensation): undrained stability is
 necessary, drained stability is what a slow growth needs.  Biot's surface instability
 of an incompressible body (eq:Fdecomp with ``K/G -> inf``) is the undrained one.
 
-The check is of the discrete system: a mode the mesh cannot carry is not seen, and a
-mode the mesh makes too soft is.  Surface elements much longer along the surface than
-they are thick (the graded boundary layers of :func:`swellgrow.fem.meshes.build_mesh`)
-lower the discrete threshold of the shortest waves below Biot's; a flip whose mode
-is the mesh's shortest wave (``l`` near the number of surface cells) is a
-discretisation limit, not an onset, until a mesh refined along the surface confirms it
-(tests/fem/test_fem_stability.py compares a disc with Biot's threshold on both).
+The check is of the discrete system: a mode the mesh cannot carry is not seen.  The
+drained check is conforming in ``u`` (Rayleigh-Ritz): at a given state its eigenvalues
+bound the continuum's from above, so a mesh that does not resolve the critical wave
+flips late, never early, and under refinement the onset converges from the late side.
+The undrained check is mixed: with the Taylor-Hood pair ``Q2-Q1`` its grid-scale modes
+can be spuriously soft in large-strain states and flip before the continuum; with
+``Q2-P1disc`` (the default pair) the compressed disc flips at Biot's threshold
+(tests/fem/test_fem_stability.py).  A flip whose mode is the mesh's shortest wave
+(``l`` near the number of surface cells) is flagged ``mesh_limited``.
 """
 
 from __future__ import annotations
@@ -115,7 +124,8 @@ class StabilityReport:
     inertia
         ``(negative, zero, positive)`` of the whole tangent ``K``.
     n_constraint_negative
-        Negative eigenvalues of the constraint block ``K_pp`` (what a stable ``K`` has).
+        Negative eigenvalues of the constraint block ``K_pp`` (what a stable ``K`` has):
+        the number of its unknowns.
     mode_l
         Dominant Legendre index of the surface normal displacement of the lowest mode
         (axisymmetric bodies; ``None`` otherwise).
@@ -170,36 +180,20 @@ def biot_equibiaxial_stretch() -> float:
 
 
 # --------------------------------------------------------------------------- forms
-def _tangent_form(solver: Any, response: str):
-    """The symmetric (up to the follower load) tangent at frozen growth, as a UFL form."""
-    V, w, law, kin = solver.V, solver.w, solver.law, solver.kin
-    tests = ufl.TestFunction(V)
-    parts = ufl.split(tests)
-    v, dq, ds_, _, dG = parts[: len(forms.FIELDS)]
-    _, _, _, m, G = ufl.split(w)[: len(forms.FIELDS)]
-    c = solver.cst
-    gdim = kin.gdim
-    zero_G = [0.0] * len(kin.components)
-    # the weights of module docstring: Jg on the constraint, -Jg Js on mu (drained),
-    # zero on the mass balance (m held) and on growth (F^g frozen)
-    s_weight = -c.Jg * c.Js if response == "drained" else 0.0
-    # a medium's energy is symmetric by itself: its pressure keeps the weight 1
-    medium = [parts[len(forms.FIELDS)]] if solver.has_medium else []
-    weighted = ufl.as_vector(
-        [v[i] for i in range(gdim)] + [c.Jg * dq, s_weight * ds_, 0.0] + zero_G + medium
-    )
-    surface = solver.body.boundaries["surface"]
+def _residual(solver: Any, tests):
+    """The solver's residual at frozen growth and chemical potential, tested with ``tests``."""
+    _, _, _, m, G = ufl.split(solver.w)[: len(forms.FIELDS)]
     res = forms.residual(
-        law,
-        kin,
-        w,
+        solver.law,
+        solver.kin,
+        solver.w,
         tests,
         G_dot=None,
         s_dot=None,
         eps_over_g=solver.eps_over_g,
         transient=solver.problem.transient,
         pressure=solver.pressure,
-        ds_surface=solver.ds(surface),
+        ds_surface=solver.ds(solver.body.boundaries["surface"]),
         dx=solver.dx_body,
         static=True,
         G_fixed=G,
@@ -210,8 +204,83 @@ def _tangent_form(solver: Any, response: str):
     )
     if solver.has_medium:
         res = res + solver.medium_residual(tests)
-    res = ufl.replace(res, {tests: weighted})
-    return ufl.derivative(res, w, ufl.TrialFunction(V))
+    return res
+
+
+def _restricted(solver: Any, argument, weights: dict[str, Any]):
+    """``argument`` of the mixed space with each field's part scaled by ``weights``.
+
+    A field missing from ``weights`` is zeroed; the displacement keeps weight 1 and a
+    medium's pressure (symmetric by itself) too.
+    """
+    parts = ufl.split(argument)
+    comps: list[Any] = []
+    for name, part in zip(forms.FIELDS, parts, strict=False):
+        size = ufl.shape(part)[0] if ufl.shape(part) else 0
+        if name == "u":
+            comps += [part[i] for i in range(size)]
+        elif size:
+            comps += [0.0] * size
+        else:
+            comps.append(weights[name] * part if name in weights else 0.0)
+    if solver.has_medium:
+        comps.append(parts[len(forms.FIELDS)])
+    return ufl.as_vector(comps)
+
+
+def _tangent_form(solver: Any, response: str):
+    """The symmetric (up to the follower load) tangent at frozen growth, as a UFL form.
+
+    ``"undrained"``: the mixed tangent in ``(u, q)`` (and a medium's ``p``) with the
+    constraint row weighted by ``Jg``.  ``"drained"``: the displacement-only tangent
+    with ``q`` and ``s`` condensed at each quadrature point (see :func:`_condensed`).
+    """
+    V = solver.V
+    c = solver.cst
+    tests, trial = ufl.TestFunction(V), ufl.TrialFunction(V)
+    if response == "undrained":
+        # the weights of the module docstring: Jg on the constraint; m and F^g held
+        weighted = _restricted(solver, tests, {"q": c.Jg})
+        res = ufl.replace(_residual(solver, tests), {tests: weighted})
+        return ufl.derivative(res, solver.w, _restricted(solver, trial, {"q": 1.0}))
+    res = ufl.replace(_residual(solver, tests), {tests: _restricted(solver, tests, {})})
+    K_uu = ufl.derivative(res, solver.w, _restricted(solver, trial, {}))
+    return K_uu + _condensed(solver, ufl.split(tests)[0], ufl.split(trial)[0])
+
+
+def _condensed(solver: Any, v, du):
+    """The drained stiffness that ``q`` and ``s`` add to ``K_uu``, condensed pointwise.
+
+    The weighted rows of the volume constraint ``R_q = Jg (ln J - ln Jg - s - q/k)`` and
+    of the chemical potential ``R_s = -Jg Js (m - mu_bar/g)`` are the ``q`` and ``s``
+    derivatives of one energy density; their Hessian ``A`` in ``(q, s)`` is a 2x2
+    matrix at each point, and only ``R_q`` depends on the displacement, through
+    ``b(v) = Jg tr(F^-1 Grad v)``.  Minimising over ``s`` and maximising over ``q`` at
+    each point (the continuum's drained question: both fields are L2, unconstrained by a
+    discrete space) adds ``-b(v) b(du) (A^-1)_qq = -b(v) b(du) A_ss / det A``, which is
+    ``Jg e(v) e(du) / (1/k + Jg/A_ss)`` at equilibrium, ``A_ss`` the swelling's
+    stiffness (the osmotic modulus: finite for ``K = inf``, so nothing locks).  The
+    condensed problem is conforming in ``u``: its lowest eigenvalue bounds the
+    continuum's from above.  ``A_qq A_ss - A_qs^2 < 0`` wherever ``K/G`` is large (and
+    for every ``A_ss > -k Jg``), so ``A`` has one negative direction at each point and
+    the count of negative eigenvalues of the condensed matrix is that of the drained
+    tangent (Haynsworth).
+    """
+    law, kin = solver.law, solver.kin
+    u, q, s, m, G = ufl.split(solver.w)[: len(forms.FIELDS)]
+    qv, sv = ufl.variable(q), ufl.variable(s)
+    c = forms.constitutive(law, kin, u, qv, sv, G)
+    r_q = ufl.ln(c.J) - ufl.ln(c.Jg) - sv
+    if not math.isinf(law.k):
+        r_q = r_q - qv / law.k
+    r_q = c.Jg * r_q
+    r_s = -c.Jg * c.Js * (m - c.mu_bar / law.g)
+    a_qq, a_ss = ufl.diff(r_q, qv), ufl.diff(r_s, sv)
+    a_qs = 0.5 * (ufl.diff(r_q, sv) + ufl.diff(r_s, qv))
+    f_inv = ufl.inv(c.F)
+    b_v = c.Jg * ufl.tr(f_inv * kin.grad_vector(v))
+    b_du = c.Jg * ufl.tr(f_inv * kin.grad_vector(du))
+    return -b_v * b_du * a_ss / (a_qq * a_ss - a_qs * a_qs) * kin.weight * solver.dx_body
 
 
 def _owned_global(V, local: np.ndarray) -> np.ndarray:
@@ -330,9 +399,11 @@ def stability_check(
     if M is not None:
         M.assemble()
 
-    fields = [0, 1] + ([2] if response == "drained" else [])
+    # the kept fields: u and (undrained) q; a medium's pressure is a constraint like q
+    names = ["u"] + (["q"] if response == "undrained" else [])
+    fields = [forms.FIELDS.index(name) for name in names]
     if solver.has_medium:
-        fields.append(len(forms.FIELDS))  # the medium's pressure: a constraint like q
+        fields.append(len(forms.FIELDS))
     sub = {i: np.asarray(V.sub(i).collapse()[1]).ravel() for i in fields}
     all_bc = _bc_local(solver.bcs)
     # the pins are the conditions given by a Function (the symmetry planes by a constant)
@@ -342,10 +413,10 @@ def stability_check(
     free_unpinned = np.setdiff1d(
         np.concatenate([sub[i] for i in fields]), np.setdiff1d(all_bc, pin_dofs)
     )
-    p_dofs = np.setdiff1d(np.concatenate([sub[i] for i in fields[1:]]), all_bc)
+    none = np.zeros(0, dtype=np.int64)
+    p_dofs = np.setdiff1d(np.concatenate([sub[i] for i in fields[1:]] + [none]), all_bc)
     is_all = _is(comm, _owned_global(V, free_all))
     is_unp = _is(comm, _owned_global(V, free_unpinned))
-    is_p = _is(comm, _owned_global(V, p_dofs))
 
     # symmetrise on the kept unknowns (the rows of m and G are zero, so K itself is not)
     asym = math.nan
@@ -358,22 +429,14 @@ def stability_check(
     K.setOption(PETSc.Mat.Option.SYMMETRIC, True)
     Kt.destroy()
 
-    # inertia: pinned tangent and its constraint block
+    # inertia of the pinned tangent; a stable saddle point has one negative eigenvalue
+    # per constraint unknown (module docstring), a count known without factorising the
+    # constraint block (whose pivots, -Jg/k per cell for a discontinuous q, a
+    # factorisation reads as null)
     K_all = K.createSubMatrix(is_all, is_all)
     K_all.setOption(PETSc.Mat.Option.SYMMETRIC, True)
     inertia = _inertia(K_all)
-    # the constraint block's count is that of the q unknowns for every state (its
-    # block is -Jg/k times a mass matrix, or zero for K = inf): computed once per solver
-    counts = solver.__dict__.setdefault("_constraint_negatives", {})
-    if response not in counts:
-        K_pp = K.createSubMatrix(is_p, is_p)
-        K_pp.setOption(PETSc.Mat.Option.SYMMETRIC, True)
-        neg_p, zero_p, _ = _inertia(K_pp)
-        K_pp.destroy()
-        if zero_p:  # K/G = inf, undrained: K_pp = 0, a saddle point with full-rank B
-            neg_p = is_p.getSizes()[1]
-        counts[response] = neg_p
-    neg_p = counts[response]
+    neg_p = int(comm.allreduce(len(_owned_global(V, p_dofs)), op=MPI.SUM))
     n_negative = inertia[0] - neg_p
     if count_only:
         for m_ in (K, K_all):

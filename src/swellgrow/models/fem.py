@@ -300,6 +300,7 @@ def solve_fem_scenario(
             ("dt_max", sv.dt_max),
             ("check_stability", sv.check_stability),
             ("after_instability", sv.after_instability),
+            ("element_pair", sv.element_pair),
             ("wall_penalty", sv.wall_penalty),
             ("wall_smoothing", sv.wall_smoothing),
         )

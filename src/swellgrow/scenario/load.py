@@ -336,6 +336,10 @@ def _mesh(sec: _Section | None) -> MeshSpec:
 #: (the words of ``swellgrow.fem.solve.AFTER_INSTABILITY``, which this layer may not import)
 AFTER_INSTABILITY = ("stop", "continue")
 
+#: ``[solver] element_pair`` (fem): the displacement / volumetric-stress pair (the words
+#: of ``swellgrow.fem.solve.ELEMENT_PAIRS``)
+ELEMENT_PAIRS = ("Q2-P1disc", "Q2-Q1")
+
 
 def _solver(sec: _Section | None) -> SolverSpec:
     if sec is None:
@@ -352,6 +356,7 @@ def _solver(sec: _Section | None) -> SolverSpec:
         ),
         check_stability=sec.boolean("check_stability", None),
         after_instability=sec.string("after_instability", AFTER_INSTABILITY, None),
+        element_pair=sec.string("element_pair", ELEMENT_PAIRS, None),
         wall_penalty=sec.number(
             "wall_penalty",
             default=None,
@@ -484,6 +489,7 @@ def _parse_dimensionless(data: Mapping[str, Any], base_dir: str | Path | None = 
         "solver.dt_max": solver.dt_max is not None,
         "solver.check_stability": solver.check_stability is not None,
         "solver.after_instability": solver.after_instability is not None,
+        "solver.element_pair": solver.element_pair is not None,
         "solver.wall_penalty": solver.wall_penalty is not None,
         "solver.wall_smoothing": solver.wall_smoothing is not None,
         "stability": stability is not None,

@@ -24,6 +24,7 @@ OPTIONAL_SCENARIO_KEYS = (
     "solver.dt_max",
     "solver.check_stability",
     "solver.after_instability",
+    "solver.element_pair",
     "solver.wall_penalty",
     "solver.wall_smoothing",
     "stability",
@@ -35,6 +36,7 @@ FEM_SOLVER_KEYS = (
     "solver.dt_max",
     "solver.check_stability",
     "solver.after_instability",
+    "solver.element_pair",
     "solver.wall_penalty",
     "solver.wall_smoothing",
 )

@@ -138,10 +138,12 @@ class SolverSpec:
     #: fem model only: the largest time step (tau_g), the per-step stability check and what
     #: a run does where it flips ("stop" or "continue" along the symmetric branch), and
     #: the wall penalty (G/R0 per unit penetration) and the width of its C1 blend at first
-    #: contact (R0 of penetration); ``None``: the fem defaults
+    #: contact (R0 of penetration), the element pair of displacement and volumetric stress
+    #: ("Q2-P1disc" or "Q2-Q1"); ``None``: the fem defaults
     dt_max: float | None = None
     check_stability: bool | None = None
     after_instability: str | None = None
+    element_pair: str | None = None
     wall_penalty: float | None = None
     wall_smoothing: float | None = None
 
