@@ -14,6 +14,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -296,13 +297,71 @@ def test_profiles_rebuild_the_solver_state():
 def test_bad_input_is_a_parameter_error():
     ms = st.ModeStiffness.of(swollen_base(RadialMesh.uniform(8), 1.0), drained=False)
     with pytest.raises(ParameterError):
-        st.margin(ms, 0)  # l = 0 is the spherical solution itself
+        st.margin(ms, -1)
     with pytest.raises(ParameterError):
-        S.stability_margins([ms.base], [0, 2])
+        S.stability_margins([ms.base], [-1, 2])
+    unknown = st.ModeStiffness.of(replace(ms.base, pressure_slope=math.nan), drained=False)
+    with pytest.raises(ParameterError, match="volume"):
+        st.margin(unknown, 0)
     with pytest.raises(ParameterError):
         S.onset([ms.base], [2], band=1.5)
     with pytest.raises(ParameterError):
         S.base_states(object())
+
+
+def breathing_frequency_squared(lam: float, mu: float = 1.0) -> float:
+    """Lowest ``omega^2 rho R^2`` of the radial (breathing) vibration of a free elastic ball.
+
+    ``U = j_1(xi R)``, ``omega^2 = xi^2 (lam + 2 mu)``; the radial traction
+    ``(lam + 2 mu) U' + 2 lam U/R`` vanishes at ``R = 1``.
+    """
+
+    def traction(x: float) -> float:
+        return (lam + 2 * mu) * x * spherical_jn(1, x, derivative=True) + 2 * lam * spherical_jn(
+            1, x
+        )
+
+    xs = np.linspace(0.1, 10.0, 2000)
+    f = np.array([traction(x) for x in xs])
+    i = int(np.nonzero(np.sign(f[1:]) != np.sign(f[:-1]))[0][0])
+    x = brentq(traction, xs[i], xs[i + 1], xtol=1e-14)
+    return x * x * (lam + 2 * mu)
+
+
+@pytest.mark.parametrize("k", [3.0, 30.0])
+def test_l0_margin_of_a_free_ball_is_its_breathing_frequency_at_second_order(k):
+    """l = 0 of the dry stress-free ball of a compressible law: linear elasticity with
+    ``mu = 1`` and Lame's ``lam = k`` (``T = B - I + q I`` to first order, ``q = k ln J``)."""
+    law = Law(chi=0.5, g=1.0, k=k)
+    ref = breathing_frequency_squared(k)
+    err = []
+    for n in (30, 60, 120):
+        ms = st.ModeStiffness.of(swollen_base(RadialMesh.uniform(n), 1.0, law), drained=False)
+        err.append(st.margin(ms, 0) - ref)
+    assert all(e > 0 for e in err)  # a Rayleigh-Ritz upper bound
+    assert err[2] < 3e-5 * ref
+    assert err[0] / err[1] == pytest.approx(4.0, rel=0.1)
+    assert err[1] / err[2] == pytest.approx(4.0, rel=0.1)
+    lam, U, V = st.mode(ms, 0)
+    assert lam == pytest.approx(ref + err[2]) and np.all(V == 0) and U[0] == 0.0
+    # an incompressible ball cannot deform radially, undrained
+    rigid = st.ModeStiffness.of(swollen_base(RadialMesh.uniform(8), 1.0), drained=False)
+    assert st.margin(rigid, 0) == math.inf
+
+
+def test_l0_feels_a_volume_dependent_pressure_exactly():
+    """``P_b'(v) (dv)^2 = 6 pi r^4 dP_b/d(r^3) U_N^2`` on the M-normalised mode: the margin
+    moves by that Rayleigh quotient to first order in the slope (the other degrees not at
+    all); the solver's state carries the shell's slope, by complex step."""
+    law = Law(chi=0.5, g=1.0, k=3.0)
+    base = swollen_base(RadialMesh.uniform(40), 1.0, law)
+    ms = st.ModeStiffness.of(base, drained=False)
+    lam0, U, _ = st.mode(ms, 0)
+    slope = 1e-4
+    stiff = st.ModeStiffness.of(replace(base, pressure_slope=slope), drained=False)
+    shift = 6 * math.pi * base.r[-1] ** 4 * slope * U[-1] ** 2
+    assert st.margin(stiff, 0) - lam0 == pytest.approx(shift, rel=1e-3)
+    assert st.margin(stiff, 2) == st.margin(ms, 2)
 
 
 def test_l1_margin_of_a_free_sphere_is_lambs_and_converges_at_second_order():

@@ -123,7 +123,7 @@ def test_auto_modes():
 @pytest.mark.parametrize(
     ("table", "key"),
     [
-        ({"modes": [1, 2]}, "stability.modes"),
+        ({"modes": [-1, 2]}, "stability.modes"),
         ({"modes": [2, 2]}, "stability.modes"),
         ({"modes": [2.5]}, "stability.modes"),
         ({"modes": [True]}, "stability.modes"),

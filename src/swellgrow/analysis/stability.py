@@ -153,6 +153,8 @@ def base_states(source: Any, scenario: Any = None) -> list[BaseState]:
         if source.R.size != driver.mesh.n_cells:
             raise ParameterError("base_states: the result was not run on the scenario's mesh")
         pr = source.profiles
+        # a shell's pressure depends on the volume, which only l = 0 feels: unknown here
+        slope = math.nan if scenario.loading.shell is not None else 0.0
         return [
             BaseState.from_profiles(
                 nodes,
@@ -164,6 +166,7 @@ def base_states(source: Any, scenario: Any = None) -> list[BaseState]:
                 T_r=pr["T_r"][i],
                 pressure=float(source.pressure[i]),
                 t=float(t),
+                pressure_slope=slope,
             )
             for i, t in enumerate(source.t)
         ]
@@ -179,16 +182,17 @@ def base_states(source: Any, scenario: Any = None) -> list[BaseState]:
 def stability_margins(
     source: Any, ells: Sequence[int], *, drained: bool = True, scenario: Any = None
 ) -> Margins:
-    """Margins of the degrees ``ells`` (all ``>= 1``) at every output time of ``source``.
+    """Margins of the degrees ``ells`` (all ``>= 0``) at every output time of ``source``.
 
     ``source`` as :func:`base_states`.  Returns a :class:`Margins` whose ``values`` has
-    shape ``(n_times, n_ells)``.  ``l = 1`` is the margin of the deformations that move
-    the centre, its rigid translation deflated (:func:`~swellgrow.numerics.
-    spherical_stability.assemble`).
+    shape ``(n_times, n_ells)``.  ``l = 0`` is the radial mode of the interior (the
+    spherical state against a spherically symmetric perturbation at frozen growth),
+    ``l = 1`` the margin of the deformations that move the centre, its rigid
+    translation deflated (:func:`~swellgrow.numerics.spherical_stability.assemble`).
     """
     ells = np.asarray(ells, dtype=int)
-    if ells.size == 0 or np.any(ells < 1):
-        raise ParameterError("ells: give degrees >= 1 (l = 0 is the spherical solution itself)")
+    if ells.size == 0 or np.any(ells < 0):
+        raise ParameterError("ells: give degrees >= 0")
     states = base_states(source, scenario)
     vals = np.empty((len(states), ells.size))
     with one_blas_thread():

@@ -10,8 +10,10 @@ is spherically symmetric, so ``m = 0`` represents every ``m`` of the degree ``l`
     du = U(R) P_l(cos T) e_R + V(R) dP_l/dT e_T,      dq = Q(R) P_l(cos T)
 
 with ``U, V`` continuous and linear on the cells of the same radial mesh (``U = V = 0`` at
-the centre, where every mode with ``l >= 2`` vanishes) and ``Q`` constant per cell, the
-mixed form of the solver (well conditioned for any ``K/G`` up to ``inf``).
+the centre, where every mode with ``l = 0`` or ``l >= 2`` vanishes; ``l = 1`` moves it)
+and ``Q`` constant per cell, the mixed form of the solver (well conditioned for any
+``K/G`` up to ``inf``).  ``l = 0`` is the radial mode (``V`` drops out), ``l = 1`` the
+deformations that move the centre, the rigid translation deflated.
 
 Exact linearisation
 -------------------
@@ -45,7 +47,7 @@ pressure ``pi = -tr T/3`` of each cell is split off the elasticity tensor, and i
 current volume, with the same closed form as the load's ``d^2 v`` (the volume inside a
 perturbed sphere); only the deviatoric rest of the prestress and the material tangent use
 the midpoint rule.  A pressure that depends on the volume (a shell) adds
-``dP_b/dv (dv)^2``, zero for ``l >= 1`` where ``dv = 0``.
+``dP_b/dv (dv)^2``, zero for ``l >= 1`` where ``dv = 0`` (``BaseState.pressure_slope``).
 
 The stability margin of the mode is the smallest eigenvalue ``lambda`` of
 ``K x = lambda M x`` with the consistent mass-like matrix ``M = int du . du dV`` (dry
@@ -63,6 +65,13 @@ import numpy as np
 import scipy.linalg as sla
 
 from swellgrow.errors import ConvergenceError, ParameterError
+from swellgrow.numerics.mode_bases import (
+    constraint_basis,
+    constraint_basis_centre,
+    radial_basis,
+    translation,
+    translation_complement,
+)
 from swellgrow.physics.law import Law
 from swellgrow.physics.ops import DIAGONAL, TENSOR
 
@@ -91,6 +100,10 @@ class BaseState:
         Growth stretches, swelling logarithm ``ln Js`` and volumetric stress ``q`` per cell.
     pressure
         ``P_b / G`` on the surface.
+    pressure_slope
+        ``d(P_b/G)/d(r_N^3)``: how the pressure changes with the current volume (a shell;
+        ``0`` for a constant pressure or free growth, ``nan`` where unknown).  Only the
+        radial mode ``l = 0`` changes the volume and feels it.
     law
         The constitutive law (:class:`~swellgrow.physics.law.Law`).
     t
@@ -106,6 +119,7 @@ class BaseState:
     pressure: float
     law: Law
     t: float = math.nan
+    pressure_slope: float = 0.0
 
     @property
     def h(self) -> np.ndarray:
@@ -139,6 +153,8 @@ class BaseState:
         """
         a, b, s, q, r = model.split(np.asarray(x, dtype=float))
         pb = float(np.real(model.pressure(t, r[-1] ** 3)))
+        # complex step: the pressure is complex-safe in the volume (the solver's Jacobian)
+        slope = float(np.imag(model.pressure(t, r[-1] ** 3 + 1j * _H)) / _H)
         return cls(
             nodes=np.asarray(model.mesh.nodes, dtype=float),
             r=r,
@@ -149,6 +165,7 @@ class BaseState:
             pressure=pb,
             law=model.law,
             t=float(t),
+            pressure_slope=slope,
         )
 
     @classmethod
@@ -164,6 +181,7 @@ class BaseState:
         T_r: np.ndarray,
         pressure: float,
         t: float = math.nan,
+        pressure_slope: float = 0.0,
     ) -> BaseState:
         """A state rebuilt from the recorded profiles of one output time.
 
@@ -171,6 +189,7 @@ class BaseState:
         ``r_0 = 0`` by ``r_{e+1} = 2 r_centre_e - r_e``; ``lt^g = (Jg/(1 + anisotropy))^(1/3)``,
         ``lr^g = (1 + anisotropy) lt^g``; ``q = Jes T_r - mandel_W(Bes)_r`` (eq:cauchy_stress_spec
         solved for ``q``).  Exact up to the round-off of the recorded values.
+        ``pressure_slope``: as the class's (``nan`` where the loading's is unknown).
         """
         nodes = np.asarray(nodes, dtype=float)
         r = np.zeros(nodes.size)
@@ -185,7 +204,7 @@ class BaseState:
         from swellgrow.physics.ops import Diag
 
         m_r = law.solid.mandel(DIAGONAL, Diag(lres * lres, ltes * ltes)).r
-        return replace(tmp, q=jes * np.asarray(T_r) - m_r)
+        return replace(tmp, q=jes * np.asarray(T_r) - m_r, pressure_slope=float(pressure_slope))
 
 
 @dataclass(frozen=True)
@@ -453,8 +472,9 @@ def assemble(
     free coordinate, the first.  The rigid translation (``U = V = c``, ``p = 0``) costs no
     energy under the follower pressure (``K t = 0``, checked to round-off); ``deflate``
     removes it exactly by restricting to the ``M``-orthogonal complement of ``t`` (one free
-    coordinate eliminated, see :func:`_translation_complement`), so the margin is that of
-    the deformations.  ``deflate=False`` keeps it (a zero eigenvalue, for checks).
+    coordinate eliminated, see
+    :func:`~swellgrow.numerics.mode_bases.translation_complement`), so the margin is that
+    of the deformations.  ``deflate=False`` keeps it (a zero eigenvalue, for checks).
     """
     Kt, Mt, inv_c, _ = _reduced(ms, ell, deflate)
     return Kt, Mt, inv_c
@@ -465,110 +485,59 @@ def _reduced(ms: ModeStiffness, ell: int, deflate: bool):
 
     The map ``W`` gives ``[U_0, V_0, U_1, V_1, ..., U_N, V_N] = W x``.
     """
-    if ell < 1:
-        raise ParameterError(f"mode degree must be >= 1 (l = 0 is the radial solution), got {ell}")
+    if ell < 0:
+        raise ParameterError(f"mode degree must be >= 0, got {ell}")
     K, B, c, M = _mode_matrices(ms, ell)
+    if ell == 0:
+        return _reduced_radial(ms, K, B, c, M)
     if ell == 1:
         # U_0 = V_0 = c: sum the two centre dofs into one
         Z = np.eye(K.shape[0])[:, 1:]
         Z[0, 0] = 1.0
         K, B, M = Z.T @ K @ Z, B @ Z, Z.T @ M @ Z
-        T = _constraint_basis_centre(B)
+        T = constraint_basis_centre(B)
         W = Z @ T
     else:
-        T = _constraint_basis(B)
+        T = constraint_basis(B)
         W = np.vstack([np.zeros((2, T.shape[1])), T])
-    with np.errstate(divide="ignore"):
-        inv_c = np.where(c > 0, 1.0 / np.where(c > 0, c, 1.0), np.inf)
+    inv_c = _inverse_compliance(c)
     Kt, Mt = T.T @ K @ T, T.T @ M @ T
     Kt, Mt = 0.5 * (Kt + Kt.T), 0.5 * (Mt + Mt.T)
     if ell == 1 and deflate:
-        Y = _translation_complement(Kt, Mt, inv_c.size)
+        Y = translation_complement(Kt, Mt, inv_c.size)
         Kt, Mt, W = Y.T @ Kt @ Y, Y.T @ Mt @ Y, W @ Y
         Kt, Mt = 0.5 * (Kt + Kt.T), 0.5 * (Mt + Mt.T)
     return Kt, Mt, inv_c, W
 
 
-def translation(n_cells: int) -> np.ndarray:
-    """The rigid translation ``u = e_z`` of mode ``l = 1`` in the coordinates of :func:`assemble`.
+def _inverse_compliance(c: np.ndarray) -> np.ndarray:
+    with np.errstate(divide="ignore"):
+        return np.where(c > 0, 1.0 / np.where(c > 0, c, 1.0), np.inf)
 
-    ``U = V = 1`` at every node (``P_1 e_R + dP_1/dT e_T = e_z``), ``p = 0``: ``c = 1`` and
-    every ``V_e = 1`` (``deflate=False``).
+
+def _reduced_radial(ms: ModeStiffness, K, B, c, M):
+    """:func:`_reduced` of the radial mode ``l = 0``: ``du = U(R) e_R``, ``U_0 = 0``.
+
+    ``dP_0/dT = 0``, so the ``V`` dofs carry nothing and are dropped; the constraint rows
+    give every ``U`` from the values ``p`` outwards from the centre, so all coordinates
+    are constraint values.  The mode changes the volume: a pressure that depends on it
+    adds ``P_b'(v) (dv)^2 = 6 pi r_N^4 dP_b/d(r_N^3) U_N^2`` (``P_0 = 1/sqrt 2``, the
+    scaling of :func:`angular_integrals`: ``dv = 2 sqrt(2) pi r_N^2 U_N``).
     """
-    t = np.zeros(2 * n_cells + 1)
-    t[: n_cells + 1] = 1.0
-    return t
-
-
-def _translation_complement(K: np.ndarray, M: np.ndarray, n_p: int) -> np.ndarray:
-    """``Y`` spanning ``{x : t^T M x = 0}``, ``t`` the translation; one free coordinate less.
-
-    ``Grad du = 0`` exactly for the translation (every cell, every angle: ``P_1 + d2P_1/dT2 =
-    P_1 + cot T dP_1/dT = 0``) and its enclosed volumes do not change, so ``K t = 0`` up to
-    round-off; the other eigenvectors are ``M``-orthogonal to it, so the restricted pencil has
-    exactly the other eigenvalues.  The coordinate eliminated is the free one with the largest
-    ``|M t|`` (well conditioned); ``p`` stays in place (its ``1/c`` still applies to it).
-    """
-    n = K.shape[0]
-    t = translation(n_p)
-    kt = np.abs(K @ t).max()
-    if not kt <= 1e-9 * np.abs(K).max() * max(1.0, np.abs(t).sum()):
-        raise ConvergenceError(  # not user input: the discretisation lost its invariance
-            f"l = 1: the rigid translation is not a zero-energy mode (|K t| = {kt:.3e})",
-            partial=kt,
+    slope = ms.base.pressure_slope
+    if not math.isfinite(slope):
+        raise ParameterError(
+            "l = 0: the pressure's dependence on the volume is not known for this state "
+            "(a shell-loaded result rebuilt from its profiles): give the scenario instead"
         )
-    w = M @ t
-    n_free = n - n_p
-    j = int(np.argmax(np.abs(w[:n_free])))
-    keep = np.delete(np.arange(n), j)
-    Y = np.zeros((n, n - 1))
-    Y[keep, np.arange(n - 1)] = 1.0
-    Y[j] = -w[keep] / w[j]
-    return Y
-
-
-def _constraint_basis_centre(B: np.ndarray) -> np.ndarray:
-    """:func:`_constraint_basis` for ``l = 1``: dofs ``[c, U_1, V_1, ..., U_N, V_N]``.
-
-    Coordinates ``(c, V_1, ..., V_N, p_1, ..., p_N)``; cell 0's row couples ``c``, ``U_1``
-    and ``V_1``, so the recursion starts from the moving centre instead of a fixed one.
-    """
-    n = B.shape[0]
-    T = np.zeros((2 * n + 1, 2 * n + 1))
-    T[0, 0] = 1.0  # c
-    T[2::2, 1 : n + 1] = np.eye(n)  # V_{e+1} is coordinate e + 1
-    for e in range(n):
-        row = B[e]
-        iu = 2 * e + 1  # U_{e+1}
-        acc = np.zeros(2 * n + 1)
-        acc[n + 1 + e] = 1.0  # the value p_e of the constraint
-        for j in (2 * e - 1, 2 * e, 2 * e + 2) if e else (0, 2):  # U_e, V_e, V_{e+1}
-            if row[j] != 0.0:
-                acc -= row[j] * T[j]
-        T[iu] = acc / row[iu]
-    return T
-
-
-def _constraint_basis(B: np.ndarray) -> np.ndarray:
-    """``T`` with ``u = T (V, p)`` and ``B u = p`` (dofs ``[U_1, V_1, ..., U_N, V_N]``).
-
-    Row ``e`` of ``B`` couples ``U_e, V_e, U_e+1, V_e+1``; ``U_e+1`` follows from it and the
-    inner nodes: a recursion outwards from the fixed centre.  It is stable: its homogeneous
-    part integrates ``d(R^2 U)/dR = 0``, whose solutions decay outwards.
-    """
-    n = B.shape[0]
-    T = np.zeros((2 * n, 2 * n))
-    T[1::2, :n] = np.eye(n)  # V_{e+1} is coordinate e
-    for e in range(n):
-        row = B[e]
-        iu = 2 * e  # U_{e+1}
-        acc = np.zeros(2 * n)
-        acc[n + e] = 1.0  # the value p_e of the constraint
-        for j in (2 * e - 2, 2 * e - 1, 2 * e + 1):  # U_e, V_e, V_{e+1}
-            if j >= 0 and row[j] != 0.0:
-                acc -= row[j] * T[j]
-        T[iu] = acc / row[iu]
-    return T
+    keep = np.arange(0, K.shape[0], 2)
+    K, B, M = K[np.ix_(keep, keep)], B[:, keep], M[np.ix_(keep, keep)]
+    K[-1, -1] += 6.0 * np.pi * ms.base.r[-1] ** 4 * slope
+    T = radial_basis(B)
+    W = np.zeros((2 * (n := B.shape[0]) + 2, n))
+    W[2::2] = T
+    Kt, Mt = T.T @ K @ T, T.T @ M @ T
+    return 0.5 * (Kt + Kt.T), 0.5 * (Mt + Mt.T), _inverse_compliance(c), W
 
 
 def margin(
@@ -582,12 +551,17 @@ def margin(
     Newton's method (its derivative is ``-y^T M y`` with ``y`` the eigenvector extended by
     the eliminated ``p``).  The large ``1/c`` enters only the well-conditioned solve with
     ``A_pp``, never an eigenvalue computation.  ``l = 1``: the margin of the deformations,
-    the rigid translation deflated (``deflate=False``: kept, a zero margin).
+    the rigid translation deflated (``deflate=False``: kept, a zero margin).  ``l = 0``:
+    every coordinate is a ``p``, so the pencil ``(K + diag(1/c), M)`` is solved directly
+    (``inf`` when ``c = 0`` everywhere: an incompressible undrained ball cannot deform
+    radially).
 
     Raises
     ------
     ConvergenceError
         When Newton's method does not converge in ``max_iter`` iterations.
+    ParameterError
+        For ``ell < 0``, or ``l = 0`` of a state whose ``pressure_slope`` is unknown.
     """
     return _smallest(ms, ell, tol, max_iter, deflate)[0]
 
@@ -623,6 +597,14 @@ def _smallest(ms: ModeStiffness, ell: int, tol: float, max_iter: int, deflate: b
     K, M = K[np.ix_(free, free)], M[np.ix_(free, free)]
     d = np.concatenate([np.zeros(n), inv_c[~hard]])
     m = int((~hard).sum())
+    if n == 0:  # l = 0: every coordinate a constraint value, no Schur complement to take
+        full = np.zeros(free.size)
+        if m == 0:  # incompressible and undrained: no radial deformation at all
+            return math.inf, full, W
+        A = K + np.diag(d)
+        val, vec = sla.eigh(0.5 * (A + A.T), M, subset_by_index=[0, 0])
+        full[free] = vec[:, 0]
+        return float(val[0]), full, W
     # start from the eigenvalue of the tangential block alone
     lam = float(sla.eigh(K[:n, :n], M[:n, :n], eigvals_only=True, subset_by_index=[0, 0])[0])
     scale = max(abs(lam), 1.0)

@@ -390,19 +390,20 @@ def _stability(sec: _Section) -> StabilitySpec:
         bad = [
             v
             for v in raw
-            if isinstance(v, bool) or not isinstance(v, int) or not 2 <= v <= ELL_LIMIT
+            if isinstance(v, bool) or not isinstance(v, int) or not 0 <= v <= ELL_LIMIT
         ]
         if bad:
             raise ScenarioError(
                 f"{key}: {_short(bad[0])} is not allowed; allowed: integer degrees "
-                f"2 <= l <= {ELL_LIMIT} (l = 1 is a rigid translation)"
+                f"0 <= l <= {ELL_LIMIT} (0: the radial mode; 1: the deformations that move "
+                "the centre, its rigid translation deflated)"
             )
         if len(set(raw)) != len(raw):
             raise ScenarioError(f"{key}: degrees must not repeat, got {_short(raw)}")
         modes = tuple(sorted(int(v) for v in raw))
     else:
         raise ScenarioError(
-            f'{key}: expected "auto" or a non-empty list of degrees l >= 2, got {_short(raw)}'
+            f'{key}: expected "auto" or a non-empty list of degrees l >= 0, got {_short(raw)}'
         )
     if modes is not None and (sec.has("ell_max") or sec.has("per_decade")):
         raise ScenarioError('stability: ell_max and per_decade apply to modes = "auto" only')
