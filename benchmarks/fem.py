@@ -25,6 +25,11 @@ spherical model runs in the same process and the time ratio to it is reported):
    2 MPI ranks (``mpirun -np 2`` of this script), with the parallel efficiency
    T1 / (2 T2) and the difference between the two runs' J/J0.
 
+4. ``check``: the per-step stability check's share of the CPU time of a run (the free
+   sphere to t = 2 at level 1 and the built-in 3D octant to t = 1 at level 1, each run
+   with the check on and off in this process), and the median time of one inertia count
+   of the conforming drained check against the mixed undrained one on the same mesh.
+
 ``--no-stability`` switches the per-step stability check off
 (``FemOptions.check_stability = False``) to measure its cost.
 
@@ -40,9 +45,7 @@ model's.  Only rank 0 prints.
 from __future__ import annotations
 
 import argparse
-import contextlib
 import copy
-import dataclasses
 import json
 import math
 import os
@@ -51,7 +54,6 @@ import sys
 import tempfile
 import time
 import tomllib
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -130,27 +132,6 @@ def warm_up(data: dict[str, Any]) -> None:
         pass  # compiled all the same
 
 
-@contextlib.contextmanager
-def _stability_check(on: bool) -> Iterator[None]:
-    """Runs inside with ``FemOptions.check_stability = on`` (the scenario has no key for
-    it: the model builds its ``FemOptions`` from ``swellgrow.fem.solve``, patched here)."""
-    from swellgrow.fem import solve as fem_solve
-
-    original = fem_solve.FemOptions
-    if on:
-        yield
-        return
-
-    def options(*args: Any, **kwargs: Any) -> Any:
-        return dataclasses.replace(original(*args, **kwargs), check_stability=False)
-
-    fem_solve.FemOptions = options  # type: ignore[misc]
-    try:
-        yield
-    finally:
-        fem_solve.FemOptions = original  # type: ignore[misc]
-
-
 def run_fem(data: dict[str, Any], stability: bool = True) -> dict[str, Any]:
     """Run a fem scenario (collective) after :func:`warm_up`; what it reached, its
     statistics and time (``stability``: the per-step stability check on or off)."""
@@ -163,8 +144,8 @@ def run_fem(data: dict[str, Any], stability: bool = True) -> dict[str, Any]:
     t0, cpu0 = time.perf_counter(), time.process_time()
     message, complete, stats = "", True, {}
     try:
-        with _stability_check(stability):
-            res = solve_fem_scenario(scn, on_output=rows)
+        options = None if stability else {"check_stability": False}
+        res = solve_fem_scenario(scn, on_output=rows, fem_options=options)
         stats = dict(res.stats)
     except ConvergenceError as exc:
         complete, message = False, str(exc)
@@ -368,12 +349,71 @@ def table(rows: list[dict[str, Any]]) -> str:
             notes.append(
                 f"{r['case']}: J/J0 = {r['J_over_J0_reached']:.4g} at t = {r['t_reached']:.4g}"
             )
+        if "check_share" in r:
+            c = r["check_seconds"]
+            notes.append(
+                f"{r['case']}: the check is {100 * r['check_share']:.0f} % of the run's CPU "
+                f"time ({r['checks']} checks); one inertia count {c['drained']:.3f} s "
+                f"(drained, conforming) against {c['undrained']:.3f} s (undrained, mixed): "
+                f"{c['undrained'] / c['drained']:.2f}x"
+            )
         if not r["complete"]:
             notes.append(f"{r['case']}: last output t = {r['t_reached']:.4g}; {r['message']}")
     return "\n".join(lines + [""] + notes)
 
 
-CASES = {"free": case_free, "tumor": case_tumor, "octant": case_octant}
+def check_times(data: dict[str, Any], repeat: int = 3) -> dict[str, float]:
+    """Median seconds of one inertia count (``count_only``) of each response on the
+    scenario's mesh at its first state: ``drained`` is the conforming displacement-only
+    check a run makes after every step, ``undrained`` the mixed ``(u, q)`` one (the shape
+    of the mixed drained check it replaced, which had ``s`` too)."""
+    from swellgrow.fem.meshes import build_mesh
+    from swellgrow.fem.solve import FemOptions, FemProblem, FemSolver
+    from swellgrow.fem.stability import stability_check
+    from swellgrow.models.fem import fem_parameters
+    from swellgrow.models.loading import ConstantPressure
+
+    law, eps, _ = fem_parameters(_scenario(data))
+    geo = data["geometry"]
+    body = build_mesh(geo["shape"], geo["dimension"], geo["refinement"])
+    sol = FemSolver(FemProblem(law, eps), body, ConstantPressure(0.0), FemOptions())
+    sol.initial_state()
+    out = {}
+    for response in ("drained", "undrained"):
+        stability_check(sol, count_only=True, response=response)  # compile, cache
+        times = []
+        for _ in range(repeat):
+            t0 = time.perf_counter()
+            stability_check(sol, count_only=True, response=response)
+            times.append(time.perf_counter() - t0)
+        out[response] = float(np.median(times))
+    return out
+
+
+def case_check(quick: bool, stability: bool = True) -> list[dict[str, Any]]:
+    """The per-step check's share of a run: the same run with the check on and off, in
+    this process, and one check's time (conforming drained against mixed undrained)."""
+    free = _toml("fem_sphere_axisymmetric.toml")
+    free["geometry"] = dict(AXISYMMETRIC, refinement=0 if quick else 1)
+    octant = _toml("fem_octant_3d.toml")
+    octant["geometry"] = {"shape": "sphere", "dimension": "3d", "refinement": 0 if quick else 1}
+    rows = []
+    for name, data, t_end in (
+        ("check: free growth, axisymmetric", free, 0.5 if quick else 2.0),
+        ("check: 3D octant free growth", octant, 0.5 if quick else 1.0),
+    ):
+        data = _times(data, t_end)
+        on, off = run_fem(data, True), run_fem(data, False)
+        row = _summary(name, on, None, None)
+        checks = int(on["stats"].get("stability_checks", 0) or 0)
+        row["check_share"] = 1.0 - off["cpu_seconds"] / on["cpu_seconds"]
+        row["check_seconds"] = check_times(data)
+        row["checks"] = checks
+        rows.append(row)
+    return rows
+
+
+CASES = {"free": case_free, "tumor": case_tumor, "octant": case_octant, "check": case_check}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -67,8 +67,9 @@ def test_fem_benchmark_runs_and_meets_its_accuracy_claims():
     octant = rows["3D octant free growth, np = 2"]
     assert octant["np2_vs_np1"] < 1e-8
     # the octant goes through the benchmark's own .msh file (shape = "mesh"): --quick's
-    # block model is level 0's, so it has level 0's 3 unknowns per Q2 node (857) and
-    # 12 per vertex (141)
-    assert octant["dofs"] == 3 * 857 + 12 * 141 and octant["ranks"] == 2
+    # block model is level 0's, so it has level 0's 3 unknowns per Q2 node (857), 11 per
+    # vertex (141: s, m and the 9 growth components) and 4 per hexahedron (80: q, linear
+    # and discontinuous, the default Q2-P1disc pair)
+    assert octant["dofs"] == 3 * 857 + 11 * 141 + 4 * 80 and octant["ranks"] == 2
     assert octant["complete"] and abs(octant["rel_error"]) < 5e-3  # J/J0 = exp(t)
     assert len(octant["cpu_seconds"]) == 2 and min(octant["cpu_seconds"]) > 0

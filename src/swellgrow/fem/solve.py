@@ -910,8 +910,9 @@ def solve_fem(
         mode = f", mode l = {rep.mode_l}" if rep.mode_l is not None else ""
         return (
             f"; the frozen-growth tangent there is {'un' if not rep.stable else ''}stable, "
-            f"its smallest eigenvalue {value:.4g} G/R0^2{mode} (a value near 0 against the "
-            "earlier margins: the symmetric path is at a bifurcation)"
+            f"its smallest eigenvalue {value:.4g} G/R0^2{mode} (near 0: the symmetric path "
+            "is at a bifurcation; of order one: the discrete step failed where the "
+            "continuum is stable, docs/fem.md, known limits)"
         )
 
     def locate_onset(lo: float, hi: float, x_hi: np.ndarray, n: int = 5) -> tuple[float, float]:
