@@ -10,6 +10,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import tomllib
 from pathlib import Path
@@ -190,8 +191,25 @@ def test_octant_surface_spread_shrinks_under_refinement(half_disc0):
     assert spreads[1] < 0.5 * spreads[0], spreads
 
 
-def test_loss_of_stability_stops_the_run_and_keeps_the_results():
-    """Past t ~ 2 the compressed rim buckles on this mesh: named, not a Newton failure."""
+def test_loss_of_stability_stops_the_run_and_keeps_the_results(monkeypatch):
+    """A flip of the check ends the run, named (not a Newton failure), bisected in its step.
+
+    The run's machinery around the check, with a stand-in check that flips once the mean
+    growth ``Jg_mean`` passes 4.4047, its value at t = 2 on this mesh (this mesh meets no real onset before t = 2.4: the rim's
+    waves of l ~ 100-300 are far shorter than its 16 surface cells, and the conforming
+    check flips late, never early; tests/fem/test_fem_stability.py tests the check itself).
+    """
+    import swellgrow.fem.stability as stability
+
+    real = stability.stability_check
+
+    def flips_at_t2(sol, **kwargs):
+        rep = real(sol, **kwargs)
+        if sol.averages()["Jg_mean"] <= 4.4047:
+            return rep
+        return dataclasses.replace(rep, stable=False, n_negative=1, mode_l=rep.mode_l or 7)
+
+    monkeypatch.setattr(stability, "stability_check", flips_at_t2)
     scn = scenario(ratio=100.0, t_end=2.25, outputs=(1.0, 1.75, 2.25))
     p, _ = _parameters(scn)
     with pytest.raises(ConvergenceError, match="lost stability") as info:
@@ -206,7 +224,7 @@ def test_loss_of_stability_stops_the_run_and_keeps_the_results():
     partial = info.value.partial
     assert not partial.complete and "mode l" in partial.message
     ev = partial.events
-    assert 1.75 < ev["instability_time"] <= 2.25
+    assert 1.95 < ev["stable_until"] < 2.0 < ev["instability_time"] < 2.05
     # bisected inside the step on which the inertia flipped; that step's state is kept
     assert ev["stable_until"] < ev["instability_time"] <= partial.t[-1]
     assert ev["instability_time"] - ev["stable_until"] < 0.05

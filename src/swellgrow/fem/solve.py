@@ -526,17 +526,22 @@ class FemSolver:
         body_cells = self.body.cell_tags.find(self.body.regions["body"])
         chi.x.array[D0.dofmap.list[body_cells, 0]] = 1.0
         chi.x.scatter_forward()
-        parts = ufl.split(ufl.TestFunction(V))
-        probe = sum(parts[i] for i in (1, 2, 3, 5)) + sum(
-            parts[4][j] for j in range(len(self.kin.components))
+        # the diagonal of a mass matrix, not the integral of each basis function: the
+        # discontinuous P1 basis of Q2-P1disc has functions of zero mean
+        v, w = ufl.split(ufl.TestFunction(V)), ufl.split(ufl.TrialFunction(V))
+        probe = sum(v[i] * w[i] for i in (1, 2, 3, 5)) + sum(
+            v[4][j] * w[4][j] for j in range(len(self.kin.components))
         )
         dx = ufl.Measure("dx", domain=mesh, metadata={"quadrature_degree": 2})
         touch = []
         for weight in (chi, 1.0 - chi):
-            b = fem.assemble_vector(fem.form(weight * probe * dx))
-            b.scatter_reverse(dolfinx.la.InsertMode.add)
-            b.scatter_forward()
-            touch.append(b.array > 0.0)
+            A = dolfinx.fem.petsc.assemble_matrix(fem.form(weight * probe * dx))
+            A.assemble()
+            diagonal = fem.Function(V)
+            A.getDiagonal(diagonal.x.petsc_vec)
+            diagonal.x.scatter_forward()
+            A.destroy()
+            touch.append(diagonal.x.array > 0.0)
         in_body, in_medium = touch
         return np.flatnonzero(in_medium & ~in_body), np.flatnonzero(in_body & ~in_medium)
 
@@ -765,7 +770,9 @@ class FemSolver:
         for i, value in values:
             Vi, _ = self.V.sub(i).collapse()
             f = fem.Function(Vi)
-            f.x.array[:] = value
+            # interpolated, not set dof by dof: the dofs of the discontinuous P1 of
+            # Q2-P1disc are not point values
+            f.interpolate(lambda X, value=value: np.full(X.shape[1], value))
             w.sub(i).interpolate(f)
         VG, _ = self.V.sub(4).collapse()
         g = fem.Function(VG)
