@@ -195,9 +195,10 @@ def test_loss_of_stability_stops_the_run_and_keeps_the_results(monkeypatch):
     """A flip of the check ends the run, named (not a Newton failure), bisected in its step.
 
     The run's machinery around the check, with a stand-in check that flips once the mean
-    growth ``Jg_mean`` passes 4.4047, its value at t = 2 on this mesh (this mesh meets no real onset before t = 2.4: the rim's
-    waves of l ~ 100-300 are far shorter than its 16 surface cells, and the conforming
-    check flips late, never early; tests/fem/test_fem_stability.py tests the check itself).
+    growth ``Jg_mean`` passes 4.4047, its value at t = 2 on this mesh (this mesh meets no
+    real onset before t = 2.4: the rim's waves of l ~ 100-300 are far shorter than its 16
+    surface cells, and the conforming check flips late, never early;
+    tests/fem/test_fem_stability.py tests the check itself).
     """
     import swellgrow.fem.stability as stability
 
