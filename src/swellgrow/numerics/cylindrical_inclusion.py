@@ -1,6 +1,6 @@
 """A circular cylindrical inclusion growing in a confining matrix (plane strain, fast diffusion).
 
-The 1D reference of the FEM inclusion study (issue 12, study 2).  A circular cylinder of
+The 1D reference of the FEM inclusion study (docs/fem_studies.md).  A circular cylinder of
 the growing material (dry radius ``A_d``) sits in a matrix of the confinement energy
 eq:confinefreener, bonded to it.  Both are in plane strain with the out-of-plane stretch
 held at ``lambda_f = J_f^(1/3)`` of the free-swollen state (``mu = mu_0^f``, ``Fg = I``),

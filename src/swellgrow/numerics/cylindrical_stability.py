@@ -1,7 +1,7 @@
 """Incremental stability of the circular inclusion in its matrix against modes ``cos n T``.
 
 The base state is the plane-strain circular inclusion of
-:mod:`swellgrow.numerics.cylindrical_inclusion` (issue 12): a uniform inclusion
+:mod:`swellgrow.numerics.cylindrical_inclusion`: a uniform inclusion
 (``F = diag(lambda, lambda, lambda_f)`` from the dry state, growth ``Fg = diag(g_p, g_p,
 g_z)``, ``mu = mu_0^f``) bonded at its current radius ``a`` to the matrix of
 eq:confinefreener, which is stress-free in the swollen configuration and deformed by the

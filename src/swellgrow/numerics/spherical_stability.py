@@ -39,7 +39,7 @@ The surface pressure ``P_b`` is a follower (hydrostatic) load with potential ``P
 (``v`` the current volume; the solver's ``P_b r_N^2`` is its first variation).  Its load
 stiffness ``P_b d^2 v`` must cancel the interior geometric stiffness ``-P_b int d^2 J`` of a
 hydrostatic prestress exactly (``J`` is a null Lagrangian), or a loaded sphere turns falsely
-unstable at short waves (issue 15: by ``P_b = 30 G`` with the midpoint rule).  So the mean
+unstable at short waves (by ``P_b = 30 G`` with the midpoint rule).  So the mean
 pressure ``pi = -tr T/3`` of each cell is split off the elasticity tensor, and its
 ``-pi int d^2 J`` over the cell is taken exactly, as the second variation of the cell's
 current volume, with the same closed form as the load's ``d^2 v`` (the volume inside a
@@ -215,8 +215,9 @@ class ModeStiffness:
         """Elasticity tensors and constraint of ``base`` (complex step, see the module).
 
         ``split_pressure=False`` keeps all of the prestress in ``G`` (``pi = 0``), integrated
-        by the cell midpoint rule: the discretisation before issue 15's fix, whose
-        follower-pressure invariance holds only to ``O(P_b l^2 h^2)``; for comparisons.
+        by the cell midpoint rule, without the pressure split of the module docstring: its
+        follower-pressure invariance holds only to ``O(P_b l^2 h^2)``, so a loaded sphere
+        turns falsely unstable at short waves; for comparisons.
         """
         law = base.law
         lr, lt = base.stretches()

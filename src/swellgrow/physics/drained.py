@@ -1,6 +1,7 @@
 r"""Drained incremental response of the free-swollen law, and film-on-substrate wrinkling.
 
-Issue 12, study 1: a growing film bonded to a soft, non-growing substrate (the
+The film study of the finite-element studies of growth under confinement
+(docs/fem_studies.md): a growing film bonded to a soft, non-growing substrate (the
 confining-medium material, eq:confinefreener) wrinkles when its growth compresses it
 enough.  The classical film-substrate results need the plane-strain moduli of both
 materials; for the film they are those of the law (:class:`swellgrow.physics.law.Law`)

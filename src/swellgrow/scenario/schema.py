@@ -148,7 +148,7 @@ class SolverSpec:
 
 @dataclass(frozen=True)
 class StabilitySpec:
-    """``[stability]`` (spherical model): linear stability against modes ``Y_l`` (issue 15).
+    """``[stability]`` (spherical model): linear stability against modes ``Y_l``.
 
     At every output time the growth state is frozen and the smallest eigenvalue of the
     incremental stiffness of each degree ``l`` is computed

@@ -86,7 +86,7 @@ EXAMPLES = {
 
 PHYSICAL_MATERIAL_KEYS = ("G", "K", "temperature", "omega_f", "dmu0")
 
-#: why K/G below K_MIN is refused (git log -S K_MIN; physics.limits)
+#: why K/G below K_MIN (physics.limits) is refused
 K_MIN_REASON = (
     "softer bulk is refused: the uniform diffusion equilibrium "
     "Je = exp(mu_mix/(G/mu* K/G phi)) then over- or underflows"
