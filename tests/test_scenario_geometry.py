@@ -411,3 +411,11 @@ def test_surface_condition_refusals(geometry, match):
 
     with pytest.raises(ParameterError, match=match):
         _fem_with(**geometry)
+
+
+def test_the_shapes_are_the_one_tuple_of_physics_bodies():
+    from swellgrow.physics.bodies import SHAPES
+    from swellgrow.scenario import geometry
+
+    assert geometry.SHAPES is SHAPES
+    assert set(geometry.MEDIUM_SHAPES) < set(SHAPES)

@@ -591,3 +591,12 @@ def test_two_ranks_mesh_the_same_surface_resolved_body(run_mpi):
     assert vol == pytest.approx(volume(b), rel=1e-12)
     assert min(per_rank) > 0
     assert sum(per_rank) == b.mesh.topology.index_map(2).size_global
+
+
+def test_the_meshes_build_the_shapes_the_scenario_accepts():
+    from swellgrow.fem import meshes
+    from swellgrow.physics.bodies import SHAPES
+    from swellgrow.scenario.geometry import MEDIUM_SHAPES
+
+    assert meshes.SHAPES is SHAPES
+    assert set(meshes.MEDIUM_SHAPES) == set(MEDIUM_SHAPES)

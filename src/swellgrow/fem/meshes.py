@@ -37,6 +37,7 @@ from mpi4py import MPI
 
 from swellgrow.errors import ParameterError
 from swellgrow.fem import gmsh_shapes
+from swellgrow.physics.bodies import SHAPES
 
 __all__ = [
     "DEFAULT_GRADING",
@@ -50,8 +51,6 @@ __all__ = [
     "BodyMesh",
     "build_mesh",
 ]
-
-SHAPES = ("sphere", "ellipsoid", "slab", "mesh", "film", "inclusion")
 
 #: The shapes with a confining medium: the module whose ``make_model(dimension,
 #: refinement, degree, **options) -> str`` fills the current gmsh model (on rank 0)

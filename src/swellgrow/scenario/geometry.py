@@ -46,13 +46,12 @@ from pathlib import Path
 from typing import Any
 
 from swellgrow.errors import ParameterError
+from swellgrow.physics.bodies import SHAPES
 from swellgrow.physics.walls import check_wall_rounding
 from swellgrow.scenario.units import short_repr
 
 __all__ = ["DIMENSIONS", "SHAPES", "GeometrySpec", "MediumSpec", "WallSpec", "parse_geometry"]
 
-#: the bodies ``geometry.shape`` may name
-SHAPES = ("sphere", "ellipsoid", "slab", "mesh", "film", "inclusion")
 #: the shapes of a body in a confining medium (they take ``[geometry.options]``)
 MEDIUM_SHAPES = ("film", "inclusion")
 #: the kinematic settings ``geometry.dimension`` may name
