@@ -371,3 +371,21 @@ def test_a_critical_swelling_beyond_double_precision_is_dry_not_an_overflow():
     s = L.phi_crit_logit(0.55, 4.5e307, 4e-5, math.inf)
     assert s == pytest.approx(4.5e307, rel=1e-12)
     assert L.phi_crit(0.55, 4.5e307, 4e-5) == 1.0
+
+
+def test_the_logit_state_mixes_by_the_laws_terms_with_its_exact_ln_1m_phi():
+    from swellgrow.physics.mixing import MIXING
+    from swellgrow.physics.ops import TENSOR
+
+    x = L.LogitState.at(np.array([-60.0, -3.0, 0.0, 3.0, 40.0]))
+    assert x.phi[-1] == 1.0  # 1 - phi is lost to round-off; ln(1 - phi) = -40 is not
+    mu = MIXING.mu(TENSOR, x.phi, 0.6, log1m=x.l1m)
+    fg = MIXING.fg(TENSOR, x.phi, 0.6, log1m=x.l1m)
+    assert mu[-1] == pytest.approx(-40.0 + 1.0 + 0.6, rel=4 * EPS)
+    assert fg[-1] == pytest.approx(1.0 - 40.0 + 0.6, rel=4 * EPS)
+    with np.errstate(divide="ignore"):
+        plain_mu, plain_fg = MIXING.mu(TENSOR, x.phi, 0.6), MIXING.fg(TENSOR, x.phi, 0.6)
+    assert plain_mu[-1] == plain_fg[-1] == -np.inf
+    np.testing.assert_allclose(mu[:-1], plain_mu[:-1], rtol=64 * EPS, atol=0)
+    np.testing.assert_allclose(fg[:-1], plain_fg[:-1], rtol=64 * EPS, atol=0)
+    assert mu[0] == MIXING.mu(TENSOR, x.phi[0], 0.6)  # the series of a swollen state

@@ -41,6 +41,7 @@ from swellgrow.physics.growth_laws import (
     MobilityLaw,
     PositivePartGrowth,
 )
+from swellgrow.physics.mixing import MIXING, FloryHuggins
 from swellgrow.physics.mooney_rivlin import MooneyRivlin
 from swellgrow.physics.solids import NEO_HOOKEAN, NeoHookean, SolidEnergy
 
@@ -89,23 +90,6 @@ def mobility_law(name: str) -> MobilityLaw:
 
 
 @dataclass(frozen=True)
-class FloryHuggins:
-    """Flory-Huggins mixing per ``mu*`` (eq:psig_mix, eq:dpsigmixdJs, eq:fgmixspec)."""
-
-    def psi(self, ops: Any, phi: Any, chi: float) -> Any:
-        """``((1 - phi) ln(1 - phi) + chi phi (1 - phi)) / phi``, 0 when dry."""
-        return (ops.xlog1m(phi) + chi * phi * (1.0 - phi)) / phi
-
-    def mu(self, ops: Any, phi: Any, chi: float) -> Any:
-        """``ln(1 - phi) + phi + chi phi^2``."""
-        return ops.log1m_plus_x(phi) + chi * phi * phi
-
-    def fg(self, ops: Any, phi: Any, chi: float) -> Any:
-        """``1 + ln(1 - phi) + chi (2 phi - 1)``."""
-        return 1.0 + ops.log1m(phi) + chi * (2.0 * phi - 1.0)
-
-
-@dataclass(frozen=True)
 class Law:
     """One constitutive law: free energy, parameters and kinetics (dimensionless).
 
@@ -130,7 +114,7 @@ class Law:
     f_star: float = 1.0
     alpha: float = 1.0
     solid: SolidEnergy = field(default=NEO_HOOKEAN)
-    mixing: FloryHuggins = field(default=FloryHuggins())
+    mixing: FloryHuggins = field(default=MIXING)
     growth: PositivePartGrowth = field(default=PositivePartGrowth())
     direction: MandelDirection = field(default=MandelDirection())
     mobility: MobilityLaw = field(default=MOBILITY["one"])
@@ -190,9 +174,7 @@ class Law:
                 mu = self.chemical_potential(ops, phi, q) if mu is None else mu
                 fg = fg + (a - 1.0) * mu
             return fg
-        chi = self.chi
-        mix = 1.0 + a * ops.log1m(phi) + chi * (2.0 * phi - 1.0)
-        mix = mix + (a - 1.0) * phi * (1.0 + chi * phi)
+        mix = self.mixing.fg_with_mu(ops, phi, self.chi, a)
         return self.dmu0 + mix + mech - (a - 1.0) * self.g * q * phi
 
     def growth_stress_tensor(self, ops: Any, X: Any, ln_jes: Any, phi: Any, q: Any, Js: Any) -> Any:

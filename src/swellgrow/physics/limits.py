@@ -58,7 +58,7 @@ from swellgrow.errors import (
     SwellgrowError,
 )
 from swellgrow.physics.growth_laws import PositivePartGrowth
-from swellgrow.physics.mixing import fg_mix_bar, log1m_plus_x
+from swellgrow.physics.mixing import MIXING, fg_mix_bar
 from swellgrow.physics.ops import TENSOR
 from swellgrow.physics.roots import brentq
 from swellgrow.physics.special import expit
@@ -260,16 +260,12 @@ def _logit(phi: float) -> float:
 
 
 def _mu_mix(x: LogitState, chi: float) -> np.ndarray:
-    # ln(1 - phi) + phi: exact series for small phi, ln(1-phi) carried exactly near 1
-    base = x.l1m + x.phi
-    small = x.phi < 0.05
-    if np.any(small):
-        base = np.where(small, log1m_plus_x(np.where(small, x.phi, 0.0)), base)
-    return base + chi * x.phi**2
+    # ln(1 - phi) of the state: carried exactly even where phi rounds to 1
+    return MIXING.mu(TENSOR, x.phi, chi, log1m=x.l1m)
 
 
 def _fg_mix(x: LogitState, chi: float) -> np.ndarray:
-    return 1.0 + x.l1m + chi * (2.0 * x.phi - 1.0)
+    return MIXING.fg(TENSOR, x.phi, chi, log1m=x.l1m)
 
 
 def ln_je_logit(x: LogitState, chi: float, g: float, k: float) -> np.ndarray:
@@ -377,7 +373,7 @@ def fg_bar_zero(phi: ArrayLike, chi: ArrayLike, dmu0_bar: ArrayLike) -> np.ndarr
 def js_max(chi: ArrayLike) -> float | np.ndarray:
     """Swelling ratio maximising ``f_g^mix``: ``2 chi/(2 chi - 1)`` for ``chi > 1/2``, else inf."""
     _check_chi(chi)
-    return 2.0 * chi / (2.0 * chi - 1.0) if chi > 0.5 else INF
+    return MIXING.js_max(chi)
 
 
 @_broadcasts("chi")
@@ -388,7 +384,7 @@ def max_fg_mix(chi: ArrayLike) -> float | np.ndarray:
     otherwise.
     """
     _check_chi(chi)
-    return chi - math.log(2.0 * chi) if chi > 0.5 else 1.0 - chi
+    return MIXING.max_fg(chi)
 
 
 # ---------------------------------------------------------------------------

@@ -23,7 +23,6 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from swellgrow.physics.mixing import log1m_plus_x
 from swellgrow.physics.tensors import IDENTITY, trace
 
 __all__ = [
@@ -31,13 +30,42 @@ __all__ = [
     "TENSOR",
     "Diag",
     "DiagDev",
+    "log1m_plus_x",
     "ufl_ops",
 ]
+
+_SERIES_BELOW = 0.05
+_SERIES_TERMS = 18  # 0.05**19 / 19 < 1e-26: far below double precision of phi^2
 
 
 def _log1m(x):
     """``ln(1 - x)``; ``log1p`` for real input (accurate near 0), ``log`` for complex."""
     return np.log1p(-x) if not np.iscomplexobj(x) else np.log(1 - x)
+
+
+def log1m_plus_x(x, log1m=None):
+    """``ln(1 - x) + x``, accurate to round-off also for small ``x``.
+
+    ``ln(1 - x) + x`` cancels to ``O(x^2)`` for small ``x`` (a highly swollen solid,
+    ``x = phi``), so it is evaluated by its series there.  ``log1m``: ``ln(1 - x)``
+    when the caller carries it more exactly than ``1 - x`` can (the logit state of the
+    closed-form limits, where ``phi`` may round to 1); used where ``|x| >= 0.05``.
+    Works for complex ``x`` (complex-step differentiation).
+    """
+    x = np.asarray(x)
+    if log1m is not None:
+        direct = log1m + x
+    else:
+        direct = np.log1p(-x) + x if not np.iscomplexobj(x) else np.log(1 - x) + x
+    small = np.abs(x) < _SERIES_BELOW
+    if not np.any(small):
+        return direct
+    series = np.zeros_like(x)
+    term = x * x
+    for k in range(2, _SERIES_TERMS + 2):
+        series = series - term / k
+        term = term * x
+    return np.where(small, series, direct)
 
 
 def _one_minus_log_one_minus(x):
@@ -185,7 +213,7 @@ def ufl_ops() -> SimpleNamespace:
         log=ufl.ln,
         sqrt=ufl.sqrt,
         log1m=lambda x: ufl.ln(1 - x),
-        log1m_plus_x=lambda x: ufl.ln(1 - x) + x,
+        log1m_plus_x=lambda x, log1m=None: (ufl.ln(1 - x) if log1m is None else log1m) + x,
         xlog1m=lambda x: (1 - x) * ufl.ln(1 - x),
         positive_part=lambda x: ufl.conditional(ufl.gt(x, 0), x, 0),
         tr=ufl.tr,
