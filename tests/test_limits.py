@@ -389,3 +389,16 @@ def test_the_logit_state_mixes_by_the_laws_terms_with_its_exact_ln_1m_phi():
     np.testing.assert_allclose(mu[:-1], plain_mu[:-1], rtol=64 * EPS, atol=0)
     np.testing.assert_allclose(fg[:-1], plain_fg[:-1], rtol=64 * EPS, atol=0)
     assert mu[0] == MIXING.mu(TENSOR, x.phi[0], 0.6)  # the series of a swollen state
+
+
+def test_limits_re_exports_the_logit_solvers_and_the_ranges_of_their_modules():
+    from swellgrow.physics import limit_checks, uniform_logit
+
+    for name in set(uniform_logit.__all__) & set(L.__all__):
+        assert getattr(L, name) is getattr(uniform_logit, name)
+    assert {"LogitState", "largest_root_logit", "phi_crit_logit", "phi_eq_logit"} <= set(L.__all__)
+    assert (L.CHI_RANGE, L.K_MIN, L.INF) == (
+        limit_checks.CHI_RANGE,
+        limit_checks.K_MIN,
+        limit_checks.INF,
+    )

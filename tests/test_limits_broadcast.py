@@ -180,6 +180,8 @@ def test_logit_helpers_broadcast_their_material_parameters():
 
 STAR_MODULES = [
     "swellgrow.physics.limits",
+    "swellgrow.physics.limit_checks",
+    "swellgrow.physics.uniform_logit",
     "swellgrow.physics.confinement",
     "swellgrow.physics.constitutive",
     "swellgrow.physics.groups",

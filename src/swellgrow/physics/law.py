@@ -211,8 +211,8 @@ def free_swelling_logit(law: Law) -> float:
     """
     import numpy as np
 
-    from swellgrow.physics.limits import LogitState, largest_root_logit
     from swellgrow.physics.ops import DIAGONAL, Diag
+    from swellgrow.physics.uniform_logit import LogitState, largest_root_logit
 
     def h(s):
         x = LogitState.at(s)
@@ -237,8 +237,8 @@ def free_driving_stress(law: Law) -> float:
     """
     import numpy as np
 
-    from swellgrow.physics.limits import LogitState
     from swellgrow.physics.ops import DIAGONAL, Diag
+    from swellgrow.physics.uniform_logit import LogitState
 
     law = law.with_(k=math.inf, alpha=1.0)
     x = LogitState.at(np.array([free_swelling_logit(law)]))
