@@ -211,8 +211,9 @@ def _dmu0_crit_exact(chi: float, g: float) -> float:
 def critical_energy(chi: float, g: float) -> float:
     """The critical conversion energy ``Delta mu_0^c / mu*`` (unchecked scalars).
 
-    ``-max f_g^mix`` for ``g = 0``, the maximum of ``f_g^inf - Delta mu_0`` sought in
-    the logit for ``g > 0``: :func:`swellgrow.physics.limits.dmu0_crit` once checked.
+    ``-max f_g^mix`` for ``g = 0``; for ``g > 0``, ``-max (f_g^inf - Delta mu_0)`` with the
+    maximum sought in the logit.  :func:`swellgrow.physics.limits.dmu0_crit` is this
+    once its arguments are checked.
     """
     if g == 0:
         return -MIXING.max_fg(chi)
