@@ -19,11 +19,9 @@ checkpoints with their restart.
 
 from __future__ import annotations
 
-import contextlib
-import ctypes
 import dataclasses
 import math
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
@@ -35,6 +33,7 @@ from swellgrow.errors import (
     RunInterrupted,
 )
 from swellgrow.models.base import MAX_CHECKPOINTS, Result, checkpoint_times
+from swellgrow.models.blas_threads import one_blas_thread
 from swellgrow.models.loading import Loading, build_loading
 from swellgrow.models.material_groups import growth_groups
 from swellgrow.numerics import spherical_fv as fv
@@ -345,57 +344,6 @@ def stability_modes(spec: StabilitySpec) -> np.ndarray:
     n = max(2, int(round(spec.per_decade * math.log10(ell_max / 7.0))) + 1)
     high = np.round(np.geomspace(7, ell_max, n)).astype(int)
     return np.unique(np.concatenate([low, high])).astype(int)
-
-
-#: The set-threads entry points of the OpenBLAS builds numpy and scipy load, in order.
-_BLAS_SETTERS = (
-    "scipy_openblas_set_num_threads64_",
-    "scipy_openblas_set_num_threads",
-    "openblas_set_num_threads64_",
-    "openblas_set_num_threads",
-)
-
-
-def _blas_libraries() -> list[tuple[Any, str, str]]:
-    """``(library, setter, getter)`` of every loaded OpenBLAS (Linux ``/proc/self/maps``)."""
-    found: list[tuple[Any, str, str]] = []
-    try:
-        with open("/proc/self/maps", encoding="utf-8") as fh:
-            paths = {line.split()[-1] for line in fh if "openblas" in line.lower()}
-    except OSError:
-        return found
-    for path in sorted(paths):
-        try:
-            lib = ctypes.CDLL(path)
-        except OSError:
-            continue
-        for name in _BLAS_SETTERS:
-            getter = name.replace("set_num_threads", "get_num_threads")
-            if hasattr(lib, name) and hasattr(lib, getter):
-                found.append((lib, name, getter))
-                break
-    return found
-
-
-@contextlib.contextmanager
-def one_blas_thread() -> Iterator[None]:
-    """Run the block with the loaded OpenBLAS libraries on one thread, then restore them.
-
-    The stability margins are many small dense eigenproblems: threaded BLAS only adds
-    synchronisation, and on a machine with few cores shared with other processes it was
-    measured tens of times slower than one thread.  ``threadpoolctl`` does this for any
-    BLAS but is not a dependency, so the OpenBLAS entry points are called directly; any
-    other BLAS is left alone (``OMP_NUM_THREADS=1`` before Python starts then helps).
-    """
-    libs = _blas_libraries()
-    saved = [int(getattr(lib, getter)()) for lib, _, getter in libs]
-    for lib, setter, _ in libs:
-        getattr(lib, setter)(1)
-    try:
-        yield
-    finally:
-        for (lib, setter, _), n in zip(libs, saved, strict=True):
-            getattr(lib, setter)(n)
 
 
 def first_crossing(t: np.ndarray, values: np.ndarray, ells: np.ndarray):
