@@ -23,7 +23,7 @@ from swellgrow.errors import ConvergenceError
 from swellgrow.fem.meshes import build_mesh
 from swellgrow.fem.solve import FemOptions, FemProblem, solve_fem
 from swellgrow.models.loading import ConstantPressure
-from swellgrow.models.spherical import _parameters
+from swellgrow.models.spherical import spherical_parameters as _parameters
 from swellgrow.scenario.load import parse_scenario
 
 SURFACE_CELLS = 100  # near-square surface cells along the half-disc's arc

@@ -117,7 +117,7 @@ def fem_parameters(scn: Scenario) -> tuple[Law, float, dict[str, Any]]:
         For a material or diffusion setting the model cannot run.
     """
     # the spherical model's derivation, not a copy of it (see the module docstring)
-    from swellgrow.models.spherical import _parameters
+    from swellgrow.models.spherical import spherical_parameters as _parameters
 
     m = scn.material
     if m.eta == -math.inf or m.dmu0_bar == math.inf:

@@ -56,6 +56,7 @@ __all__ = [
     "consistent_state",
     "one_blas_thread",
     "solve_spherical",
+    "spherical_parameters",
     "stability_modes",
     "uniform_guess",
 ]
@@ -184,7 +185,39 @@ class SphericalResult(Result):
         )
 
 
-def _parameters(scn: Scenario) -> tuple[fv.SphericalParameters, dict[str, Any]]:
+def spherical_parameters(scn: Scenario) -> tuple[fv.SphericalParameters, dict[str, Any]]:
+    """The discretisation's parameters and the derived groups of a spherical scenario.
+
+    Parameters
+    ----------
+    scn : Scenario
+        A parsed scenario; its ``[material]``, ``[diffusion]``, ``[loading]`` and
+        ``[mesh]`` tables are read (the model name is not checked, so that the fem
+        model derives its law from the same scenario, see
+        :func:`swellgrow.models.fem.fem_parameters`).
+
+    Returns
+    -------
+    p : swellgrow.numerics.spherical_fv.SphericalParameters
+        ``chi``, ``G/mu*``, ``K/G``, ``Delta mu_0/mu*``, ``f_g*``, ``eps = tau_d/tau_g``
+        (0 for infinitely fast diffusion), ``alpha``, the mobility, the transient flag
+        and the solid.
+    derived : dict
+        What a result reports as its ``parameters``: the growth groups, the diffusion
+        and solid settings, the free solid fraction ``phi_free``, the homeostatic
+        pressure ``P_homeostatic`` of the fast-diffusion incompressible limit (section
+        5.5; ``None`` for a solid other than neo-Hookean, which has no closed form) and
+        the mesh settings.
+
+    Raises
+    ------
+    ParameterError
+        For an infinite conversion energy, ``diffusion.transient`` with infinitely fast
+        diffusion, or ``loading.pressure_over_Ph`` with a solid that has no ``P_h``.
+    GrowthInfeasibleError
+        When growth is never feasible (``eta >= 1``) or free growth is arrested (see
+        :func:`swellgrow.models.material_groups.growth_groups`).
+    """
     from swellgrow.models.material_groups import material_solid  # material.solid -> law
 
     m = scn.material
@@ -238,6 +271,11 @@ def _parameters(scn: Scenario) -> tuple[fv.SphericalParameters, dict[str, Any]]:
         grading=scn.mesh.grading,
     )
     return p, derived
+
+
+#: The former private name of :func:`spherical_parameters`, kept for the callers that
+#: still import it (``benchmarks/run.py``, tests/fem); new code calls the public name.
+_parameters = spherical_parameters
 
 
 @dataclass(frozen=True)
@@ -402,7 +440,7 @@ class SphericalDriver:
         self.scn = scn
         self.progress = progress
         self.on_checkpoint = on_checkpoint
-        self.p, self.derived = _parameters(scn)
+        self.p, self.derived = spherical_parameters(scn)
         self.mesh = RadialMesh.graded(scn.mesh.n_cells, scn.mesh.grading)
         self.loading: Loading = build_loading(scn.loading, self.derived["P_homeostatic"])
         self.model = fv.SphericalFV(self.p, self.mesh, self.loading.pressure)
