@@ -36,6 +36,13 @@ from swellgrow.models.base import MAX_CHECKPOINTS, Result, checkpoint_times
 from swellgrow.models.blas_threads import one_blas_thread
 from swellgrow.models.loading import Loading, build_loading
 from swellgrow.models.material_groups import growth_groups
+from swellgrow.models.stability_check import (
+    first_crossing,
+    instability_note,
+    lowest_margins,
+    stability_modes,
+    state_margins,
+)
 from swellgrow.numerics import spherical_fv as fv
 from swellgrow.numerics.bdf import BDF, BDFOptions, IntegratorState
 from swellgrow.numerics.mesh import RadialMesh
@@ -44,7 +51,7 @@ from swellgrow.physics.law import NEO_HOOKEAN, free_swelling_logit
 from swellgrow.physics.mixing import mu_mix_bar
 from swellgrow.physics.special import expit
 from swellgrow.scenario.model_rules import MODEL_RULES
-from swellgrow.scenario.schema import Scenario, StabilitySpec
+from swellgrow.scenario.schema import Scenario
 
 __all__ = [
     "MAX_CHECKPOINTS",
@@ -366,49 +373,6 @@ def uniform_guess(model: fv.SphericalFV, p: fv.SphericalParameters, pb: float = 
     return model.uniform_state(1.0 / phi0, float(mu_mix_bar(phi0, p.chi)) / (p.g * phi0))
 
 
-def stability_modes(spec: StabilitySpec) -> np.ndarray:
-    """The degrees ``l`` of a ``[stability]`` table (its list, or those of ``"auto"``).
-
-    ``"auto"``: 2 to 6, then about ``per_decade`` degrees per decade, log-spaced from 7 to
-    ``ell_max`` (short waves: the critical band of a compressed rim is broad, so a coarse
-    logarithmic sampling finds the onset to within the band, see docs/stability.md).
-    """
-    if spec.modes is not None:
-        return np.array(spec.modes, dtype=int)
-    ell_max = int(spec.ell_max)
-    low = np.arange(2, min(6, ell_max) + 1)
-    if ell_max <= 6:
-        return low.astype(int)
-    n = max(2, int(round(spec.per_decade * math.log10(ell_max / 7.0))) + 1)
-    high = np.round(np.geomspace(7, ell_max, n)).astype(int)
-    return np.unique(np.concatenate([low, high])).astype(int)
-
-
-def first_crossing(t: np.ndarray, values: np.ndarray, ells: np.ndarray):
-    """The first zero crossing of any column of ``values`` (margins at times ``t``).
-
-    Linear interpolation between the output times that bracket it.  Returns
-    ``(t_c, ell_c)``, or ``(None, None)`` when every margin stays positive (NaN margins,
-    of a mode whose eigen-solve failed, are ignored).
-    """
-    best_t, best_ell = math.inf, None
-    for j in range(values.shape[1]):
-        v = values[:, j]
-        neg = np.nonzero(v <= 0.0)[0]
-        if neg.size == 0:
-            continue
-        i = int(neg[0])
-        if i == 0:
-            tc = float(t[0])
-        elif not np.isfinite(v[i - 1]):
-            continue
-        else:
-            tc = float(t[i - 1] + (t[i] - t[i - 1]) * v[i - 1] / (v[i - 1] - v[i]))
-        if tc < best_t:
-            best_t, best_ell = tc, int(ells[j])
-    return (None, None) if best_ell is None else (best_t, best_ell)
-
-
 class SphericalDriver:
     """One run of a spherical scenario, its state in named fields.
 
@@ -688,20 +652,14 @@ class SphericalDriver:
         extra: dict[str, Any] = {}
         if self.ells is not None:
             values = self._stability_margins(n)
-            with np.errstate(invalid="ignore"):
-                finite = np.isfinite(values).any(axis=1)
-                low = np.where(
-                    finite, np.nanmin(np.where(np.isfinite(values), values, np.inf), axis=1), np.nan
-                )
-                j = np.argmin(np.where(np.isfinite(values), values, np.inf), axis=1)
-            extra = dict(
-                stability_margin=low,
-                critical_mode=np.where(finite, self.ells[j].astype(float), np.nan),
-            )
+            low, mode = lowest_margins(values, self.ells)
+            extra = dict(stability_margin=low, critical_mode=mode)
             t_c, ell_c = first_crossing(t, values, self.ells)
             events = dict(events, instability_time=t_c, instability_mode=ell_c)
             if t_c is not None:
-                message = _join_messages(message, self._instability_note(t_c, ell_c, profiles))
+                drained = self.scn.stability.drained
+                note = instability_note(t_c, ell_c, t, profiles["r"][:, -1], drained=drained)
+                message = _join_messages(message, note)
         return SphericalResult(
             t=t,
             J_bar=jbar,
@@ -724,38 +682,12 @@ class SphericalDriver:
 
     def _stability_margins(self, n: int) -> np.ndarray:
         """Margins ``(n, n_ells)`` of the first ``n`` saved states (computed once each)."""
-        # imported here, not with the module: only a run with a [stability] check needs it
-        from swellgrow.numerics import spherical_stability as stab
-
-        drained = self.scn.stability.drained
         ip = ROW_SCALARS.index("pressure")
-        with one_blas_thread():
-            for i in range(len(self.margins), n):
-                t, x = self.saved[i]
-                # the pressure recorded at the output time: the loading's state (a shell's
-                # contact, its burst) may have moved on since, or be a checkpoint's
-                base = stab.BaseState.from_solver(self.model, x, t)
-                base = dataclasses.replace(base, pressure=float(self.rows[i].scalars[ip]))
-                ms = stab.ModeStiffness.of(base, drained=drained)
-                row = np.full(self.ells.size, np.nan)
-                for k, ell in enumerate(self.ells):
-                    try:
-                        row[k] = stab.margin(ms, int(ell))
-                    except ConvergenceError:
-                        pass  # left NaN: the other degrees still say where the state stands
-                self.margins.append(row)
+        todo = range(len(self.margins), n)
+        states = [(*self.saved[i], float(self.rows[i].scalars[ip])) for i in todo]
+        drained = self.scn.stability.drained
+        self.margins.extend(state_margins(self.model, states, self.ells, drained=drained))
         return np.array(self.margins[:n], dtype=float).reshape(n, self.ells.size)
-
-    def _instability_note(self, t_c: float, ell_c: int, profiles: dict[str, np.ndarray]) -> str:
-        t = np.array([r.t for r in self.rows], dtype=float)
-        r_s = float(np.interp(t_c, t, profiles["r"][:, -1])) if t.size else math.nan
-        kind = "drained" if self.scn.stability.drained else "undrained"
-        return (
-            f"the spherical state loses stability at t = {t_c:.4g} tau_g ({kind}, frozen growth; "
-            f"first mode l = {ell_c} of those analysed, wavelength 2 pi r/l = "
-            f"{2 * math.pi * r_s / ell_c:.3g} R0): results beyond t = {t_c:.4g} follow the "
-            "symmetric branch, which a non-spherical perturbation would leave"
-        )
 
 
 def _join_messages(*parts: str) -> str:
