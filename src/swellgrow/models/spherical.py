@@ -14,7 +14,11 @@ error-controlled, exact Jacobians).  The equilibrated diffusion-consumption
 equation (eq:reacdiff_spherical) is the default; ``transient = true`` keeps the
 time derivative of eq:reacdiff_dimlss.  :class:`SphericalDriver` runs one
 scenario: the initial state, the events of the loading, the recorded rows and the
-checkpoints with their restart.
+checkpoints with their restart.  Its helpers have modules of their own: the
+consistent states (:mod:`swellgrow.models.spherical_states`), the check of a
+checkpoint to resume from (:mod:`swellgrow.models.spherical_resume`) and the
+``[stability]`` check (:mod:`swellgrow.models.stability_check`, on one BLAS thread,
+:mod:`swellgrow.models.blas_threads`).
 """
 
 from __future__ import annotations
@@ -35,6 +39,7 @@ from swellgrow.models.base import MAX_CHECKPOINTS, Result, checkpoint_times
 from swellgrow.models.blas_threads import one_blas_thread
 from swellgrow.models.loading import Loading, build_loading
 from swellgrow.models.material_groups import growth_groups
+from swellgrow.models.spherical_resume import check_resume
 from swellgrow.models.spherical_states import consistent_state, initialising, uniform_guess
 from swellgrow.models.stability_check import (
     first_crossing,
@@ -345,7 +350,7 @@ class SphericalDriver:
             batched=True,
             constant_mass=not self.p.transient,
         )
-        # what a checkpoint must share with the run that resumes it (see _check_resume)
+        # what a checkpoint must share with the run that resumes it (see check_resume)
         self.numerics = dict(
             n_cells=self.mesh.n_cells,
             grading=float(scn.mesh.grading),
@@ -456,7 +461,15 @@ class SphericalDriver:
 
     def _restore(self, resume: dict[str, Any]) -> tuple[np.ndarray, IntegratorState]:
         """The state of a checkpoint: rows, loading, ``J0`` and the integrator's history."""
-        _check_resume(resume, self.model.n, self.numerics, self.t_out, self.scn.time.t_end)
+        check_resume(
+            resume,
+            self.model.n,
+            self.numerics,
+            self.t_out,
+            self.scn.time.t_end,
+            series=ROW_SCALARS,
+            profiles=PROFILE_FIELDS,
+        )
         x0 = np.array(resume["hist_x"][-1], dtype=float)
         self.J0 = float(resume["J0"])
         self.loading.restore(resume)
@@ -650,75 +663,6 @@ def solve_spherical(
         scn, progress, checkpoint_every=checkpoint_every, on_checkpoint=on_checkpoint
     )
     return driver.run(resume)
-
-
-def _check_resume(
-    resume: dict[str, Any],
-    n: int,
-    numerics: dict[str, Any],
-    t_out: np.ndarray,
-    t_end: float,
-) -> None:
-    """Refuse a checkpoint that would not continue this very run.
-
-    One written with another mesh or other solver settings would give a result that
-    is neither the uninterrupted one nor says so.  Defaults count too (they may change
-    between versions), so the settings in effect are compared, not the scenario text.
-    The recorded outputs must be exactly this scenario's output times up to the
-    checkpoint, in the layout this version records.
-    """
-    width = np.shape(resume["hist_x"])[-1]
-    if width != n:
-        raise ParameterError(
-            f"resume: the checkpoint has {width} unknowns, this scenario {n} "
-            f"({n // fv.NVAR} cells): it was written with another mesh"
-        )
-    # a state without numerics continues with the scenario's settings: a caller's
-    # deliberate choice (e.g. fixed steps from an accurate history); the checkpoint
-    # files always record them (swellgrow.io.checkpoint refuses one that does not)
-    saved = resume.get("numerics")
-    if saved is not None and not isinstance(saved, dict):
-        raise ParameterError(f"resume: the checkpoint's numerics are not a dict: {saved!r}")
-    diff = [
-        f"{key} {saved.get(key)!r} -> {value!r}"
-        for key, value in numerics.items()
-        if saved is not None and saved.get(key) != value
-    ]
-    if diff:
-        raise ParameterError(
-            "resume: the checkpoint was written with other numerics (" + ", ".join(diff) + "), "
-            "e.g. by a swellgrow with other defaults: continuing would not give that run's "
-            "result; run the scenario again from the start"
-        )
-    hist_t = np.asarray(resume["hist_t"], dtype=float)
-    t_ck = float(hist_t[-1]) if hist_t.ndim == 1 and hist_t.size else math.nan
-    if not 0.0 < t_ck < t_end:
-        raise ParameterError(
-            f"resume: the checkpoint time {t_ck!r} is not inside this run (0, {t_end:g})"
-        )
-    expected = sorted({float(t) for t in t_out if 0.0 <= t <= t_ck})
-    out_t = [float(t) for t in resume["out_t"]]
-    if out_t != expected:
-        raise ParameterError(
-            f"resume: the checkpoint at t = {t_ck:.6g} holds outputs at {out_t}, this "
-            f"scenario has {expected} up to then"
-        )
-    layout = dict(series=list(ROW_SCALARS), profiles=list(PROFILE_FIELDS))
-    if resume.get("out_fields") != layout:
-        raise ParameterError(
-            f"resume: the checkpoint records the fields {resume.get('out_fields')!r}, "
-            f"this version {layout!r}"
-        )
-    n_cells = n // fv.NVAR
-    shapes = {
-        "out_x": (len(out_t), n),
-        "out_series": (len(out_t), len(ROW_SCALARS)),
-        "out_profiles": (len(out_t), len(PROFILE_FIELDS), n_cells),
-    }
-    for key, shape in shapes.items():
-        got = np.shape(resume[key])
-        if got != shape:
-            raise ParameterError(f"resume: the checkpoint's {key} has shape {got}, not {shape}")
 
 
 class SphericalModel:
