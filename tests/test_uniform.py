@@ -232,7 +232,7 @@ def test_equilibrium_solves_take_few_residuals_and_match_brents_method(monkeypat
     fast = solve(scn)
     per_solve = fast.stats["equilibrium_residuals"] / fast.stats["equilibrium_solves"]
     assert per_solve < 6  # bracketing + Brent alone takes about 11
-    monkeypatch.setattr(U._Equilibrium, "_secant", lambda self, h, s0, h0: None)
+    monkeypatch.setattr(U.Equilibrium, "_secant", lambda self, h, s0, h0: None)
     brent = solve(scn)
     assert brent.stats["equilibrium_residuals"] / brent.stats["equilibrium_solves"] > 8
     assert fast.J_over_J0 == pytest.approx(brent.J_over_J0, rel=1e-10)

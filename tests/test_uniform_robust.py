@@ -182,14 +182,14 @@ def test_a_large_compression_that_is_still_resolved_arrests_growth():
 
 def test_a_failure_in_the_integration_carries_a_partial_result(monkeypatch):
     """Before: the inner solve's ConvergenceError had no time, and formatting it failed."""
-    real = U._Equilibrium.solve
+    real = U.Equilibrium.solve
 
     def failing(self, ln_jg, loading, guess):
         if ln_jg > 1.5:
             raise ConvergenceError(f"no swelling equilibrium at ln Jg = {ln_jg:.6g}")
         return real(self, ln_jg, loading, guess)
 
-    monkeypatch.setattr(U._Equilibrium, "solve", failing)
+    monkeypatch.setattr(U.Equilibrium, "solve", failing)
     with pytest.raises(ConvergenceError, match="no swelling equilibrium") as info:
         solve(scenario(t_end=3.0, output=[0, 0.5, 1.0, 2.0, 3.0]))
     err = info.value

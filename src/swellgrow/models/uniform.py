@@ -11,9 +11,10 @@ eq:lama_confine; the shell may burst.
 
 The one state variable ``ln Jg`` is integrated with an adaptive, error-controlled
 Runge-Kutta method (DOP853).  At each evaluation the equilibrium swelling is found
-by a bracketed root solve in the logit of ``phi``, so the constraint holds to
-round-off.  The integration is split at contact and at the burst, where the
-right-hand side is not smooth, so the error control is not spoiled by a kink.
+by a bracketed root solve in the logit of ``phi``
+(:mod:`swellgrow.models.uniform_equilibrium`), so the constraint holds to round-off.
+The integration is split at contact and at the burst, where the right-hand side is
+not smooth, so the error control is not spoiled by a kink.
 """
 
 from __future__ import annotations
@@ -30,12 +31,12 @@ from swellgrow.errors import ConvergenceError, NoEquilibriumError, ParameterErro
 from swellgrow.models.base import Result
 from swellgrow.models.loading import ConstantPressure, Loading, build_loading, constant_pressure
 from swellgrow.models.material_groups import growth_groups
+from swellgrow.models.uniform_equilibrium import S_DRY, SECANT_STEPS, SECANT_XTOL, Equilibrium
 from swellgrow.numerics import ode
 from swellgrow.physics import confinement
 from swellgrow.physics import limits as L
 from swellgrow.physics.growth_laws import PositivePartGrowth
 from swellgrow.physics.ops import TENSOR
-from swellgrow.physics.roots import brentq
 from swellgrow.scenario.model_rules import MODEL_RULES
 from swellgrow.scenario.schema import Scenario
 
@@ -61,10 +62,6 @@ ARREST_RATE = 1e-6
 RTOL, ATOL = 1e-10, 1e-12
 #: ``ln`` of the largest double: a volume ratio beyond it is not representable.
 LN_DBL_MAX = math.log(sys.float_info.max)
-#: Largest logit of ``phi`` searched for the equilibrium at t = 0.  The bracket search
-#: (``limits.largest_root_logit``) doubles its upper end about 60 times, to ~6e19; an
-#: equilibrium beyond 1e18 (``1 - phi < exp(-1e18)``: a body squeezed dry) is refused.
-S_DRY = 1e18
 #: Largest round-off of the growth rate ``Gamma_bar`` (relative) accepted; see
 #: ``_free_rate_scale``.  Beyond it eta is refused as too close to the feasibility limit.
 MAX_RATE_NOISE = 1e-6
@@ -143,229 +140,6 @@ class UniformResult(Result):
         )
 
 
-#: Convergence of the swelling root in logit ``s``, as for Brent's method.
-XTOL, RTOL_ROOT = 1e-15, 4 * np.finfo(float).eps
-SECANT_STEPS = 8
-SECANT_XTOL = 1e-14  # relative, in 1 + |s|: near the noise floor of the residual
-
-
-class _Equilibrium:
-    """Equilibrium swelling (logit ``s``) at a growth state ``ln Jg`` under a loading."""
-
-    def __init__(self, chi: float, g: float, k: float) -> None:
-        self.chi, self.g, self.k = chi, g, k
-        self.solves = 0
-        self.residual_evaluations = 0
-        self._slope: float | None = None  # d residual / d s at the last root found
-        self._s_free: float | None = None  # the free state (rigid shells only)
-        # roots under a constant pressure, which do not depend on ln Jg: solved once, so
-        # that the growth rate is exactly constant there rather than noisy at round-off
-        # (amplified by 1/f_g* near the feasibility limit eta -> eta_max)
-        self.constant_roots: dict[float, float] = {}
-
-    def _state(self, s: np.ndarray, ln_jg: float):
-        """``(x, ln Je, ln J)`` at logit ``s``: what both the volume and the residual need.
-
-        Logarithms throughout: ``J`` itself may exceed the largest double long before
-        any output does (the overflow is caught where the outputs are formed).
-        """
-        x = L.LogitState.at(s)
-        ln_je = L.ln_je_logit(x, self.chi, self.g, self.k)
-        return x, ln_je, ln_jg + ln_je - x.lnphi
-
-    def ln_volume(self, s: np.ndarray, ln_jg: float) -> np.ndarray:
-        """``ln J`` of the body at logit ``s`` and growth ``ln Jg``."""
-        return self._state(s, ln_jg)[2]
-
-    def volume(self, s: np.ndarray, ln_jg: float) -> np.ndarray:
-        with np.errstate(over="ignore"):
-            return np.exp(self.ln_volume(s, ln_jg))
-
-    def residual(self, s, ln_jg: float, loading: Loading) -> np.ndarray:
-        x, ln_je, ln_j = self._state(np.asarray(s, dtype=float), ln_jg)
-        pb = loading.pressure_ln(ln_j)
-        # exp(ln Je) may overflow in the search far from the root: an inf residual there
-        # only says which way the root lies
-        with np.errstate(over="ignore", invalid="ignore"):
-            return L.equilibrium_residual_logit(x, pb, self.chi, self.g, self.k, ln_je=ln_je)
-
-    def pressure(self, s: float, ln_jg: float, loading: Loading) -> float:
-        """``P_b/G`` on the body in the state ``(s, ln Jg)``."""
-        if loading.rigid:
-            # in contact the pressure is what holds this phi in equilibrium (eq:eqb_sol_incomp
-            # solved for P_b; at the contact instant 0 up to round-off, never a tension)
-            if self.contact_gap(ln_jg, loading, s) < 0.0:
-                return 0.0
-            x = L.LogitState.at(np.array([s]))
-            return max(float(L.pressure_logit(x, self.chi, self.g, self.k)[0]), 0.0)
-        return float(loading.pressure_ln(self.ln_volume(np.array([s]), ln_jg))[0])
-
-    def solve(self, ln_jg: float, loading: Loading, guess: float | None) -> float:
-        """Logit of the stable equilibrium; local bracketing from ``guess`` when given."""
-        self.solves += 1
-        if loading.rigid:
-            return self._solve_rigid(ln_jg, loading, guess)
-        if loading.shell is None:
-            root = self.constant_roots.get(loading.constant)
-            if root is None:
-                root = self._solve(ln_jg, loading, guess)
-                self.constant_roots[loading.constant] = root
-            return root
-        if loading.shell.Gc_over_G == 0 or self.contact_gap(ln_jg, loading, self.free_logit()) <= 0:
-            # out of contact the shell exerts nothing: the free state, exactly (a new root
-            # from each guess would differ at round-off, and the rate with it)
-            return self.free_logit()
-        return self._solve(ln_jg, loading, guess)
-
-    def _solve(self, ln_jg: float, loading: Loading, guess: float | None) -> float:
-
-        def h(s: float) -> float:
-            self.residual_evaluations += 1
-            return float(self.residual(np.array([s]), ln_jg, loading)[0])
-
-        if guess is None or not math.isfinite(guess):
-            s = self.largest_root(ln_jg, loading)
-            if s is None:
-                raise ConvergenceError(f"no swelling equilibrium at ln Jg = {ln_jg:.6g}")
-            self._remember_slope(h, s)
-            return s
-        h0 = h(guess)
-        if h0 == 0.0:
-            return guess
-        root = self._secant(h, guess, h0)
-        if root is not None:
-            return root
-        root = _bracket_decreasing(h, guess, h0)
-        if root is None:
-            # the guess is too far for the local search (it reaches |s - guess| ~ 1e21):
-            # e.g. a trial stage of a long DOP853 step jumped to a huge compression
-            # (s ~ 1e70) and this one is back at moderate ln Jg; search globally
-            root = self.largest_root(ln_jg, loading)
-        if root is None:
-            raise ConvergenceError(f"equilibrium swelling not bracketed at ln Jg = {ln_jg:.6g}")
-        self._remember_slope(h, root)
-        return root
-
-    def largest_root(
-        self, ln_jg: float, loading: Loading, s_start: float | None = None
-    ) -> float | None:
-        """The stable equilibrium by a global search, or ``None`` if there is none.
-
-        ``None`` also when the root lies beyond logit ``S_DRY`` (a body squeezed dry),
-        which the search (``limits.largest_root_logit``) cannot bracket.
-        """
-        h = lambda s: self.residual(s, ln_jg, loading)  # noqa: E731
-        if float(h(np.array([S_DRY]))[0]) >= 0.0:
-            return None
-        if s_start is None:
-            return L.largest_root_logit(h, 40.0)
-        return L.largest_root_logit(h, 40.0, s_start)
-
-    def _solve_rigid(self, ln_jg: float, loading: Loading, guess: float | None) -> float:
-        """Equilibrium against a rigid shell: the free state, or ``J = Jc`` in contact.
-
-        With the volume held at ``Jc`` the shell takes whatever pressure equilibrium
-        needs; it is in contact exactly when that pressure is >= 0, i.e. when the free
-        body would be larger than ``Jc`` (the equilibrium pressure rises with ``phi``).
-        """
-        s_c = self._contact_logit(ln_jg, loading, guess)
-        if s_c is not None:
-            x = L.LogitState.at(np.array([s_c]))
-            if float(L.pressure_logit(x, self.chi, self.g, self.k)[0]) >= 0.0:
-                return s_c
-        return self.free_logit()
-
-    def free_logit(self) -> float:
-        """Logit of the free state (no pressure), which does not depend on ``ln Jg``."""
-        if self._s_free is None:
-            self._s_free = self.solve(0.0, ConstantPressure(0.0), None)
-        return self._s_free
-
-    def contact_gap(self, ln_jg: float, loading: Loading, s: float) -> float:
-        """``ln(J/Jc)`` at the state ``(s, ln Jg)``: negative before contact.
-
-        Against a rigid shell the body volume sticks at ``Jc`` (a gap of 0 up to
-        round-off of either sign) once in contact, so the crossing is located on the
-        free body's volume, which reaches ``Jc`` at the same ``ln Jg`` and crosses cleanly.
-        """
-        if loading.rigid:
-            s = self.free_logit()
-        return float(self.ln_volume(np.array([s]), ln_jg)[0]) - loading.ln_jc
-
-    def _contact_logit(self, ln_jg: float, loading: Loading, guess: float | None):
-        """Logit at which ``J = Jc`` (eq:lama_confine with ``lambda_a = 1``), or ``None``.
-
-        ``None`` when no such state exists: the growth volume alone exceeds ``Jc``.
-        """
-        target = loading.ln_jc - ln_jg  # ln(Je / phi) = ln(Jc / Jg)
-        if math.isinf(self.k):  # Je = 1: phi = Jg / Jc in closed form
-            if target <= 0.0:
-                return None
-            return -target - math.log(-math.expm1(-target))
-
-        def f(s: float) -> float:
-            self.residual_evaluations += 1
-            x = L.LogitState.at(np.array([s]))
-            return float((L.ln_je_logit(x, self.chi, self.g, self.k) - x.lnphi)[0]) - target
-
-        # ln(Je/phi) falls from +80 at s = -80 towards -inf as phi -> 1
-        start = guess if guess is not None and math.isfinite(guess) else 0.0
-        return _bracket_decreasing(f, start, f(start))
-
-    def _remember_slope(self, h, root: float) -> None:
-        """Slope at a root found by bracketing, for the next solve's secant steps."""
-        d = 1e-7 * (1.0 + abs(root))
-        self._slope = (h(root + d) - h(root - d)) / (2.0 * d)
-
-    def _secant(self, h, s0: float, h0: float) -> float | None:
-        """The root near ``s0`` by secant steps from the last root's slope, or ``None``.
-
-        Successive solves (the stages of one time step) move the root very little, so
-        two or three secant steps replace a bracketing search and ~10 Brent steps.
-        ``None`` (the caller brackets instead) as soon as a step does not halve the
-        residual or the slope turns non-negative: only the stable root, where the
-        residual decreases, is accepted.
-        """
-        slope = self._slope
-        for _ in range(SECANT_STEPS):
-            if slope is None or not slope < 0.0:
-                return None
-            s1 = s0 - h0 / slope
-            if abs(s1 - s0) <= SECANT_XTOL * (1.0 + abs(s1)):
-                # superlinear convergence: the error is far below this last step
-                self._slope = slope
-                return s1
-            h1 = h(s1)
-            if h1 == 0.0:
-                self._slope = slope
-                return s1
-            if not math.isfinite(h1) or abs(h1) > 0.5 * abs(h0):
-                return None
-            slope = (h1 - h0) / (s1 - s0)
-            s0, h0 = s1, h1
-        return None
-
-
-def _bracket_decreasing(h, guess: float, h0: float) -> float | None:
-    """Root of a function decreasing through it, bracketed outwards from ``guess``.
-
-    Moves up if ``h0 = h(guess)`` is positive, down if not, doubling the step; ``None``
-    if no sign change is found (or only a non-finite value).
-    """
-    direction = 1.0 if h0 > 0 else -1.0
-    step, a = 1e-3, guess
-    for _ in range(80):
-        b = guess + direction * step
-        hb = h(b)
-        if math.isnan(hb):
-            return None
-        if (hb < 0) == (h0 > 0) or hb == 0.0:
-            lo, hi = (a, b) if a < b else (b, a)
-            return float(brentq(h, lo, hi, xtol=XTOL, rtol=RTOL_ROOT))
-        a, step = b, step * 2.0
-    return None
-
-
 def _derived(scn: Scenario) -> dict[str, float]:
     m = scn.material
     if m.alpha != 1.0:
@@ -412,7 +186,7 @@ def solve_uniform(scn: Scenario) -> UniformResult:
     par = _derived(scn)
     chi, g, k = par["chi"], par["G_over_mustar"], par["K_over_G"]
     dmu0, fstar = par["dmu0_bar"], par["f_star"]
-    eq = _Equilibrium(chi, g, k)
+    eq = Equilibrium(chi, g, k)
     rtol = scn.solver.rtol if scn.solver.rtol is not None else RTOL
     atol = scn.solver.atol if scn.solver.atol is not None else ATOL
     shell = scn.loading.shell
@@ -489,7 +263,7 @@ def solve_uniform(scn: Scenario) -> UniformResult:
     return _checked(run.result("; ".join(notes), complete=True))
 
 
-def _free_rate_scale(eq: _Equilibrium, dmu0: float, par, rtol: float, atol: float, notes):
+def _free_rate_scale(eq: Equilibrium, dmu0: float, par, rtol: float, atol: float, notes):
     """``f_g^*`` evaluated as the growth rate is, and the tolerances it permits.
 
     ``Gamma_bar = f_g / f_g^*`` (eq:gammabar_dimlss) with both from the same expression
@@ -525,7 +299,7 @@ def _free_rate_scale(eq: _Equilibrium, dmu0: float, par, rtol: float, atol: floa
     return fstar, rtol, atol
 
 
-def _initial_swelling(eq: _Equilibrium, pressure: float, key: str, value: float, par) -> float:
+def _initial_swelling(eq: Equilibrium, pressure: float, key: str, value: float, par) -> float:
     """Logit of the equilibrium at t = 0 under the constant pressure, or bad input.
 
     A loading with no equilibrium at t = 0 is a property of the input, not a numerical
@@ -560,7 +334,7 @@ def _initial_swelling(eq: _Equilibrium, pressure: float, key: str, value: float,
     return s0
 
 
-def _tensile_limit(eq: _Equilibrium) -> tuple[float, float]:
+def _tensile_limit(eq: Equilibrium) -> tuple[float, float]:
     """Most negative ``P_b/G`` with a uniform equilibrium, and the logit where it is.
 
     The minimum over ``phi`` of the equilibrium pressure (eq:eqb_sol_incomp solved for
@@ -602,7 +376,7 @@ def _rigid_limit(shell, p_homeostatic: float) -> tuple[bool, float]:
     return shell.Gc_over_G > gc_rigid, gc_rigid
 
 
-def _big_logs(eq: _Equilibrium, s: float, ln_jg: float, ln_j0: float, ld: Loading):
+def _big_logs(eq: Equilibrium, s: float, ln_jg: float, ln_j0: float, ld: Loading):
     """``ln`` of the volume ratios the model forms: Jg, J/J0, Je and J/Jc."""
     x = L.LogitState.at(np.array([s]))
     ln_je = float(L.ln_je_logit(x, eq.chi, eq.g, eq.k)[0])
@@ -639,7 +413,7 @@ class _UniformRun:
     far, never an inf.
     """
 
-    eq: _Equilibrium
+    eq: Equilibrium
     phases: list[_Phase]
     t_out: np.ndarray
     rtol: float
