@@ -152,7 +152,7 @@ def _derived(scn: Scenario) -> dict[str, float]:
         ph = L.p_homeostatic(chi, dmu0, g, k)
     if not math.isfinite(ph) and math.isfinite(dmu0):
         # a finite conversion energy so favourable that P_h ~ dmu0_bar / g overflows: an
-        # output beyond the largest double, refused like any overflow (issue 13)
+        # output beyond the largest double, refused like any other overflow
         raise ParameterError(
             f"material.eta = {par['eta']:.6g}: the homeostatic pressure P_h/G exceeds the "
             f"largest double (1.8e308) (Delta mu_0/mu* = {dmu0:.3g}, G/mu* = {g:g}); "
@@ -367,7 +367,7 @@ def _rigid_limit(shell, p_homeostatic: float) -> tuple[bool, float]:
     ``G_c kappa = P / sqrt(eps)``, both ~sqrt(eps) = 1.5e-8 there, with ``P`` the largest
     pressure growth reaches, ``P_h`` (at least 1).  Above that the rigid limit is the
     more accurate one, and the finite shell's pressure becomes a staircase in which the
-    equilibrium solve and the event location fail (issue 13).
+    equilibrium solve and the event location fail.
     """
     kappa = confinement.contact_stiffness(shell.B_over_A)
     scale = abs(p_homeostatic) if math.isfinite(p_homeostatic) else 1.0
