@@ -14,16 +14,17 @@ error-controlled, exact Jacobians).  The equilibrated diffusion-consumption
 equation (eq:reacdiff_spherical) is the default; ``transient = true`` keeps the
 time derivative of eq:reacdiff_dimlss.  :class:`SphericalDriver` runs one
 scenario: the initial state, the events of the loading, the recorded rows and the
-checkpoints with their restart.
+checkpoints with their restart.  Its helpers have modules of their own: the
+consistent states (:mod:`swellgrow.models.spherical_states`), the check of a
+checkpoint to resume from (:mod:`swellgrow.models.spherical_resume`) and the
+``[stability]`` check (:mod:`swellgrow.models.stability_check`, on one BLAS thread,
+:mod:`swellgrow.models.blas_threads`).
 """
 
 from __future__ import annotations
 
-import contextlib
-import ctypes
-import dataclasses
 import math
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
@@ -35,17 +36,26 @@ from swellgrow.errors import (
     RunInterrupted,
 )
 from swellgrow.models.base import MAX_CHECKPOINTS, Result, checkpoint_times
+from swellgrow.models.blas_threads import one_blas_thread
 from swellgrow.models.loading import Loading, build_loading
 from swellgrow.models.material_groups import growth_groups
+from swellgrow.models.spherical_resume import check_resume
+from swellgrow.models.spherical_states import consistent_state, initialising, uniform_guess
+from swellgrow.models.stability_check import (
+    first_crossing,
+    instability_note,
+    lowest_margins,
+    stability_modes,
+    state_margins,
+)
 from swellgrow.numerics import spherical_fv as fv
 from swellgrow.numerics.bdf import BDF, BDFOptions, IntegratorState
 from swellgrow.numerics.mesh import RadialMesh
 from swellgrow.physics import limits as L
 from swellgrow.physics.law import NEO_HOOKEAN, free_swelling_logit
-from swellgrow.physics.mixing import mu_mix_bar
 from swellgrow.physics.special import expit
 from swellgrow.scenario.model_rules import MODEL_RULES
-from swellgrow.scenario.schema import Scenario, StabilitySpec
+from swellgrow.scenario.schema import Scenario
 
 __all__ = [
     "MAX_CHECKPOINTS",
@@ -57,6 +67,7 @@ __all__ = [
     "consistent_state",
     "one_blas_thread",
     "solve_spherical",
+    "spherical_parameters",
     "stability_modes",
     "uniform_guess",
 ]
@@ -185,7 +196,39 @@ class SphericalResult(Result):
         )
 
 
-def _parameters(scn: Scenario) -> tuple[fv.SphericalParameters, dict[str, Any]]:
+def spherical_parameters(scn: Scenario) -> tuple[fv.SphericalParameters, dict[str, Any]]:
+    """The discretisation's parameters and the derived groups of a spherical scenario.
+
+    Parameters
+    ----------
+    scn : Scenario
+        A parsed scenario; its ``[material]``, ``[diffusion]``, ``[loading]`` and
+        ``[mesh]`` tables are read (the model name is not checked, so that the fem
+        model derives its law from the same scenario, see
+        :func:`swellgrow.models.fem.fem_parameters`).
+
+    Returns
+    -------
+    p : swellgrow.numerics.spherical_fv.SphericalParameters
+        ``chi``, ``G/mu*``, ``K/G``, ``Delta mu_0/mu*``, ``f_g*``, ``eps = tau_d/tau_g``
+        (0 for infinitely fast diffusion), ``alpha``, the mobility, the transient flag
+        and the solid.
+    derived : dict
+        What a result reports as its ``parameters``: the growth groups, the diffusion
+        and solid settings, the free solid fraction ``phi_free``, the homeostatic
+        pressure ``P_homeostatic`` of the fast-diffusion incompressible limit (section
+        5.5; ``None`` for a solid other than neo-Hookean, which has no closed form) and
+        the mesh settings.
+
+    Raises
+    ------
+    ParameterError
+        For an infinite conversion energy, ``diffusion.transient`` with infinitely fast
+        diffusion, or ``loading.pressure_over_Ph`` with a solid that has no ``P_h``.
+    GrowthInfeasibleError
+        When growth is never feasible (``eta >= 1``) or free growth is arrested (see
+        :func:`swellgrow.models.material_groups.growth_groups`).
+    """
     from swellgrow.models.material_groups import material_solid  # material.solid -> law
 
     m = scn.material
@@ -241,6 +284,11 @@ def _parameters(scn: Scenario) -> tuple[fv.SphericalParameters, dict[str, Any]]:
     return p, derived
 
 
+#: The former private name of :func:`spherical_parameters`, kept for the callers that
+#: still import it (``benchmarks/run.py``, tests/fem); new code calls the public name.
+_parameters = spherical_parameters
+
+
 @dataclass(frozen=True)
 class _Row:
     """What was recorded at one output time: ``ROW_SCALARS`` and ``PROFILE_FIELDS`` rows."""
@@ -248,179 +296,6 @@ class _Row:
     t: float
     scalars: np.ndarray  # (len(ROW_SCALARS),)
     profiles: np.ndarray  # (len(PROFILE_FIELDS), n_cells)
-
-
-def _with_eps(model: fv.SphericalFV, eps: float) -> fv.SphericalFV:
-    """The discretisation of ``model`` with ``tau_d/tau_g = eps``: a new one, ``model`` kept.
-
-    The consumption continuation of :func:`consistent_state` solves a sequence of such
-    problems; building each keeps the run's discretisation untouched (its parameters
-    are those of the scenario throughout).
-    """
-    other = fv.SphericalFV(dataclasses.replace(model.p, eps=eps), model.mesh, model.pressure)
-    other.mu_init, other.initialising = model.mu_init, model.initialising
-    return other
-
-
-def _initialising(model: fv.SphericalFV, mu_init: float) -> fv.SphericalFV:
-    """The discretisation of the initial transient state: ``mu = mu_init`` in every cell.
-
-    A separate object, so that the run's discretisation never carries the flag.
-    """
-    other = fv.SphericalFV(model.p, model.mesh, model.pressure)
-    other.mu_init, other.initialising = mu_init, True
-    return other
-
-
-def consistent_state(
-    model: fv.SphericalFV,
-    bdf: BDF,
-    x_guess: np.ndarray,
-    t: float,
-    fixed: np.ndarray,
-    depth: int = 0,
-    *,
-    reuse_jacobian: bool = False,
-    hold_swelling: bool = False,
-) -> np.ndarray:
-    """Solve the algebraic equations at time ``t`` with the growth state ``fixed`` held.
-
-    If Newton fails from ``x_guess``, the consumption is switched on gradually
-    (continuation in ``tau_d/tau_g`` from the uniform fast-diffusion state, on
-    discretisations built for each value: ``model`` is not modified).
-    ``reuse_jacobian`` keeps the solver's last factorisation as a start (for many
-    nearby solves, as in the benchmark of the paper's explicit scheme).
-    ``hold_swelling`` also keeps ``ln Js`` (a differential state of the transient
-    diffusion equation, continuous in time) and solves mechanics alone.
-    """
-    ia, ib = slice(fv.A, None, fv.NVAR), slice(fv.B, None, fv.NVAR)
-    i_s, i_q = slice(fv.S, None, fv.NVAR), slice(fv.Q, None, fv.NVAR)
-
-    def fun(x):
-        out = model.residual(t, x, np.zeros_like(x))
-        out[..., ia] = x[..., ia] - fixed[ia]
-        out[..., ib] = x[..., ib] - fixed[ib]
-        if hold_swelling:
-            out[..., i_q] = x[..., i_s] - fixed[i_s]
-        return out
-
-    if not reuse_jacobian:
-        bdf.invalidate()
-    try:
-        return bdf.solve_newton(fun, x_guess, t)
-    except ConvergenceError:
-        eps = model.p.eps
-        if depth >= 12 or eps == 0.0:
-            raise
-    x_half = consistent_state(
-        _with_eps(model, 0.5 * eps), bdf, x_guess, t, fixed, depth + 1, hold_swelling=hold_swelling
-    )
-    bdf.invalidate()
-    return bdf.solve_newton(fun, x_half, t)
-
-
-def uniform_guess(model: fv.SphericalFV, p: fv.SphericalParameters, pb: float = 0.0) -> np.ndarray:
-    """The uniform incompressible equilibrium at pressure ``pb`` with ``Fg = I``.
-
-    ``phi_eq(pb)`` (eq:eqb_sol_incomp) and the volumetric stress ``q`` that puts
-    ``mu = 0`` there; a starting point for :func:`consistent_state`.
-    """
-    phi0 = L.phi_eq(pb, p.chi, p.g)
-    return model.uniform_state(1.0 / phi0, float(mu_mix_bar(phi0, p.chi)) / (p.g * phi0))
-
-
-def stability_modes(spec: StabilitySpec) -> np.ndarray:
-    """The degrees ``l`` of a ``[stability]`` table (its list, or those of ``"auto"``).
-
-    ``"auto"``: 2 to 6, then about ``per_decade`` degrees per decade, log-spaced from 7 to
-    ``ell_max`` (short waves: the critical band of a compressed rim is broad, so a coarse
-    logarithmic sampling finds the onset to within the band, see docs/stability.md).
-    """
-    if spec.modes is not None:
-        return np.array(spec.modes, dtype=int)
-    ell_max = int(spec.ell_max)
-    low = np.arange(2, min(6, ell_max) + 1)
-    if ell_max <= 6:
-        return low.astype(int)
-    n = max(2, int(round(spec.per_decade * math.log10(ell_max / 7.0))) + 1)
-    high = np.round(np.geomspace(7, ell_max, n)).astype(int)
-    return np.unique(np.concatenate([low, high])).astype(int)
-
-
-#: The set-threads entry points of the OpenBLAS builds numpy and scipy load, in order.
-_BLAS_SETTERS = (
-    "scipy_openblas_set_num_threads64_",
-    "scipy_openblas_set_num_threads",
-    "openblas_set_num_threads64_",
-    "openblas_set_num_threads",
-)
-
-
-def _blas_libraries() -> list[tuple[Any, str, str]]:
-    """``(library, setter, getter)`` of every loaded OpenBLAS (Linux ``/proc/self/maps``)."""
-    found: list[tuple[Any, str, str]] = []
-    try:
-        with open("/proc/self/maps", encoding="utf-8") as fh:
-            paths = {line.split()[-1] for line in fh if "openblas" in line.lower()}
-    except OSError:
-        return found
-    for path in sorted(paths):
-        try:
-            lib = ctypes.CDLL(path)
-        except OSError:
-            continue
-        for name in _BLAS_SETTERS:
-            getter = name.replace("set_num_threads", "get_num_threads")
-            if hasattr(lib, name) and hasattr(lib, getter):
-                found.append((lib, name, getter))
-                break
-    return found
-
-
-@contextlib.contextmanager
-def one_blas_thread() -> Iterator[None]:
-    """Run the block with the loaded OpenBLAS libraries on one thread, then restore them.
-
-    The stability margins are many small dense eigenproblems: threaded BLAS only adds
-    synchronisation, and on a machine with few cores shared with other processes it was
-    measured tens of times slower than one thread.  ``threadpoolctl`` does this for any
-    BLAS but is not a dependency, so the OpenBLAS entry points are called directly; any
-    other BLAS is left alone (``OMP_NUM_THREADS=1`` before Python starts then helps).
-    """
-    libs = _blas_libraries()
-    saved = [int(getattr(lib, getter)()) for lib, _, getter in libs]
-    for lib, setter, _ in libs:
-        getattr(lib, setter)(1)
-    try:
-        yield
-    finally:
-        for (lib, setter, _), n in zip(libs, saved, strict=True):
-            getattr(lib, setter)(n)
-
-
-def first_crossing(t: np.ndarray, values: np.ndarray, ells: np.ndarray):
-    """The first zero crossing of any column of ``values`` (margins at times ``t``).
-
-    Linear interpolation between the output times that bracket it.  Returns
-    ``(t_c, ell_c)``, or ``(None, None)`` when every margin stays positive (NaN margins,
-    of a mode whose eigen-solve failed, are ignored).
-    """
-    best_t, best_ell = math.inf, None
-    for j in range(values.shape[1]):
-        v = values[:, j]
-        neg = np.nonzero(v <= 0.0)[0]
-        if neg.size == 0:
-            continue
-        i = int(neg[0])
-        if i == 0:
-            tc = float(t[0])
-        elif not np.isfinite(v[i - 1]):
-            continue
-        else:
-            tc = float(t[i - 1] + (t[i] - t[i - 1]) * v[i - 1] / (v[i - 1] - v[i]))
-        if tc < best_t:
-            best_t, best_ell = tc, int(ells[j])
-    return (None, None) if best_ell is None else (best_t, best_ell)
 
 
 class SphericalDriver:
@@ -454,7 +329,7 @@ class SphericalDriver:
         self.scn = scn
         self.progress = progress
         self.on_checkpoint = on_checkpoint
-        self.p, self.derived = _parameters(scn)
+        self.p, self.derived = spherical_parameters(scn)
         self.mesh = RadialMesh.graded(scn.mesh.n_cells, scn.mesh.grading)
         self.loading: Loading = build_loading(scn.loading, self.derived["P_homeostatic"])
         self.model = fv.SphericalFV(self.p, self.mesh, self.loading.pressure)
@@ -475,7 +350,7 @@ class SphericalDriver:
             batched=True,
             constant_mass=not self.p.transient,
         )
-        # what a checkpoint must share with the run that resumes it (see _check_resume)
+        # what a checkpoint must share with the run that resumes it (see check_resume)
         self.numerics = dict(
             n_cells=self.mesh.n_cells,
             grading=float(scn.mesh.grading),
@@ -565,7 +440,7 @@ class SphericalDriver:
         guess = uniform_guess(model, p, p0)
         # a shell does not load the body at t = 0 (J_c >= J0): its contact volume stays
         # out of reach (inf) until J0 is known
-        init = _initialising(model, self.scn.diffusion.initial_mu_bar) if p.transient else model
+        init = initialising(model, self.scn.diffusion.initial_mu_bar) if p.transient else model
         try:
             x0 = consistent_state(init, self.bdf, guess, 0.0, np.zeros(model.n))
         except ConvergenceError as exc:
@@ -586,7 +461,15 @@ class SphericalDriver:
 
     def _restore(self, resume: dict[str, Any]) -> tuple[np.ndarray, IntegratorState]:
         """The state of a checkpoint: rows, loading, ``J0`` and the integrator's history."""
-        _check_resume(resume, self.model.n, self.numerics, self.t_out, self.scn.time.t_end)
+        check_resume(
+            resume,
+            self.model.n,
+            self.numerics,
+            self.t_out,
+            self.scn.time.t_end,
+            series=ROW_SCALARS,
+            profiles=PROFILE_FIELDS,
+        )
         x0 = np.array(resume["hist_x"][-1], dtype=float)
         self.J0 = float(resume["J0"])
         self.loading.restore(resume)
@@ -702,20 +585,14 @@ class SphericalDriver:
         extra: dict[str, Any] = {}
         if self.ells is not None:
             values = self._stability_margins(n)
-            with np.errstate(invalid="ignore"):
-                finite = np.isfinite(values).any(axis=1)
-                low = np.where(
-                    finite, np.nanmin(np.where(np.isfinite(values), values, np.inf), axis=1), np.nan
-                )
-                j = np.argmin(np.where(np.isfinite(values), values, np.inf), axis=1)
-            extra = dict(
-                stability_margin=low,
-                critical_mode=np.where(finite, self.ells[j].astype(float), np.nan),
-            )
+            low, mode = lowest_margins(values, self.ells)
+            extra = dict(stability_margin=low, critical_mode=mode)
             t_c, ell_c = first_crossing(t, values, self.ells)
             events = dict(events, instability_time=t_c, instability_mode=ell_c)
             if t_c is not None:
-                message = _join_messages(message, self._instability_note(t_c, ell_c, profiles))
+                drained = self.scn.stability.drained
+                note = instability_note(t_c, ell_c, t, profiles["r"][:, -1], drained=drained)
+                message = _join_messages(message, note)
         return SphericalResult(
             t=t,
             J_bar=jbar,
@@ -738,38 +615,12 @@ class SphericalDriver:
 
     def _stability_margins(self, n: int) -> np.ndarray:
         """Margins ``(n, n_ells)`` of the first ``n`` saved states (computed once each)."""
-        # imported here, not with the module: only a run with a [stability] check needs it
-        from swellgrow.numerics import spherical_stability as stab
-
-        drained = self.scn.stability.drained
         ip = ROW_SCALARS.index("pressure")
-        with one_blas_thread():
-            for i in range(len(self.margins), n):
-                t, x = self.saved[i]
-                # the pressure recorded at the output time: the loading's state (a shell's
-                # contact, its burst) may have moved on since, or be a checkpoint's
-                base = stab.BaseState.from_solver(self.model, x, t)
-                base = dataclasses.replace(base, pressure=float(self.rows[i].scalars[ip]))
-                ms = stab.ModeStiffness.of(base, drained=drained)
-                row = np.full(self.ells.size, np.nan)
-                for k, ell in enumerate(self.ells):
-                    try:
-                        row[k] = stab.margin(ms, int(ell))
-                    except ConvergenceError:
-                        pass  # left NaN: the other degrees still say where the state stands
-                self.margins.append(row)
+        todo = range(len(self.margins), n)
+        states = [(*self.saved[i], float(self.rows[i].scalars[ip])) for i in todo]
+        drained = self.scn.stability.drained
+        self.margins.extend(state_margins(self.model, states, self.ells, drained=drained))
         return np.array(self.margins[:n], dtype=float).reshape(n, self.ells.size)
-
-    def _instability_note(self, t_c: float, ell_c: int, profiles: dict[str, np.ndarray]) -> str:
-        t = np.array([r.t for r in self.rows], dtype=float)
-        r_s = float(np.interp(t_c, t, profiles["r"][:, -1])) if t.size else math.nan
-        kind = "drained" if self.scn.stability.drained else "undrained"
-        return (
-            f"the spherical state loses stability at t = {t_c:.4g} tau_g ({kind}, frozen growth; "
-            f"first mode l = {ell_c} of those analysed, wavelength 2 pi r/l = "
-            f"{2 * math.pi * r_s / ell_c:.3g} R0): results beyond t = {t_c:.4g} follow the "
-            "symmetric branch, which a non-spherical perturbation would leave"
-        )
 
 
 def _join_messages(*parts: str) -> str:
@@ -812,75 +663,6 @@ def solve_spherical(
         scn, progress, checkpoint_every=checkpoint_every, on_checkpoint=on_checkpoint
     )
     return driver.run(resume)
-
-
-def _check_resume(
-    resume: dict[str, Any],
-    n: int,
-    numerics: dict[str, Any],
-    t_out: np.ndarray,
-    t_end: float,
-) -> None:
-    """Refuse a checkpoint that would not continue this very run.
-
-    One written with another mesh or other solver settings would give a result that
-    is neither the uninterrupted one nor says so.  Defaults count too (they may change
-    between versions), so the settings in effect are compared, not the scenario text.
-    The recorded outputs must be exactly this scenario's output times up to the
-    checkpoint, in the layout this version records.
-    """
-    width = np.shape(resume["hist_x"])[-1]
-    if width != n:
-        raise ParameterError(
-            f"resume: the checkpoint has {width} unknowns, this scenario {n} "
-            f"({n // fv.NVAR} cells): it was written with another mesh"
-        )
-    # a state without numerics continues with the scenario's settings: a caller's
-    # deliberate choice (e.g. fixed steps from an accurate history); the checkpoint
-    # files always record them (swellgrow.io.checkpoint refuses one that does not)
-    saved = resume.get("numerics")
-    if saved is not None and not isinstance(saved, dict):
-        raise ParameterError(f"resume: the checkpoint's numerics are not a dict: {saved!r}")
-    diff = [
-        f"{key} {saved.get(key)!r} -> {value!r}"
-        for key, value in numerics.items()
-        if saved is not None and saved.get(key) != value
-    ]
-    if diff:
-        raise ParameterError(
-            "resume: the checkpoint was written with other numerics (" + ", ".join(diff) + "), "
-            "e.g. by a swellgrow with other defaults: continuing would not give that run's "
-            "result; run the scenario again from the start"
-        )
-    hist_t = np.asarray(resume["hist_t"], dtype=float)
-    t_ck = float(hist_t[-1]) if hist_t.ndim == 1 and hist_t.size else math.nan
-    if not 0.0 < t_ck < t_end:
-        raise ParameterError(
-            f"resume: the checkpoint time {t_ck!r} is not inside this run (0, {t_end:g})"
-        )
-    expected = sorted({float(t) for t in t_out if 0.0 <= t <= t_ck})
-    out_t = [float(t) for t in resume["out_t"]]
-    if out_t != expected:
-        raise ParameterError(
-            f"resume: the checkpoint at t = {t_ck:.6g} holds outputs at {out_t}, this "
-            f"scenario has {expected} up to then"
-        )
-    layout = dict(series=list(ROW_SCALARS), profiles=list(PROFILE_FIELDS))
-    if resume.get("out_fields") != layout:
-        raise ParameterError(
-            f"resume: the checkpoint records the fields {resume.get('out_fields')!r}, "
-            f"this version {layout!r}"
-        )
-    n_cells = n // fv.NVAR
-    shapes = {
-        "out_x": (len(out_t), n),
-        "out_series": (len(out_t), len(ROW_SCALARS)),
-        "out_profiles": (len(out_t), len(PROFILE_FIELDS), n_cells),
-    }
-    for key, shape in shapes.items():
-        got = np.shape(resume[key])
-        if got != shape:
-            raise ParameterError(f"resume: the checkpoint's {key} has shape {got}, not {shape}")
 
 
 class SphericalModel:
