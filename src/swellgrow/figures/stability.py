@@ -1,4 +1,4 @@
-"""The stability map of the spherical solution (issue 15): onset time and critical degree.
+"""The stability map of the spherical solution: onset time and critical degree.
 
 No physics lives here: every point is one run of the spherical model with a
 ``[stability]`` table (:class:`swellgrow.scenario.schema.StabilitySpec`), which reports the
@@ -7,7 +7,8 @@ least stability margin over the sampled degrees ``l`` at every output time, the 
 output times) and the degree ``instability_mode`` that crosses first
 (:mod:`swellgrow.numerics.spherical_stability`: frozen growth, drained by default).  This
 module chooses the parameter grids, collects the events in
-:class:`~swellgrow.figures.output.Table` objects and describes the panels.
+:class:`~swellgrow.figures.output.Table` objects and describes the panels; the runs
+themselves and the reading of their onsets live in :mod:`swellgrow.figures.stability_onsets`.
 
 The map sweeps one parameter at a time around tumor case A (free growth with the
 parameters of Table 2, parameter set ``tumor``): ``tau_g/tau_d`` (10 to 1e4), ``eta``, a
@@ -27,6 +28,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -34,12 +36,23 @@ import numpy as np
 from swellgrow import parameters as parameter_sets
 from swellgrow.errors import ParameterError
 from swellgrow.figures.builders import time_table
-from swellgrow.figures.output import SOLVER_ERRORS, Column, FigureData, Layer, Panel, Table
+from swellgrow.figures.output import Column, FigureData, Layer, Panel, Table
+from swellgrow.figures.stability_onsets import (
+    EQUATIONS,
+    PRESSURE_CAVEAT,
+    PRESSURE_LIMIT,
+    _add_onset,
+    _onset_table,
+    _run,
+    _stability_table,  # noqa: F401 - the tests' way to a run as the map makes it
+    _times,
+    _verdict,
+    onset_of,
+    trusted_crossing,
+)
 from swellgrow.figures.tumor import SECONDS_PER_DAY, tumor_groups, tumor_scenario
 from swellgrow.models.spherical import STABILITY_COLUMNS, SphericalResult
 from swellgrow.physics.groups import groups_from_values
-from swellgrow.scenario.load import parse_scenario
-from swellgrow.solve import solve
 
 __all__ = ["STABILITY_PARAMETERS", "build_stability", "onset_of", "trusted_crossing"]
 
@@ -76,198 +89,97 @@ STABILITY_PARAMETERS: dict[str, Any] = {
 """The map's grids, end times (``tau_g``), output step ``dt`` (``tau_g``) and resolution."""
 
 
-def onset_of(res: SphericalResult) -> dict[str, float] | None:
-    """What a ``[stability]`` run says about its onset, or ``None`` (stable throughout).
-
-    ``t_c`` (``tau_g``), ``ell_c``, the current radius ``r_s``, the surface hoop elastic
-    stretch ``r/(R Js^(1/3) lt^g)`` of the outer cell (both interpolated to ``t_c``) and the
-    largest ``|P_b|/G`` up to the first output time at or after ``t_c``.
-    """
-    t_c, ell_c = res.events.get("instability_time"), res.events.get("instability_mode")
-    if t_c is None:
-        return None
-    pr = res.profiles
-    r_s = float(np.interp(t_c, res.t, pr["r"][:, -1]))
-    lt_g = np.cbrt(pr["Jg"][:, -1] / (1.0 + pr["anisotropy"][:, -1]))
-    hoop = pr["r"][:, -1] / (res.R[-1] * np.cbrt(pr["Js"][:, -1]) * lt_g)
-    return dict(
-        t_c=float(t_c),
-        ell_c=float(ell_c),
-        r_s=r_s,
-        hoop=float(np.interp(t_c, res.t, hoop)),
-        # the largest pressure up to the first output after t_c: a margin that dives
-        # between two outputs puts the interpolated t_c early, and the load there low
-        pressure=float(np.max(np.abs(res.pressure[: int(np.searchsorted(res.t, t_c)) + 1]))),
-    )
-
-
-def trusted_crossing(res: SphericalResult, limit: float) -> float | None:
-    """The first time the least margin turns negative between outputs with ``|P_b| <= limit``.
-
-    Linear interpolation of ``stability_margin`` in that interval; ``None`` if there is
-    none (a run whose margins turn negative only under a larger load, see the caution).
-    """
-    m, p = res.stability_margin, np.abs(res.pressure)
-    for i in range(1, res.t.size):
-        if m[i] <= 0.0 < m[i - 1] and max(p[i - 1], p[i]) <= limit:
-            return float(res.t[i - 1] + (res.t[i] - res.t[i - 1]) * m[i - 1] / (m[i - 1] - m[i]))
-    if res.t.size and m[0] <= 0.0 and p[0] <= limit:
-        return float(res.t[0])
-    return None
-
-
-def _verdict(
-    o: dict[str, float] | None, tau_day: float, days: float, trusted: float | None = None
-) -> str:
-    """One line on a tumor case: stable, unstable, or an onset under a suspect load."""
-    if o is None:
-        return f"no margin crossed zero over the {days:g} days"
-    line = (
-        f"a margin crosses zero at t = {o['t_c'] * tau_day:.3g} day (t_c = {o['t_c']:.4g} "
-        f"tau_g, l_c = {o['ell_c']:g}, surface hoop elastic stretch {o['hoop']:.3g}, |P_b| <= "
-        f"{o['pressure']:.3g} G)"
-    )
-    if abs(o["pressure"]) <= PRESSURE_LIMIT:
-        return line + ": the spherical state loses stability"
-    line += ": under this load the crossing is not trustworthy (see the caution)"
-    if trusted is None:
-        return line + f"; no crossing at |P_b| <= {PRESSURE_LIMIT:g} G"
-    return (
-        line + f"; the least margin first turns negative at |P_b| <= {PRESSURE_LIMIT:g} G at "
-        f"t = {trusted * tau_day:.3g} day ({trusted:.4g} tau_g)"
-    )
-
-
-def _times(t_end: float, dt: float) -> list[float]:
-    n = max(2, int(math.ceil(t_end / dt - 1e-9)) + 1)
-    return [float(t) for t in np.linspace(0.0, t_end, n)]
-
-
-def _stability_table(p: Mapping[str, Any]) -> dict[str, Any]:
-    return {
-        "ell_max": int(p["ell_max"]),
-        "per_decade": int(p["per_decade"]),
-        "drained": bool(p["drained"]),
-    }
-
-
-def _run(data: dict[str, Any], p: Mapping[str, Any]) -> tuple[SphericalResult | None, str]:
-    """One run with ``[stability]``; a failed run still reports an onset found before it."""
-    data = dict(data, stability=_stability_table(p))
-    try:
-        return solve(parse_scenario(data)), ""
-    except SOLVER_ERRORS as err:
-        partial = getattr(err, "partial", None)
-        t_last = partial.t[-1] if partial is not None and partial.t.size else math.nan
-        note = f"{type(err).__name__} after t_bar = {t_last:g}: {err}"
-        if partial is not None and partial.t.size >= 2:
-            return partial, note
-        return None, note
-
-
-ONSET_COLUMNS = (
-    Column(
-        "t_c",
-        "onset time: first zero crossing of a stability margin",
-        "dimensionless (units of tau_g)",
-        r"t_c",
-    ),
-    Column("ell_c", "degree l of the first mode to lose stability", symbol=r"\ell_c"),
-    Column(
-        "wavelength",
-        "its wavelength 2 pi r_s/l_c on the current surface",
-        "dimensionless (units of R0)",
-    ),
-    Column(
-        "hoop_stretch",
-        "surface hoop elastic stretch r/(R Js^(1/3) lt^g) at t_c (Biot, equibiaxial: 0.666)",
-    ),
-    Column(
-        "Pb_at_t_c",
-        "largest applied pressure |P_b|/G up to the first output time at or after t_c",
-        "dimensionless (units of G)",
-    ),
+#: The parameter each of panels (a)-(d) sweeps; G_c/G is the biofilm medium's too (f).
+_TAU = Column(
+    "tau_g_over_tau_d", "growth over diffusion time, tau_g/tau_d", symbol=r"\tau_g/\tau_d"
 )
+_ETA = Column("eta", "conversion energy ratio Delta mu_0/Delta mu_0^c", symbol=r"\eta")
+_PB = Column("Pb_over_Ph", "constant pressure over the homeostatic one, P_b/P_h", symbol="P_b/P_h")
+_GC = Column("Gc_over_G", "capsule (medium) shear modulus over the body's, G_c/G", symbol="G_c/G")
 
-#: The header note on loaded states.  The discrete operator used to lose the
-#: follower-pressure invariance of a homogeneous incompressible sphere (spurious short-wave
-#: instability by 30 G); since the mean pressure's geometric stiffness is integrated exactly
-#: (numerics.spherical_stability) it keeps it to round-off, checked up to 1e4 G, so only
-#: loads beyond that are flagged (none of the map's: the biofilm's medium reaches 2.4e3 G).
-PRESSURE_LIMIT = 1e4
-PRESSURE_CAVEAT = (
-    f"caution: an onset with Pb_at_t_c above {PRESSURE_LIMIT:g} G is beyond the loads at which "
-    "the stability operator's follower-pressure invariance was checked (docs/stability.md); "
-    "at every load, a capsule enters the analysis through its pressure only (a follower "
-    "load), its own stiffness against non-spherical modes is left out"
-)
+#: The degree of the least margin, as the spherical model's result columns say (e, f).
+_MODE = Column("critical_mode", STABILITY_COLUMNS["critical_mode"])
 
 
-def _onset_table(
-    stem: str,
-    panel: str,
-    x: Column,
-    title: str,
-    base: Sequence[str],
-    p: Mapping[str, Any],
-    extra: Sequence[Column] = (),
-) -> Table:
-    return Table(
-        stem=stem,
-        figure="stability",
-        panel=panel,
-        title=title,
-        columns=(x, *extra, *ONSET_COLUMNS),
-        parameters=tuple(base),
-        equations=EQUATIONS,
-        provenance=p["provenance"],
-        notes=[
-            "one spherical run per row with [stability] (swellgrow.models.spherical): t_c is "
-            "its event instability_time, ell_c its instability_mode",
-            "a parameter value without a row is listed below as skipped (stable up to its end "
-            "time, or the run failed)",
-        ],
+@dataclass(frozen=True)
+class _Setting:
+    """What every run of the map shares: its parameters, tumor case A's groups and the
+    resolution, with the header lines (``base``) that state them."""
+
+    p: Mapping[str, Any]
+    ps: Any  # the parameter set 'tumor'
+    grp: Any  # its dimensionless groups (physics.groups.groups_from_values)
+    tau_day: float  # tau_g in days
+    t_out: list[float]  # output times of the sweeps, tau_g
+    resolution: str
+    base: tuple[str, ...]
+
+    @property
+    def n_cells(self) -> int:
+        return int(self.p["n_cells"])
+
+    @property
+    def grading(self) -> float:
+        return float(self.p["grading"])
+
+    @property
+    def ell_max(self) -> int:
+        return int(self.p["ell_max"])
+
+    @property
+    def t_end(self) -> float:
+        return float(self.p["t_end"])
+
+    @property
+    def material(self) -> dict[str, Any]:
+        """Tumor case A's material without its conversion energy (the eta sweep's)."""
+        g = self.grp
+        return {"chi": g.chi, "G_over_mustar": g.G_over_mustar, "K_over_G": g.K_over_G}
+
+    @property
+    def tumor_material(self) -> dict[str, Any]:
+        """Tumor case A's material."""
+        return {**self.material, "dmu0_bar": self.grp.dmu0_bar}
+
+    def free(
+        self, mat: Mapping[str, Any], tau: float, loading: Mapping[str, Any] | None = None
+    ) -> dict[str, Any]:
+        """The scenario table of a sweep's run: material ``mat``, ``tau_g/tau_d = tau``,
+        free growth unless ``loading`` is given."""
+        d: dict[str, Any] = {
+            "model": "spherical",
+            "material": dict(mat),
+            "diffusion": {"tau_g_over_tau_d": tau},
+            "time": time_table(self.t_out),
+            "mesh": {"n_cells": self.n_cells, "grading": self.grading},
+        }
+        if loading:
+            d["loading"] = dict(loading)
+        return d
+
+
+def _setting(p: Mapping[str, Any]) -> _Setting:
+    """The :class:`_Setting` of the parameters ``p`` (checked: t_end and dt > 0)."""
+    if float(p["dt"]) <= 0 or float(p["t_end"]) <= 0:
+        raise ParameterError("stability map: t_end and dt must be > 0")
+    ps, grp = tumor_groups("tumor")
+    tau_day = float(grp.tau_g) / SECONDS_PER_DAY
+    nc, gr, ell_max = int(p["n_cells"]), float(p["grading"]), int(p["ell_max"])
+    kind = "drained" if p["drained"] else "undrained"
+    resolution = (
+        f"resolution: {nc} cells (centre/surface size ratio {gr:g}), degrees l = 2..6 then "
+        f"{int(p['per_decade'])} per decade up to {ell_max} ([stability] modes = 'auto'), "
+        f"output every {float(p['dt']):g} tau_g; {kind} response, growth frozen"
     )
-
-
-def _add_onset(
-    table: Table,
-    what: str,
-    x: Sequence[float],
-    res: SphericalResult | None,
-    note: str,
-    t_end: float,
-    ell_max: int,
-) -> dict[str, float] | None:
-    if res is None:
-        table.skip(what, note)
-        return None
-    o = onset_of(res)
-    if o is None:
-        reason = f"stable up to t_bar = {res.t[-1]:g}" + (f" ({note})" if note else "")
-        if res.t[-1] < t_end:
-            reason += f", short of the end time {t_end:g}"
-        table.skip(what, reason)
-        return None
-    table.add_row(
-        *x, o["t_c"], o["ell_c"], 2 * math.pi * o["r_s"] / o["ell_c"], o["hoop"], o["pressure"]
+    base = (
+        f"tumor case A (free growth), parameter set {ps.name!r}: chi = {grp.chi:g}, G/mu* = "
+        f"{grp.G_over_mustar:.6g}, K/G = {grp.K_over_G:g}, eta = {grp.eta:.6g}, tau_g/tau_d = "
+        f"{grp.tau_g_over_tau_d:.6g}, tau_g = {tau_day:.6g} day, unless the row's value "
+        "replaces one of them",
+        resolution,
     )
-    if abs(o["pressure"]) > PRESSURE_LIMIT and PRESSURE_CAVEAT not in table.notes:
-        table.notes.append(PRESSURE_CAVEAT)
-    if o["ell_c"] >= ell_max:
-        table.notes.append(f"{what}: l_c is the largest degree sampled: t_c is an upper bound")
-    if note:
-        table.notes.append(f"{what}: {note} (the onset came before the failure)")
-    return o
-
-
-EQUATIONS = (
-    "eq:Fsph",
-    "eq:spher_eqb",
-    "eq:reacdiff_spherical",
-    "eq:mu_spec",
-    "eq:cauchy_stress_spec",
-)
+    t_out = _times(float(p["t_end"]), float(p["dt"]))
+    return _Setting(p, ps, grp, tau_day, t_out, resolution, base)
 
 
 def build_stability(params: Mapping[str, Any] = STABILITY_PARAMETERS) -> FigureData:
@@ -287,311 +199,23 @@ def build_stability(params: Mapping[str, Any] = STABILITY_PARAMETERS) -> FigureD
         ``stability_tau``, ``stability_eta``, ``stability_pressure``, ``stability_shell``,
         ``stability_cases_margin``, ``stability_cases``, ``stability_biofilm``.
     """
-    p = params
-    if float(p["dt"]) <= 0 or float(p["t_end"]) <= 0:
-        raise ParameterError("stability map: t_end and dt must be > 0")
-    ps, grp = tumor_groups("tumor")
-    tau_day = float(grp.tau_g) / SECONDS_PER_DAY
-    nc, gr, ell_max = int(p["n_cells"]), float(p["grading"]), int(p["ell_max"])
-    t_out = _times(float(p["t_end"]), float(p["dt"]))
-    kind = "drained" if p["drained"] else "undrained"
-    resolution = (
-        f"resolution: {nc} cells (centre/surface size ratio {gr:g}), degrees l = 2..6 then "
-        f"{int(p['per_decade'])} per decade up to {ell_max} ([stability] modes = 'auto'), "
-        f"output every {float(p['dt']):g} tau_g; {kind} response, growth frozen"
+    s = _setting(params)
+    sweeps = (
+        (_tau_sweep(s), _TAU, "log", r"$\tau_g/\tau_d$"),
+        (_eta_sweep(s), _ETA, "linear", r"$\eta$"),
+        (_pressure_sweep(s), _PB, "linear", r"$P_b/P_h$"),
+        (_shell_sweep(s), _GC, "log", r"capsule $G_c/G$"),
     )
-    base = (
-        f"tumor case A (free growth), parameter set {ps.name!r}: chi = {grp.chi:g}, G/mu* = "
-        f"{grp.G_over_mustar:.6g}, K/G = {grp.K_over_G:g}, eta = {grp.eta:.6g}, tau_g/tau_d = "
-        f"{grp.tau_g_over_tau_d:.6g}, tau_g = {tau_day:.6g} day, unless the row's value "
-        "replaces one of them",
-        resolution,
-    )
-    material = {"chi": grp.chi, "G_over_mustar": grp.G_over_mustar, "K_over_G": grp.K_over_G}
-    tumor_mat = {**material, "dmu0_bar": grp.dmu0_bar}
-
-    def free(
-        mat: Mapping[str, Any], tau: float, loading: Mapping[str, Any] | None = None
-    ) -> dict[str, Any]:
-        d = {
-            "model": "spherical",
-            "material": dict(mat),
-            "diffusion": {"tau_g_over_tau_d": tau},
-            "time": time_table(t_out),
-            "mesh": {"n_cells": nc, "grading": gr},
-        }
-        if loading:
-            d["loading"] = dict(loading)
-        return d
-
-    t_end = float(p["t_end"])
-    tau_col = Column(
-        "tau_g_over_tau_d", "growth over diffusion time, tau_g/tau_d", symbol=r"\tau_g/\tau_d"
-    )
-    eta_col = Column("eta", "conversion energy ratio Delta mu_0/Delta mu_0^c", symbol=r"\eta")
-    pb_col = Column(
-        "Pb_over_Ph", "constant pressure over the homeostatic one, P_b/P_h", symbol="P_b/P_h"
-    )
-    gc_col = Column(
-        "Gc_over_G", "capsule (medium) shear modulus over the body's, G_c/G", symbol="G_c/G"
-    )
-    days = Column("t_c_days", "onset time in days (t_c tau_g)", unit="day")
-
-    sweeps = []
-    t_tau = _onset_table(
-        "stability_tau",
-        "a",
-        tau_col,
-        "onset of instability against tau_g/tau_d, tumor case A material, free growth",
-        base,
-        p,
-        (days,),
-    )
-    for tau in p["tau_g_over_tau_d"]:
-        res, note = _run(free(tumor_mat, float(tau)), p)
-        o = onset_of(res) if res is not None else None
-        x = (float(tau), o["t_c"] * tau_day if o else 0.0)
-        _add_onset(t_tau, f"tau_g/tau_d = {tau:g}", x, res, note, t_end, ell_max)
-    sweeps.append((t_tau, tau_col, "log", r"$\tau_g/\tau_d$"))
-
-    t_eta = _onset_table(
-        "stability_eta",
-        "b",
-        eta_col,
-        "onset of instability against eta, tumor case A otherwise, free growth",
-        base,
-        p,
-    )
-    for eta in p["eta"]:
-        res, note = _run(free({**material, "eta": float(eta)}, grp.tau_g_over_tau_d), p)
-        _add_onset(t_eta, f"eta = {eta:g}", (float(eta),), res, note, t_end, ell_max)
-    sweeps.append((t_eta, eta_col, "linear", r"$\eta$"))
-
-    t_pb = _onset_table(
-        "stability_pressure",
-        "c",
-        pb_col,
-        "onset of instability against a constant pressure P_b/P_h, tumor case A otherwise",
-        base,
-        p,
-    )
-    for pb in p["Pb_over_Ph"]:
-        loading = {"pressure_over_Ph": float(pb)} if pb else None
-        res, note = _run(free(tumor_mat, grp.tau_g_over_tau_d, loading), p)
-        _add_onset(t_pb, f"P_b/P_h = {pb:g}", (float(pb),), res, note, t_end, ell_max)
-    sweeps.append((t_pb, pb_col, "linear", r"$P_b/P_h$"))
-
-    case = ps.cases[p["shell_case"]]
-    shell = {
-        "B_over_A": float(case["B_over_A"]),
-        "n": ps["n"],
-        "Jc_over_J0": float(case["Jc_over_J0"]),
-    }
-    t_gc = _onset_table(
-        "stability_shell",
-        "d",
-        gc_col,
-        f"onset of instability against the capsule's G_c/G (capsule of case {p['shell_case']}: "
-        f"B/A = {shell['B_over_A']:g}, n = {shell['n']:g}, J_c/J0 = {shell['Jc_over_J0']:g}, "
-        "no burst), tumor material",
-        base,
-        p,
-    )
-    t_gc.notes.append(
-        "the capsule enters the stability analysis through its pressure only (a follower load): "
-        "its own stiffness against non-spherical modes is left out"
-    )
-    for gc in p["Gc_over_G"]:
-        res, note = _run(
-            free(tumor_mat, grp.tau_g_over_tau_d, {"shell": {**shell, "Gc_over_G": float(gc)}}), p
-        )
-        _add_onset(t_gc, f"G_c/G = {gc:g}", (float(gc),), res, note, t_end, ell_max)
-    sweeps.append((t_gc, gc_col, "log", r"capsule $G_c/G$"))
-
-    # tumor cases A-D over their own 20 days
-    case_days = float(p["case_t_end_days"])
-    c_out = _times(case_days / tau_day, float(p["dt"]))
-    idx = Column("case", "tumor case, 1 to 4 for A to D")
-    tday = Column("t_days", "time", unit="day")
-    margin_rel = Column("margin_rel", "least stability margin over l, over its value at t = 0")
-    margin = Column(
-        "stability_margin", STABILITY_COLUMNS["stability_margin"], "dimensionless (units of G/R0^2)"
-    )
-    lmode = Column("critical_mode", STABILITY_COLUMNS["critical_mode"])
-    cases_base = (
-        f"tumor cases of Table 4 with the parameter set {ps.name!r} (as swellgrow reproduce "
-        f"tumor): tau_g = {tau_day:.6g} day, {case_days:g} days",
-        resolution,
-    )
-    t_margin = Table(
-        stem="stability_cases_margin",
-        figure="stability",
-        panel="e",
-        title="least stability margin over the degrees l against time in days, tumor cases A-D",
-        columns=(idx, tday, margin_rel, margin, lmode),
-        parameters=cases_base,
-        equations=EQUATIONS,
-        provenance=p["provenance"],
-        notes=["margin_rel < 0: the spherical state is unstable against the mode critical_mode"],
-    )
-    t_cases = _onset_table(
-        "stability_cases",
-        "e",
-        idx,
-        "onset of instability of the tumor cases A-D (Table 4)",
-        cases_base,
-        p,
-        (
-            Column("t_c_days", "onset time in days", unit="day"),
-            Column("zero", "the margin at the onset, 0 by definition"),
-        ),
-    )
-    found: dict[str, dict[str, float] | None] = {}
-    trusted: dict[str, float | None] = {}
-    for k, name in enumerate(p["cases"], start=1):
-        data = tumor_scenario(name, c_out, n_cells=nc, grading=gr)
-        res, note = _run(data, p)
-        o = onset_of(res) if res is not None else None
-        found[name] = o
-        trusted[name] = None if res is None else trusted_crossing(res, PRESSURE_LIMIT)
-        if res is not None:
-            m0 = res.stability_margin[0]
-            for i in range(res.t.size):
-                mi = res.stability_margin[i]
-                if math.isfinite(mi):
-                    t_margin.add_row(k, res.t[i] * tau_day, mi / m0, mi, res.critical_mode[i])
-        x = (float(k), o["t_c"] * tau_day if o else 0.0, 0.0)
-        _add_onset(t_cases, f"case {name}", x, res, note, c_out[-1], ell_max)
-    for name, o in found.items():
-        t_cases.notes.append(f"case {name}: {_verdict(o, tau_day, case_days, trusted[name])}")
-
-    # biofilms in a neo-Hookean medium (Table 3): fast diffusion, incompressible
-    bs = parameter_sets.load("biofilm")
-    bg = groups_from_values(bs.values(), K=math.inf)
-    tau_h = float(bg.tau_g) / SECONDS_PER_HOUR
-    b_out = _times(float(p["biofilm_t_end_h"]) / tau_h, float(p["dt"]))
-    b_mat = {
-        "chi": bg.chi,
-        "G_over_mustar": bg.G_over_mustar,
-        "K_over_G": "inf",
-        "dmu0_bar": bg.dmu0_bar,
-    }
-    t_bio = Table(
-        stem="stability_biofilm",
-        figure="stability",
-        panel="f",
-        title="least stability margin over the run and the degrees, biofilms (Table 3) in a "
-        "neo-Hookean medium of G_c/G",
-        columns=(
-            gc_col,
-            Column(
-                "min_margin",
-                "least stability margin over all output times and degrees",
-                "dimensionless (units of G/R0^2)",
-            ),
-            lmode,
-            Column("t_at_min", "time of that least margin", "dimensionless (units of tau_g)"),
-        ),
-        parameters=(
-            f"parameter set {bs.name!r}: chi = {bg.chi:g}, G/mu* = {bg.G_over_mustar:.6g}, "
-            f"Delta mu_0/mu* = {bg.dmu0_bar:.6g} (eta = {bg.eta:.4g}), K/G -> inf, tau_g/tau_d "
-            f"-> inf, medium n = {bs['n']:g}, B/A = {bs['B_over_A']:g}, J_c/J0 = 1, "
-            f"{float(p['biofilm_t_end_h']):g} h (tau_g = {tau_h:.4g} h)",
-            resolution,
-        ),
-        equations=EQUATIONS,
-        provenance=p["provenance"],
-        notes=[
-            "fast diffusion: growth is uniform and the body's state homogeneous and hydrostatic "
-            "under the medium's pressure (a follower load); such a state keeps the margins of "
-            "the unloaded sphere, in the exact problem and, to round-off, in the discrete one",
-            PRESSURE_CAVEAT,
-        ],
-    )
-    for gc in p["biofilm_Gc_over_G"]:
-        shell_b = {"Gc_over_G": float(gc), "B_over_A": "inf", "n": bs["n"], "Jc_over_J0": 1.0}
-        data = {
-            "model": "spherical",
-            "material": b_mat,
-            "diffusion": {"tau_g_over_tau_d": "inf"},
-            "loading": {"shell": shell_b},
-            "time": time_table(b_out),
-            "mesh": {"n_cells": nc, "grading": gr},
-        }
-        res, note = _run(data, p)
-        if res is None:
-            t_bio.skip(f"G_c/G = {gc:g}", note)
-            continue
-        i = int(np.nanargmin(res.stability_margin))
-        t_bio.add_row(float(gc), res.stability_margin[i], res.critical_mode[i], res.t[i])
-        if res.events.get("instability_time") is not None:
-            t_bio.notes.append(
-                f"G_c/G = {gc:g}: unstable from t = {res.events['instability_time']:.4g} tau_g"
-            )
-        if note:
-            t_bio.notes.append(f"G_c/G = {gc:g}: {note}")
-
-    if p["finer_check"]:
-        _finer_check(p, found.get("A"), tau_day, c_out, (t_tau, t_eta, t_pb, t_gc, t_cases))
-
-    panels = []
-    for (table, col, scale, xlabel), tag in zip(sweeps, "abcd", strict=True):
-        panels.append(
-            Panel(
-                tag=tag,
-                layers=(
-                    Layer(table, x=col.name, y="t_c", label=r"onset $t_c$", distinct=True),
-                    Layer(
-                        table,
-                        x=col.name,
-                        y="ell_c",
-                        label=r"critical $\ell_c$ (right)",
-                        distinct=True,
-                        axis="right",
-                    ),
-                ),
-                xlabel=xlabel,
-                ylabel=r"onset time $t_c/\tau_g$",
-                xscale=scale,
-                ylabel_right=r"critical degree $\ell_c$",
-                yscale_right="log",
-            )
-        )
-    letters = "ABCD"
-    panels.append(
-        Panel(
-            tag="e",
-            layers=(
-                Layer(
-                    t_margin,
-                    x="t_days",
-                    y="margin_rel",
-                    group_by=("case",),
-                    legend=lambda key: f"case {letters[int(key[0]) - 1]}",
-                ),
-                Layer(t_cases, x="t_c_days", y="zero", style="points", label="onset"),
-            ),
-            xlabel=r"time $t$ [day]",
-            ylabel="least margin / its value at $t = 0$",
-            yscale="symlog",
-            linthresh=1.0,
-        )
-    )
-    panels.append(
-        Panel(
-            tag="f",
-            layers=(
-                Layer(
-                    t_bio, x="Gc_over_G", y="min_margin", distinct=True, label="biofilm (Table 3)"
-                ),
-            ),
-            xlabel=r"medium $G_c/G$",
-            ylabel=r"least margin [$G/R_0^2$]",
-            xscale="log",
-            yscale="symlog",
-            linthresh=10.0,
-        )
-    )
+    cases = _tumor_cases(s)
+    t_bio = _biofilms(s)
+    if s.p["finer_check"]:
+        onsets = (*(table for table, *_ in sweeps), cases.onsets)
+        _finer_check(s.p, cases.found.get("A"), s.tau_day, cases.times, onsets)
+    panels = [
+        _sweep_panel(tag, table, col, scale, xlabel)
+        for (table, col, scale, xlabel), tag in zip(sweeps, "abcd", strict=True)
+    ]
+    panels += [_cases_panel(cases.margin, cases.onsets), _biofilm_panel(t_bio)]
     return FigureData(
         name="stability",
         title="Linear stability of the spherical state: onset t_c and critical degree l_c",
@@ -600,7 +224,305 @@ def build_stability(params: Mapping[str, Any] = STABILITY_PARAMETERS) -> FigureD
     )
 
 
-def _finer_check(p, coarse, tau_day, c_out, tables) -> None:
+def _tau_sweep(s: _Setting) -> Table:
+    """Panel (a): the onset against ``tau_g/tau_d``, tumor case A's material, free growth."""
+    days = Column("t_c_days", "onset time in days (t_c tau_g)", unit="day")
+    table = _onset_table(
+        "stability_tau",
+        "a",
+        _TAU,
+        "onset of instability against tau_g/tau_d, tumor case A material, free growth",
+        s.base,
+        s.p,
+        (days,),
+    )
+    for tau in s.p["tau_g_over_tau_d"]:
+        res, note = _run(s.free(s.tumor_material, float(tau)), s.p)
+        o = onset_of(res) if res is not None else None
+        x = (float(tau), o["t_c"] * s.tau_day if o else 0.0)
+        _add_onset(table, f"tau_g/tau_d = {tau:g}", x, res, note, s.t_end, s.ell_max)
+    return table
+
+
+def _eta_sweep(s: _Setting) -> Table:
+    """Panel (b): the onset against ``eta``, tumor case A otherwise, free growth."""
+    table = _onset_table(
+        "stability_eta",
+        "b",
+        _ETA,
+        "onset of instability against eta, tumor case A otherwise, free growth",
+        s.base,
+        s.p,
+    )
+    for eta in s.p["eta"]:
+        res, note = _run(s.free({**s.material, "eta": float(eta)}, s.grp.tau_g_over_tau_d), s.p)
+        _add_onset(table, f"eta = {eta:g}", (float(eta),), res, note, s.t_end, s.ell_max)
+    return table
+
+
+def _pressure_sweep(s: _Setting) -> Table:
+    """Panel (c): the onset against a constant pressure ``P_b/P_h``, tumor case A otherwise."""
+    table = _onset_table(
+        "stability_pressure",
+        "c",
+        _PB,
+        "onset of instability against a constant pressure P_b/P_h, tumor case A otherwise",
+        s.base,
+        s.p,
+    )
+    for pb in s.p["Pb_over_Ph"]:
+        loading = {"pressure_over_Ph": float(pb)} if pb else None
+        res, note = _run(s.free(s.tumor_material, s.grp.tau_g_over_tau_d, loading), s.p)
+        _add_onset(table, f"P_b/P_h = {pb:g}", (float(pb),), res, note, s.t_end, s.ell_max)
+    return table
+
+
+def _shell_sweep(s: _Setting) -> Table:
+    """Panel (d): the onset against the capsule's ``G_c/G`` (the capsule of one tumor case)."""
+    case = s.ps.cases[s.p["shell_case"]]
+    shell = {
+        "B_over_A": float(case["B_over_A"]),
+        "n": s.ps["n"],
+        "Jc_over_J0": float(case["Jc_over_J0"]),
+    }
+    table = _onset_table(
+        "stability_shell",
+        "d",
+        _GC,
+        f"onset of instability against the capsule's G_c/G (capsule of case "
+        f"{s.p['shell_case']}: B/A = {shell['B_over_A']:g}, n = {shell['n']:g}, J_c/J0 = "
+        f"{shell['Jc_over_J0']:g}, no burst), tumor material",
+        s.base,
+        s.p,
+    )
+    table.notes.append(
+        "the capsule enters the stability analysis through its pressure only (a follower load): "
+        "its own stiffness against non-spherical modes is left out"
+    )
+    for gc in s.p["Gc_over_G"]:
+        loading = {"shell": {**shell, "Gc_over_G": float(gc)}}
+        res, note = _run(s.free(s.tumor_material, s.grp.tau_g_over_tau_d, loading), s.p)
+        _add_onset(table, f"G_c/G = {gc:g}", (float(gc),), res, note, s.t_end, s.ell_max)
+    return table
+
+
+@dataclass(frozen=True)
+class _Cases:
+    """The tumor cases' runs: the margins against time, the onsets, each case's onset (or
+    ``None``) and the output times (``tau_g``)."""
+
+    margin: Table
+    onsets: Table
+    found: dict[str, dict[str, float] | None]
+    times: list[float]
+
+
+def _tumor_cases(s: _Setting) -> _Cases:
+    """Panel (e): the tumor cases A-D of Table 4 over their own days (``case_t_end_days``)."""
+    case_days = float(s.p["case_t_end_days"])
+    c_out = _times(case_days / s.tau_day, float(s.p["dt"]))
+    idx = Column("case", "tumor case, 1 to 4 for A to D")
+    cases_base = (
+        f"tumor cases of Table 4 with the parameter set {s.ps.name!r} (as swellgrow reproduce "
+        f"tumor): tau_g = {s.tau_day:.6g} day, {case_days:g} days",
+        s.resolution,
+    )
+    t_margin = Table(
+        stem="stability_cases_margin",
+        figure="stability",
+        panel="e",
+        title="least stability margin over the degrees l against time in days, tumor cases A-D",
+        columns=(
+            idx,
+            Column("t_days", "time", unit="day"),
+            Column("margin_rel", "least stability margin over l, over its value at t = 0"),
+            Column(
+                "stability_margin",
+                STABILITY_COLUMNS["stability_margin"],
+                "dimensionless (units of G/R0^2)",
+            ),
+            _MODE,
+        ),
+        parameters=cases_base,
+        equations=EQUATIONS,
+        provenance=s.p["provenance"],
+        notes=["margin_rel < 0: the spherical state is unstable against the mode critical_mode"],
+    )
+    t_cases = _onset_table(
+        "stability_cases",
+        "e",
+        idx,
+        "onset of instability of the tumor cases A-D (Table 4)",
+        cases_base,
+        s.p,
+        (
+            Column("t_c_days", "onset time in days", unit="day"),
+            Column("zero", "the margin at the onset, 0 by definition"),
+        ),
+    )
+    found: dict[str, dict[str, float] | None] = {}
+    trusted: dict[str, float | None] = {}
+    for k, name in enumerate(s.p["cases"], start=1):
+        data = tumor_scenario(name, c_out, n_cells=s.n_cells, grading=s.grading)
+        res, note = _run(data, s.p)
+        o = onset_of(res) if res is not None else None
+        found[name] = o
+        trusted[name] = None if res is None else trusted_crossing(res, PRESSURE_LIMIT)
+        if res is not None:
+            _add_margins(t_margin, k, res, s.tau_day)
+        x = (float(k), o["t_c"] * s.tau_day if o else 0.0, 0.0)
+        _add_onset(t_cases, f"case {name}", x, res, note, c_out[-1], s.ell_max)
+    for name, o in found.items():
+        t_cases.notes.append(f"case {name}: {_verdict(o, s.tau_day, case_days, trusted[name])}")
+    return _Cases(t_margin, t_cases, found, c_out)
+
+
+def _add_margins(table: Table, k: int, res: SphericalResult, tau_day: float) -> None:
+    """The least margin of case number ``k`` at each output time where it is finite."""
+    m0 = res.stability_margin[0]
+    for i in range(res.t.size):
+        mi = res.stability_margin[i]
+        if math.isfinite(mi):
+            table.add_row(k, res.t[i] * tau_day, mi / m0, mi, res.critical_mode[i])
+
+
+def _biofilms(s: _Setting) -> Table:
+    """Panel (f): the biofilms of Table 3 in a neo-Hookean medium of ``G_c/G`` (fast
+    diffusion, incompressible): the least margin over the run."""
+    bs = parameter_sets.load("biofilm")
+    bg = groups_from_values(bs.values(), K=math.inf)
+    tau_h = float(bg.tau_g) / SECONDS_PER_HOUR
+    b_out = _times(float(s.p["biofilm_t_end_h"]) / tau_h, float(s.p["dt"]))
+    b_mat = {
+        "chi": bg.chi,
+        "G_over_mustar": bg.G_over_mustar,
+        "K_over_G": "inf",
+        "dmu0_bar": bg.dmu0_bar,
+    }
+    table = Table(
+        stem="stability_biofilm",
+        figure="stability",
+        panel="f",
+        title="least stability margin over the run and the degrees, biofilms (Table 3) in a "
+        "neo-Hookean medium of G_c/G",
+        columns=(
+            _GC,
+            Column(
+                "min_margin",
+                "least stability margin over all output times and degrees",
+                "dimensionless (units of G/R0^2)",
+            ),
+            _MODE,
+            Column("t_at_min", "time of that least margin", "dimensionless (units of tau_g)"),
+        ),
+        parameters=(
+            f"parameter set {bs.name!r}: chi = {bg.chi:g}, G/mu* = {bg.G_over_mustar:.6g}, "
+            f"Delta mu_0/mu* = {bg.dmu0_bar:.6g} (eta = {bg.eta:.4g}), K/G -> inf, tau_g/tau_d "
+            f"-> inf, medium n = {bs['n']:g}, B/A = {bs['B_over_A']:g}, J_c/J0 = 1, "
+            f"{float(s.p['biofilm_t_end_h']):g} h (tau_g = {tau_h:.4g} h)",
+            s.resolution,
+        ),
+        equations=EQUATIONS,
+        provenance=s.p["provenance"],
+        notes=[
+            "fast diffusion: growth is uniform and the body's state homogeneous and hydrostatic "
+            "under the medium's pressure (a follower load); such a state keeps the margins of "
+            "the unloaded sphere, in the exact problem and, to round-off, in the discrete one",
+            PRESSURE_CAVEAT,
+        ],
+    )
+    for gc in s.p["biofilm_Gc_over_G"]:
+        shell_b = {"Gc_over_G": float(gc), "B_over_A": "inf", "n": bs["n"], "Jc_over_J0": 1.0}
+        data = {
+            "model": "spherical",
+            "material": b_mat,
+            "diffusion": {"tau_g_over_tau_d": "inf"},
+            "loading": {"shell": shell_b},
+            "time": time_table(b_out),
+            "mesh": {"n_cells": s.n_cells, "grading": s.grading},
+        }
+        res, note = _run(data, s.p)
+        if res is None:
+            table.skip(f"G_c/G = {gc:g}", note)
+            continue
+        i = int(np.nanargmin(res.stability_margin))
+        table.add_row(float(gc), res.stability_margin[i], res.critical_mode[i], res.t[i])
+        if res.events.get("instability_time") is not None:
+            table.notes.append(
+                f"G_c/G = {gc:g}: unstable from t = {res.events['instability_time']:.4g} tau_g"
+            )
+        if note:
+            table.notes.append(f"G_c/G = {gc:g}: {note}")
+    return table
+
+
+def _sweep_panel(tag: str, table: Table, col: Column, scale: str, xlabel: str) -> Panel:
+    """A sweep's panel: the onset time (left axis) and critical degree (right) against it."""
+    return Panel(
+        tag=tag,
+        layers=(
+            Layer(table, x=col.name, y="t_c", label=r"onset $t_c$", distinct=True),
+            Layer(
+                table,
+                x=col.name,
+                y="ell_c",
+                label=r"critical $\ell_c$ (right)",
+                distinct=True,
+                axis="right",
+            ),
+        ),
+        xlabel=xlabel,
+        ylabel=r"onset time $t_c/\tau_g$",
+        xscale=scale,
+        ylabel_right=r"critical degree $\ell_c$",
+        yscale_right="log",
+    )
+
+
+def _cases_panel(t_margin: Table, t_cases: Table) -> Panel:
+    """Panel (e): each tumor case's relative least margin against days, and the onsets."""
+    letters = "ABCD"
+    return Panel(
+        tag="e",
+        layers=(
+            Layer(
+                t_margin,
+                x="t_days",
+                y="margin_rel",
+                group_by=("case",),
+                legend=lambda key: f"case {letters[int(key[0]) - 1]}",
+            ),
+            Layer(t_cases, x="t_c_days", y="zero", style="points", label="onset"),
+        ),
+        xlabel=r"time $t$ [day]",
+        ylabel="least margin / its value at $t = 0$",
+        yscale="symlog",
+        linthresh=1.0,
+    )
+
+
+def _biofilm_panel(t_bio: Table) -> Panel:
+    """Panel (f): the biofilms' least margin against the medium's ``G_c/G``."""
+    return Panel(
+        tag="f",
+        layers=(
+            Layer(t_bio, x="Gc_over_G", y="min_margin", distinct=True, label="biofilm (Table 3)"),
+        ),
+        xlabel=r"medium $G_c/G$",
+        ylabel=r"least margin [$G/R_0^2$]",
+        xscale="log",
+        yscale="symlog",
+        linthresh=10.0,
+    )
+
+
+def _finer_check(
+    p: Mapping[str, Any],
+    coarse: dict[str, float] | None,
+    tau_day: float,
+    c_out: Sequence[float],
+    tables: Sequence[Table],
+) -> None:
     """Tumor case A at twice the cells, three times the degrees per decade, half the step."""
     fine = dict(
         p,
