@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from figure_csv import read_csv
-from swellgrow.figures import FIGURES
+from swellgrow.figures import FIGURES, stability_onsets
 from swellgrow.figures import stability as M
 from swellgrow.figures.output import write_figure
 from swellgrow.figures.tumor import tumor_groups, tumor_scenario
@@ -59,7 +59,7 @@ def test_onset_is_the_event_of_the_run(figure):
     tau_day = float(grp.tau_g) / 86400.0
     c_out = M._times(6.0 / tau_day, 1.0)
     data = tumor_scenario("A", c_out, n_cells=24, grading=300.0)
-    data["stability"] = M._stability_table(TINY)
+    data["stability"] = stability_onsets._stability_table(TINY)
     res = solve(parse_scenario(data))
     t_c = res.events["instability_time"]
     assert t_c is not None and 3.5 < t_c < 5.5  # tumor case A: about 4.4 tau_g

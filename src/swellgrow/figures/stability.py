@@ -44,7 +44,6 @@ from swellgrow.figures.stability_onsets import (
     _add_onset,
     _onset_table,
     _run,
-    _stability_table,  # noqa: F401 - the tests' way to a run as the map makes it
     _times,
     _verdict,
     onset_of,
