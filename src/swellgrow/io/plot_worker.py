@@ -92,6 +92,7 @@ class _Drawer:
         import sys
 
         self._sender: Any = None
+        # the drawing is io.plots', whose _serve hands it to serve() below (in that process)
         code = "from swellgrow.io.plots import _serve; _serve()"
         try:
             self._proc: Any = subprocess.Popen(
