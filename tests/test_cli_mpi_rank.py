@@ -16,7 +16,9 @@ from pathlib import Path
 import pytest
 
 import swellgrow.cli.main as cli
-from swellgrow.cli.main import World, main, mpi_world
+import swellgrow.cli.mpi as cli_mpi
+from swellgrow.cli.main import main
+from swellgrow.cli.mpi import World, mpi_world
 from swellgrow.io.atomic import check_manifest
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
@@ -36,7 +38,7 @@ def launcher(monkeypatch):
     for name in ALL_VARIABLES:
         monkeypatch.delenv(name, raising=False)
     monkeypatch.delitem(sys.modules, "mpi4py.MPI", raising=False)
-    monkeypatch.setattr(cli, "_mpi_module", lambda: None)
+    monkeypatch.setattr(cli_mpi, "_mpi_module", lambda: None)
 
     def set_vars(**values):
         for name, value in values.items():
@@ -94,7 +96,7 @@ def test_mpi4py_already_imported_gives_the_communicator(launcher, monkeypatch):
 
 def test_a_communicator_that_disagrees_with_the_launcher_is_ignored(launcher, monkeypatch):
     # an mpi4py built for another MPI starts as a singleton in every process
-    monkeypatch.setattr(cli, "_mpi_module", lambda: _MPI(0, 1))
+    monkeypatch.setattr(cli_mpi, "_mpi_module", lambda: _MPI(0, 1))
     launcher(PMI_RANK=1, PMI_SIZE=2)
     assert mpi_world() == World(1, 2)
 
@@ -103,7 +105,7 @@ def test_mpi4py_is_not_imported_outside_a_launcher(launcher, monkeypatch):
     def refuse():
         raise AssertionError("mpi4py imported in a serial run")
 
-    monkeypatch.setattr(cli, "_mpi_module", refuse)
+    monkeypatch.setattr(cli_mpi, "_mpi_module", refuse)
     assert mpi_world() == World(0, 1)
     launcher(PMI_RANK=0, PMI_SIZE=1)  # a launcher of one process: serial too
     assert mpi_world() == World(0, 1)
