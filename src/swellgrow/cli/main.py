@@ -316,7 +316,8 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
             "exit status: 0 success, 2 bad scenario or arguments, 3 solver failure,\n"
             "130 interrupted by Ctrl-C or SIGTERM (partial results, marked incomplete, are\n"
             "still written to --out; a failure before the first output writes the scenario\n"
-            "and the message to summary.json)."
+            "and the message to summary.json). On exit 3, --json still prints the result\n"
+            'object, with "complete": false, the message and the rows computed so far.'
         ),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
@@ -334,7 +335,8 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--json",
         action="store_true",
-        help="print the full result as one JSON object (spherical: with the profiles)",
+        help="print the full result as one JSON object (spherical: with the profiles); on a "
+        'solver failure (exit 3) too, with "complete": false, the message and the rows so far',
     )
     p.add_argument(
         "--checkpoint-every",

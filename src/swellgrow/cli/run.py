@@ -4,8 +4,8 @@ Its parser is in :mod:`swellgrow.cli.main`; this module does the run: it checks 
 ``--out`` folder before anything is solved, saves checkpoints, holds Ctrl-C and
 SIGTERM while result files are replaced, starts the plot worker, writes the results
 (or, when the solver fails, the partial results) and prints the summary or the JSON
-object.  Under ``mpirun`` every rank solves and rank 0 alone writes and prints
-(:mod:`swellgrow.cli.mpi`).
+object (on a solver failure too: :func:`failure_dict`).  Under ``mpirun`` every rank
+solves and rank 0 alone writes and prints (:mod:`swellgrow.cli.mpi`).
 """
 
 from __future__ import annotations
@@ -30,6 +30,7 @@ __all__ = [
     "checkpoint_interval",
     "cmd_run",
     "deferred_signals",
+    "failure_dict",
     "out_folder",
     "print_summary",
     "skip_final_collection",
@@ -451,7 +452,8 @@ def _stopped(args: argparse.Namespace, run: _Run, progress: Any, exc: SwellgrowE
     """A run the solver failed or a signal stopped: keep what it computed, tell why.
 
     The partial result (or, with none, the scenario and the message) goes to ``--out``;
-    a solver failure prints its line on stderr and returns :data:`EXIT_SOLVER`.  An
+    a solver failure prints its line on stderr (and, with ``--json``, the result so far
+    on stdout: :func:`failure_dict`) and returns :data:`EXIT_SOLVER`.  An
     interruption is raised again as :class:`swellgrow.errors.RunInterrupted`, naming the
     folder.
     """
@@ -474,8 +476,50 @@ def _stopped(args: argparse.Namespace, run: _Run, progress: Any, exc: SwellgrowE
         where = f" (partial results, marked incomplete, written to {run.out_dir})"
     if isinstance(exc, RunInterrupted):
         raise RunInterrupted(f"{exc}{where}", time=exc.time, partial=partial) from None
+    if args.json:
+        from swellgrow.io.jsonout import dumps
+
+        print(dumps(failure_dict(run.scenario, exc)))
     print(f"swellgrow: solver failed: {one_line(exc)}{where}", file=sys.stderr)
     return EXIT_SOLVER
+
+
+def failure_dict(scenario: Any, exc: ConvergenceError) -> dict[str, Any]:
+    """The ``run --json`` object of a run the solver failed (exit status 3).
+
+    The object a complete run prints, with ``"complete": false``, the solver's
+    message and every output row computed before the failure.  A failure before the
+    first output has no result to show: the object then names the model, the time
+    unit, ``complete`` and the message, with no rows (``"t": []``).
+
+    Parameters
+    ----------
+    scenario
+        The scenario that was run (:class:`swellgrow.scenario.Scenario`).
+    exc
+        The solver's failure; its ``partial`` is the result so far, or ``None``.
+
+    Returns
+    -------
+    dict
+        JSON-ready (:func:`swellgrow.io.jsonout.dumps`).
+    """
+    from swellgrow.io.present import result_dict
+
+    message = one_line(exc)
+    if exc.partial is None:
+        units = getattr(scenario, "units", None)
+        return {
+            "model": scenario.model,
+            "t": [],
+            "complete": False,
+            "message": message,
+            "t_unit": "tau_g" if units is None else units.time_unit,
+        }
+    d = result_dict(exc.partial, scenario)
+    d["complete"] = False
+    d["message"] = d.get("message") or message
+    return d
 
 
 def _write(args: argparse.Namespace, run: _Run, out_dir: Path, result: Any) -> None:
