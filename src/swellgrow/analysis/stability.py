@@ -118,7 +118,7 @@ def coarse_ells(ell_max: int = 400, per_decade: int = 8) -> np.ndarray:
 
 
 def one_blas_thread():
-    """:func:`swellgrow.models.spherical.one_blas_thread` (one OpenBLAS thread in a block)."""
+    """:func:`swellgrow.models.spherical.one_blas_thread` (one BLAS thread in a block)."""
     from swellgrow.models.spherical import one_blas_thread as one
 
     return one()
