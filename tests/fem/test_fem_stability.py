@@ -6,11 +6,15 @@
   constraint unknowns;
 * Biot's limit: a disc swollen stress free and then compressed equibiaxially by growth
   (a homogeneous state the mesh represents exactly) turns unstable, undrained, where an
-  incompressible neo-Hookean half-space does (Biot's equation solved numerically);
-* a sphere with a tangentially grown outer layer turns unstable as the growth passes a
-  threshold, in a short surface mode;
-* the tau_g/tau_d = 100 sphere of examples/fem_sphere_axisymmetric.toml is stable at
-  t = 1; (slow) the check along the run to t = 2.
+  incompressible neo-Hookean half-space does (Biot's equation solved numerically), with
+  both roller variants; the conforming drained check meets it within 1.5 % on level 1
+  and converges from the late side (slow: levels 1-3, and Q2-Q1's early flip);
+* a sphere with a tangentially grown outer layer, milder than Biot's, stays stable;
+* the chi 0.55, tau_g/tau_d = 100 sphere of examples/fem_sphere_axisymmetric.toml runs to
+  t = 2.4 with no flip and follows the spherical model (slow: the full check along the
+  run, the 3D octant, and level 2's known Newton failure);
+* the plane-strain circle in a matrix stays stable to t = 4 (slow: G_c/G = 1, 10, 100 on
+  levels 1-3).
 """
 
 from __future__ import annotations
@@ -377,19 +381,92 @@ def test_example_sphere_is_stable_at_t1(law_eps):
     assert stretch["hoop"] > biot_equibiaxial_stretch()
 
 
+def test_example_runs_to_t_2_4_with_no_flip_and_follows_the_spherical_model():
+    """``swellgrow run`` of the example as shipped (level 1, t_end = 2.4): complete, no
+    instability event, and J/J0 within 0.5 % of the spherical model at every output (the
+    1D onset is at 2.47, in waves far shorter than the mesh's 16 surface cells)."""
+    from swellgrow.models.fem import solve_fem_scenario
+    from swellgrow.solve import solve
+
+    scn = parse_scenario(tomllib.loads(EXAMPLE.read_text()))
+    assert scn.time.t_end == 2.4
+    res = solve_fem_scenario(scn)
+    assert res.complete and res.events["instability_time"] is None
+    assert res.stats["stability_checks"] == res.stats["steps"]
+    src = tomllib.loads(EXAMPLE.read_text())
+    src["model"] = "spherical"
+    src.pop("geometry")
+    sph = solve(parse_scenario(src))
+    np.testing.assert_allclose(res.t, sph.t)
+    assert np.max(np.abs(res.J_over_J0 / sph.J_over_J0 - 1.0)) < 5e-3
+
+
 @pytest.mark.slow
-def test_example_sphere_along_the_run(law_eps):
-    """Stable while the rim is mildly compressed, on two meshes (numbers: -s)."""
+def test_example_sphere_is_stable_along_the_run(law_eps):
+    """The full check (eigenvalues, mode) along the run on level 1: stable to t = 2.4, the
+    lowest mode the l = 2 spheroidal one, while the rim is compressed more and more."""
     law, eps = law_eps
-    times = [1.0, 1.2, 1.4, 1.6, 1.8, 2.0]
-    for ref in (1, 2):
-        found = _run_with_checks(law, eps, ref, 2.0, times)
-        hoop = [found[t][1]["hoop"] for t in times]
-        assert np.all(np.diff(hoop) < 0)  # the rim is compressed more and more
-        assert all(found[t][0].stable for t in times if t <= 1.6)
-        for t in times:
-            rep, st = found[t]
-            print(f"ref {ref} t {t}: stable {rep.stable} {rep.eigenvalues} l {rep.mode_l} {st}")
+    times = [1.0, 1.4, 1.8, 2.0, 2.2, 2.4]
+    found = _run_with_checks(law, eps, 1, 2.4, times)
+    hoop = [found[t][1]["hoop"] for t in times]
+    assert np.all(np.diff(hoop) < 0)  # the rim is compressed more and more
+    for t in times:
+        rep, _ = found[t]
+        assert rep.stable and rep.mode_l == 2 and rep.eigenvalues[0] > 5.0, (t, rep)
+
+
+@pytest.mark.slow
+def test_octant_of_the_example_runs_to_t_2_4_with_no_flip():
+    """The 3D octant at level 1 (29,798 unknowns; measured 583 s at load 4)."""
+    from swellgrow.models.fem import solve_fem_scenario
+
+    src = tomllib.loads(EXAMPLE.read_text())
+    src["geometry"]["dimension"] = "3d"
+    src["time"] = {"t_end": 2.4, "output": [0.0, 1.0, 2.0, 2.4]}
+    res = solve_fem_scenario(parse_scenario(src))
+    assert res.complete and res.events["instability_time"] is None
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="level 2: Newton fails at t = 2.369 in a discrete mode at the poles, with both "
+    "frozen-growth tangents stable (docs/fem.md, known limits)",
+)
+def test_level_2_of_the_example_runs_to_t_2_4():
+    from swellgrow.models.fem import solve_fem_scenario
+
+    src = tomllib.loads(EXAMPLE.read_text())
+    src["geometry"]["refinement"] = 2
+    res = solve_fem_scenario(parse_scenario(src))
+    assert res.complete and res.events["instability_time"] is None
+
+
+def _circle_in_matrix(gc_over_g: float, level: int):
+    """The plane-strain circle of examples/fem/inclusion_plane_strain.toml (aspect 1)."""
+    from swellgrow.models.fem import solve_fem_scenario
+
+    path = EXAMPLE.parent / "fem" / "inclusion_plane_strain.toml"
+    src = tomllib.loads(path.read_text())
+    src["geometry"]["options"]["aspect"] = 1.0
+    src["geometry"]["refinement"] = level
+    src["geometry"]["medium"]["Gc_over_G"] = gc_over_g
+    return solve_fem_scenario(parse_scenario(src, base_dir=path.parent))
+
+
+def test_circle_in_a_matrix_is_stable_to_t_4():
+    """The 1D mode analysis of the confined circle says it stays stable; the mixed check
+    flipped at t = 3.11 on level 1 (2.88, 2.73 on levels 2, 3)."""
+    res = _circle_in_matrix(10.0, 1)
+    assert res.complete and res.t[-1] == 4.0 and res.events["instability_time"] is None
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("level", [1, 2, 3])
+@pytest.mark.parametrize("gc_over_g", [1.0, 10.0, 100.0])
+def test_circle_in_a_matrix_is_stable_to_t_4_on_every_level(gc_over_g, level):
+    res = _circle_in_matrix(gc_over_g, level)
+    assert res.complete and res.t[-1] == 4.0 and res.events["instability_time"] is None
 
 
 MPI_SCRIPT = """
