@@ -1,0 +1,201 @@
+"""The data of a finite-element run: the problem, its options, walls and element pairs.
+
+:class:`FemProblem` (material and diffusion), :class:`FemOptions` (tolerances, steps,
+the stability check, walls' penalty, element pair), :class:`Wall`, and the vocabularies
+the scenario layer mirrors (:data:`AFTER_INSTABILITY`, :data:`ELEMENT_PAIRS`).  No
+solver here: :class:`swellgrow.fem.solver.FemSolver` takes them.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+try:
+    import dolfinx_solver  # noqa: F401  (the PyPI wheel: must precede dolfinx)
+except ImportError:  # pragma: no cover - a conda-forge DOLFINx needs no such module
+    pass
+
+# isort: split
+import basix.ufl
+import numpy as np
+from scipy.special import expit
+
+from swellgrow.errors import ParameterError
+from swellgrow.fem.forms import Medium
+from swellgrow.physics.law import Law, free_swelling_logit
+from swellgrow.physics.ops import DIAGONAL
+
+__all__ = [
+    "AFTER_INSTABILITY",
+    "ELEMENT_PAIRS",
+    "PETSC_DEFAULTS",
+    "FemOptions",
+    "FemProblem",
+    "Wall",
+    "element_pair",
+    "free_swelling_stretch",
+]
+
+
+#: PETSc options of every Newton solve (``FemOptions.petsc_options`` is merged over them).
+#: What :class:`FemOptions` ``after_instability`` may say (the scenario's ``[solver]``
+#: key, :data:`swellgrow.scenario.load.AFTER_INSTABILITY`, reads the same words).
+AFTER_INSTABILITY = ("stop", "continue")
+
+#: The element pairs of displacement and volumetric stress (``FemOptions.element_pair``):
+#: ``"Q2-P1disc"``, the default on quadrilaterals and hexahedra, takes ``q`` (and a
+#: medium's ``p``) discontinuous and linear in each cell (DPC1); ``"Q2-Q1"`` is the
+#: Taylor-Hood pair (continuous ``q``), the only one on triangles and tetrahedra
+#: (``P2-P1``).  Why the default: docs/fem.md, "Element pair and stability check".
+ELEMENT_PAIRS = ("Q2-P1disc", "Q2-Q1")
+
+PETSC_DEFAULTS: dict[str, Any] = {
+    "snes_type": "newtonls",
+    "snes_linesearch_type": "basic",
+    "snes_rtol": 1e-9,
+    "snes_atol": 1e-11,
+    "snes_stol": 0.0,
+    "snes_max_it": 25,
+    "ksp_type": "preonly",
+    "pc_type": "lu",
+    "pc_factor_mat_solver_type": "mumps",
+}
+
+
+@dataclass(frozen=True)
+class Wall:
+    """A rigid frictionless wall: the body stays where ``(x - point) . normal >= 0``.
+
+    A plane; of an axisymmetric body, with the normal ``(+-1, 0)`` in ``(r, z)``, the
+    cylinder ``r = point[0]`` about the axis.
+    """
+
+    point: tuple[float, ...]
+    normal: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class FemProblem:
+    """The material and the diffusion of a finite-element run (all dimensionless).
+
+    Parameters
+    ----------
+    law
+        The constitutive law (:class:`~swellgrow.physics.law.Law`).
+    eps
+        ``tau_d/tau_g``; 0 is infinitely fast diffusion (``mu = mu_surface`` throughout).
+    transient
+        The transient mass balance (eq:summ_massbal) instead of the equilibrated one
+        (eq:reac_diff_eqbtd).
+    mu_surface
+        ``(mu - mu_0^f)/mu*`` held on the surface (eq:mu_Bc; the bath is 0); ``None``:
+        the surface is sealed, or takes the flux given in ``fluxes``.
+    mu_initial
+        ``(mu - mu_0^f)/mu*`` of the initial state of a transient run (eq:initialconds).
+    walls
+        Rigid frictionless walls acting on the surface.
+    wall_rounding
+        The radius (units of ``R0``) to which the edges and corners of the walls' box are
+        rounded (:func:`swellgrow.fem.contact.rounded_gap`; the walls' normals must be
+        orthogonal or opposite); ``0``: sharp, each wall on its own.
+    fluxes
+        ``(boundary name, j)``: the outward diffusive volume flux ``j`` per unit dry
+        reference area (eq:flux_Bc) in units of ``D/R0``, on boundaries where ``mu`` is
+        not held (every other boundary is sealed).
+    medium
+        The confining material of the mesh's cells named ``"medium"``
+        (:class:`~swellgrow.fem.forms.Medium`); required exactly when the mesh has them.
+        The interface is bonded and impermeable (the body's mass balance is sealed there
+        unless the interface is the ``"surface"`` where ``mu`` is held).
+    """
+
+    law: Law
+    eps: float
+    transient: bool = False
+    mu_surface: float | None = 0.0
+    mu_initial: float = 0.0
+    walls: tuple[Wall, ...] = ()
+    wall_rounding: float = 0.0
+    fluxes: tuple[tuple[str, float], ...] = ()
+    medium: Medium | None = None
+
+
+@dataclass(frozen=True)
+class FemOptions:
+    """Numerical options of :func:`solve_fem` (times in units of ``tau_g``).
+
+    ``rtol``, ``atol``: the local error of each step in the growth tensor (and the
+    swelling of transient runs); the global error of ``J/J0`` grows with the number of
+    steps, about 2e-3 at ``t = 5`` of free growth under fast diffusion with the
+    defaults (``J`` is cubic in ``F^g``).  ``check_stability``: the inertia of the
+    frozen-growth tangent after every accepted step (:mod:`swellgrow.fem.stability`),
+    about as costly as one Newton iteration.  ``after_instability``: where the check
+    flips, ``"stop"`` (a ``ConvergenceError``, the results so far kept) or
+    ``"continue"``: the onset is bisected and recorded in the events as for a stop
+    (``instability_time``, ``stable_until``), the run goes on along the symmetric branch,
+    unstable from there (no more checks), and its ``message`` says so.
+
+    ``wall_penalty``: the penalty of the walls in units of ``G/R0`` per unit
+    penetration, ``None`` for ``1e3`` over the smallest surface element size, which
+    keeps the penetration below ``1e-3`` of an element at a contact pressure ``G``.
+    ``wall_smoothing``: the width (units of ``R0`` of penetration) of the C1 blend of the
+    penalty law at first contact (:func:`swellgrow.fem.contact.wall_push`), ``0`` for the
+    plain penalty ``k max(-g, 0)``.
+
+    ``quadrature_degree``: of every cell integral (4 integrates the Q2 residual of a
+    straight cell to about the discretisation error; curved cells and the axisymmetric
+    weight make no degree exact).
+
+    ``element_pair``: one of :data:`ELEMENT_PAIRS`; ``None`` for ``"Q2-P1disc"`` on
+    quadrilateral and hexahedral meshes and ``"Q2-Q1"`` (Taylor-Hood) on simplices, where
+    ``P2-P1disc`` is not stable on general meshes.
+    """
+
+    rtol: float = 1e-5
+    atol: float = 1e-6
+    dt_first: float = 1e-3
+    dt_max: float = 0.25
+    max_steps: int = 5000
+    petsc_options: Mapping[str, Any] = field(default_factory=dict)
+    check_stability: bool = True
+    after_instability: str = "stop"
+    wall_penalty: float | None = None
+    wall_smoothing: float = 0.0
+    quadrature_degree: int = 4
+    element_pair: str | None = None
+
+
+def free_swelling_stretch(law: Law) -> tuple[float, float, float]:
+    """``(phi_f, q_f, lambda_f)`` of the stress-free swollen state in the bath (``F^g = I``).
+
+    ``lambda_f = J_f^(1/3)`` with ``J_f = J^e/phi_f`` (eq:solidvolfrac); ``q_f`` is the
+    volumetric stress that balances the stretched network there (``mu = mu_0^f``).
+    """
+    phi = float(expit(free_swelling_logit(law)))
+    q = float(law.mixing.mu(DIAGONAL, np.array(phi), law.chi)) / (law.g * phi)
+    je = 1.0 if law.incompressible else math.exp(q / law.k)
+    return phi, q, (je / phi) ** (1.0 / 3.0)
+
+
+def element_pair(name: str | None, cell: Any) -> str:
+    """The element pair of :class:`FemOptions` ``element_pair`` on cells of type ``cell``.
+
+    Raises
+    ------
+    ParameterError
+        For a name not in :data:`ELEMENT_PAIRS`, or ``"Q2-P1disc"`` on simplices.
+    """
+    simplex = cell in (basix.CellType.triangle, basix.CellType.tetrahedron)
+    if name is None:
+        return "Q2-Q1" if simplex else "Q2-P1disc"
+    if name not in ELEMENT_PAIRS:
+        raise ParameterError(f"element_pair must be one of {ELEMENT_PAIRS}, got {name!r}")
+    if simplex and name == "Q2-P1disc":
+        raise ParameterError(
+            "element_pair 'Q2-P1disc' needs quadrilateral or hexahedral cells: P2-P1disc is "
+            "not inf-sup stable on general triangle and tetrahedron meshes; use 'Q2-Q1'"
+        )
+    return name
