@@ -399,22 +399,7 @@ def stability_check(
     if M is not None:
         M.assemble()
 
-    # the kept fields: u and (undrained) q; a medium's pressure is a constraint like q
-    names = ["u"] + (["q"] if response == "undrained" else [])
-    fields = [forms.FIELDS.index(name) for name in names]
-    if solver.has_medium:
-        fields.append(len(forms.FIELDS))
-    sub = {i: np.asarray(V.sub(i).collapse()[1]).ravel() for i in fields}
-    all_bc = _bc_local(solver.bcs)
-    # the pins are the conditions given by a Function (the symmetry planes by a constant)
-    pins = [bc for bc in solver.bcs if "Function" in type(bc.g).__name__]
-    pin_dofs = _bc_local(pins)
-    free_all = np.setdiff1d(np.concatenate([sub[i] for i in fields]), all_bc)
-    free_unpinned = np.setdiff1d(
-        np.concatenate([sub[i] for i in fields]), np.setdiff1d(all_bc, pin_dofs)
-    )
-    none = np.zeros(0, dtype=np.int64)
-    p_dofs = np.setdiff1d(np.concatenate([sub[i] for i in fields[1:]] + [none]), all_bc)
+    free_all, free_unpinned, p_dofs, pin_dofs = _kept_dofs(solver, response)
     is_all = _is(comm, _owned_global(V, free_all))
     is_unp = _is(comm, _owned_global(V, free_unpinned))
 
@@ -442,22 +427,9 @@ def stability_check(
         for m_ in (K, K_all):
             m_.destroy()
         return StabilityReport(
-            stable=n_negative == 0,
-            response=response,
-            eigenvalues=np.zeros(0),
-            n_negative=int(n_negative),
-            inertia=inertia,
-            n_constraint_negative=int(neg_p),
-            mode_l=None,
-            wavelength=None,
-            wavelength_dry=None,
-            r_surface=None,
-            legendre_power=np.zeros(0),
-            asymmetry=float(asym),
-            surface_cells=None,
-            mesh_limited=False,
-            mode=None,
-        )
+            n_negative == 0, response, np.zeros(0), int(n_negative), inertia, int(neg_p),
+            None, None, None, None, np.zeros(0), float(asym),
+        )  # fmt: skip
 
     # eigenvalues: unpinned, the rigid translation deflated
     K_u = K.createSubMatrix(is_unp, is_unp)
@@ -516,6 +488,33 @@ def stability_check(
         mesh_limited=bool(ell is not None and cells is not None and ell > cells / 2),
         mode=mode,
     )
+
+
+def _kept_dofs(solver: Any, response: str) -> tuple[np.ndarray, ...]:
+    """Local dofs the check keeps: all free ones, those free but for the pins, the
+    constraint fields' (``q`` undrained, a medium's ``p``) and the pins (cached: the
+    spaces and conditions of a solver do not change)."""
+    cache = solver.__dict__.setdefault("_stability_dofs", {})
+    if response in cache:
+        return cache[response]
+    V = solver.V
+    # the kept fields: u and (undrained) q; a medium's pressure is a constraint like q
+    names = ["u"] + (["q"] if response == "undrained" else [])
+    fields = [forms.FIELDS.index(name) for name in names]
+    if solver.has_medium:
+        fields.append(len(forms.FIELDS))
+    sub = {i: np.asarray(V.sub(i).collapse()[1]).ravel() for i in fields}
+    all_bc = _bc_local(solver.bcs)
+    # the pins are the conditions given by a Function (the symmetry planes by a constant)
+    pins = [bc for bc in solver.bcs if "Function" in type(bc.g).__name__]
+    pin_dofs = _bc_local(pins)
+    kept = np.concatenate([sub[i] for i in fields])
+    free_all = np.setdiff1d(kept, all_bc)
+    free_unpinned = np.setdiff1d(kept, np.setdiff1d(all_bc, pin_dofs))
+    none = np.zeros(0, dtype=np.int64)
+    p_dofs = np.setdiff1d(np.concatenate([sub[i] for i in fields[1:]] + [none]), all_bc)
+    cache[response] = (free_all, free_unpinned, p_dofs, pin_dofs)
+    return cache[response]
 
 
 def _rigid_modes(solver: Any, K: PETSc.Mat, is_unp: PETSc.IS, pin_dofs) -> list[PETSc.Vec]:
