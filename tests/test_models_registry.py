@@ -64,6 +64,8 @@ def test_a_new_model_is_its_scenario_rules_and_one_registration():
         default_fit_rtol = None
         series_columns = base.series_columns
         profile_columns: dict[str, str] = {}
+        optional_series_columns: dict[str, str] = {}
+        field_output = False
         result_type = base.result_type
         calls: list[str] = []
 

@@ -358,7 +358,7 @@ def _prepare(args: argparse.Namespace, plotter: Any) -> _Run:
     out_dir = agreed(world, lambda: out_folder(args, args.resume))
     if world.comm is not None and world.size > 1:
         out_dir = world.comm.bcast(out_dir, root=0)  # field files are written by all ranks
-    field_output = getattr(get_model(scenario.model), "field_output", False)
+    field_output = get_model(scenario.model).field_output
     if plotter is not None and (out_dir is None or field_output):
         # a field-output (FEM) run takes minutes: its plots are drawn in-process
         plotter.close()

@@ -38,7 +38,7 @@ def result_series_columns(d: dict) -> dict[str, str]:
     that ``d`` holds."""
     model = get_model(d["model"])
     columns = dict(model.series_columns)
-    optional = getattr(model, "optional_series_columns", {})
+    optional = model.optional_series_columns
     columns.update({k: v for k, v in optional.items() if k in d})
     return columns
 

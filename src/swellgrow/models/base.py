@@ -73,6 +73,12 @@ class Model(Protocol):
     series_columns: dict[str, str]
     #: description of every profile column (``t``, ``R`` first); empty without profiles
     profile_columns: dict[str, str]
+    #: series a result has only when its scenario asks for them (empty: none)
+    optional_series_columns: dict[str, str]
+    #: ``solve`` takes ``on_output`` to write fields (ParaView files under ``run --out``)
+    field_output: bool
+    #: the class of what ``solve`` returns (its ``MODEL`` is ``name``)
+    result_type: type[Result]
 
     def solve(
         self, scenario: Any, progress: Callable[[float], None] | None = None, **options: Any

@@ -381,6 +381,7 @@ class FemModel:
     fit_atol_follows_rtol = False  # its unknowns are fields, not logarithms
     series_columns = SERIES_COLUMNS
     profile_columns: ClassVar[dict[str, str]] = {}
+    optional_series_columns: ClassVar[dict[str, str]] = {}
     result_type = FemResult
 
     def solve(

@@ -684,6 +684,7 @@ class SphericalModel:
     fit_atol_follows_rtol = True
     series_columns = SERIES_COLUMNS
     profile_columns = PROFILE_COLUMNS
+    field_output = False
     result_type = SphericalResult
 
     def solve(

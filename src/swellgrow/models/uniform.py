@@ -624,6 +624,8 @@ class UniformModel:
     fit_atol_follows_rtol = False
     series_columns = SERIES_COLUMNS
     profile_columns: dict[str, str] = {}
+    optional_series_columns: dict[str, str] = {}
+    field_output = False
     result_type = UniformResult
 
     def solve(
