@@ -180,7 +180,7 @@ def solve_fem(
     sol = FemSolver(problem, body, loading, options)
     stats = sol.stats
     events: dict[str, float | None] = {"instability_time": None}
-    if getattr(loading, "shell", None) is not None:
+    if loading.shell is not None:
         events.update(contact_time=None, burst_time=None)
     rows: list[dict[str, float]] = []
     times: list[float] = []
@@ -194,7 +194,7 @@ def solve_fem(
             message = f"{message}; before that, {note.removeprefix('fem: ')}"
         series = {k: np.array([r[k] for r in rows]) for k in SERIES}
         ev = dict(events)
-        if getattr(loading, "shell", None) is not None:
+        if loading.shell is not None:
             ev.update({k: v for k, v in loading.events().items()})
         j0 = state.get("J0", math.nan)
         return FemRun(np.array(times), series, dict(stats), ev, complete, message, j0)
@@ -328,7 +328,7 @@ def solve_fem(
     except ConvergenceError as exc:
         raise ConvergenceError(str(exc), time=0.0, partial=run(False, str(exc))) from exc
     state["J0"] = sol.averages()["J_bar"]
-    if getattr(loading, "shell", None) is not None:
+    if loading.shell is not None:
         loading.set_contact_volume(state["J0"])
         sol.pressure.value = float(np.real(loading.pressure(0.0, state["J0"])))
     record(0.0)
@@ -340,7 +340,7 @@ def solve_fem(
     t, h = 0.0, min(options.dt_first, 0.1 * math.sqrt(options.rtol), outs[0])
     i_out = 0
     d = sol.diff_dofs
-    burst_time = getattr(getattr(loading, "shell", None), "burst_time", None)
+    burst_time = None if loading.shell is None else loading.shell.burst_time
     while i_out < len(outs):
         if stats["steps"] >= options.max_steps:
             msg = f"fem: {options.max_steps} steps reached at t = {t:.6g} before t_end"
@@ -397,7 +397,7 @@ def solve_fem(
         if len(hist_t) > 3:
             hist_t.pop(0)
             hist_x.pop(0)
-        shell = getattr(loading, "shell", None)
+        shell = loading.shell
         if shell is not None and loading.contact_time is None and not loading.burst:
             if sol.averages()["J_bar"] >= loading.Jc:
                 loading.contact_time = t

@@ -490,7 +490,7 @@ class FemSolver:
     def _solve_loaded(self, nl, t: float) -> bool:
         """Newton at time ``t`` with the loading's pressure, iterated when it follows ``J``."""
         loading = self.loading
-        if getattr(loading, "shell", None) is None:
+        if loading.shell is None:
             self.pressure.value = float(np.real(loading.pressure(t, 1.0)))
             return self._newton(nl)
         # a shell's pressure depends on the body volume: secant iteration on P
@@ -551,7 +551,7 @@ class FemSolver:
             Vm, dofs = self.V.sub(3).collapse()
             self.G_fixed.x.array[dofs] = self.problem.mu_initial / self.law.g
         loading = self.loading
-        shell = getattr(loading, "shell", None) is not None
+        shell = loading.shell is not None
         p_target = 0.0 if shell else float(np.real(loading.pressure(0.0, 1.0)))
         eps_target = self.problem.eps / self.law.g
         done, step = 0.0, 1.0

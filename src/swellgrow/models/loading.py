@@ -43,6 +43,11 @@ class Loading(Protocol):
     shell: Any
     #: the shell is rigid to double precision (uniform model only)
     rigid: bool
+    #: whether the shell has burst (always ``False`` for a prescribed pressure)
+    burst: bool
+    #: the shell's burst time and the time of first contact (``None``: not set, not yet)
+    burst_time: float | None
+    contact_time: float | None
 
     def pressure(self, t: float, J: Any) -> Any:
         """``P_b/G`` at time ``t`` and body volume ratio ``J`` (complex-safe in ``J``)."""
