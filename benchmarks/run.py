@@ -85,7 +85,7 @@ def paper_baseline(t_end: float, n_cells: int = 200, dt: float = 1e-3) -> float:
     """J_bar/J_bar0 at t_end by the paper's scheme: uniform mesh, RK4 on the growth
     stretches, equilibrium solved to convergence at every stage."""
     scn = scenario(t_end=t_end)
-    p, _ = S._parameters(scn)
+    p, _ = S.spherical_parameters(scn)
     model = fv.SphericalFV(p, RadialMesh.uniform(n_cells), ConstantPressure(0.0).pressure)
     solver = BDF(
         model.residual,

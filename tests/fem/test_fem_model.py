@@ -22,7 +22,7 @@ import swellgrow.fem.solve as real
 from swellgrow.errors import ConvergenceError, ParameterError, RunInterrupted, SwellgrowError
 from swellgrow.models import fem as fem_model
 from swellgrow.models.registry import get_model
-from swellgrow.models.spherical import _parameters
+from swellgrow.models.spherical import spherical_parameters as _parameters
 from swellgrow.physics import limits as L
 from swellgrow.scenario import parse_scenario
 from swellgrow.solve import solve
@@ -100,7 +100,7 @@ def _row(t):
 @pytest.fixture
 def fake(monkeypatch):
     stand_in = FakeFem()
-    monkeypatch.setattr(fem_model, "_fem_modules", lambda: (stand_in.meshes, stand_in.solve))
+    monkeypatch.setattr(fem_model, "fem_modules", lambda: (stand_in.meshes, stand_in.solve))
     return stand_in
 
 

@@ -25,7 +25,8 @@ from swellgrow.errors import ConvergenceError, ParameterError
 from swellgrow.fem.meshes import build_mesh
 from swellgrow.fem.solve import FemOptions, FemProblem, FemSolver, solve_fem
 from swellgrow.models.loading import ConstantPressure
-from swellgrow.models.spherical import _parameters, solve_spherical
+from swellgrow.models.spherical import solve_spherical
+from swellgrow.models.spherical import spherical_parameters as _parameters
 from swellgrow.physics.law import free_swelling_logit
 from swellgrow.scenario.load import parse_scenario
 

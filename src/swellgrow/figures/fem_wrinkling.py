@@ -197,7 +197,7 @@ def run_film(
 
     scn = parse_scenario(wrinkling_scenario(params, ratio, refinement, imperfection, t_end))
     law, eps, derived = fem_model.fem_parameters(scn)
-    meshes, fem_solve = fem_model._fem_modules()
+    meshes, fem_solve = fem_model.fem_modules()
     body = meshes.build_mesh(**scn.geometry.mesh_arguments())
     problem = fem_solve.FemProblem(
         law=law, eps=eps, medium=fem_solve.Medium(scn.geometry.medium.Gc_over_G, 0.0)

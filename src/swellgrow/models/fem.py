@@ -35,7 +35,16 @@ from swellgrow.physics.law import Law
 from swellgrow.scenario.model_rules import MODEL_RULES
 from swellgrow.scenario.schema import Scenario
 
-__all__ = ["INSTALL_HINT", "SERIES", "SERIES_COLUMNS", "FemModel", "FemResult", "fem_parameters"]
+__all__ = [
+    "INSTALL_HINT",
+    "SERIES",
+    "SERIES_COLUMNS",
+    "FemModel",
+    "FemResult",
+    "fem_modules",
+    "fem_parameters",
+    "solve_fem_scenario",
+]
 
 #: How to install what ``model = "fem"`` needs (DOLFINx, gmsh).
 INSTALL_HINT = 'pip install "swellgrow[fem]"'
@@ -128,7 +137,7 @@ def fem_parameters(scn: Scenario) -> tuple[Law, float, dict[str, Any]]:
     return p.law, p.eps, derived
 
 
-def _fem_modules() -> tuple[Any, Any]:
+def fem_modules() -> tuple[Any, Any]:
     """``swellgrow.fem.meshes`` and ``swellgrow.fem.solve``, imported at run time."""
     try:
         # these import dolfinx_solver before dolfinx themselves (the PyPI wheel needs it)
@@ -269,7 +278,7 @@ def solve_fem_scenario(
             "petsc_options: expected a mapping of PETSc options, got "
             f"{type(petsc_options).__name__}"
         )
-    meshes, fem_solve = _fem_modules()
+    meshes, fem_solve = fem_modules()
     loading = build_loading(scn.loading, derived["P_homeostatic"])
     body = meshes.build_mesh(**scn.geometry.mesh_arguments())
     problem = fem_solve.FemProblem(
