@@ -373,9 +373,9 @@ def check_times(data: dict[str, Any], repeat: int = 3) -> dict[str, float]:
     from swellgrow.models.fem import fem_parameters
     from swellgrow.models.loading import ConstantPressure
 
-    law, eps, _ = fem_parameters(_scenario(data))
-    geo = data["geometry"]
-    body = build_mesh(geo["shape"], geo["dimension"], geo["refinement"])
+    scn = _scenario(data)
+    law, eps, _ = fem_parameters(scn)
+    body = build_mesh(**scn.geometry.mesh_arguments())
     sol = FemSolver(FemProblem(law, eps), body, ConstantPressure(0.0), FemOptions())
     sol.initial_state()
     out = {}

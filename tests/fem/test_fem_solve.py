@@ -196,24 +196,34 @@ def test_loss_of_stability_stops_the_run_and_keeps_the_results(monkeypatch):
     """A flip of the check ends the run, named (not a Newton failure), bisected in its step.
 
     The run's machinery around the check, with a stand-in check that flips once the mean
-    growth ``Jg_mean`` passes 4.4047, its value at t = 2 on this mesh (this mesh meets no
+    growth ``Jg_mean`` passes its value at t = 2 on this mesh, from a run to t = 2 with the
+    check off (this mesh meets no
     real onset before t = 2.4: the rim's waves of l ~ 100-300 are far shorter than its 16
     surface cells, and the conforming check flips late, never early;
     tests/fem/test_fem_stability.py tests the check itself).
     """
     import swellgrow.fem.stability as stability
 
+    scn = scenario(ratio=100.0, t_end=2.25, outputs=(1.0, 1.75, 2.25))
+    p, _ = _parameters(scn)
+    to_2 = solve_fem(
+        FemProblem(p.law, p.eps),
+        build_mesh("sphere", "axisymmetric", 1),
+        ConstantPressure(0.0),
+        t_end=2.0,
+        output_times=[1.0, 2.0],
+        options=FemOptions(rtol=1e-5, atol=1e-5, check_stability=False),
+    )
+    jg_at_2 = float(to_2.series["Jg_mean"][-1])
     real = stability.stability_check
 
     def flips_at_t2(sol, **kwargs):
         rep = real(sol, **kwargs)
-        if sol.averages()["Jg_mean"] <= 4.4047:
+        if sol.averages()["Jg_mean"] <= jg_at_2:
             return rep
         return dataclasses.replace(rep, stable=False, n_negative=1, mode_l=rep.mode_l or 7)
 
     monkeypatch.setattr(stability, "stability_check", flips_at_t2)
-    scn = scenario(ratio=100.0, t_end=2.25, outputs=(1.0, 1.75, 2.25))
-    p, _ = _parameters(scn)
     with pytest.raises(ConvergenceError, match="lost stability") as info:
         solve_fem(
             FemProblem(p.law, p.eps),

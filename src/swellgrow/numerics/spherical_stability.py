@@ -535,7 +535,7 @@ def _reduced_radial(ms: ModeStiffness, K, B, c, M):
     K, B, M = K[np.ix_(keep, keep)], B[:, keep], M[np.ix_(keep, keep)]
     K[-1, -1] += 6.0 * np.pi * ms.base.r[-1] ** 4 * slope
     T = radial_basis(B)
-    W = np.zeros((2 * (n := B.shape[0]) + 2, n))
+    W = np.zeros((2 * T.shape[0] + 2, T.shape[1]))  # node dofs U_0, V_0, ..., U_N, V_N
     W[2::2] = T
     Kt, Mt = T.T @ K @ T, T.T @ M @ T
     return 0.5 * (Kt + Kt.T), 0.5 * (Mt + Mt.T), _inverse_compliance(c), W
