@@ -2,7 +2,8 @@
 
 A thin, explicit loop around :class:`scipy.integrate.DOP853` so that the caller gets
 honest statistics (accepted steps, right-hand-side evaluations) and a clean stop
-at an event root located on the dense output.
+at an event root located on the dense output (by :mod:`swellgrow.numerics.events`,
+the locator every model uses; :class:`Event` is that module's).
 """
 
 from __future__ import annotations
@@ -13,21 +14,17 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from swellgrow.errors import ConvergenceError
-from swellgrow.physics.roots import brentq
+from swellgrow.numerics.events import (
+    Crossing,
+    Event,
+    crossed,
+    evaluate,
+    locate,
+    on_interpolant,
+    ordered,
+)
 
 __all__ = ["Event", "Segment", "integrate"]
-
-
-@dataclass(frozen=True)
-class Event:
-    """A root of ``fun(t, y)`` crossed from negative to non-negative.
-
-    A ``terminal`` event ends the integration at its root; others are only recorded.
-    """
-
-    name: str
-    fun: Callable[[float, np.ndarray], float]
-    terminal: bool = False
 
 
 @dataclass
@@ -98,7 +95,7 @@ def integrate(
 
 def _march(solver, seg: Segment, pending: list, events, t0: float, y0, max_steps: int) -> None:
     """The step loop of :func:`integrate`: fills ``seg`` up to the end or a terminal root."""
-    armed = {ev.name: _event_value(ev, t0, y0, seg) for ev in events}
+    armed = {ev.name: evaluate(ev, t0, y0, partial=seg) for ev in events}
     while solver.status == "running":
         if seg.steps >= max_steps:
             raise ConvergenceError(f"more than {max_steps} steps", time=solver.t, partial=seg)
@@ -109,25 +106,29 @@ def _march(solver, seg: Segment, pending: list, events, t0: float, y0, max_steps
         t_lo, t_hi = solver.t_old, solver.t
         t_stop = t_hi
         # DOP853's interpolant costs three extra evaluations of fun: build it only for
-        # steps that hold an output time or an event root
+        # steps that hold an output time or an event root.  Each event is evaluated and
+        # located before the next one is evaluated (the event functions share the
+        # equilibrium solver's last root as their guess: this order is part of the result)
         dense = None
-        roots: dict[str, tuple[float, bool]] = {}
+        found: list[Crossing] = []
         for ev in events:
             if ev.name not in armed:
                 continue
-            g_now = _event_value(ev, t_hi, solver.y, seg)
-            if armed[ev.name] < 0 <= g_now:
+            g_now = evaluate(ev, t_hi, solver.y, partial=seg)
+            if crossed(ev, armed[ev.name], g_now):
                 dense = solver.dense_output() if dense is None else dense
-                roots[ev.name] = (_locate(ev, dense, t_lo, t_hi, seg), ev.terminal)
+                value = on_interpolant(ev, dense, partial=seg)
+                root = locate(ev, t_lo, t_hi, armed[ev.name], g_now, value, partial=seg)
+                found.append(Crossing(ev.name, root, ev.terminal))
             else:
                 armed[ev.name] = g_now
-        terminal = [root for root, is_terminal in roots.values() if is_terminal]
-        if terminal:  # the earliest terminal root ends the segment, even at the step's end
-            t_stop = seg.event_time = min(terminal)
-        for name, (root, _) in roots.items():
-            if root <= t_stop:  # a root beyond the stop lies outside this segment
-                seg.event_times[name] = root
-                del armed[name]
+        found = ordered(found)  # those beyond a terminal root lie outside this segment
+        stops = [crossing.t for crossing in found if crossing.terminal]
+        if stops:  # the earliest terminal root ends the segment, even at the step's end
+            t_stop = seg.event_time = stops[0]
+        for crossing in found:
+            seg.event_times[crossing.name] = crossing.t
+            del armed[crossing.name]
         while pending and pending[0] <= t_stop:
             tp = pending.pop(0)
             seg.t.append(tp)
@@ -145,39 +146,3 @@ def _march(solver, seg: Segment, pending: list, events, t0: float, y0, max_steps
             break
     else:
         seg.t_final, seg.y_final = solver.t, solver.y.copy()
-
-
-def _event_value(ev: Event, t: float, y: np.ndarray, seg: Segment) -> float:
-    """``ev.fun(t, y)``, checked: a NaN or infinite value cannot be bracketed."""
-    value = float(ev.fun(t, y))
-    if not np.isfinite(value):
-        raise ConvergenceError(
-            f"event {ev.name!r}: its function is {value} at t = {t:.10g}", time=t, partial=seg
-        )
-    return value
-
-
-def _locate(ev: Event, dense, t_lo: float, t_hi: float, seg: Segment) -> float:
-    """The root of ``ev`` in a step ``[t_lo, t_hi]`` in which its sign changed.
-
-    The sign change was seen at the solver's nodes; on the dense output the two ends
-    must show it again.  If they do not (an event function with round-off noise of its
-    own, e.g. an inner solve resolved to a few ulps only), there is no bracket:
-    a :class:`ConvergenceError` with the time, never brentq's ``ValueError``.
-    """
-
-    def f(t: float) -> float:
-        return _event_value(ev, t, dense(t), seg)
-
-    f_lo, f_hi = f(t_lo), f(t_hi)
-    if f_hi == 0.0:  # a root exactly at the step's end (a terminal stop there)
-        return t_hi
-    if not (f_lo <= 0.0 < f_hi):
-        raise ConvergenceError(
-            f"event {ev.name!r}: changed sign in [{t_lo:.10g}, {t_hi:.10g}] but not on the dense "
-            f"output ({f_lo:.3g} at the start, {f_hi:.3g} at the end); the event function is "
-            "not resolved this finely",
-            time=t_lo,
-            partial=seg,
-        )
-    return float(brentq(f, t_lo, t_hi, xtol=1e-14, rtol=1e-15))
