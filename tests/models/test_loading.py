@@ -50,10 +50,59 @@ def test_shell_pressure_contact_volume_burst_and_state():
     assert shell.pressure(0.0, 4.0) == want
     assert float(shell.pressure_ln(np.array([math.log(4.0)]))[0]) == pytest.approx(want, 1e-14)
     assert shell.events() == {"burst_time": 3.0, "contact_time": None}
-    shell.contact_time, shell.burst = 1.25, True
+    shell.record_event("contact_time", 1.25)
+    shell.record_event("burst_time", 3.0)
     assert shell.pressure(0.0, 4.0) == 0.0
     other = ld.ShellLoading(SHELL)
     other.restore(shell.state())
     assert other.state() == {"burst": True, "contact_time": 1.25}
     # prescribed pressures store the same keys, with nothing happened
     assert ld.ConstantPressure(1.0).state() == {"burst": False, "contact_time": None}
+
+
+def test_a_shell_declares_contact_and_burst_as_events_and_records_them():
+    shell = ld.ShellLoading(SHELL)
+    # before the contact volume is placed only the burst can happen
+    assert [ev.name for ev in shell.pending_events()] == ["burst_time"]
+    shell.set_contact_volume(2.0)  # Jc = 3
+    contact, burst = shell.pending_events()
+    assert (contact.name, contact.direction, contact.terminal, contact.at) == (
+        "contact_time",
+        1,
+        True,
+        None,
+    )
+    assert contact.fun(0.7, 2.5) == -0.5 and contact.fun(0.7, 3.0) == 0.0
+    (ln_contact, _) = shell.pending_events(log=True)
+    assert ln_contact.fun(0.7, math.log(3.0)) == math.log(3.0) - shell.ln_jc
+    assert (burst.name, burst.at, burst.terminal) == ("burst_time", 3.0, True)
+    assert burst.fun(2.0, 100.0) == -1.0 and burst.fun(3.0, 0.0) == 0.0
+    shell.record_event("contact_time", 1.5)
+    shell.record_event("contact_time", 2.5)  # the first contact is the one kept
+    assert shell.contact_time == 1.5
+    assert [ev.name for ev in shell.pending_events()] == ["burst_time"]
+    shell.record_event("burst_time", 3.0)
+    assert shell.burst and shell.pending_events() == ()
+    with pytest.raises(ValueError, match="no event"):
+        shell.record_event("arrest_time", 1.0)
+
+
+def test_a_body_that_fills_the_shell_is_in_contact_from_the_start_unless_it_bursts_then():
+    full = SimpleNamespace(**{**vars(SHELL), "Jc_over_J0": 1.0})
+    shell = ld.ShellLoading(full)
+    shell.set_contact_volume(2.0)
+    assert shell.contact_time == 0.0 and [e.name for e in shell.pending_events()] == ["burst_time"]
+    gone = ld.ShellLoading(SimpleNamespace(**{**vars(full), "burst_time": 0.0}))
+    gone.set_contact_volume(2.0)
+    assert gone.contact_time is None
+    roomy = ld.ShellLoading(SHELL)
+    roomy.set_contact_volume(2.0)
+    assert roomy.contact_time is None
+
+
+def test_prescribed_pressures_have_no_events():
+    for loading in (ld.ConstantPressure(1.0), ld.PressureHistory(np.zeros(2), np.zeros(2))):
+        loading.set_contact_volume(2.0)
+        assert loading.pending_events() == () and loading.Jc == math.inf
+        with pytest.raises(ValueError, match="no event"):
+            loading.record_event("contact_time", 1.0)

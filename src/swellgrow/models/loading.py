@@ -7,14 +7,19 @@ A loading is one object with
   complex-safe in ``J``, since the spherical Jacobian is taken by complex steps;
 * ``pressure_ln(ln_J)``: the same from ``ln J`` (the uniform model works in logarithms,
   where ``J`` itself may overflow long before any output does);
-* its events (``events()``: a confining shell's contact and burst times) and the state a
-  checkpoint must store to continue a run (``state()`` / ``restore()``).
+* its events: ``pending_events()``, those that may still happen, each an
+  :class:`swellgrow.numerics.events.Event` of ``(t, J)`` (a confining shell's contact,
+  ``J - Jc``, and its burst at a prescribed time, ``t - t_burst``), which the model
+  locates between its steps with :func:`swellgrow.numerics.events.find_crossings`
+  and reports back with ``record_event(name, t)``; ``events()``, their times so far;
+* the state a checkpoint must store to continue a run (``state()`` / ``restore()``).
 
 :func:`build_loading` turns a scenario's ``LoadingSpec`` into one: a constant
 pressure (``pressure_over_G``, or ``pressure_over_Ph`` as a fraction of the model's
 homeostatic pressure ``P_h``), a piecewise linear pressure history, or a confining
 Mooney-Rivlin shell (eq:Tb_shell) with contact (eq:lama_confine) and a burst.
-Adding a loading: a class here with these methods and one branch in :func:`build_loading`.
+Adding a loading: a class here with these methods and attributes (those of
+:class:`Loading`) and one branch in :func:`build_loading`.
 """
 
 from __future__ import annotations
@@ -24,6 +29,7 @@ from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
+from swellgrow.numerics.events import Event
 from swellgrow.physics import confinement
 
 __all__ = [
@@ -48,6 +54,21 @@ class Loading(Protocol):
     #: the shell's burst time and the time of first contact (``None``: not set, not yet)
     burst_time: float | None
     contact_time: float | None
+    #: the shell's contact volume ``J_c`` and its logarithm (``inf``: out of reach)
+    Jc: float
+    ln_jc: float
+
+    def set_contact_volume(self, J0: float) -> None:
+        """Place the shell for the initial body volume ``J0`` (nothing without a shell)."""
+        ...
+
+    def pending_events(self, log: bool = False) -> tuple[Event, ...]:
+        """The events that may still happen, as functions of ``(t, J)`` (``(t, ln J)``: ``log``)."""
+        ...
+
+    def record_event(self, name: str, t: float) -> None:
+        """Note that the event ``name`` of :meth:`pending_events` happened at ``t``."""
+        ...
 
     def pressure(self, t: float, J: Any) -> Any:
         """``P_b/G`` at time ``t`` and body volume ratio ``J`` (complex-safe in ``J``)."""
@@ -78,6 +99,17 @@ class _Prescribed:
     burst = False
     burst_time: float | None = None
     contact_time: float | None = None
+    Jc = math.inf
+    ln_jc = math.inf
+
+    def set_contact_volume(self, J0: float) -> None:
+        return None
+
+    def pending_events(self, log: bool = False) -> tuple[Event, ...]:
+        return ()
+
+    def record_event(self, name: str, t: float) -> None:
+        raise ValueError(f"a prescribed pressure has no event {name!r}")
 
     def events(self) -> dict[str, float | None]:
         return {"burst_time": None, "contact_time": None}
@@ -127,8 +159,12 @@ class ShellLoading:
     the shell is so stiff that its pressure is not resolved as a function of ``J`` in
     double precision (the uniform model then holds the volume at ``Jc`` in contact).
 
-    State: ``burst`` (whether it has burst) and ``contact_time`` (``None`` before contact),
-    which the models set as they locate the events.
+    Events (:meth:`pending_events`): ``contact_time``, the first contact, a zero of the
+    gap ``J - Jc`` (``ln J - ln Jc`` with ``log``) crossed upwards, terminal (the
+    pressure has a kink there); ``burst_time``, a zero of ``t - burst_time`` at that
+    prescribed time (``at``), terminal.  State: ``burst`` (whether it has burst) and
+    ``contact_time`` (``None`` before contact), which :meth:`record_event` sets as the
+    models locate the events.
     """
 
     def __init__(self, shell: Any, *, rigid: bool = False, burst: bool = False) -> None:
@@ -141,9 +177,17 @@ class ShellLoading:
         self.ln_jc = math.inf
 
     def set_contact_volume(self, J0: float) -> None:
-        """Place the contact volume at ``Jc_over_J0 J0`` (``J0``: the initial body volume)."""
+        """Place the contact volume at ``Jc_over_J0 J0`` (``J0``: the initial body volume).
+
+        A body that fills the shell at ``t = 0`` (``Jc <= J0``, i.e. ``Jc_over_J0 = 1``)
+        is in contact from the start, unless the shell bursts then: contact at 0 is
+        recorded (no step can see it cross).
+        """
         self.Jc = self.shell.Jc_over_J0 * J0
         self.ln_jc = math.log(self.Jc)
+        burst_later = self.burst_time is None or self.burst_time > 0
+        if self.contact_time is None and not self.burst and burst_later and self.Jc <= J0:
+            self.contact_time = 0.0
 
     def pressure(self, t: float, J: Any) -> Any:
         if self.burst:
@@ -157,6 +201,35 @@ class ShellLoading:
         with np.errstate(over="ignore"):
             ratio = np.exp(ln_j - self.ln_jc)
         return confinement.confinement_pressure(ratio, s.Gc_over_G, s.B_over_A, s.n)
+
+    def pending_events(self, log: bool = False) -> tuple[Event, ...]:
+        out: list[Event] = []
+        if self.contact_time is None and not self.burst and math.isfinite(self.Jc):
+            if log:
+                out.append(Event("contact_time", self._gap_ln, terminal=True))
+            else:
+                out.append(Event("contact_time", self._gap, terminal=True))
+        if self.burst_time is not None and not self.burst:
+            out.append(Event("burst_time", self._to_burst, terminal=True, at=self.burst_time))
+        return tuple(out)
+
+    def _gap(self, t: float, J: float) -> float:
+        return J - self.Jc
+
+    def _gap_ln(self, t: float, ln_j: float) -> float:
+        return ln_j - self.ln_jc
+
+    def _to_burst(self, t: float, J: float) -> float:
+        return t - self.burst_time
+
+    def record_event(self, name: str, t: float) -> None:
+        if name == "contact_time":
+            if self.contact_time is None:
+                self.contact_time = float(t)
+        elif name == "burst_time":
+            self.burst = True
+        else:
+            raise ValueError(f"a shell has no event {name!r}")
 
     def events(self) -> dict[str, float | None]:
         return {"burst_time": self.burst_time, "contact_time": self.contact_time}

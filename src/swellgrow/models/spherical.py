@@ -30,11 +30,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from swellgrow.errors import (
-    ConvergenceError,
-    ParameterError,
-    RunInterrupted,
-)
+from swellgrow.errors import ConvergenceError, ParameterError, RunInterrupted
 from swellgrow.models.base import MAX_CHECKPOINTS, Result, checkpoint_times
 from swellgrow.models.blas_threads import one_blas_thread
 from swellgrow.models.loading import Loading, build_loading
@@ -53,6 +49,7 @@ from swellgrow.models.stability_check import (
 )
 from swellgrow.numerics import spherical_fv as fv
 from swellgrow.numerics.bdf import BDF, BDFOptions, IntegratorState
+from swellgrow.numerics.events import find_crossings
 from swellgrow.numerics.mesh import RadialMesh
 from swellgrow.physics import limits as L
 from swellgrow.physics.law import NEO_HOOKEAN, free_swelling_logit
@@ -375,10 +372,8 @@ class SphericalDriver:
         self.saved: list[tuple[float, np.ndarray]] = []
         self.last_x: np.ndarray | None = None
         self.J0: float | None = None
-        # the last accepted step before contact (t, Jbar): contact is located between steps
+        # the last accepted step (t, Jbar): the loading's events are located between steps
         self.prev_t, self.prev_J = 0.0, math.nan
-        shell = scn.loading.shell
-        self.burst_time = shell.burst_time if shell is not None else None
         # [stability]: the degrees, and the margins of each saved state once computed
         # (the result is asked for at every checkpoint: each state is analysed once)
         self.ells = None if scn.stability is None else stability_modes(scn.stability)
@@ -390,22 +385,25 @@ class SphericalDriver:
 
         Raises as :func:`solve_spherical` documents.
         """
-        if self.burst_time is not None and self.burst_time <= 0:
-            self.loading.burst = True  # the shell is gone before anything happens
+        t_end = self.scn.time.t_end
+        for ev in self.loading.pending_events():
+            if ev.at is not None and ev.at <= 0:
+                self.loading.record_event(ev.name, ev.at)  # the shell is gone before anything
         self.derived["J0"] = None  # until the initial state is known
         if resume is None:
             x0, start = self._initial(), None
         else:
             x0, start = self._restore(resume)
         self.derived["J0"] = self.J0
-        restarts: tuple[float, ...] = ()
-        if self.burst_time is not None and 0 < self.burst_time < self.scn.time.t_end:
-            restarts = (self.burst_time,)
+        # the integrator lands on the events at prescribed times (the burst) and restarts
+        restarts = tuple(
+            ev.at for ev in self.loading.pending_events() if ev.at is not None and ev.at < t_end
+        )
         try:
             self.bdf.integrate(
                 0.0,
                 x0,
-                self.scn.time.t_end,
+                t_end,
                 self.t_out,
                 restarts=restarts,
                 on_restart=self._on_restart,
@@ -452,15 +450,9 @@ class SphericalDriver:
             partial = self.result(complete=False, message=msg)
             raise ConvergenceError(msg, time=0.0, residual=exc.residual, partial=partial) from exc
         self.J0 = float(model.fields(0.0, x0)["J_bar"])
-        self._place_shell()
-        if loading.shell is not None and loading.shell.Jc_over_J0 == 1.0:
-            loading.contact_time = 0.0
+        loading.set_contact_volume(self.J0)  # a body that fills the shell: contact at 0
         self.prev_t, self.prev_J = 0.0, self.J0
         return x0
-
-    def _place_shell(self) -> None:
-        if self.loading.shell is not None:
-            self.loading.set_contact_volume(self.J0)
 
     def _restore(self, resume: dict[str, Any]) -> tuple[np.ndarray, IntegratorState]:
         """The state of a checkpoint: rows, loading, ``J0`` and the integrator's history."""
@@ -481,7 +473,7 @@ class SphericalDriver:
             self.rows.append(_Row(float(t), series[i].copy(), profiles[i].copy()))
             self.saved.append((float(t), np.array(x, dtype=float)))
             self.last_x = self.saved[-1][1]
-        self._place_shell()
+        self.loading.set_contact_volume(self.J0)
         self.prev_t, self.prev_J = float(resume["hist_t"][-1]), float(x0[fv.R - fv.NVAR] ** 3)
         return x0, IntegratorState.from_dict(resume, self.model.n)
 
@@ -504,22 +496,23 @@ class SphericalDriver:
         self.last_x = x
 
     def _on_restart(self, t: float, x: np.ndarray) -> np.ndarray:
-        # the shell bursts: mechanics re-equilibrates at once; so does the swelling
-        # unless the diffusion is transient (then Js is continuous in time)
-        self.loading.burst = True
+        # the shell has burst (recorded by _on_step): mechanics re-equilibrates at once;
+        # so does the swelling unless the diffusion is transient (Js continuous in time)
         return consistent_state(self.model, self.bdf, x, t, x, hold_swelling=self.p.transient)
 
     def _on_step(self, t: float, x: np.ndarray) -> None:
-        # contact with the shell (eq:lama_confine): located by linear interpolation of
-        # Jbar between accepted steps; the integrator's error control handles the kink
-        loading = self.loading
-        if loading.shell is None or loading.contact_time is not None:
-            return
+        # the loading's events in the step (contact with the shell, eq:lama_confine, and
+        # the burst the integrator lands on), located on Jbar linear between the steps;
+        # the integrator's error control handles the kink at contact.  A burst at t_end
+        # is not in the run (no restart there: the last row is before it)
         jbar = float(x[fv.R - fv.NVAR] ** 3)
-        if jbar >= loading.Jc and not loading.burst:
-            j0, t0 = self.prev_J, self.prev_t
-            frac = (loading.Jc - j0) / (jbar - j0) if jbar > j0 else 1.0
-            loading.contact_time = t0 + min(max(frac, 0.0), 1.0) * (t - t0)
+        t_end = self.scn.time.t_end
+        watched = [ev for ev in self.loading.pending_events() if ev.at is None or ev.at < t_end]
+        if watched:
+            g_lo = [ev.fun(self.prev_t, self.prev_J) for ev in watched]
+            g_hi = [ev.fun(t, jbar) for ev in watched]
+            for crossing in find_crossings(watched, self.prev_t, t, g_lo, g_hi):
+                self.loading.record_event(crossing.name, crossing.t)
         self.prev_t, self.prev_J = t, jbar
 
     def _on_stop(self, t: float, integrator: IntegratorState) -> None:

@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 import sys
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, ClassVar
 
 import numpy as np
@@ -216,8 +216,7 @@ def solve_uniform(scn: Scenario) -> UniformResult:
             )
     # the pressure a constant loading exerts is ``pressure`` (its root is cached above)
     loaded = build_loading(scn.loading, par["P_homeostatic"], rigid=rigid)
-    if shell is not None:
-        loaded.set_contact_volume(J0)
+    loaded.set_contact_volume(J0)  # a body that fills the shell is in contact from t = 0
     par.update(J0=J0, ln_J0=ln_j0)
     burst = shell.burst_time if shell is not None else None
     t_end = scn.time.t_end
@@ -232,6 +231,7 @@ def solve_uniform(scn: Scenario) -> UniformResult:
         atol=atol,
         par=par,
         shell=shell,
+        loading=loaded,
         ln_j0=ln_j0,
         f_star=fstar,
         s_last=s0,
@@ -239,13 +239,6 @@ def solve_uniform(scn: Scenario) -> UniformResult:
     )
     if run.gamma(s0) <= ARREST_RATE:  # e.g. a constant pressure above P_h: no growth at all
         run.events["arrest_time"] = 0.0
-    if (
-        shell is not None
-        and shell.Gc_over_G > 0
-        and loaded.Jc <= J0
-        and (burst is None or burst > 0)
-    ):
-        run.events["contact_time"] = 0.0  # the shell touches the body from the start
     try:
         run.integrate()
     except KeyboardInterrupt:
@@ -407,10 +400,11 @@ class _UniformRun:
     """The time integration of ``ln Jg`` through the loading phases, splitting at contact.
 
     ``rows`` maps each output time to ``(ln Jg, logit phi, P_b/G)``; ``events`` the
-    contact, burst and arrest times; ``s_last`` the last swelling root (the next
-    solve's guess).  A terminal ``overflow`` event stops the run where a volume ratio
-    would exceed the largest double: a :class:`ConvergenceError` with the rows so
-    far, never an inf.
+    reported events in their order (the arrest time is the run's own; contact and
+    burst are the ``loading``'s, which records them as the integrator locates them);
+    ``s_last`` the last swelling root (the next solve's guess).  A terminal
+    ``overflow`` event stops the run where a volume ratio would exceed the largest
+    double: a :class:`ConvergenceError` with the rows so far, never an inf.
     """
 
     eq: Equilibrium
@@ -420,6 +414,7 @@ class _UniformRun:
     atol: float
     par: dict[str, Any]
     shell: Any
+    loading: Loading
     ln_j0: float
     f_star: float
     s_last: float
@@ -445,8 +440,9 @@ class _UniformRun:
         """The result from the rows so far."""
         self.stats["equilibrium_solves"] = self.eq.solves
         self.stats["equilibrium_residuals"] = self.eq.residual_evaluations
+        events = {**self.events, **self.loading.events()}
         return _assemble(
-            self.rows, self.par, self.events, self.stats, self.shell, complete=complete, message=msg
+            self.rows, self.par, events, self.stats, self.shell, complete=complete, message=msg
         )
 
     def _record(self, seg: ode.Segment, ld: Loading) -> None:
@@ -458,7 +454,9 @@ class _UniformRun:
     def integrate(self) -> None:
         """Integrate every phase, from ``ln Jg(0) = 0`` (``Fg = I`` at t = 0)."""
         y = np.zeros(1)
-        for phase in self.phases:
+        for i, phase in enumerate(self.phases):
+            if i > 0:  # a later phase starts at the burst, a time the loading prescribed
+                self.loading.record_event("burst_time", phase.t_a)
             t_start = phase.t_a
             while True:
                 seg = self._segment(t_start, y, phase)
@@ -475,13 +473,10 @@ class _UniformRun:
             return max(_big_logs(eq, self.s_at(ln_jg, ld), ln_jg, ln_j0, ld).values()) - LN_DBL_MAX
 
         events: list[ode.Event] = [ode.Event("overflow", overflow, terminal=True)]
-        if ld.shell is not None and self.events["contact_time"] is None and ld.Jc > math.exp(ln_j0):
-
-            def contact(t, yy):
-                ln_jg = float(yy[0])
-                return eq.contact_gap(ln_jg, ld, self.s_at(ln_jg, ld))
-
-            events.append(ode.Event("contact_time", contact, terminal=True))
+        for ev in ld.pending_events(log=True):
+            if ev.at is not None:
+                continue  # a prescribed time (the burst): the phases end there
+            events.append(replace(ev, fun=self._of_ln_jg(ev, ld)))  # of the state [ln Jg]
         if self.events["arrest_time"] is None:
             events.append(
                 ode.Event(
@@ -490,6 +485,16 @@ class _UniformRun:
                 )
             )
         return tuple(events)
+
+    def _of_ln_jg(self, ev: ode.Event, ld: Loading) -> Callable[[float, np.ndarray], float]:
+        """A loading's event of ``(t, ln J)`` as a function of ``(t, [ln Jg])``."""
+        eq = self.eq
+
+        def fun(t: float, yy: np.ndarray) -> float:
+            ln_jg = float(yy[0])
+            return ev.fun(t, eq.event_ln_volume(ln_jg, ld, self.s_at(ln_jg, ld)))
+
+        return fun
 
     def _segment(self, t_start: float, y: np.ndarray, phase: _Phase) -> ode.Segment:
         """One integration from ``t_start`` to the end of ``phase`` or a terminal event."""
@@ -529,7 +534,11 @@ class _UniformRun:
         self.stats["rhs_evaluations"] += seg.nfev
         self._record(seg, ld)
         over = seg.event_times.pop("overflow", None)
-        self.events.update(seg.event_times)
+        arrest = seg.event_times.pop("arrest_time", None)
+        if arrest is not None:
+            self.events["arrest_time"] = arrest
+        for name, t_event in seg.event_times.items():  # the loading's (contact)
+            ld.record_event(name, t_event)
         if over is not None:
             ln_jg = float(seg.y_final[0])
             logs = _big_logs(self.eq, self.s_at(ln_jg, ld), ln_jg, self.ln_j0, ld)

@@ -166,15 +166,20 @@ class Equilibrium:
         return self._s_free
 
     def contact_gap(self, ln_jg: float, loading: Loading, s: float) -> float:
-        """``ln(J/Jc)`` at the state ``(s, ln Jg)``: negative before contact.
+        """``ln(J/Jc)`` at the state ``(s, ln Jg)``: negative before contact."""
+        return self.event_ln_volume(ln_jg, loading, s) - loading.ln_jc
 
-        Against a rigid shell the body volume sticks at ``Jc`` (a gap of 0 up to
-        round-off of either sign) once in contact, so the crossing is located on the
-        free body's volume, which reaches ``Jc`` at the same ``ln Jg`` and crosses cleanly.
+    def event_ln_volume(self, ln_jg: float, loading: Loading, s: float) -> float:
+        """The ``ln J`` the loading's events see at the state ``(s, ln Jg)``.
+
+        The body's, except against a rigid shell: there the body volume sticks at ``Jc``
+        (a gap of 0 up to round-off of either sign) once in contact, so the crossing is
+        located on the free body's volume, which reaches ``Jc`` at the same ``ln Jg`` and
+        crosses cleanly.
         """
         if loading.rigid:
             s = self.free_logit()
-        return float(self.ln_volume(np.array([s]), ln_jg)[0]) - loading.ln_jc
+        return float(self.ln_volume(np.array([s]), ln_jg)[0])
 
     def _contact_logit(self, ln_jg: float, loading: Loading, guess: float | None):
         """Logit at which ``J = Jc`` (eq:lama_confine with ``lambda_a = 1``), or ``None``.
