@@ -378,14 +378,44 @@ def _attempt(
 
 
 def _shell_events(sol: FemSolver, loading: Any, t: float, burst_time: float | None) -> bool:
-    """A shell's contact and burst after the step to ``t``; ``True`` if it burst now."""
-    if loading.shell is not None and loading.contact_time is None and not loading.burst:
-        if sol.averages()["J_bar"] >= loading.Jc:
-            loading.contact_time = t
-    if burst_time is not None and not loading.burst and t >= burst_time:
-        loading.burst = True
-        return True
-    return False
+    """The loading's events in the step just accepted, to ``t``; ``True`` if it burst now.
+
+    The events of :meth:`~swellgrow.models.loading.Loading.pending_events` (a shell's
+    contact ``J - Jc`` and its burst ``t - burst_time``, on which the stepper lands) are
+    located by :func:`swellgrow.numerics.events.find_crossings` on ``J_bar`` linear in
+    ``t`` over the step, and recorded on the loading.  The step's start is the state
+    ``sol.w_n`` the step was solved from, at ``t - h`` with ``h`` read back from the
+    step's BDF weights ``sol.c`` (:func:`_bdf_weights`); ``J_bar`` there is only
+    evaluated when an event's value at ``t`` shows that it may have been crossed.
+    """
+    from swellgrow.numerics.events import crossed, find_crossings
+
+    events = loading.pending_events()
+    if not events:
+        return False
+    was_burst = loading.burst
+    j_hi = sol.averages()["J_bar"]
+    g_hi = [ev.fun(t, j_hi) for ev in events]
+    # a pending event was below zero at the last step (else it would have been recorded):
+    # only a value >= 0 now can be an upward crossing, the start's value is needed then
+    if not any(ev.direction <= 0 or g >= 0.0 for ev, g in zip(events, g_hi, strict=True)):
+        return False
+    c1, c2 = float(sol.c[1].value), float(sol.c[2].value)
+    if c2 == 0.0:  # BDF1: c1 = -1/h
+        h = -1.0 / c1
+    else:  # BDF2: c2 / -c1 = (w / (1 + w))^2, c1 = -(1 + w) / h with w = h / h_prev
+        q = math.sqrt(c2 / -c1)
+        h = 1.0 / ((1.0 - q) * -c1)
+    t_lo = t - h
+    x_hi = sol.w.x.array.copy()
+    sol.w.x.array[:] = sol.w_n.x.array
+    j_lo = sol.averages()["J_bar"]
+    sol.w.x.array[:] = x_hi
+    g_lo = [ev.fun(t_lo, j_lo) for ev in events]
+    if any(crossed(ev, lo, hi) for ev, lo, hi in zip(events, g_lo, g_hi, strict=True)):
+        for crossing in find_crossings(events, t_lo, t, g_lo, g_hi):
+            loading.record_event(crossing.name, crossing.t)
+    return loading.burst and not was_burst
 
 
 def _check_stability(
