@@ -57,6 +57,8 @@ class Loading(Protocol):
     #: the shell's contact volume ``J_c`` and its logarithm (``inf``: out of reach)
     Jc: float
     ln_jc: float
+    #: ``P_b/G`` of a constant pressure (``None``: the pressure varies)
+    constant: float | None
 
     def set_contact_volume(self, J0: float) -> None:
         """Place the shell for the initial body volume ``J0`` (nothing without a shell)."""
@@ -101,6 +103,7 @@ class _Prescribed:
     contact_time: float | None = None
     Jc = math.inf
     ln_jc = math.inf
+    constant: float | None = None
 
     def set_contact_volume(self, J0: float) -> None:
         return None
@@ -166,6 +169,8 @@ class ShellLoading:
     ``contact_time`` (``None`` before contact), which :meth:`record_event` sets as the
     models locate the events.
     """
+
+    constant: float | None = None
 
     def __init__(self, shell: Any, *, rigid: bool = False, burst: bool = False) -> None:
         self.shell = shell
