@@ -235,6 +235,10 @@ class _Recorder:
 def _events(loading: Loading, found: Mapping[str, Any] | None) -> dict[str, float | None]:
     """:data:`EVENT_NAMES`: the solver's times, else the loading's (a shell's contact, burst).
 
+    A shell's ``contact_time`` is located inside the step in which ``J_bar`` reaches
+    ``Jc``, with ``J_bar`` linear between the step's ends
+    (:func:`swellgrow.numerics.events.find_crossings`, as in the spherical model), and is
+    0 for a body that fills the shell at ``t = 0``; it is not the time of a step's end.
     And :data:`OPTIONAL_EVENT_NAMES` where the solver's stability check flipped.
     """
     events: dict[str, float | None] = {name: None for name in EVENT_NAMES}
