@@ -81,7 +81,8 @@ class Loading(Protocol):
         ...
 
     def events(self) -> dict[str, float | None]:
-        """The loading's event times so far (``None``: has not happened)."""
+        """The times reported: ``contact_time`` so far (``None``: not yet), ``burst_time``
+        the prescribed one (``None``: no burst)."""
         ...
 
     def state(self) -> dict[str, Any]:
