@@ -1,7 +1,7 @@
 """A shell's contact and burst in the finite-element stepper, located by numerics.events.
 
-``_shell_events`` reads the step back from the solver (its start ``w_n`` and the BDF
-weights); the contact time is the linear interpolation of ``J_bar`` between the step's
+``_shell_events`` gets the step's two times and reads its start state ``w_n`` from the
+solver; the contact time is the linear interpolation of ``J_bar`` between the step's
 ends, as in the spherical model, not the time of the step that first saw contact.
 """
 
@@ -22,26 +22,23 @@ SHELL_SPEC = SimpleNamespace(Gc_over_G=250.0, B_over_A=1.12, n=0.9, Jc_over_J0=1
 
 
 class FakeSolver:
-    """What ``_shell_events`` reads of a FemSolver: ``w``, ``w_n``, ``c`` and ``averages``."""
+    """What ``_shell_events`` reads of a FemSolver: ``w``, ``w_n`` and ``averages``."""
 
-    def __init__(self, x_lo: float, x_hi: float, weights) -> None:
+    def __init__(self, x_lo: float, x_hi: float) -> None:
         self.w = SimpleNamespace(x=SimpleNamespace(array=np.array([x_hi, 7.0])))
         self.w_n = SimpleNamespace(x=SimpleNamespace(array=np.array([x_lo, 7.0])))
-        self.c = [SimpleNamespace(value=np.float64(c)) for c in weights]
 
     def averages(self) -> dict[str, float]:
         return {"J_bar": float(self.w.x.array[0])}
 
 
-@pytest.mark.parametrize(
-    ("order", "h", "h_prev"), [(1, 0.02, 0.0), (2, 0.013, 0.021), (2, 0.5, 0.1)]
-)
-def test_contact_is_located_between_the_steps_ends(order, h, h_prev):
+@pytest.mark.parametrize("h", [0.02, 0.013, 0.5])
+def test_contact_is_located_between_the_steps_ends(h):
     shell = ShellLoading(SHELL_SPEC)
     shell.set_contact_volume(1.0)  # Jc = 1.1
     t = 0.25
-    sol = FakeSolver(1.09, 1.12, fem_solve._bdf_weights(order, h, h_prev or h))
-    assert fem_solve._shell_events(sol, shell, t, 0.4) is False
+    sol = FakeSolver(1.09, 1.12)
+    assert fem_solve._shell_events(sol, shell, t - h, t, 0.4) is False
     # J = 1.1 a third of the way through the step
     assert shell.contact_time == pytest.approx(t - h + h / 3.0, rel=1e-13, abs=1e-15)
     assert sol.w.x.array[0] == 1.12  # the step's state is left as it was
@@ -50,12 +47,11 @@ def test_contact_is_located_between_the_steps_ends(order, h, h_prev):
 def test_no_contact_before_jc_and_the_burst_at_the_step_end():
     shell = ShellLoading(SHELL_SPEC)
     shell.set_contact_volume(1.0)
-    weights = fem_solve._bdf_weights(2, 0.05, 0.05)
-    assert fem_solve._shell_events(FakeSolver(1.0, 1.05, weights), shell, 0.3, 0.4) is False
+    assert fem_solve._shell_events(FakeSolver(1.0, 1.05), shell, 0.25, 0.3, 0.4) is False
     assert shell.contact_time is None and not shell.burst
-    assert fem_solve._shell_events(FakeSolver(1.05, 1.08, weights), shell, 0.4, 0.4) is True
+    assert fem_solve._shell_events(FakeSolver(1.05, 1.08), shell, 0.35, 0.4, 0.4) is True
     assert shell.burst and shell.contact_time is None
-    assert fem_solve._shell_events(FakeSolver(1.08, 1.2, weights), shell, 0.45, 0.4) is False
+    assert fem_solve._shell_events(FakeSolver(1.08, 1.2), shell, 0.4, 0.45, 0.4) is False
     assert shell.contact_time is None  # a burst shell is never touched
 
 

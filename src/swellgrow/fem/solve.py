@@ -266,7 +266,7 @@ def solve_fem(
         if len(hist_t) > 3:
             hist_t.pop(0)
             hist_x.pop(0)
-        if _shell_events(sol, loading, t, burst_time):
+        if _shell_events(sol, loading, hist_t[-2], t, burst_time):
             hist_t, hist_x = [t], [sol.w.x.array.copy()]  # the load jumps: restart at BDF1
         growth = 2.0 if err == 0.0 else min(2.0, 0.9 * err ** (-1.0 / (order + 1)))
         h_next = h * max(growth, 0.2)
@@ -377,16 +377,17 @@ def _attempt(
     return ok, err
 
 
-def _shell_events(sol: FemSolver, loading: Any, t: float, burst_time: float | None) -> bool:
-    """The loading's events in the step just accepted, to ``t``; ``True`` if it burst now.
+def _shell_events(
+    sol: FemSolver, loading: Any, t_lo: float, t: float, burst_time: float | None
+) -> bool:
+    """The loading's events in the step just accepted, ``t_lo`` to ``t``; ``True`` if it burst.
 
     The events of :meth:`~swellgrow.models.loading.Loading.pending_events` (a shell's
     contact ``J - Jc`` and its burst ``t - burst_time``, on which the stepper lands) are
     located by :func:`swellgrow.numerics.events.find_crossings` on ``J_bar`` linear in
     ``t`` over the step, and recorded on the loading.  The step's start is the state
-    ``sol.w_n`` the step was solved from, at ``t - h`` with ``h`` read back from the
-    step's BDF weights ``sol.c`` (:func:`_bdf_weights`); ``J_bar`` there is only
-    evaluated when an event's value at ``t`` shows that it may have been crossed.
+    ``sol.w_n`` it was solved from; ``J_bar`` there is only evaluated when an event's
+    value at ``t`` shows that it may have been crossed.
     """
     from swellgrow.numerics.events import crossed, find_crossings
 
@@ -400,13 +401,6 @@ def _shell_events(sol: FemSolver, loading: Any, t: float, burst_time: float | No
     # only a value >= 0 now can be an upward crossing, the start's value is needed then
     if not any(ev.direction <= 0 or g >= 0.0 for ev, g in zip(events, g_hi, strict=True)):
         return False
-    c1, c2 = float(sol.c[1].value), float(sol.c[2].value)
-    if c2 == 0.0:  # BDF1: c1 = -1/h
-        h = -1.0 / c1
-    else:  # BDF2: c2 / -c1 = (w / (1 + w))^2, c1 = -(1 + w) / h with w = h / h_prev
-        q = math.sqrt(c2 / -c1)
-        h = 1.0 / ((1.0 - q) * -c1)
-    t_lo = t - h
     x_hi = sol.w.x.array.copy()
     sol.w.x.array[:] = sol.w_n.x.array
     j_lo = sol.averages()["J_bar"]
