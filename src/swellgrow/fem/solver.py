@@ -29,6 +29,7 @@ from mpi4py import MPI
 from swellgrow.errors import ConvergenceError, ParameterError
 from swellgrow.fem import forms
 from swellgrow.fem.augmented import WallMultipliers
+from swellgrow.fem.callbacks import weak_method
 from swellgrow.fem.contact import default_wall_penalty
 from swellgrow.fem.kinematics import Kinematics
 from swellgrow.fem.linear import IterativeSetup, linear_method, linear_options
@@ -145,7 +146,7 @@ class FemSolver:
         self.step_problem = newton(F_step, "swellgrow_step_")
         self.static_problem = newton(F_static, "swellgrow_static_")
         for nl in (self.step_problem, self.static_problem):
-            nl.solver.setConvergenceTest(self._converged)
+            nl.solver.setConvergenceTest(weak_method(self._converged))
         self.bounds = self._attach_bounds(walls)
         self._bookkeeping(problem, law, kin)
         self.linear_setup = [IterativeSetup(self, nl) for nl in self._iterative_problems()]
