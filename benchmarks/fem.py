@@ -32,8 +32,11 @@ spherical model runs in the same process and the time ratio to it is reported):
 
 4. ``check``: the per-step stability check's share of the CPU time of a run (the free
    sphere to t = 2 at level 1 and the built-in 3D octant to t = 1 at level 1, each run
-   with the check on and off in this process), and the median time of one inertia count
-   of the conforming drained check against the mixed undrained one on the same mesh.
+   in this process with the check off, by the former path (every matrix and
+   factorisation made anew) and by the current one (kept between checks,
+   ``swellgrow.fem.inertia``), which must agree bit for bit), the seconds per check
+   before and after, and the median time of one inertia count by either path and of
+   the mixed undrained one on the same mesh.
 
 ``--no-stability`` switches the per-step stability check off
 (``FemOptions.check_stability = False``) to measure its cost.
@@ -137,13 +140,16 @@ def warm_up(data: dict[str, Any]) -> None:
         pass  # compiled all the same
 
 
-def run_fem(data: dict[str, Any], stability: bool = True) -> dict[str, Any]:
+def run_fem(data: dict[str, Any], stability: bool = True, on_start=None) -> dict[str, Any]:
     """Run a fem scenario (collective) after :func:`warm_up`; what it reached, its
-    statistics and time (``stability``: the per-step stability check on or off)."""
+    statistics and time (``stability``: the per-step stability check on or off;
+    ``on_start()`` is called when the timing starts)."""
     from swellgrow.errors import ConvergenceError
     from swellgrow.models.fem import solve_fem_scenario
 
     warm_up(data)
+    if on_start is not None:
+        on_start()
     scn = _scenario(data)
     rows = _Rows()
     t0, cpu0 = time.perf_counter(), time.process_time()
@@ -354,26 +360,25 @@ def table(rows: list[dict[str, Any]]) -> str:
             notes.append(
                 f"{r['case']}: J/J0 = {r['J_over_J0_reached']:.4g} at t = {r['t_reached']:.4g}"
             )
-        if "check_share" in r:
-            c = r["check_seconds"]
-            notes.append(
-                f"{r['case']}: the check is {100 * r['check_share']:.0f} % of the run's CPU "
-                f"time ({r['checks']} checks); one inertia count {c['drained']:.3f} s "
-                f"(drained, conforming) against {c['undrained']:.3f} s (undrained, mixed): "
-                f"{c['undrained'] / c['drained']:.2f}x"
-            )
         if "linear_note" in r:
             notes.append(r["linear_note"])
         if not r["complete"]:
             notes.append(f"{r['case']}: last output t = {r['t_reached']:.4g}; {r['message']}")
+    checks = [r for r in rows if "check_share_before" in r]
+    if checks:
+        notes.append("the per-step check, before and after (CPU seconds, this process):")
+        notes.append(check_table(checks))
     return "\n".join(lines + [""] + notes)
 
 
-def check_times(data: dict[str, Any], repeat: int = 3) -> dict[str, float]:
-    """Median seconds of one inertia count (``count_only``) of each response on the
-    scenario's mesh at its first state: ``drained`` is the conforming displacement-only
-    check a run makes after every step, ``undrained`` the mixed ``(u, q)`` one (the shape
-    of the mixed drained check it replaced, which had ``s`` too)."""
+def check_times(data: dict[str, Any], repeat: int = 5) -> dict[str, float]:
+    """Median seconds of one inertia count (``count_only``) on the scenario's mesh at its
+    first state: ``drained`` the conforming displacement-only check a run makes after
+    every step, with its objects kept between counts (``kept``, after a first count) and
+    made anew each time (``drained``, the former path), and ``undrained`` the mixed
+    ``(u, q)`` one (the shape of the mixed drained check it replaced, which had ``s``
+    too)."""
+    from swellgrow.fem import inertia
     from swellgrow.fem.meshes import build_mesh
     from swellgrow.fem.solve import FemOptions, FemProblem, FemSolver
     from swellgrow.fem.stability import stability_check
@@ -386,38 +391,145 @@ def check_times(data: dict[str, Any], repeat: int = 3) -> dict[str, float]:
     sol = FemSolver(FemProblem(law, eps), body, ConstantPressure(0.0), FemOptions())
     sol.initial_state()
     out = {}
-    for response in ("drained", "undrained"):
-        stability_check(sol, count_only=True, response=response)  # compile, cache
-        times = []
-        for _ in range(repeat):
-            t0 = time.perf_counter()
-            stability_check(sol, count_only=True, response=response)
-            times.append(time.perf_counter() - t0)
-        out[response] = float(np.median(times))
+    for name, response, keep in (
+        ("drained", "drained", False),
+        ("kept", "drained", True),
+        ("undrained", "undrained", True),
+    ):
+        previous = inertia.keep_between_checks(keep)
+        try:
+            stability_check(sol, count_only=True, response=response)  # compile, cache
+            times = []
+            for _ in range(repeat):
+                t0 = time.perf_counter()
+                stability_check(sol, count_only=True, response=response)
+                times.append(time.perf_counter() - t0)
+        finally:
+            inertia.keep_between_checks(previous)
+        out[name] = float(np.median(times))
+    return out
+
+
+def _same_run(a: dict[str, Any], b: dict[str, Any]) -> bool:
+    """The two runs reached the same states, checks and events (bit for bit)."""
+    keys = ("steps", "rejected", "newton_iterations", "stability_checks")
+    return (
+        a["t"] == b["t"]
+        and a["J_over_J0"] == b["J_over_J0"]
+        and a["message"] == b["message"]
+        and all(a["stats"].get(k) == b["stats"].get(k) for k in keys)
+    )
+
+
+def timed_checks(data: dict[str, Any], keep: bool) -> dict[str, Any]:
+    """:func:`run_fem` with the check on, its calls' CPU seconds summed (``check_cpu``):
+    ``stability_check`` is wrapped where the run looks it up, at each call.  ``keep``:
+    :func:`swellgrow.fem.inertia.keep_between_checks`."""
+    from swellgrow.fem import inertia, stability
+
+    real = stability.stability_check
+    spent = [0.0]
+
+    def timed(*args: Any, **kwargs: Any) -> Any:
+        cpu0 = time.process_time()
+        try:
+            return real(*args, **kwargs)
+        finally:
+            spent[0] += time.process_time() - cpu0
+
+    previous = inertia.keep_between_checks(keep)
+    stability.stability_check = timed
+    try:
+        out = run_fem(data, True, on_start=lambda: spent.__setitem__(0, 0.0))
+    finally:
+        stability.stability_check = real
+        inertia.keep_between_checks(previous)
+    out["check_cpu"] = spent[0]
     return out
 
 
 def case_check(quick: bool, stability: bool = True) -> list[dict[str, Any]]:
-    """The per-step check's share of a run: the same run with the check on and off, in
-    this process, and one check's time (conforming drained against mixed undrained)."""
+    """The per-step check's share of a run, before and after its objects were kept.
+
+    Three runs of each case in this process: the check off, the check by the former path
+    (every matrix and factorisation made anew, :func:`swellgrow.fem.inertia.
+    keep_between_checks` off) and by the current one (the short sphere case three times
+    over, the run of least CPU time of each kept).  A share is the check's own CPU
+    seconds (:func:`timed_checks`) over the run's, and ``1 - CPU(off) / CPU(on)`` as
+    well (noisier); the two checked runs must agree bit for bit (``same``).  Then one
+    count's median time at the first state.
+    """
     free = _toml("fem_sphere_axisymmetric.toml")
     free["geometry"] = dict(AXISYMMETRIC, refinement=0 if quick else 1)
     octant = _toml("fem_octant_3d.toml")
     octant["geometry"] = {"shape": "sphere", "dimension": "3d", "refinement": 0 if quick else 1}
     rows = []
-    for name, data, t_end in (
-        ("check: free growth, axisymmetric", free, 0.5 if quick else 2.0),
-        ("check: 3D octant free growth", octant, 0.5 if quick else 1.0),
+    # (name, scenario, t_end, repeats): the short sphere runs three times, interleaved,
+    # and each variant keeps its least CPU time (the machine is shared)
+    for name, data, t_end, repeat in (
+        ("check: free growth, axisymmetric", free, 0.5 if quick else 2.0, 3),
+        ("check: 3D octant free growth", octant, 0.5 if quick else 1.0, 1),
     ):
         data = _times(data, t_end)
-        on, off = run_fem(data, True), run_fem(data, False)
-        row = _summary(name, on, None, None)
-        checks = int(on["stats"].get("stability_checks", 0) or 0)
-        row["check_share"] = 1.0 - off["cpu_seconds"] / on["cpu_seconds"]
-        row["check_seconds"] = check_times(data)
+        runs: dict[str, list[dict[str, Any]]] = {"off": [], "before": [], "after": []}
+        for _ in range(repeat):
+            runs["off"].append(run_fem(data, False))
+            runs["before"].append(timed_checks(data, keep=False))
+            runs["after"].append(timed_checks(data, keep=True))
+        off, before, after = (min(runs[k], key=lambda r: r["cpu_seconds"]) for k in runs)
+        row = _summary(name, after, None, None)
+        checks = int(after["stats"].get("stability_checks", 0) or 0)
+        cpu_off = off["cpu_seconds"]
         row["checks"] = checks
+        row["check_cpu"] = {"off": cpu_off, "before": before["cpu_seconds"],
+                            "after": after["cpu_seconds"]}  # fmt: skip
+        # the check's own CPU seconds, over the run's (both measured in the same run)
+        row["check_share_before"] = before["check_cpu"] / before["cpu_seconds"]
+        row["check_share"] = after["check_cpu"] / after["cpu_seconds"]
+        per = max(checks, 1)
+        row["check_per_before"] = before["check_cpu"] / per
+        row["check_per_after"] = after["check_cpu"] / per
+        # the same from the run without the check (noisier: two runs' difference)
+        row["check_share_off_before"] = 1.0 - cpu_off / before["cpu_seconds"]
+        row["check_share_off_after"] = 1.0 - cpu_off / after["cpu_seconds"]
+        pairs = zip(runs["before"], runs["after"], strict=True)
+        row["check_same"] = all(_same_run(b, a) for b, a in pairs)
+        row["check_repeat"] = repeat
+        row["check_seconds"] = check_times(data)
         rows.append(row)
     return rows
+
+
+def check_table(rows: list[dict[str, Any]]) -> str:
+    """The before/after table of :func:`case_check` (CPU seconds of this process; the
+    shares and seconds per check are the check's own, :func:`timed_checks`)."""
+    head = (
+        f"{'case':<34} {'runs':>4} {'checks':>6} {'CPU off':>8} {'CPU before':>10} "
+        f"{'CPU after':>9} {'share before':>12} {'share after':>11} {'s/check before':>14} "
+        f"{'s/check after':>13} {'ratio':>6} {'same':>5}"
+    )
+    lines = [head, "-" * len(head)]
+    for r in rows:
+        c = r["check_cpu"]
+        ratio = r["check_per_before"] / r["check_per_after"] if r["check_per_after"] > 0 else None
+        lines.append(
+            f"{r['case']:<34} {r['check_repeat']:>4d} {r['checks']:>6d} {c['off']:>8.1f} "
+            f"{c['before']:>10.1f} {c['after']:>9.1f} {100 * r['check_share_before']:>11.0f}% "
+            f"{100 * r['check_share']:>10.0f}% {r['check_per_before']:>14.3f} "
+            f"{r['check_per_after']:>13.3f} {_fmt(ratio, '.1f'):>6} {str(r['check_same']):>5}"
+        )
+    for r in rows:
+        lines.append(
+            f"{r['case']}: 1 - CPU(off)/CPU(on) {100 * r['check_share_off_before']:.0f}% "
+            f"before, {100 * r['check_share_off_after']:.0f}% after"
+        )
+        t = r["check_seconds"]
+        lines.append(
+            f"{r['case']}: one count at the first state {t['drained']:.4f} s before, "
+            f"{t['kept']:.4f} s after ({t['drained'] / t['kept']:.1f}x); the undrained "
+            f"(mixed) count {t['undrained']:.4f} s"
+        )
+    return "\n".join(lines)
 
 
 def case_linear(quick: bool, stability: bool = True) -> list[dict[str, Any]]:

@@ -98,6 +98,7 @@ from scipy.special import eval_legendre
 
 from swellgrow.errors import ConvergenceError, ParameterError
 from swellgrow.fem import forms
+from swellgrow.fem.inertia import KeptInertia, asymmetry, inertia_of, kept_enabled
 from swellgrow.physics.surface_instability import biot_equibiaxial_stretch
 
 __all__ = [
@@ -241,6 +242,34 @@ def _tangent_form(solver: Any, response: str):
     return K_uu + _condensed(solver, ufl.split(tests)[0], ufl.split(trial)[0])
 
 
+def _embedded(solver: Any, argument):
+    """A displacement ``argument`` as an argument of the mixed space, zero elsewhere."""
+    size = ufl.shape(ufl.TestFunction(solver.V))[0]
+    comps = [argument[i] for i in range(ufl.shape(argument)[0])]
+    return ufl.as_vector(comps + [0.0] * (size - len(comps)))
+
+
+def _displacement_tangent_form(solver: Any, Vu):
+    """The drained tangent of :func:`_tangent_form` on the collapsed displacement space
+    ``Vu``: the same integrand, its displacement block only (the others vanish)."""
+    tests, v, du = ufl.TestFunction(solver.V), ufl.TestFunction(Vu), ufl.TrialFunction(Vu)
+    res = ufl.replace(_residual(solver, tests), {tests: _embedded(solver, v)})
+    K_uu = ufl.derivative(res, solver.w, _embedded(solver, du))
+    return K_uu + _condensed(solver, v, du)
+
+
+def _kept_counter(solver: Any) -> KeptInertia:
+    """The solver's :class:`~swellgrow.fem.inertia.KeptInertia` (made at the first count)."""
+    kept = solver.__dict__.get("_stability_kept")
+    if kept is None:
+        Vu, to_parent = solver.V.sub(forms.FIELDS.index("u")).collapse()
+        a = fem.form(_displacement_tangent_form(solver, Vu))
+        imap, bs = solver.V.dofmap.index_map, solver.V.dofmap.index_map_bs
+        kept = KeptInertia(a, np.asarray(to_parent), imap, bs)
+        solver.__dict__["_stability_kept"] = kept
+    return kept
+
+
 def _condensed(solver: Any, v, du):
     """The drained stiffness that ``q`` and ``s`` add to ``K_uu``, condensed pointwise.
 
@@ -295,43 +324,6 @@ def _is(comm, idx: np.ndarray) -> PETSc.IS:
     return PETSc.IS().createGeneral(np.sort(idx).astype(PETSc.IntType), comm=comm)
 
 
-def _inertia(A: PETSc.Mat) -> tuple[int, int, int]:
-    """``(negative, zero, positive)`` eigenvalue counts of a symmetric matrix, MUMPS LDL^T."""
-    ksp = PETSc.KSP().create(A.getComm())
-    ksp.setOperators(A)
-    ksp.setType("preonly")
-    pc = ksp.getPC()
-    pc.setType("cholesky")
-    pc.setFactorSolverType("mumps")
-    pc.setFactorSetUpSolverType()
-    F = pc.getFactorMatrix()
-    F.setMumpsIcntl(13, 1)  # no ScaLAPACK root: the inertia must be exact in parallel
-    F.setMumpsIcntl(24, 1)  # detect null pivots instead of failing on them
-    pc.setUp()
-    neg, zero, pos = F.getInertia()
-    # each reference destroyed explicitly: with ksp.destroy() alone the parallel MUMPS
-    # factor outlived the call (about 40 MB per check and rank on the 4k-dof octant, the
-    # 52k-dof octant ran out of memory at np = 2)
-    F.destroy()
-    pc.destroy()
-    ksp.destroy()
-    return int(neg), int(zero), int(pos)
-
-
-def _asymmetry(K: PETSc.Mat, rows: PETSc.IS) -> float:
-    """``|K - K^T| / |K|`` (Frobenius) on the kept unknowns ``rows``."""
-    K_sub = K.createSubMatrix(rows, rows)
-    Kt = K_sub.copy()
-    Kt.transpose()
-    diff = K_sub.copy()
-    diff.axpy(-1.0, Kt)
-    norm = max(K_sub.norm(PETSc.NormType.FROBENIUS), 1e-300)
-    asym = diff.norm(PETSc.NormType.FROBENIUS) / norm
-    for m_ in (K_sub, Kt, diff):
-        m_.destroy()
-    return float(asym)
-
-
 # --------------------------------------------------------------------------- check
 def stability_check(
     solver: Any,
@@ -357,8 +349,8 @@ def stability_check(
     ell_max
         Largest Legendre index of the mode fit; ``None``: what the surface nodes resolve.
     count_only
-        Only the inertia (two ``LDL^T`` factorisations, no eigenvalues or mode): the
-        cheap test a run makes after every step; ``eigenvalues`` is then empty.
+        Only the inertia, no eigenvalues (empty) or mode: the test a run makes after
+        every step (one ``LDL^T``; drained, its objects kept: :mod:`swellgrow.fem.inertia`).
     mode_index
         The eigenpair (ascending) of the report's ``mode`` and ``mode_l``: 0 the lowest,
         ``k`` the one after the ``k`` lowest (a branch switch skips those unstable before).
@@ -382,6 +374,10 @@ def stability_check(
         raise ParameterError(f"mode_index must be a non-negative integer, got {mode_index!r}")
     n = max(n, mode_index + 1)
     V, comm = solver.V, solver.comm
+    if count_only and response == "drained" and not solver.has_medium and kept_enabled():
+        # the per-step count: the same matrix and factorisation, their objects kept
+        free_all, _, p_dofs, _ = _inactive_dofs(solver, response)
+        return _count_report(solver, response, _kept_counter(solver).count(free_all), p_dofs)
     # the compiled forms are kept on the solver: a run checks after every step
     cache = solver.__dict__.setdefault("_stability_forms", {})
     if response not in cache:
@@ -405,7 +401,7 @@ def stability_check(
     # symmetrise on the kept unknowns (the rows of m and G are zero, so K itself is not)
     asym = math.nan
     if not count_only:
-        asym = _asymmetry(K, is_unp)
+        asym = asymmetry(K, is_unp)
     Kt = K.copy()
     Kt.transpose()
     K.axpy(1.0, Kt)
@@ -419,16 +415,13 @@ def stability_check(
     # factorisation reads as null)
     K_all = K.createSubMatrix(is_all, is_all)
     K_all.setOption(PETSc.Mat.Option.SYMMETRIC, True)
-    inertia = _inertia(K_all)
-    neg_p = int(comm.allreduce(len(_owned_global(V, p_dofs)), op=MPI.SUM))
-    n_negative = inertia[0] - neg_p
+    inertia = inertia_of(K_all)
     if count_only:
         for m_ in (K, K_all):
             m_.destroy()
-        return StabilityReport(
-            n_negative == 0, response, np.zeros(0), int(n_negative), inertia, int(neg_p),
-            None, None, None, None, np.zeros(0), float(asym),
-        )  # fmt: skip
+        return _count_report(solver, response, inertia, p_dofs)
+    neg_p = int(comm.allreduce(len(_owned_global(V, p_dofs)), op=MPI.SUM))
+    n_negative = inertia[0] - neg_p
 
     # eigenvalues: unpinned, the rigid translation deflated
     K_u = K.createSubMatrix(is_unp, is_unp)
@@ -443,7 +436,7 @@ def stability_check(
         for _ in range(60):
             shifted = K_u.copy()
             shifted.axpy(-sigma, M_u, PETSc.Mat.Structure.SUBSET_NONZERO_PATTERN)
-            below = _inertia(shifted)[0] - neg_p
+            below = inertia_of(shifted)[0] - neg_p
             shifted.destroy()
             if below <= 0:
                 break
@@ -470,6 +463,18 @@ def stability_check(
         mesh_limited=bool(ell is not None and cells is not None and ell > cells / 2),
         mode=mode,
     )
+
+
+def _count_report(
+    solver: Any, response: str, inertia: tuple[int, int, int], p_dofs: np.ndarray
+) -> StabilityReport:
+    """The report of a ``count_only`` check: the inertia less the constraints' count."""
+    neg_p = int(solver.comm.allreduce(len(_owned_global(solver.V, p_dofs)), op=MPI.SUM))
+    n_negative = inertia[0] - neg_p
+    return StabilityReport(
+        n_negative == 0, response, np.zeros(0), int(n_negative), inertia, neg_p,
+        None, None, None, None, np.zeros(0), math.nan,
+    )  # fmt: skip
 
 
 def _mode(solver: Any, vec, is_unp, ell_max: int | None) -> tuple:
