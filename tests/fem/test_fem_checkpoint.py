@@ -24,6 +24,7 @@ import numpy as np
 import pytest
 
 from swellgrow.cli import main as cli
+from swellgrow.fem.resume import LATER_OPTIONS
 from swellgrow.io import checkpoint as ck
 from swellgrow.io.atomic import check_manifest
 from swellgrow.io.jsonout import dumps
@@ -109,6 +110,11 @@ def test_resume_equals_the_uninterrupted_run_bit_for_bit(src, picks):
             resume=snap["state"],
         )
         assert_same(resumed, full)
+    if src is FREE:  # a checkpoint written before the options added later still resumes
+        old = copy.deepcopy(chosen[-1]["state"])
+        for key in LATER_OPTIONS:
+            del old["numerics"][key]
+        assert_same(solve_fem_scenario(parse_scenario(src), resume=old), full)
 
 
 def test_resume_after_a_passed_instability_keeps_its_note_and_events(monkeypatch):

@@ -192,7 +192,7 @@ def test_biot_equation_gives_the_known_thresholds():
     assert math.sqrt(xi) == pytest.approx(0.544, abs=1e-3)
 
 
-def compressed_disc(law, ref: int, variant: str, pair: str | None = None):
+def compressed_disc(law, ref: int, variant: str, pair: str | None = None, **options):
     """A disc (axisymmetric slab, 1 wide and 0.5 thick) on a sliding base, and its growth.
 
     ``variant = "free"``: the side roller where the free-swollen disc puts it (the
@@ -201,10 +201,11 @@ def compressed_disc(law, ref: int, variant: str, pair: str | None = None):
     make the swollen state stress free at ``g = 1`` and compress it equibiaxially by
     ``1/g`` (relative to the swollen state) for ``g > 1``: the same elastic state on
     current bodies of widths ``lambda_f`` and 1.  Returns the solver at ``g = 1`` and
-    ``go(g0, g1)``, the static continuation from ``g0`` to ``g1``.
+    ``go(g0, g1)``, the static continuation from ``g0`` to ``g1``.  ``options``: more
+    :class:`FemOptions` fields.
     """
     body = build_mesh("slab", "axisymmetric", ref, size=(1.0, 1.0, 0.5), grading=1.0)
-    options = FemOptions(element_pair=pair)
+    options = FemOptions(element_pair=pair, **options)
     c = 1.0
     if variant == "dry":
         plane = FemSolver._plane

@@ -59,9 +59,11 @@ __all__ = [
     "Constitutive",
     "Medium",
     "constitutive",
+    "lumped_measure",
     "medium_residual",
     "residual",
     "surface_energy",
+    "volume_stabilization_energy",
 ]
 
 #: The sub-fields of the mixed unknown, in order.
@@ -193,6 +195,30 @@ def constitutive(law: Law, kin: Kinematics, u, q, s, G) -> Constitutive:
     return Constitutive(F, J, Fg, Jg, Js, je, phi, T, S, mu_bar, fg, gamma, Lg, Ces, Fes)
 
 
+def lumped_measure(dx):
+    """``dx`` with the vertex rule: a mass matrix of Q1/P1 functions becomes diagonal.
+
+    The rule evaluates the integrand at the cell's vertices, each with an equal share
+    of the cell's (reference) volume; the weight that multiplies the integrand must be
+    nonzero at every node (the axisymmetric ``r`` vanishes on the axis: the caller
+    passes the weight's cell mean instead).
+    """
+    return dx(scheme="vertex", degree=1)
+
+
+def volume_stabilization_energy(c: Constitutive, constraint, beta: float, k: float):
+    """``beta/2 Jg c^2`` (a density): the volume constraint ``c = 0``'s augmented Lagrangian.
+
+    ``c`` vanishes pointwise in the continuum, so the term changes no exact solution;
+    in the discrete problem it penalises the part of ``c`` that the pressure space does
+    not see (the divergence modes orthogonal to it), which a hydrostatic tension can
+    otherwise make spuriously soft.  Its variation in ``q`` scales the constraint's
+    row by ``1 - beta/k``, so ``beta`` is capped at ``k/2``.
+    """
+    beta = min(float(beta), 0.5 * k)
+    return 0.5 * beta * c.Jg * constraint**2
+
+
 def residual(
     law: Law,
     kin: Kinematics,
@@ -216,6 +242,8 @@ def residual(
     wall_rounding=0.0,
     surface_tension=0.0,
     wall_multipliers=None,
+    lumped_weight=None,
+    volume_stabilization=0.0,
 ):
     """The residual form of the coupled problem (see the module docstring).
 
@@ -260,6 +288,16 @@ def residual(
         The body's cells (all cells, or those of ``"body"`` next to a medium).
     surface_tension
         ``gamma/(G R0)`` on ``ds_surface`` (:func:`surface_energy`); ``0`` adds no term.
+    lumped_weight
+        ``None``: every term with ``dx`` and the weight ``kin.weight``.  A UFL scalar
+        (the weight constant in each cell, see :func:`lumped_measure`): the chemical
+        potential's relation and the mass balance's rate (the consumption, and the
+        swelling's rate when transient) are lumped at the nodes, integrated by the
+        vertex rule with that weight; the flux keeps ``dx``.
+    volume_stabilization
+        ``beta`` (units of ``G``): adds the variation of ``beta/2 int Jg c^2`` of the
+        volume constraint's residual ``c`` (:func:`volume_stabilization_energy`);
+        ``0`` adds no term.
     """
     u, q, s, m, G = ufl.split(w)[: len(FIELDS)]
     v, dq, ds_, dm, dG = ufl.split(tests)[: len(FIELDS)]
@@ -305,9 +343,19 @@ def residual(
     if not math.isinf(k):
         constraint = constraint - q / k
     res += constraint * dq * wt * dx
+    if volume_stabilization:
+        res += ufl.derivative(
+            volume_stabilization_energy(c, constraint, volume_stabilization, k) * wt * dx,
+            w,
+            tests,
+        )
 
-    # chemical potential, over G
-    res += (m - c.mu_bar / law.g) * ds_ * wt * dx
+    # chemical potential, over G: lumped, the relation holds at each node
+    if lumped_weight is None:
+        dx_nodal, wt_nodal = dx, wt
+    else:
+        dx_nodal, wt_nodal = lumped_measure(dx), lumped_weight
+    res += (m - c.mu_bar / law.g) * ds_ * wt_nodal * dx_nodal
 
     # mass balance, divided by g (mu_bar = g m)
     h = law.mobility_factor(c.Js)
@@ -321,7 +369,11 @@ def residual(
             rate = c.Jg * c.Js * (ln_jg_dot + s_dot) + (law.alpha - 1.0) * c.Jg * ln_jg_dot
         else:
             rate = (c.Js - 1.0 + law.alpha) * c.Jg * c.gamma
-        res += (eps_over_g * rate * dm + ufl.dot(flux, kin.grad_scalar(dm))) * wt * dx
+        if lumped_weight is None:
+            res += (eps_over_g * rate * dm + ufl.dot(flux, kin.grad_scalar(dm))) * wt * dx
+        else:
+            res += eps_over_g * rate * dm * wt_nodal * dx_nodal
+            res += ufl.dot(flux, kin.grad_scalar(dm)) * wt * dx
 
     # growth
     if static:

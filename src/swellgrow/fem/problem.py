@@ -170,6 +170,14 @@ class FemOptions:
     quadrilateral and hexahedral meshes and ``"Q2-Q1"`` (Taylor-Hood) on simplices, where
     ``P2-P1disc`` is not stable on general meshes.
 
+    ``mass_lumping``: the chemical potential's relation and the mass balance's rate
+    (consumption, and the swelling's rate when transient) lumped at the nodes, by the
+    vertex rule (:func:`swellgrow.fem.forms.lumped_measure`); ``False``: consistent
+    (Gauss) integration, as the flux.  ``volume_stabilization``: ``beta`` (units of
+    ``G``) of the augmented Lagrangian ``beta/2 int Jg c^2`` of the volume constraint
+    (:func:`swellgrow.fem.forms.volume_stabilization_energy`), ``0`` for none; both
+    are discussed in docs/fem.md, "Element pair and stability check".
+
     ``linear``: the linear solver of each Newton step, ``"direct"`` (MUMPS),
     ``"iterative"`` (FGMRES with a fieldsplit preconditioner) or ``"auto"`` (iterative
     from :data:`swellgrow.fem.linear.AUTO_THRESHOLD` unknowns on);
@@ -192,6 +200,8 @@ class FemOptions:
     quadrature_degree: int = 4
     element_pair: str | None = None
     linear: str = "direct"
+    mass_lumping: bool = False
+    volume_stabilization: float = 0.0
 
 
 def free_swelling_stretch(law: Law) -> tuple[float, float, float]:

@@ -40,7 +40,15 @@ import numpy as np
 
 from swellgrow.errors import ParameterError
 
-__all__ = ["FORMAT", "Checkpoints", "StepperState", "capture", "numerics", "restore"]
+__all__ = [
+    "FORMAT",
+    "LATER_OPTIONS",
+    "Checkpoints",
+    "StepperState",
+    "capture",
+    "numerics",
+    "restore",
+]
 
 #: The ``format`` of a finite-element checkpoint (:mod:`swellgrow.io.fem_checkpoint`).
 FORMAT = "fem"
@@ -109,6 +117,11 @@ def numerics(sol: Any, t_end: float, outs: list[float]) -> dict[str, Any]:
     )
     # as a checkpoint's JSON reads back (tuples as lists, inf as "inf"): comparable
     return json.loads(json.dumps(_plain(settings), allow_nan=False))
+
+
+#: ``FemOptions`` fields added after checkpoints were first written, with the value
+#: that a checkpoint written without them ran with (so that it still resumes)
+LATER_OPTIONS: dict[str, Any] = {"mass_lumping": False, "volume_stabilization": 0.0}
 
 
 def _plain(obj: Any) -> Any:
@@ -225,7 +238,8 @@ def restore(
             "ranks only (the dofs are numbered per partition)"
         )
     _refuse(sol, problem)
-    old = saved.get("numerics") or {}
+    # options added after a checkpoint was written had these values before them
+    old = {**LATER_OPTIONS, **(saved.get("numerics") or {})}
     diff = [f"{k} {old.get(k)!r} -> {v!r}" for k, v in settings.items() if old.get(k) != v]
     if diff:
         problem = (

@@ -68,6 +68,11 @@ class FemSolver:
 
     def __init__(self, problem: FemProblem, body: Any, loading: Any, options: FemOptions):
         _check_problem(problem, body)
+        beta = options.volume_stabilization
+        if not (math.isfinite(beta) and beta >= 0.0):
+            raise ParameterError(
+                f"volume_stabilization: a finite beta >= 0 (units of G), got {beta!r}"
+            )
         law = problem.law
         self.problem, self.body, self.loading, self.options = problem, body, loading, options
         ds_surface = self._spaces(problem, body, options)
@@ -98,6 +103,8 @@ class FemSolver:
             wall_rounding=problem.wall_rounding,
             surface_tension=problem.surface_tension,
             wall_multipliers=self.multipliers and self.multipliers.fields,
+            lumped_weight=self._lumped_weight() if options.mass_lumping else None,
+            volume_stabilization=options.volume_stabilization,
         )
         #: the walls' part of the residual's arguments (the stability check's tangent
         #: includes the contact's penalty stiffness; none for "vi": no wall term)
@@ -208,6 +215,20 @@ class FemSolver:
         self.dx_body = self.dx(regions["body"]) if self.has_medium else self.dx
         self.dx_medium = self.dx(regions["medium"]) if self.has_medium else None
         return self.ds(body.boundaries["surface"])
+
+    def _lumped_weight(self) -> Any:
+        """The weight of the lumped terms: the cell mean of ``r`` (axisymmetric), else 1.
+
+        The vertex rule samples the weight at the nodes, where ``r`` vanishes on the
+        axis; its value at the cell's centre (exact for straight cells) keeps every
+        node's lumped mass positive.
+        """
+        if self.kin.dimension != "axisymmetric":
+            return 1.0
+        D0 = fem.functionspace(self.body.mesh, ("Discontinuous Lagrange", 0))
+        r_cell = fem.Function(D0, name="r_cell")
+        r_cell.interpolate(lambda X: X[0])
+        return r_cell
 
     def _bookkeeping(self, problem: FemProblem, law: Any, kin: Kinematics) -> None:
         """The differential dofs (error control), the averages' forms and the statistics."""

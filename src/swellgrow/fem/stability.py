@@ -19,9 +19,7 @@ algebraic criterion, never by a Newton failure:
   displacement space, with no discrete pressure that could make grid-scale modes
   spuriously soft (the mixed tangent does, in the large-strain states of a growing
   body: docs/fem.md, "Element pair"), and its drained bulk modulus is the osmotic one,
-  finite for ``K = inf``, so nothing locks.  The remaining asymmetry of either
-  (round-off, and the load stiffness of a follower pressure, symmetric on a closed
-  surface) is measured and reported.
+  finite for ``K = inf``, so nothing locks.  Either's asymmetry is measured and reported.
 * **inertia.**  Sylvester's law of inertia with the Haynsworth additivity
   ``In(K) = In(K_pp) + In(K_uu - K_up K_pp^-1 K_pu)``: the number of negative
   eigenvalues of the condensed stiffness (the energy of a displacement with the
@@ -30,10 +28,10 @@ algebraic criterion, never by a Newton failure:
   a stable saddle point has one negative eigenvalue per constraint unknown (``q``
   undrained, and a confining medium's pressure ``p`` either way), for ``K/G`` finite
   (``K_qq = -Jg/k`` times a mass matrix) and for ``K/G = inf`` (a full-rank
-  constraint) alike; a factorisation of ``K_pp`` reads the tiny cell-wise pivots
-  ``-Jg/k`` of a discontinuous ``q`` as null and miscounts.  Drained, the pointwise
-  2x2 block of ``(q, s)`` has one negative direction where ``K/G`` is large, so the
-  displacement-only matrix carries the count itself.
+  constraint) alike (a factorisation of ``K_pp`` reads the tiny pivots ``-Jg/k`` of a
+  discontinuous ``q`` as null and miscounts).  Drained, the pointwise 2x2 block of
+  ``(q, s)`` has one negative direction where ``K/G`` is large, so the displacement-only
+  matrix carries the count itself.
   The rigid axial translation the solver pins at one node leaves the inertia of the
   rest unchanged (the energy is translation invariant).  A body against walls
   (eq:traction_Bc replaced by the walls' penalty) has the penalty energy's Hessian in
@@ -173,8 +171,9 @@ class StabilityReport:
 
 
 # --------------------------------------------------------------------------- forms
-def _residual(solver: Any, tests):
-    """The solver's residual at frozen growth and chemical potential, tested with ``tests``."""
+def _residual(solver: Any, tests, stabilized: bool = False):
+    """The residual at frozen growth and ``m`` tested with ``tests``; ``stabilized``: with
+    the solve's volume stabilization (undrained; the drained condensation has ``c = 0``)."""
     _, _, _, m, G = ufl.split(solver.w)[: len(forms.FIELDS)]
     res = forms.residual(
         solver.law,
@@ -192,6 +191,7 @@ def _residual(solver: Any, tests):
         G_fixed=G,
         m_fixed=m,
         surface_tension=solver.problem.surface_tension,
+        volume_stabilization=solver.options.volume_stabilization if stabilized else 0.0,
         # the walls' penalty energy k R(-g) has the symmetric, positive semi-definite
         # Hessian k R'(-g) (n . du)(n . v): contact can only stiffen the body
         **solver.wall_arguments,
@@ -235,7 +235,7 @@ def _tangent_form(solver: Any, response: str):
     if response == "undrained":
         # the weights of the module docstring: Jg on the constraint; m and F^g held
         weighted = _restricted(solver, tests, {"q": c.Jg})
-        res = ufl.replace(_residual(solver, tests), {tests: weighted})
+        res = ufl.replace(_residual(solver, tests, True), {tests: weighted})
         return ufl.derivative(res, solver.w, _restricted(solver, trial, {"q": 1.0}))
     res = ufl.replace(_residual(solver, tests), {tests: _restricted(solver, tests, {})})
     K_uu = ufl.derivative(res, solver.w, _restricted(solver, trial, {}))
