@@ -90,10 +90,7 @@ def test_volume_stabilisation_removes_the_taylor_hood_pairs_early_flip(law_eps):
     assert counts[0] > 0 and counts[1] == 0
 
 
-def test_bad_volume_stabilization_is_refused(law_eps):
-    law, _ = law_eps
-    body = build_mesh("sphere", "axisymmetric", 0)
-    for beta in (-1.0, float("nan"), float("inf")):
-        with pytest.raises(ParameterError, match="volume_stabilization"):
-            options = FemOptions(volume_stabilization=beta)
-            FemSolver(FemProblem(law, 0.0), body, ConstantPressure(0.0), options)
+@pytest.mark.parametrize("beta", [-1.0, float("nan"), float("inf")])
+def test_bad_volume_stabilization_is_refused(beta):
+    with pytest.raises(ParameterError, match="volume_stabilization"):
+        FemOptions(volume_stabilization=beta)

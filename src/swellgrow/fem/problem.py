@@ -203,6 +203,13 @@ class FemOptions:
     mass_lumping: bool = False
     volume_stabilization: float = 0.0
 
+    def __post_init__(self) -> None:
+        beta = self.volume_stabilization
+        if not (math.isfinite(beta) and beta >= 0.0):
+            raise ParameterError(
+                f"volume_stabilization: a finite beta >= 0 (units of G), got {beta!r}"
+            )
+
 
 def free_swelling_stretch(law: Law) -> tuple[float, float, float]:
     """``(phi_f, q_f, lambda_f)`` of the stress-free swollen state in the bath (``F^g = I``).

@@ -68,11 +68,6 @@ class FemSolver:
 
     def __init__(self, problem: FemProblem, body: Any, loading: Any, options: FemOptions):
         _check_problem(problem, body)
-        beta = options.volume_stabilization
-        if not (math.isfinite(beta) and beta >= 0.0):
-            raise ParameterError(
-                f"volume_stabilization: a finite beta >= 0 (units of G), got {beta!r}"
-            )
         law = problem.law
         self.problem, self.body, self.loading, self.options = problem, body, loading, options
         ds_surface = self._spaces(problem, body, options)
