@@ -5,7 +5,10 @@ Python's cyclic collector, so a solver whose SNES held one of its bound methods 
 collected: every run left its meshes, matrices and the MPI communicators duplicated for
 them alive, and a process that ran a few hundred solves (the test suite, a sweep) ran
 out of communicators (MPICH's MPI_ERR_OTHER, or a crash). These tests fail if any PETSc
-callback keeps its solver alive again.
+callback keeps its solver alive again. ``FemSolver.destroy`` frees the PETSc objects at
+one point of the program rather than at the collector's, whose timing differs between MPI
+ranks (a parallel MUMPS factorisation destroyed on one rank while the other closed a file
+hung the two-rank CLI run); ``solve_fem`` calls it after every run.
 """
 
 from __future__ import annotations
@@ -93,3 +96,18 @@ def test_runs_leave_no_solver_alive(linear):
         result = solve_fem_scenario(parse_scenario(src))
         assert result.complete
     assert _live_solvers() == before
+
+
+def test_destroy_frees_the_petsc_objects_at_once_and_twice_is_harmless():
+    """solve_fem destroys its solver on every rank at the same point (collective)."""
+    law, eps, _ = fem_parameters(parse_scenario(_source()))
+    body = build_mesh("sphere", "axisymmetric", 0)
+    sol = FemSolver(FemProblem(law, eps), body, ConstantPressure(0.0), FemOptions())
+    sol.initial_state()
+    snes = sol.step_problem.solver
+    assert snes.handle != 0
+    w = sol.w.x.array.copy()
+    sol.destroy()
+    assert snes.handle == 0 and sol.static_problem.solver.handle == 0
+    sol.destroy()
+    assert (sol.w.x.array == w).all(), "the solver's functions keep their values"

@@ -272,5 +272,10 @@ class IterativeSetup:
         A.copy(P, structure=PETSc.Mat.Structure.SAME_NONZERO_PATTERN)
         P.axpy(1.0, self.schur, structure=PETSc.Mat.Structure.SUBSET_NONZERO_PATTERN)
 
+    def destroy(self) -> None:
+        """Destroy the PETSc objects this set-up made (the solver's own are its)."""
+        for obj in (self.P, self.schur, self.near_nullspace, *(is_ for _, is_ in self.splits)):
+            obj.destroy()
+
     def _count(self, ksp: PETSc.KSP, b: PETSc.Vec, x: PETSc.Vec) -> None:
         self.stats["krylov_iterations"] += ksp.getIterationNumber()

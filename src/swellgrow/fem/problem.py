@@ -9,7 +9,7 @@ solver here: :class:`swellgrow.fem.solver.FemSolver` takes them.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -36,8 +36,10 @@ __all__ = [
     "FemOptions",
     "FemProblem",
     "Wall",
+    "check_problem",
     "element_pair",
     "free_swelling_stretch",
+    "wall_planes",
 ]
 
 
@@ -242,3 +244,52 @@ def element_pair(name: str | None, cell: Any) -> str:
             "not inf-sup stable on general triangle and tetrahedron meshes; use 'Q2-Q1'"
         )
     return name
+
+
+def _as3(v: Sequence[float], name: str) -> tuple[float, float, float]:
+    """A wall's 2 or 3 coordinates as a 3-vector."""
+    v = tuple(float(c) for c in v)
+    if len(v) not in (2, 3) or not all(math.isfinite(c) for c in v):
+        raise ParameterError(f"wall {name}: 2 or 3 finite numbers, got {v!r}")
+    return v + (0.0,) * (3 - len(v))
+
+
+def _unit3(n: Sequence[float]) -> tuple[float, float, float]:
+    """A wall's normal as a unit 3-vector."""
+    v = np.array(_as3(n, "normal"))
+    norm = float(np.linalg.norm(v))
+    if norm == 0.0:
+        raise ParameterError("wall normal: must not be zero")
+    return tuple(float(c) for c in v / norm)
+
+
+def wall_planes(walls: Sequence[Wall]) -> tuple[tuple[tuple[float, ...], tuple[float, ...]], ...]:
+    """Each wall's point and unit normal as 3-vectors (a 2D wall's padded with 0).
+
+    Raises
+    ------
+    ParameterError
+        For a point or normal not of 2 or 3 finite numbers, or a zero normal.
+    """
+    return tuple((_as3(wl.point, "point"), _unit3(wl.normal)) for wl in walls)
+
+
+def check_problem(problem: FemProblem, body: Any) -> None:
+    """Refuse a problem the body cannot run: diffusion, the held surface, the fluxes."""
+    if problem.transient and problem.eps <= 0.0:
+        raise ParameterError("transient diffusion needs tau_g/tau_d finite (eps > 0)")
+    held = problem.mu_surface is not None
+    if not held and problem.eps == 0.0:
+        raise ParameterError(
+            "mu_surface = None (no boundary at a given chemical potential) needs finite "
+            "diffusion: with tau_g/tau_d = inf mu would be undetermined"
+        )
+    for name, j in problem.fluxes:
+        if name not in body.boundaries:
+            raise ParameterError(
+                f"fluxes: no boundary {name!r} (the mesh has {sorted(body.boundaries)})"
+            )
+        if name == "surface" and held:
+            raise ParameterError("fluxes: the surface holds mu; set mu_surface = None")
+        if not math.isfinite(j):
+            raise ParameterError(f"fluxes: the flux on {name!r} must be finite, got {j!r}")

@@ -201,6 +201,37 @@ def solve_fem(
         )
     wall0 = _time.perf_counter()
     sol = FemSolver(problem, body, loading, options)
+    try:
+        return _march(
+            sol,
+            loading,
+            options,
+            t_end,
+            outs,
+            progress,
+            on_output,
+            wall0,
+            (checkpoint_every, on_checkpoint),
+            resume,
+        )
+    finally:
+        sol.destroy()  # on every rank here, not whenever each rank's collector runs
+
+
+def _march(
+    sol: FemSolver,
+    loading: Any,
+    options: FemOptions,
+    t_end: float,
+    outs: list[float],
+    progress: Callable[[float], None] | None,
+    on_output: Callable[[FemOutput], None] | None,
+    wall0: float,
+    checkpointing: tuple[float | None, Callable[[dict[str, Any]], None] | None],
+    resume: dict[str, Any] | None,
+) -> FemRun:
+    """:func:`solve_fem`'s time integration by ``sol``, from ``t = 0`` or from ``resume``."""
+    checkpoint_every, on_checkpoint = checkpointing
     rec = _Records(sol, loading, on_output, wall0)
     switcher = None
     if options.check_stability and options.after_instability == "branch":

@@ -37,8 +37,10 @@ from swellgrow.fem.problem import (
     PETSC_DEFAULTS,
     FemOptions,
     FemProblem,
+    check_problem,
     element_pair,
     free_swelling_stretch,
+    wall_planes,
 )
 from swellgrow.fem.wall_bounds import VI_PETSC_OPTIONS, WallBounds, contact_method
 from swellgrow.physics.walls import check_wall_rounding
@@ -46,28 +48,11 @@ from swellgrow.physics.walls import check_wall_rounding
 __all__ = ["FemSolver"]
 
 
-def _as3(v: Sequence[float], name: str) -> tuple[float, float, float]:
-    """A wall's 2 or 3 coordinates as a 3-vector."""
-    v = tuple(float(c) for c in v)
-    if len(v) not in (2, 3) or not all(math.isfinite(c) for c in v):
-        raise ParameterError(f"wall {name}: 2 or 3 finite numbers, got {v!r}")
-    return v + (0.0,) * (3 - len(v))
-
-
-def _unit3(n: Sequence[float]) -> tuple[float, float, float]:
-    """A wall's normal as a unit 3-vector."""
-    v = np.array(_as3(n, "normal"))
-    norm = float(np.linalg.norm(v))
-    if norm == 0.0:
-        raise ParameterError("wall normal: must not be zero")
-    return tuple(float(c) for c in v / norm)
-
-
 class FemSolver:
     """The discrete problem on one mesh: spaces, forms, Newton solvers and the stepper."""
 
     def __init__(self, problem: FemProblem, body: Any, loading: Any, options: FemOptions):
-        _check_problem(problem, body)
+        check_problem(problem, body)
         law = problem.law
         self.problem, self.body, self.loading, self.options = problem, body, loading, options
         ds_surface = self._spaces(problem, body, options)
@@ -82,7 +67,7 @@ class FemSolver:
         s_dot = c0 * s + c1 * s_n + c2 * s_nm1
         tests = ufl.TestFunction(V)
         # forms.residual works in 3-vectors: a 2D wall's point and normal get a zero third
-        walls = tuple((_as3(wl.point, "point"), _unit3(wl.normal)) for wl in problem.walls)
+        walls = wall_planes(problem.walls)
         check_wall_rounding([n for _, n in walls], problem.wall_rounding)
         penalty = self._contact_method(walls)
         common = dict(
@@ -152,6 +137,8 @@ class FemSolver:
         self.bounds = self._attach_bounds(walls)
         self._bookkeeping(problem, law, kin)
         self.linear_setup = [IterativeSetup(self, nl) for nl in self._iterative_problems()]
+        #: the stability check's kept count (swellgrow.fem.inertia), made at its first
+        self.kept_inertia: Any = None
 
     def _spaces(self, problem: FemProblem, body: Any, options: FemOptions) -> Any:
         """The kinematics, the mixed space and its functions, constants and measures.
@@ -520,6 +507,27 @@ class FemSolver:
         zero = fem.Function(Vcc)
         bcs.append(fem.dirichletbc(zero, dofs, Vc))
 
+    def destroy(self) -> None:
+        """Destroy the solver's PETSc objects now: its SNES, matrices and factorisations.
+
+        Collective: under MPI every rank calls it at the same point of the program, as
+        :func:`swellgrow.fem.solve.solve_fem` does after its run.  Left to Python's
+        collector, which runs at different times on different ranks, the destruction of
+        a parallel MUMPS factorisation (itself collective) can meet another collective
+        operation on the other rank and hang.  The solver cannot solve afterwards; its
+        functions (``w``) keep their values.  Calling it twice does nothing more.
+        """
+        if self.kept_inertia is not None:
+            self.kept_inertia.destroy()
+            self.kept_inertia = None
+        for setup in self.linear_setup:
+            setup.destroy()
+        self.linear_setup = []
+        for nl in (self.step_problem, self.static_problem):
+            for obj in (nl.solver, nl.A, nl.P_mat, nl.b, nl.x):
+                if obj is not None:
+                    obj.destroy()
+
     def averages(self) -> dict[str, float]:
         """Volume averages of the current state (reference-volume weighted)."""
         jbar = self._integral("J") / self.V0
@@ -675,24 +683,3 @@ class FemSolver:
                         time=0.0,
                     )
         self.eps_over_g.value = eps_target
-
-
-def _check_problem(problem: FemProblem, body: Any) -> None:
-    """Refuse a problem the body cannot run: diffusion, the held surface, the fluxes."""
-    if problem.transient and problem.eps <= 0.0:
-        raise ParameterError("transient diffusion needs tau_g/tau_d finite (eps > 0)")
-    held = problem.mu_surface is not None
-    if not held and problem.eps == 0.0:
-        raise ParameterError(
-            "mu_surface = None (no boundary at a given chemical potential) needs finite "
-            "diffusion: with tau_g/tau_d = inf mu would be undetermined"
-        )
-    for name, j in problem.fluxes:
-        if name not in body.boundaries:
-            raise ParameterError(
-                f"fluxes: no boundary {name!r} (the mesh has {sorted(body.boundaries)})"
-            )
-        if name == "surface" and held:
-            raise ParameterError("fluxes: the surface holds mu; set mu_surface = None")
-        if not math.isfinite(j):
-            raise ParameterError(f"fluxes: the flux on {name!r} must be finite, got {j!r}")

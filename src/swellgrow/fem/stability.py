@@ -260,13 +260,13 @@ def _displacement_tangent_form(solver: Any, Vu):
 
 def _kept_counter(solver: Any) -> KeptInertia:
     """The solver's :class:`~swellgrow.fem.inertia.KeptInertia` (made at the first count)."""
-    kept = solver.__dict__.get("_stability_kept")
+    kept = solver.kept_inertia
     if kept is None:
         Vu, to_parent = solver.V.sub(forms.FIELDS.index("u")).collapse()
         a = fem.form(_displacement_tangent_form(solver, Vu))
         imap, bs = solver.V.dofmap.index_map, solver.V.dofmap.index_map_bs
         kept = KeptInertia(a, np.asarray(to_parent), imap, bs)
-        solver.__dict__["_stability_kept"] = kept
+        solver.kept_inertia = kept
     return kept
 
 
