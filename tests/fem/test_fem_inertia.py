@@ -57,7 +57,7 @@ def former_matrix_values(sol) -> np.ndarray:
 
 
 def kept_matrix_values(sol):
-    K_free = sol._stability_kept._objects[1]
+    K_free = sol.kept_inertia._objects[1]
     ia, ja, values = K_free.getValuesCSR()
     return np.concatenate([ia, ja]), values.copy()
 
@@ -84,7 +84,7 @@ def test_the_kept_count_factorises_the_former_matrix(law, dimension, level):
         np.testing.assert_array_equal(pattern, pattern_0)
         np.testing.assert_array_equal(values, values_0)  # bit for bit
     # one analysis for the three states (five counts)
-    assert sol._stability_kept.analyses == 1
+    assert sol.kept_inertia.analyses == 1
 
 
 def test_the_kept_count_sees_the_negative_eigenvalues_past_biot(law):
@@ -98,7 +98,7 @@ def test_the_kept_count_sees_the_negative_eigenvalues_past_biot(law):
         assert former == kept
         counts.append(kept[0])
     assert counts[0] == 0 < counts[1] < counts[2]
-    assert sol._stability_kept.analyses == 1
+    assert sol.kept_inertia.analyses == 1
 
 
 def test_a_new_free_set_rebuilds_the_factorisation(law, monkeypatch):
@@ -110,7 +110,7 @@ def test_a_new_free_set_rebuilds_the_factorisation(law, monkeypatch):
     monkeypatch.setattr(sol, "active_contact_dofs", lambda: held)
     former, kept = both_counts(sol)
     assert former == kept and sum(kept) == len(free) - len(held)
-    assert sol._stability_kept.analyses == 2
+    assert sol.kept_inertia.analyses == 2
 
 
 def test_the_switch_returns_the_previous_setting():
