@@ -91,15 +91,18 @@ def evaluate(event: Event, t: float, y: Any, *, partial: Any = None) -> float:
     return value
 
 
-def crossed(event: Event, g_lo: float, g_hi: float) -> bool:
-    """Whether ``event`` was crossed between the values ``g_lo`` and ``g_hi`` at a step's ends."""
-    up = g_lo < 0.0 <= g_hi
-    down = g_lo > 0.0 >= g_hi
+def _in_direction(event: Event, up: bool, down: bool) -> bool:
+    """``up``, ``down`` or either, as ``event.direction`` (+1, -1, 0) asks."""
     if event.direction > 0:
         return up
     if event.direction < 0:
         return down
     return up or down
+
+
+def crossed(event: Event, g_lo: float, g_hi: float) -> bool:
+    """Whether ``event`` was crossed between the values ``g_lo`` and ``g_hi`` at a step's ends."""
+    return _in_direction(event, g_lo < 0.0 <= g_hi, g_lo > 0.0 >= g_hi)
 
 
 def locate(
@@ -161,13 +164,7 @@ def locate(
 
 def _bracketed(event: Event, f_lo: float, f_hi: float) -> bool:
     """Whether the interpolant's values at a step's ends bracket the root (``f_hi != 0``)."""
-    up = f_lo <= 0.0 < f_hi
-    down = f_lo >= 0.0 > f_hi
-    if event.direction > 0:
-        return up
-    if event.direction < 0:
-        return down
-    return up or down
+    return _in_direction(event, f_lo <= 0.0 < f_hi, f_lo >= 0.0 > f_hi)
 
 
 def find_crossings(
