@@ -313,30 +313,8 @@ def residual(
     if surface_tension:
         res += ufl.derivative(surface_energy(kin, w, surface_tension, ds_surface), w, tests)
     if walls:
-        x3 = kin.vector3(ufl.SpatialCoordinate(w.function_space.mesh)) + kin.vector3(u)
-        # one law, shared with the post-processing
-        from swellgrow.fem.contact import WALL_QUADRATURE_DEGREE, rounded_gap, wall_push
-
-        # a fixed degree: an estimated one differs between this residual and its Jacobian
-        # (30 and 42 for the surface integral on the P2 octant), so each saw its own contact
-        # set inside the facets and Newton converged only linearly after contact (measured)
-        ds_walls = ds_walls(degree=WALL_QUADRATURE_DEGREE)
-
-        # (gap, its gradient) of each obstacle: the rounded box is one, else every wall
-        if wall_rounding > 0.0:
-            obstacles = [rounded_gap(x3, walls, wall_rounding)]
-        else:
-            normals = [ufl.as_vector(normal) for _, normal in walls]
-            obstacles = [
-                (ufl.dot(x3 - ufl.as_vector(point), n), n)
-                for (point, _), n in zip(walls, normals, strict=True)
-            ]
-        shifts = wall_multipliers or [None] * len(obstacles)
-        for (gap, n), lam in zip(obstacles, shifts, strict=True):
-            if lam is not None:
-                gap = gap - lam / wall_penalty
-            push = wall_push(gap, wall_smoothing)
-            res -= wall_penalty * push * ufl.dot(n, v3) * wt * ds_walls
+        contact = (walls, ds_walls, wall_penalty, wall_smoothing, wall_rounding, wall_multipliers)
+        res = _with_wall_traction(res, kin, w, u, v3, *contact)
 
     # volume constraint
     constraint = ufl.ln(c.J) - ufl.ln(c.Jg) - s
@@ -380,4 +358,45 @@ def residual(
         res += ufl.dot(G - G_fixed, dG) * wt * dx
     else:
         res += ufl.dot(G_dot - kin.components_of(c.Lg * c.Fg), dG) * wt * dx
+    return res
+
+
+def _with_wall_traction(
+    res,
+    kin,
+    w,
+    u,
+    v3,
+    walls,
+    ds_walls,
+    wall_penalty,
+    wall_smoothing,
+    wall_rounding,
+    wall_multipliers,
+):
+    """``res`` less the walls' contact traction's virtual work (:func:`residual`'s ``walls``)."""
+    x3 = kin.vector3(ufl.SpatialCoordinate(w.function_space.mesh)) + kin.vector3(u)
+    # one law, shared with the post-processing
+    from swellgrow.fem.contact import WALL_QUADRATURE_DEGREE, rounded_gap, wall_push
+
+    # a fixed degree: an estimated one differs between this residual and its Jacobian
+    # (30 and 42 for the surface integral on the P2 octant), so each saw its own contact
+    # set inside the facets and Newton converged only linearly after contact (measured)
+    ds_walls = ds_walls(degree=WALL_QUADRATURE_DEGREE)
+
+    # (gap, its gradient) of each obstacle: the rounded box is one, else every wall
+    if wall_rounding > 0.0:
+        obstacles = [rounded_gap(x3, walls, wall_rounding)]
+    else:
+        normals = [ufl.as_vector(normal) for _, normal in walls]
+        obstacles = [
+            (ufl.dot(x3 - ufl.as_vector(point), n), n)
+            for (point, _), n in zip(walls, normals, strict=True)
+        ]
+    shifts = wall_multipliers or [None] * len(obstacles)
+    for (gap, n), lam in zip(obstacles, shifts, strict=True):
+        if lam is not None:
+            gap = gap - lam / wall_penalty
+        push = wall_push(gap, wall_smoothing)
+        res -= wall_penalty * push * ufl.dot(n, v3) * kin.weight * ds_walls
     return res
