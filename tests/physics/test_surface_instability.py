@@ -4,7 +4,8 @@ The thresholds (:mod:`swellgrow.physics.surface_instability`) are closed forms i
 stretch ratio ``xi = lambda_hoop/lambda_normal`` of an incompressible neo-Hookean
 half-space; a ``[stability]`` run reports the first time its surface hoop elastic stretch
 falls to the creasing estimate as the event ``crease_time`` with a note, and
-:func:`swellgrow.analysis.stability.onset` reports the same time from its own base states.
+:func:`swellgrow.analysis.stability.onset` reports the same time from its own base states;
+the run also reports when its centre passes the cavitation estimate (``cavitation_time``).
 """
 
 from __future__ import annotations
@@ -105,3 +106,20 @@ def test_a_run_without_stability_has_no_crease_event(tumor_a):
     plain = solve(dataclasses.replace(scn, stability=None))
     assert "crease_time" not in plain.events and "creasing" not in plain.message
     assert math.isfinite(plain.J_bar[-1])
+
+
+def test_tumor_case_a_centre_passes_the_cavitation_estimate_before_its_linear_onset(tumor_a):
+    """The centre's tension reaches 5 mu/2 at about 4.34 tau_g (4.48 days), after the
+    creasing estimate and before the drained Y_l onset."""
+    from swellgrow.models.stability_check import central_cavitation_margin
+
+    scn, res = tumor_a
+    t_cav = res.events["cavitation_time"]
+    t_cr, t_c = res.events["crease_time"], res.events["instability_time"]
+    assert t_cav is not None and t_cr < t_cav < t_c
+    assert 4.2 < t_cav < 4.4
+    margin = central_cavitation_margin(res.profiles)
+    i = int(np.searchsorted(res.t, t_cav))
+    assert margin[i - 1] > 0.0 >= margin[i]
+    assert np.interp(t_cav, res.t, margin) == pytest.approx(0.0, abs=1e-12)
+    assert f"{t_cav:.4g}" in res.message and "cavitation estimate" in res.message

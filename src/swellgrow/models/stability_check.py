@@ -7,7 +7,9 @@ stability).  :class:`swellgrow.models.spherical.SphericalDriver` records the sta
 calls these helpers: the degrees analysed, the margins of each state, the lowest margin
 and its degree at each output time, the first time a margin crosses zero, and the first
 time the surface passes the creasing estimate
-(:func:`~swellgrow.physics.surface_instability.crease_equibiaxial_stretch`).
+(:func:`~swellgrow.physics.surface_instability.crease_equibiaxial_stretch`), and the
+first time the centre's tension passes the cavitation estimate
+(:func:`~swellgrow.physics.cavitation.cavitation_tension`).
 """
 
 from __future__ import annotations
@@ -21,10 +23,14 @@ import numpy as np
 from swellgrow.errors import ConvergenceError
 from swellgrow.models.blas_threads import one_blas_thread
 from swellgrow.numerics import spherical_fv as fv
+from swellgrow.physics.cavitation import CAVITATION_TENSION
 from swellgrow.physics.surface_instability import CREASE_STRETCH_RATIO, crease_equibiaxial_stretch
 from swellgrow.scenario.schema import StabilitySpec
 
 __all__ = [
+    "cavitation_note",
+    "cavitation_time",
+    "central_cavitation_margin",
     "crease_note",
     "crease_time",
     "first_crossing",
@@ -192,6 +198,21 @@ def surface_hoop_stretch(profiles: dict[str, np.ndarray], R: np.ndarray) -> np.n
     return profiles["r"][:, -1] / (R[-1] * np.cbrt(profiles["Js"][:, -1]) * lt_g)
 
 
+def _first_fall(t: np.ndarray, values: np.ndarray, level: float) -> float | None:
+    """The first time ``values`` falls to ``level``, interpolated linearly between the
+    output times ``t`` that bracket it; ``t[0]`` if it starts there, ``None`` if never
+    (NaN entries are skipped)."""
+    below = np.nonzero(np.isfinite(values) & (values <= level))[0]
+    if below.size == 0:
+        return None
+    i = int(below[0])
+    if i == 0 or not np.isfinite(values[i - 1]):
+        return float(t[i])
+    return float(
+        t[i - 1] + (t[i] - t[i - 1]) * (values[i - 1] - level) / (values[i - 1] - values[i])
+    )
+
+
 def crease_time(t: np.ndarray, hoop: np.ndarray) -> float | None:
     """The first time the surface hoop stretch ``hoop`` falls to the creasing estimate.
 
@@ -199,14 +220,41 @@ def crease_time(t: np.ndarray, hoop: np.ndarray) -> float | None:
     ``None`` when ``hoop`` stays above :func:`crease_equibiaxial_stretch` (NaN entries
     are skipped).
     """
-    level = crease_equibiaxial_stretch()
-    below = np.nonzero(np.isfinite(hoop) & (hoop <= level))[0]
-    if below.size == 0:
-        return None
-    i = int(below[0])
-    if i == 0 or not np.isfinite(hoop[i - 1]):
-        return float(t[i])
-    return float(t[i - 1] + (t[i] - t[i - 1]) * (hoop[i - 1] - level) / (hoop[i - 1] - hoop[i]))
+    return _first_fall(t, hoop, crease_equibiaxial_stretch())
+
+
+def central_cavitation_margin(profiles: dict[str, np.ndarray]) -> np.ndarray:
+    """``1 - T/T_cav`` at the centre, per output time (below 0: past the estimate).
+
+    ``T`` is the hydrostatic Cauchy tension ``(T_r + 2 T_theta)/3`` of the innermost
+    cell, ``T_cav`` the cavitation estimate
+    :func:`~swellgrow.physics.cavitation.cavitation_tension` of its network stretch
+    ``(Je Js)^(1/3)``, both in units of ``G``.
+
+    Parameters
+    ----------
+    profiles : dict of numpy.ndarray
+        A spherical result's profiles (``T_r``, ``T_theta``, ``Je``, ``Js``), each of shape
+        ``(n_times, n_cells)``.
+    """
+    tension = (profiles["T_r"][:, 0] + 2.0 * profiles["T_theta"][:, 0]) / 3.0
+    stretch = np.cbrt(profiles["Je"][:, 0] * profiles["Js"][:, 0])
+    return 1.0 - tension * stretch / CAVITATION_TENSION
+
+
+def cavitation_time(t: np.ndarray, margin: np.ndarray) -> float | None:
+    """The first time :func:`central_cavitation_margin` ``margin`` falls to 0 (or ``None``)."""
+    return _first_fall(t, margin, 0.0)
+
+
+def cavitation_note(t_cavitation: float) -> str:
+    """What a result's message says when the centre passes the cavitation estimate."""
+    return (
+        f"the centre's hydrostatic tension passes the cavitation estimate 5 mu/2 at t = "
+        f"{t_cavitation:.4g} tau_g (incompressible neo-Hookean, undrained, Ball 1982; mu the "
+        "network's current shear modulus): a void may open there, which the Y_l analysis "
+        "of smooth modes cannot see"
+    )
 
 
 def crease_note(t_crease: float) -> str:
