@@ -96,6 +96,10 @@ def test_runs_leave_no_solver_alive(linear):
         result = solve_fem_scenario(parse_scenario(src))
         assert result.complete
     assert _live_solvers() == before
+    from petsc4py import PETSc
+
+    left = [k for k in PETSc.Options().getAll() if k.startswith("swellgrow_") and "fieldsplit" in k]
+    assert left == [], "a destroyed solver's fieldsplit options stayed in PETSc's database"
 
 
 def test_destroy_frees_the_petsc_objects_at_once_and_twice_is_harmless():

@@ -215,6 +215,9 @@ class IterativeSetup:
         db, prefix = PETSc.Options(), snes.getOptionsPrefix()
         present = tuple(f"fieldsplit_{name}_" for name, _ in self.splits)
         extra = MEDIUM_OPTIONS if solver.has_medium else {}
+        #: this solver's entries in PETSc's (global) database, removed by destroy: the
+        #: splits' below and ``pc_fieldsplit_type``, which outlives NonlinearProblem's tidying
+        self.db_keys = [prefix + key for key in {**extra, **solver._petsc}]
         for key, value in {**extra, **solver._petsc}.items():
             if key.startswith(present):
                 db[prefix + key] = value
@@ -273,9 +276,15 @@ class IterativeSetup:
         P.axpy(1.0, self.schur, structure=PETSc.Mat.Structure.SUBSET_NONZERO_PATTERN)
 
     def destroy(self) -> None:
-        """Destroy the PETSc objects this set-up made (the solver's own are its)."""
+        """Destroy the PETSc objects this set-up made (the solver's own are its), and take
+        its splits' options out of PETSc's database, where a later solver with the same
+        prefix would otherwise find them."""
         for obj in (self.P, self.schur, self.near_nullspace, *(is_ for _, is_ in self.splits)):
             obj.destroy()
+        db = PETSc.Options()
+        for name in self.db_keys:
+            db.delValue(name)
+        self.db_keys = []
 
     def _count(self, ksp: PETSc.KSP, b: PETSc.Vec, x: PETSc.Vec) -> None:
         self.stats["krylov_iterations"] += ksp.getIterationNumber()
