@@ -17,6 +17,7 @@ from __future__ import annotations
 import tomllib
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from swellgrow.fem.meshes import build_mesh
@@ -69,3 +70,42 @@ def test_the_undrained_check_flips_where_the_tension_passes_twice_mu(sphere):
     assert undrained.eigenvalues[0] < -100.0
     # the conforming drained check: the l = 2 mode of the free sphere, untouched
     assert drained.stable and drained.eigenvalues[0] > 5.0
+
+
+def _static_determinant_sign(sol: FemSolver) -> float:
+    """The sign of the determinant of the static (frozen-growth) problem's Jacobian: the
+    step's own tangent as its size goes to 0 (MUMPS LU, ICNTL(33))."""
+    from petsc4py import PETSc
+
+    snes = sol.static_problem.solver
+    J, P, _ = snes.getJacobian()
+    snes.computeJacobian(sol.w.x.petsc_vec, J, P)
+    ksp = PETSc.KSP().create(J.getComm())
+    try:
+        ksp.setOperators(J)
+        ksp.setType("preonly")
+        pc = ksp.getPC()
+        pc.setType("lu")
+        pc.setFactorSolverType("mumps")
+        pc.setFactorSetUpSolverType()
+        pc.getFactorMatrix().setMumpsIcntl(33, 1)
+        ksp.setUp()
+        return float(np.sign(pc.getFactorMatrix().getMumpsRinfog(12)))
+    finally:
+        ksp.destroy()
+
+
+def test_the_step_tangent_passes_through_zero_past_twice_mu(sphere):
+    """The drained counterpart: the mixed frozen-growth Jacobian (``m`` and ``s`` free),
+    the matrix a step solves as its size goes to 0, keeps one determinant sign below
+    ``T = 2 mu`` and changes it, again and again, past it (singular points between:
+    impasses of the discrete problem that the continuum does not have)."""
+    below = [_static_determinant_sign_at(sphere, r) for r in (0.80, 0.90, 0.98)]
+    above = [_static_determinant_sign_at(sphere, r) for r in (1.03, 1.08, 1.13, 1.21)]
+    assert len(set(below)) == 1, below
+    assert any(s != below[0] for s in above), above
+
+
+def _static_determinant_sign_at(sol: FemSolver, ratio: float) -> float:
+    _under_tension(sol, ratio)
+    return _static_determinant_sign(sol)
