@@ -109,3 +109,12 @@ def test_the_step_tangent_passes_through_zero_past_twice_mu(sphere):
 def _static_determinant_sign_at(sol: FemSolver, ratio: float) -> float:
     _under_tension(sol, ratio)
     return _static_determinant_sign(sol)
+
+
+def test_the_stop_diagnosis_measures_the_tension_over_twice_mu(sphere):
+    """What a failed run's message quotes: exact on the homogeneous state."""
+    from swellgrow.fem.solve import tension_over_two_mu
+
+    for ratio in (0.5, 1.1):
+        _under_tension(sphere, ratio)
+        assert tension_over_two_mu(sphere) == pytest.approx(ratio, rel=1e-6)

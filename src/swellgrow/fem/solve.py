@@ -71,6 +71,7 @@ from swellgrow.fem.problem import (
     free_swelling_stretch,
 )
 from swellgrow.fem.solver import FemSolver
+from swellgrow.physics.cavitation import ISOCHORIC_POSITIVITY_TENSION
 
 __all__ = [
     "AFTER_INSTABILITY",
@@ -525,20 +526,53 @@ def _lost(rep: Any, prev: float, t_unstable: float, t: float) -> str:
     )
 
 
+def tension_over_two_mu(sol: FemSolver) -> float:
+    """The body's largest hydrostatic tension over ``2 mu`` (cell means; all ranks).
+
+    ``mu = G/lambda`` is the network's current shear modulus, ``lambda = (Je Js)^(1/3)``
+    (:func:`swellgrow.physics.cavitation.isochoric_positivity_tension`). Past 1 the mixed
+    pair's tangents have spurious singular points and negative eigenvalues (docs/fem.md,
+    "Element pair and stability check"). Collective under MPI.
+    """
+    c = sol.cst
+    ratio = ufl.tr(c.T) / 3.0 * (c.Je * c.Js) ** (1.0 / 3.0) / ISOCHORIC_POSITIVITY_TENSION
+    D0 = fem.functionspace(sol.body.mesh, ("Discontinuous Lagrange", 0))
+    f = fem.Function(D0)
+    f.interpolate(fem.Expression(ratio, D0.element.interpolation_points))
+    n = D0.dofmap.index_map.size_local
+    cells = np.arange(n)
+    if sol.has_medium:  # the growing body's cells only
+        cells = sol.body.cell_tags.find(sol.body.regions["body"])
+        cells = cells[cells < n]
+    local = float(f.x.array[cells].max()) if cells.size else -math.inf
+    return float(sol.comm.allreduce(local, op=MPI.MAX))
+
+
 def _stop_diagnosis(sol: FemSolver, events: dict[str, Any]) -> str:
     """The tangent at the last accepted state, for a run whose steps collapsed.
 
     A Newton failure that no step size cures, with the inertia still stable, is what
     the approach to a bifurcation looks like (the tangent turning singular): say how
-    close the smallest eigenvalue is to zero, so the failure is not a bare one.
+    close the smallest eigenvalue is to zero, so the failure is not a bare one.  Past
+    a hydrostatic tension of ``2 mu`` (:func:`tension_over_two_mu`) the discrete
+    tangent also turns singular spuriously: say so.
     """
+    ratio = tension_over_two_mu(sol)
+    events["tension_over_2mu_at_stop"] = ratio
+    spurious = (
+        f"; its largest hydrostatic tension is {ratio:.3g} times 2 mu (mu the network's "
+        "current shear modulus), past which the element pair's tangent has spurious "
+        "singular points (docs/fem.md, known limits)"
+        if ratio > 1.0
+        else ""
+    )
     if not sol.options.check_stability:
-        return ""
+        return spurious
     from swellgrow.fem.stability import stability_check
 
     rep = stability_check(sol, n=1)
     if not len(rep.eigenvalues):
-        return ""
+        return spurious
     value = float(rep.eigenvalues[0])
     events["stability_margin_at_stop"] = value
     mode = f", mode l = {rep.mode_l}" if rep.mode_l is not None else ""
@@ -546,7 +580,7 @@ def _stop_diagnosis(sol: FemSolver, events: dict[str, Any]) -> str:
         f"; the frozen-growth tangent there is {'un' if not rep.stable else ''}stable, "
         f"its smallest eigenvalue {value:.4g} G/R0^2{mode} (near 0: the symmetric path "
         "is at a bifurcation; of order one: the discrete step failed where the "
-        "continuum is stable, docs/fem.md, known limits)"
+        "continuum is stable, docs/fem.md, known limits)" + spurious
     )
 
 
