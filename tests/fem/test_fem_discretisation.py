@@ -90,7 +90,7 @@ def test_volume_stabilisation_removes_the_taylor_hood_pairs_early_flip(law_eps):
     assert counts[0] > 0 and counts[1] == 0
 
 
-@pytest.mark.parametrize("beta", [-1.0, float("nan"), float("inf")])
+@pytest.mark.parametrize("beta", [-1.0, float("nan"), float("inf"), "10", None, True])
 def test_bad_volume_stabilization_is_refused(beta):
     with pytest.raises(ParameterError, match="volume_stabilization"):
         FemOptions(volume_stabilization=beta)

@@ -60,9 +60,10 @@ def test_weak_method_calls_while_the_object_lives_and_refuses_after():
         call(1)
 
 
-def test_weak_method_refuses_a_plain_function():
-    with pytest.raises(TypeError, match="bound method"):
-        weak_method(len)
+@pytest.mark.parametrize("func", [len, print, lambda x: x])
+def test_weak_method_refuses_what_is_not_a_bound_method(func):
+    with pytest.raises(TypeError, match="weak_method needs a bound method"):
+        weak_method(func)
 
 
 def test_a_dropped_solver_is_collected():
@@ -73,6 +74,25 @@ def test_a_dropped_solver_is_collected():
     del sol
     gc.collect()
     assert ref() is None, "a FemSolver outlived its last reference"
+
+
+def test_a_dropped_iterative_solver_is_collected_with_its_fieldsplit():
+    from petsc4py import PETSc
+
+    law, eps, _ = fem_parameters(parse_scenario(_source()))
+    body = build_mesh("sphere", "axisymmetric", 0)
+    options = FemOptions(linear="iterative")
+    sol = FemSolver(FemProblem(law, eps), body, ConstantPressure(0.0), options)
+    assert len(sol.linear_setup) == 2
+    keys = [k for setup in sol.linear_setup for k in setup.db_keys]
+    refs = [weakref.ref(sol), *(weakref.ref(setup) for setup in sol.linear_setup)]
+    del sol
+    gc.collect()
+    try:
+        assert all(r() is None for r in refs), "an iterative solver or its set-up outlived it"
+    finally:  # not destroyed: its options are still in PETSc's database
+        for key in keys:
+            PETSc.Options().delValue(key)
 
 
 @pytest.mark.parametrize("linear", ["direct", "iterative"])

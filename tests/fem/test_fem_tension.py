@@ -81,18 +81,20 @@ def _static_determinant_sign(sol: FemSolver) -> float:
     J, P, _ = snes.getJacobian()
     snes.computeJacobian(sol.w.x.petsc_vec, J, P)
     ksp = PETSc.KSP().create(J.getComm())
+    ksp.setOperators(J)
+    ksp.setType("preonly")
+    pc = ksp.getPC()
+    pc.setType("lu")
+    pc.setFactorSolverType("mumps")
+    pc.setFactorSetUpSolverType()
+    factor = pc.getFactorMatrix()
     try:
-        ksp.setOperators(J)
-        ksp.setType("preonly")
-        pc = ksp.getPC()
-        pc.setType("lu")
-        pc.setFactorSolverType("mumps")
-        pc.setFactorSetUpSolverType()
-        pc.getFactorMatrix().setMumpsIcntl(33, 1)
+        factor.setMumpsIcntl(33, 1)
         ksp.setUp()
-        return float(np.sign(pc.getFactorMatrix().getMumpsRinfog(12)))
+        return float(np.sign(factor.getMumpsRinfog(12)))
     finally:
-        ksp.destroy()
+        for obj in (factor, pc, ksp):  # each reference, as fem.inertia does
+            obj.destroy()
 
 
 def test_the_step_tangent_passes_through_zero_past_twice_mu(sphere):

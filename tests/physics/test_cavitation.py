@@ -93,16 +93,20 @@ def test_bad_void_stretches_are_refused(bad):
 
 
 def test_the_central_margin_and_its_first_passage():
-    """A centre whose tension rises linearly through 5 mu/2, and one that never reaches it."""
+    """A centre whose tension rises linearly through 5 mu/2, and one that never reaches it.
+
+    The radial and hoop stresses differ (the mean ``(T_r + 2 T_theta)/3`` is the tension)
+    and the network stretch has an elastic part ``Je != 1``."""
     t = np.array([0.0, 1.0, 2.0, 3.0])
-    lam = 1.5
+    je, js = 1.2, 2.0
+    lam = (je * js) ** (1.0 / 3.0)
     tension = np.array([0.0, 1.0, 2.0, 3.0]) * cv.cavitation_tension(lam) / 2.2
     n = len(t)
-    profiles = {
-        "T_r": np.tile(tension[:, None], (1, 3)),
-        "T_theta": np.tile(tension[:, None], (1, 3)),
-        "Je": np.ones((n, 3)),
-        "Js": np.full((n, 3), lam**3),
+    profiles = {  # T_r = T - 2 d, T_theta = T + d: their mean is T
+        "T_r": np.tile((tension - 0.2)[:, None], (1, 3)),
+        "T_theta": np.tile((tension + 0.1)[:, None], (1, 3)),
+        "Je": np.full((n, 3), je),
+        "Js": np.full((n, 3), js),
     }
     margin = central_cavitation_margin(profiles)
     np.testing.assert_allclose(margin, 1.0 - np.array([0.0, 1.0, 2.0, 3.0]) / 2.2, rtol=1e-14)

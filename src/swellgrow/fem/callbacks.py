@@ -7,11 +7,14 @@ a cycle that is never collected: the owner, its forms, meshes and PETSc objects,
 MPI communicators that DOLFINx and MUMPS duplicate for them, live until the process ends.
 A process that builds many solvers (a sweep, a study, the test suite) then runs out of
 MPI communicators. :func:`weak_method` hands PETSc a callback that holds its owner
-weakly, so the owner goes when its last Python reference does.
+weakly, so the owner goes when its last Python reference does.  (A callback of an object
+that does not own the PETSc object, such as the fieldsplit set-up of
+:mod:`swellgrow.fem.linear`, makes no cycle and needs none.)
 """
 
 from __future__ import annotations
 
+import types
 import weakref
 from collections.abc import Callable
 from typing import Any
@@ -36,7 +39,7 @@ def weak_method(method: Callable[..., Any]) -> Callable[..., Any]:
     TypeError
         If ``method`` is not a bound method.
     """
-    if getattr(method, "__self__", None) is None:
+    if not isinstance(method, types.MethodType):
         raise TypeError(f"weak_method needs a bound method, not {method!r}")
     ref = weakref.WeakMethod(method)
     name = getattr(method, "__qualname__", repr(method))

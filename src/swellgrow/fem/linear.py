@@ -47,7 +47,6 @@ from dolfinx import fem
 from petsc4py import PETSc
 
 from swellgrow.errors import ParameterError
-from swellgrow.fem.callbacks import weak_method
 
 __all__ = [
     "AUTO_THRESHOLD",
@@ -232,10 +231,10 @@ class IterativeSetup:
         dolfinx.fem.petsc.assemble_matrix(self.P, nl.J, solver.bcs)
         self.P.assemble()
         self.schur = self._schur_block(solver)
-        snes.setJacobian(weak_method(self._jacobian), self.A, self.P)
+        snes.setJacobian(self._jacobian, self.A, self.P)
         self.stats = solver.stats
         self.stats.setdefault("krylov_iterations", 0)
-        snes.getKSP().setPostSolve(weak_method(self._count))
+        snes.getKSP().setPostSolve(self._count)
 
     def _near_nullspace(self, is_: PETSc.IS, V_u: Any, solver: Any) -> None:
         """Attach the rigid-body modes to the displacement's index set (for GAMG)."""

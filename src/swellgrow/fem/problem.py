@@ -207,6 +207,8 @@ class FemOptions:
 
     def __post_init__(self) -> None:
         beta = self.volume_stabilization
+        if isinstance(beta, bool) or not isinstance(beta, (int, float)):
+            raise ParameterError(f"volume_stabilization: a number (units of G), got {beta!r}")
         if not (math.isfinite(beta) and beta >= 0.0):
             raise ParameterError(
                 f"volume_stabilization: a finite beta >= 0 (units of G), got {beta!r}"

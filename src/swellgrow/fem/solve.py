@@ -527,7 +527,7 @@ def _lost(rep: Any, prev: float, t_unstable: float, t: float) -> str:
 
 
 def tension_over_two_mu(sol: FemSolver) -> float:
-    """The body's largest hydrostatic tension over ``2 mu`` (cell means; all ranks).
+    """The body's largest hydrostatic tension over ``2 mu`` (at cell midpoints; all ranks).
 
     ``mu = G/lambda`` is the network's current shear modulus, ``lambda = (Je Js)^(1/3)``
     (:func:`swellgrow.physics.cavitation.isochoric_positivity_tension`). Past 1 the mixed

@@ -11,7 +11,8 @@ stretched by the swelling and the elastic deformation).
 - **Cavitation** (Ball 1982, Phil. Trans. R. Soc. Lond. A 306, 557-611): a void of
   stretch ``lambda_a`` (current over initial radius) in an unbounded body is held open by
   the far-field tension ``T/mu = 5/2 - 2/lambda_a - 1/(2 lambda_a^4)``
-  (:func:`cavity_tension`), which tends to ``5/2`` as the void grows from a point: past
+  (:func:`cavity_tension`), which tends to ``5/2`` as ``lambda_a`` grows without bound (a
+  void grown from a point has ``lambda_a`` infinite): past
   ``T = 5 mu/2`` (:func:`cavitation_tension`) a cavitated state branches off the
   homogeneous one.  A singular bifurcation (the void opens from a point), which no
   analysis of smooth modes, the spherical model's ``Y_l`` analysis included, can see.
