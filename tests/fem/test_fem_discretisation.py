@@ -94,3 +94,10 @@ def test_volume_stabilisation_removes_the_taylor_hood_pairs_early_flip(law_eps):
 def test_bad_volume_stabilization_is_refused(beta):
     with pytest.raises(ParameterError, match="volume_stabilization"):
         FemOptions(volume_stabilization=beta)
+
+
+def test_volume_stabilization_takes_any_real_number():
+    import numpy as np
+
+    for beta in (0, 2, 2.5, np.float64(3.0), np.int64(4)):
+        assert FemOptions(volume_stabilization=beta).volume_stabilization == beta

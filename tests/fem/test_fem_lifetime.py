@@ -135,3 +135,17 @@ def test_destroy_frees_the_petsc_objects_at_once_and_twice_is_harmless():
     assert snes.handle == 0 and sol.static_problem.solver.handle == 0
     sol.destroy()
     assert (sol.w.x.array == w).all(), "the solver's functions keep their values"
+
+
+def test_destroy_frees_the_exact_contact_bounds():
+    from swellgrow.fem.problem import Wall
+
+    law, eps, _ = fem_parameters(parse_scenario(_source()))
+    body = build_mesh("sphere", "axisymmetric", 0)
+    walls = (Wall((0.0, -1.5), (0.0, 1.0)), Wall((0.0, 1.5), (0.0, -1.0)))
+    sol = FemSolver(FemProblem(law, eps, walls=walls), body, ConstantPressure(0.0), FemOptions())
+    assert sol.bounds is not None, "flat axis-aligned walls take the VI bounds by default"
+    vectors = list(sol.bounds.vectors)
+    assert len(vectors) == 4 and all(v.handle != 0 for v in vectors)  # step and static
+    sol.destroy()
+    assert all(v.handle == 0 for v in vectors) and sol.bounds.vectors == []

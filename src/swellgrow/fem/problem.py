@@ -9,6 +9,7 @@ solver here: :class:`swellgrow.fem.solver.FemSolver` takes them.
 from __future__ import annotations
 
 import math
+import numbers
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -207,7 +208,7 @@ class FemOptions:
 
     def __post_init__(self) -> None:
         beta = self.volume_stabilization
-        if isinstance(beta, bool) or not isinstance(beta, (int, float)):
+        if isinstance(beta, bool) or not isinstance(beta, numbers.Real):
             raise ParameterError(f"volume_stabilization: a number (units of G), got {beta!r}")
         if not (math.isfinite(beta) and beta >= 0.0):
             raise ParameterError(

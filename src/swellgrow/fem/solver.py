@@ -523,6 +523,8 @@ class FemSolver:
         for setup in self.linear_setup:
             setup.destroy()
         self.linear_setup = []
+        if self.bounds is not None:
+            self.bounds.destroy()
         for nl in (self.step_problem, self.static_problem):
             for obj in (nl.solver, nl.A, nl.P_mat, nl.b, nl.x):
                 if obj is not None:

@@ -148,6 +148,8 @@ class WallBounds:
         self.n_owned = V.dofmap.index_map.size_local * V.dofmap.index_map_bs
         self.lower = np.full(size, -PETSc.INFINITY)
         self.upper = np.full(size, PETSc.INFINITY)
+        #: the bound vectors made by attach (PETSc Vecs, destroyed by destroy)
+        self.vectors: list[Any] = []
         held = np.unique(np.concatenate([bc.dof_indices()[0] for bc in bcs] + [np.zeros(0, int)]))
         facets = body.facet_tags.find(body.boundaries["surface"])
         self.wall_dofs: list[tuple[np.ndarray, float]] = []
@@ -180,7 +182,13 @@ class WallBounds:
         xl.array[:] = self.lower[: self.n_owned]
         xu.array[:] = self.upper[: self.n_owned]
         snes.setVariableBounds(xl, xu)
-        self._vecs = getattr(self, "_vecs", []) + [xl, xu]  # kept alive with the solver
+        self.vectors.extend((xl, xu))  # kept alive with the solver
+
+    def destroy(self) -> None:
+        """Destroy the bound vectors given to the solvers (:meth:`attach`)."""
+        for vec in self.vectors:
+            vec.destroy()
+        self.vectors = []
 
     def project(self, values: np.ndarray) -> int:
         """Clip the local array ``values`` of a state onto the bounds in place.
