@@ -214,10 +214,11 @@ class IterativeSetup:
         db, prefix = PETSc.Options(), snes.getOptionsPrefix()
         present = tuple(f"fieldsplit_{name}_" for name, _ in self.splits)
         extra = MEDIUM_OPTIONS if solver.has_medium else {}
+        options = {**extra, **solver._petsc}
         #: this solver's entries in PETSc's (global) database, removed by destroy: the
         #: splits' below and ``pc_fieldsplit_type``, which outlives NonlinearProblem's tidying
-        self.db_keys = [prefix + key for key in {**extra, **solver._petsc}]
-        for key, value in {**extra, **solver._petsc}.items():
+        self.db_keys = [prefix + key for key in options]
+        for key, value in options.items():
             if key.startswith(present):
                 db[prefix + key] = value
         pc = snes.getKSP().getPC()

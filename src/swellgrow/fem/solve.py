@@ -71,7 +71,7 @@ from swellgrow.fem.problem import (
     free_swelling_stretch,
 )
 from swellgrow.fem.solver import FemSolver
-from swellgrow.physics.cavitation import ISOCHORIC_POSITIVITY_TENSION
+from swellgrow.physics.cavitation import ISOCHORIC_POSITIVITY_TENSION, tension_over_threshold
 
 __all__ = [
     "AFTER_INSTABILITY",
@@ -530,12 +530,12 @@ def tension_over_two_mu(sol: FemSolver) -> float:
     """The body's largest hydrostatic tension over ``2 mu`` (at cell midpoints; all ranks).
 
     ``mu = G/lambda`` is the network's current shear modulus, ``lambda = (Je Js)^(1/3)``
-    (:func:`swellgrow.physics.cavitation.isochoric_positivity_tension`). Past 1 the mixed
+    (:func:`swellgrow.physics.cavitation.tension_over_threshold`). Past 1 the mixed
     pair's tangents have spurious singular points and negative eigenvalues (docs/fem.md,
     "Element pair and stability check"). Collective under MPI.
     """
     c = sol.cst
-    ratio = ufl.tr(c.T) / 3.0 * (c.Je * c.Js) ** (1.0 / 3.0) / ISOCHORIC_POSITIVITY_TENSION
+    ratio = tension_over_threshold(ufl.tr(c.T) / 3.0, c.Je, c.Js, ISOCHORIC_POSITIVITY_TENSION)
     D0 = fem.functionspace(sol.body.mesh, ("Discontinuous Lagrange", 0))
     f = fem.Function(D0)
     f.interpolate(fem.Expression(ratio, D0.element.interpolation_points))

@@ -416,12 +416,12 @@ def stability_check(
     K_all = K.createSubMatrix(is_all, is_all)
     K_all.setOption(PETSc.Mat.Option.SYMMETRIC, True)
     inertia = inertia_of(K_all)
+    counted = _count_report(solver, response, inertia, p_dofs)
     if count_only:
         for m_ in (K, K_all):
             m_.destroy()
-        return _count_report(solver, response, inertia, p_dofs)
-    neg_p = int(comm.allreduce(len(_owned_global(V, p_dofs)), op=MPI.SUM))
-    n_negative = inertia[0] - neg_p
+        return counted
+    neg_p, n_negative = counted.n_constraint_negative, counted.n_negative
 
     # eigenvalues: unpinned, the rigid translation deflated
     K_u = K.createSubMatrix(is_unp, is_unp)

@@ -23,7 +23,7 @@ import numpy as np
 from swellgrow.errors import ConvergenceError
 from swellgrow.models.blas_threads import one_blas_thread
 from swellgrow.numerics import spherical_fv as fv
-from swellgrow.physics.cavitation import CAVITATION_TENSION
+from swellgrow.physics.cavitation import tension_over_threshold
 from swellgrow.physics.surface_instability import CREASE_STRETCH_RATIO, crease_equibiaxial_stretch
 from swellgrow.scenario.schema import StabilitySpec
 
@@ -238,8 +238,7 @@ def central_cavitation_margin(profiles: dict[str, np.ndarray]) -> np.ndarray:
         ``(n_times, n_cells)``.
     """
     tension = (profiles["T_r"][:, 0] + 2.0 * profiles["T_theta"][:, 0]) / 3.0
-    stretch = np.cbrt(profiles["Je"][:, 0] * profiles["Js"][:, 0])
-    return 1.0 - tension * stretch / CAVITATION_TENSION
+    return 1.0 - tension_over_threshold(tension, profiles["Je"][:, 0], profiles["Js"][:, 0])
 
 
 def cavitation_time(t: np.ndarray, margin: np.ndarray) -> float | None:

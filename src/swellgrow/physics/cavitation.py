@@ -44,6 +44,7 @@ __all__ = [
     "cavity_tension",
     "current_shear_modulus",
     "isochoric_positivity_tension",
+    "tension_over_threshold",
 ]
 
 #: ``T/mu`` at which a cavity opens from a point in an incompressible neo-Hookean solid
@@ -100,3 +101,14 @@ def cavity_tension(void_stretch: float) -> float:
     if not (math.isfinite(lam) and lam >= 1.0):
         raise ValueError(f"void_stretch: a finite stretch >= 1, got {void_stretch!r}")
     return CAVITATION_TENSION - 2.0 / lam - 0.5 / lam**4
+
+
+def tension_over_threshold(tension, Je, Js, threshold: float = CAVITATION_TENSION):
+    """``T/(threshold mu)``, ``mu = G/(Je Js)^(1/3)``: how far a tension is past a threshold.
+
+    ``tension`` is the hydrostatic Cauchy tension in units of ``G``; ``threshold`` is in
+    units of ``mu`` (:data:`CAVITATION_TENSION`, :data:`ISOCHORIC_POSITIVITY_TENSION`).
+    One expression for floats, numpy arrays and UFL, as the theory's laws are: no
+    checks, the caller's arguments being fields.
+    """
+    return tension * (Je * Js) ** (1.0 / 3.0) / threshold
