@@ -594,9 +594,13 @@ def test_two_ranks_mesh_the_same_surface_resolved_body(run_mpi):
 
 
 def test_the_meshes_build_the_shapes_the_scenario_accepts():
-    from swellgrow.fem import meshes
-    from swellgrow.physics.bodies import SHAPES
-    from swellgrow.scenario.geometry import MEDIUM_SHAPES
+    from swellgrow.fem import kinematics, meshes
+    from swellgrow.physics import bodies
+    from swellgrow.scenario import geometry
 
-    assert meshes.SHAPES is SHAPES
-    assert set(meshes.MEDIUM_SHAPES) == set(MEDIUM_SHAPES)
+    # one tuple of each, named by both layers
+    for name in ("SHAPES", "MEDIUM_SHAPES", "DIMENSIONS"):
+        assert getattr(meshes, name) is getattr(bodies, name) is getattr(geometry, name)
+    assert kinematics.DIMENSIONS is bodies.DIMENSIONS
+    # a module meshes each shape with a medium
+    assert set(meshes.MEDIUM_MODULES) == set(bodies.MEDIUM_SHAPES)

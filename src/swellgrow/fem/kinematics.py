@@ -25,10 +25,9 @@ import math
 
 import ufl
 
-__all__ = ["DIMENSIONS", "Kinematics"]
+from swellgrow.physics.bodies import DIMENSIONS
 
-#: The geometries by their scenario names (``[geometry] dimension``).
-DIMENSIONS = ("axisymmetric", "plane_strain", "3d")
+__all__ = ["DIMENSIONS", "Kinematics"]
 
 
 class Kinematics:

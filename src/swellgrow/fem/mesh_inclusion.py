@@ -31,6 +31,7 @@ import math
 from typing import Any
 
 from swellgrow.errors import ParameterError
+from swellgrow.physics.bodies import DIMENSIONS
 
 __all__ = [
     "DEFAULTS",
@@ -47,8 +48,6 @@ DEFAULTS: dict[str, float] = {"aspect": 2.0, "B_over_A": 50.0}
 #: The options of the 3D octant: ``c_over_a`` is the third semi-axis over the first.
 DEFAULTS_3D: dict[str, float] = {**DEFAULTS, "c_over_a": 1.0}
 
-_DIMENSIONS = ("plane_strain", "axisymmetric", "3d")
-
 
 def check_options(dimension: str, options: dict[str, Any]) -> dict[str, float]:
     """The options with their defaults filled in; :class:`ParameterError` for bad ones.
@@ -58,9 +57,9 @@ def check_options(dimension: str, options: dict[str, Any]) -> dict[str, float]:
     keeps the matrix's outer boundary from mattering);
     3D only: ``c_over_a`` in [0.1, 10].
     """
-    if dimension not in _DIMENSIONS:
+    if dimension not in DIMENSIONS:
         raise ParameterError(
-            f"the inclusion is meshed for {', '.join(_DIMENSIONS)}, not {dimension!r}"
+            f"the inclusion is meshed for {', '.join(DIMENSIONS)}, not {dimension!r}"
         )
     defaults = DEFAULTS_3D if dimension == "3d" else DEFAULTS
     unknown = sorted(set(options) - set(defaults))

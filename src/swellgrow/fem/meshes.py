@@ -69,7 +69,7 @@ from mpi4py import MPI
 
 from swellgrow.errors import ParameterError
 from swellgrow.fem import gmsh_shapes
-from swellgrow.physics.bodies import SHAPES
+from swellgrow.physics.bodies import DIMENSIONS, MEDIUM_SHAPES, SHAPES
 
 __all__ = [
     "DEFAULT_GRADING",
@@ -78,18 +78,18 @@ __all__ = [
     "MAX_SLAB_CELLS",
     "MAX_SURFACE_CELLS",
     "MIN_SURFACE_CELLS",
+    "MEDIUM_MODULES",
     "MEDIUM_SHAPES",
     "SHAPES",
     "BodyMesh",
     "build_mesh",
 ]
 
-#: The shapes with a confining medium: the module whose ``make_model(dimension,
-#: refinement, degree, **options) -> str`` fills the current gmsh model (on rank 0)
-#: with the body, the medium and their named groups, returning what is wrong ('' if
-#: nothing).
-MEDIUM_SHAPES = {"film": "swellgrow.fem.mesh_film", "inclusion": "swellgrow.fem.mesh_inclusion"}
-DIMENSIONS = ("axisymmetric", "plane_strain", "3d")
+#: For each of :data:`MEDIUM_SHAPES` (the shapes with a confining medium), the module
+#: whose ``make_model(dimension, refinement, degree, **options) -> str`` fills the
+#: current gmsh model (on rank 0) with the body, the medium and their named groups,
+#: returning what is wrong ('' if nothing).
+MEDIUM_MODULES = {"film": "swellgrow.fem.mesh_film", "inclusion": "swellgrow.fem.mesh_inclusion"}
 
 #: Default first/last radial cell-size ratio. Lower than the 1D default (30) because the
 #: FEM ring has far fewer radial layers, and a stronger progression would make the
@@ -238,7 +238,8 @@ def build_mesh(
         Ignored for the slab (straight) and a file (its own order).
     options
         The keywords of a body in a medium (``"film"``, ``"inclusion"``: see
-        :data:`MEDIUM_SHAPES` and the modules named there); refused for other shapes.
+        :data:`MEDIUM_SHAPES` and the modules :data:`MEDIUM_MODULES` names); refused
+        for other shapes.
     comm
         The communicator the mesh is distributed over.
 
@@ -483,10 +484,10 @@ def _medium_shape(
     options: dict[str, Any],
     comm: MPI.Comm,
 ) -> BodyMesh:
-    """A body in a confining medium, meshed by the module of :data:`MEDIUM_SHAPES`."""
+    """A body in a confining medium, meshed by its module of :data:`MEDIUM_MODULES`."""
     if not isinstance(options, dict):
         raise ParameterError(f"options must be a table of keywords, got {options!r}")
-    module = importlib.import_module(MEDIUM_SHAPES[shape])
+    module = importlib.import_module(MEDIUM_MODULES[shape])
     tdim = _TDIM[dimension]
     # the builder checks its own keywords (a ParameterError) before gmsh starts
     checked = getattr(module, "check_options", None)
@@ -502,7 +503,7 @@ def _medium_shape(
     missing = [name for name in ("body", "medium") if name not in regions]
     if missing or "surface" not in boundaries:
         raise ParameterError(
-            f"{MEDIUM_SHAPES[shape]}.make_model made no group {missing or 'surface'}"
+            f"{MEDIUM_MODULES[shape]}.make_model made no group {missing or 'surface'}"
         )
     n_cells = data.mesh.topology.index_map(tdim).size_global
     opts = ", ".join(

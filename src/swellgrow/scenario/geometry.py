@@ -46,16 +46,20 @@ from pathlib import Path
 from typing import Any
 
 from swellgrow.errors import ParameterError
-from swellgrow.physics.bodies import SHAPES
+from swellgrow.physics.bodies import DIMENSIONS, MEDIUM_SHAPES, SHAPES
 from swellgrow.physics.walls import check_wall_rounding
 from swellgrow.scenario.units import short_repr
 
-__all__ = ["DIMENSIONS", "SHAPES", "GeometrySpec", "MediumSpec", "WallSpec", "parse_geometry"]
+__all__ = [
+    "DIMENSIONS",
+    "MEDIUM_SHAPES",
+    "SHAPES",
+    "GeometrySpec",
+    "MediumSpec",
+    "WallSpec",
+    "parse_geometry",
+]
 
-#: the shapes of a body in a confining medium (they take ``[geometry.options]``)
-MEDIUM_SHAPES = ("film", "inclusion")
-#: the kinematic settings ``geometry.dimension`` may name
-DIMENSIONS = ("axisymmetric", "plane_strain", "3d")
 #: highest ``geometry.refinement`` (that of ``swellgrow.fem.meshes``): each level halves
 #: the cell sizes, level 3 of the 3D octant is already 340k nodes
 MAX_REFINEMENT = 6
