@@ -62,7 +62,7 @@ def grown():
 
 def _elastic(sol):
     """``F F^g^-1`` of the state as a UFL tensor (what the perturbation leaves alone)."""
-    u, G = ufl.split(sol.w)[0], ufl.split(sol.w)[forms.FIELDS.index("G")]
+    u, G = ufl.split(sol.w)[0], ufl.split(sol.w)[forms.field_index("G")]
     return sol.kin.deformation_gradient(u) * ufl.inv(sol.kin.tensor(G))
 
 
@@ -92,10 +92,10 @@ def test_the_perturbation_has_the_amplitude_asked_for(grown):
     np.testing.assert_allclose(du, c * phi, atol=1e-14)
     # q, s, m untouched; the growth tensor changed by O(amplitude)
     for name in ("q", "s", "m"):
-        _, idx = sol.V.sub(forms.FIELDS.index(name)).collapse()
+        _, idx = sol.V.sub(forms.field_index(name)).collapse()
         idx = np.asarray(idx).ravel()
         np.testing.assert_array_equal(x1[idx], x0[idx])
-    _, g_idx = sol.V.sub(forms.FIELDS.index("G")).collapse()
+    _, g_idx = sol.V.sub(forms.field_index("G")).collapse()
     g_idx = np.asarray(g_idx).ravel()
     dg = np.max(np.abs(x1[g_idx] - x0[g_idx]))
     assert 0 < dg < 100 * amplitude

@@ -101,3 +101,41 @@ def test_volume_stabilization_takes_any_real_number():
 
     for beta in (0, 2, 2.5, np.float64(3.0), np.int64(4)):
         assert FemOptions(volume_stabilization=beta).volume_stabilization == beta
+
+
+def test_named_sub_spaces_are_the_mixed_spaces_fields(law_eps):
+    """``forms.field_index`` names each sub-space: its values are the free-swollen state's."""
+    import math
+
+    from swellgrow.fem import forms
+
+    law, _ = law_eps
+    body = build_mesh("sphere", "axisymmetric", 0)
+    sol = FemSolver(FemProblem(law, 0.0), body, ConstantPressure(0.0), FemOptions())
+    sol.initial_state()
+    assert sol.V.num_sub_spaces == len(forms.FIELDS)  # no medium: no p
+    shapes = {"u": (2,), "q": (), "s": (), "m": (), "G": (len(sol.kin.identity_components()),)}
+    for name, shape in shapes.items():
+        assert sol.w.sub(forms.field_index(name)).collapse().ufl_shape == shape, name
+    s = sol.w.sub(forms.field_index("s")).collapse().x.array
+    assert np.allclose(s, -math.log(sol.free_phi), rtol=1e-12, atol=0)
+    assert forms.field_index(forms.MEDIUM_FIELD) == len(forms.FIELDS)
+    with pytest.raises(ValueError, match="no sub-field 'x'"):
+        forms.field_index("x")
+    sol.destroy()
+
+
+def test_no_sub_space_is_named_by_a_number():
+    """Every ``.sub(k)`` of the mixed space in the finite elements goes through its name."""
+    import re
+    from pathlib import Path
+
+    import swellgrow.fem
+
+    hits = [
+        f"{path.name}:{n}"
+        for path in sorted(Path(swellgrow.fem.__file__).parent.glob("*.py"))
+        for n, line in enumerate(path.read_text().splitlines(), 1)
+        if re.search(r"\.sub\(\d\)", line)
+    ]
+    assert not hits, hits

@@ -202,14 +202,14 @@ def perturb(sol: Any, mode: Any, amplitude: float) -> float:
     """
     V, kin = sol.V, sol.kin
     w = sol.w
-    Vu, u_map = V.sub(forms.FIELDS.index("u")).collapse()
-    VG, g_map = V.sub(forms.FIELDS.index("G")).collapse()
+    Vu, u_map = V.sub(forms.field_index("u")).collapse()
+    VG, g_map = V.sub(forms.field_index("G")).collapse()
     phi = fem.Function(Vu)
     phi.x.array[:] = _unit_mode(sol, mode)
     # the growth tensor that carries the displacement: F^g (I + a F^-1 Grad phi); the
     # hoop gradient phi_r/r on the axis is its limit (nodes on the axis are evaluated)
     axis = Kinematics(kin.dimension, kin.x, kin.out_of_plane_stretch, on_axis=True)
-    u, G = ufl.split(w)[0], ufl.split(w)[forms.FIELDS.index("G")]
+    u, G = ufl.split(w)[0], ufl.split(w)[forms.field_index("G")]
     F = axis.deformation_gradient(u)
     Fg = axis.tensor(G)
     grown = Fg * (ufl.Identity(3) + amplitude * ufl.inv(F) * axis.grad_vector(phi))
@@ -254,7 +254,7 @@ def settle(sol: Any, t: float, x_before: np.ndarray) -> float | None:
     if not sol._solve_loaded(sol.static_problem, t):
         sol.w.x.array[:] = perturbed
         return None
-    Vu, u_map = sol.V.sub(forms.FIELDS.index("u")).collapse()
+    Vu, u_map = sol.V.sub(forms.field_index("u")).collapse()
     u_map = np.asarray(u_map).ravel()
     gdim = sol.kin.gdim
     n_owned = Vu.dofmap.index_map.size_local * gdim

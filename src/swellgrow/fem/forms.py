@@ -55,10 +55,12 @@ from swellgrow.physics.ops import ufl_ops
 
 __all__ = [
     "FIELDS",
+    "MEDIUM_FIELD",
     "SURFACE_QUADRATURE_DEGREE",
     "Constitutive",
     "Medium",
     "constitutive",
+    "field_index",
     "lumped_measure",
     "medium_residual",
     "residual",
@@ -68,12 +70,24 @@ __all__ = [
 
 #: The sub-fields of the mixed unknown, in order.
 FIELDS = ("u", "q", "s", "m", "G")
+#: The confining medium's pressure: the sub-field after :data:`FIELDS` where a medium
+#: is meshed.
+MEDIUM_FIELD = "p"
 
 #: Quadrature degree of the surface energy's facet integral: fixed, so that the residual
 #: and its Jacobian integrate the same (non-polynomial) integrand on the same points and
 #: the Jacobian is the exact derivative of the discrete residual (UFL's estimate differs
 #: between a form and its derivative).
 SURFACE_QUADRATURE_DEGREE = 8
+
+
+def field_index(name: str) -> int:
+    """The index of the sub-space ``name`` (one of :data:`FIELDS` or :data:`MEDIUM_FIELD`)."""
+    if name == MEDIUM_FIELD:
+        return len(FIELDS)
+    if name not in FIELDS:
+        raise ValueError(f"no sub-field {name!r}; the fields are {FIELDS + (MEDIUM_FIELD,)}")
+    return FIELDS.index(name)
 
 
 @dataclass(frozen=True)
@@ -120,7 +134,7 @@ def medium_residual(medium: Medium, kin: Kinematics, w, tests, *, stretch: float
     derivative is symmetric, so the stability check's tangent needs no weights here.
     """
     parts = ufl.split(w)
-    u, p = parts[0], parts[len(FIELDS)]
+    u, p = parts[field_index("u")], parts[field_index(MEDIUM_FIELD)]
     Fc = kin.deformation_gradient(u) / stretch
     Jc = ufl.det(Fc)
     B = Jc ** (-2.0 / 3.0) * Fc * Fc.T

@@ -656,7 +656,7 @@ def output_fields(sol: FemSolver) -> dict[str, Any]:
         kin = Kinematics(sol.kin.dimension, sol.kin.x, sol.kin.out_of_plane_stretch, on_axis=True)
         u_, q_, s_, _, G_ = ufl.split(sol.w)[: len(forms.FIELDS)]
         cst = forms.constitutive(sol.law, kin, u_, q_, s_, G_)
-    u = sol.w.sub(0).collapse()
+    u = sol.w.sub(forms.field_index("u")).collapse()
     u.name = "u"
     P1 = fem.functionspace(mesh, ("Lagrange", 1))
     T1 = fem.functionspace(mesh, ("Discontinuous Lagrange", 1, (3, 3)))
@@ -668,7 +668,7 @@ def output_fields(sol: FemSolver) -> dict[str, Any]:
         "Jg": (cst.Jg, P1),
         "Je": (cst.Je, P1),
         "mu": (cst.mu_bar, P1),
-        "q": (sol.w.sub(1), P1),
+        "q": (sol.w.sub(forms.field_index("q")), P1),
         "anisotropy": (ufl.sqrt(ufl.inner(dev, dev)) / (ufl.tr(Fg) / 3.0), P1),
         "stress": (cst.T, T1),
     }

@@ -217,9 +217,9 @@ class FemSolver:
         V, nf = self.V, len(forms.FIELDS)
         # differential dofs (error control) and the owned range of the local array
         n_owned = V.dofmap.index_map.size_local * V.dofmap.index_map_bs
-        diff = [np.asarray(V.sub(4).collapse()[1]).ravel()]
+        diff = [np.asarray(V.sub(forms.field_index("G")).collapse()[1]).ravel()]
         if problem.transient:
-            diff.append(np.asarray(V.sub(2).collapse()[1]).ravel())
+            diff.append(np.asarray(V.sub(forms.field_index("s")).collapse()[1]).ravel())
         idx = np.sort(np.concatenate(diff))
         self.diff_dofs = idx[idx < n_owned]
         self.n_diff = self.comm.allreduce(self.diff_dofs.size, op=MPI.SUM)
@@ -312,8 +312,9 @@ class FemSolver:
         tolerance (:meth:`swellgrow.fem.augmented.WallMultipliers.update`); ``False``
         when a solve fails or 50 updates do not close the gap.
         """
+        u = self.w.sub(forms.field_index("u"))
         for _ in range(50):
-            if self.multipliers.update(self.w.sub(0).collapse()) <= self.multipliers.tolerance:
+            if self.multipliers.update(u.collapse()) <= self.multipliers.tolerance:
                 return True
             if not self._newton_once(nl):
                 return False
@@ -391,16 +392,15 @@ class FemSolver:
         keep both sets of unknowns, so the pressure may jump across the interface.
         """
         medium_only, body_only = self._region_dofs()
-        V, law = self.V, self.law
+        V, law, sub = self.V, self.law, forms.field_index
         mu = self.problem.mu_surface if self.problem.mu_surface is not None else 0.0
         held = [
-            (V.sub(1), 0.0, medium_only),
-            (V.sub(2), -math.log(self.free_phi), medium_only),
-            (V.sub(3), mu / law.g, medium_only),
-            (V.sub(5), 0.0, body_only),
+            (V.sub(sub(name)), value, medium_only)
+            for name, value in (("q", 0.0), ("s", -math.log(self.free_phi)), ("m", mu / law.g))
         ]
+        held.append((V.sub(sub(forms.MEDIUM_FIELD)), 0.0, body_only))
         for j, value in enumerate(self.kin.identity_components()):
-            held.append((V.sub(4).sub(j), value, medium_only))
+            held.append((V.sub(sub("G")).sub(j), value, medium_only))
         bcs = []
         for sub, value, candidates in held:
             dofs = np.intersect1d(np.asarray(sub.collapse()[1]).ravel(), candidates)
@@ -420,7 +420,7 @@ class FemSolver:
         if self.problem.mu_surface is not None:
             m_surf = self.problem.mu_surface / self.law.g
             facets = ft.find(body.boundaries["surface"])
-            Vm = V.sub(3)
+            Vm = V.sub(forms.field_index("m"))
             dofs = fem.locate_dofs_topological(Vm, fdim, facets)
             bcs.append(fem.dirichletbc(dolfinx.default_scalar_type(m_surf), dofs, Vm))
         gdim = mesh.geometry.dim
@@ -440,7 +440,7 @@ class FemSolver:
             comp = normal_component.get(name)
             if comp is None or comp >= gdim or tag == body.boundaries["surface"]:
                 continue
-            Vc = V.sub(0).sub(comp)
+            Vc = V.sub(forms.field_index("u")).sub(comp)
             facets = ft.find(tag)
             dofs = fem.locate_dofs_topological(Vc, fdim, facets)
             # a roller holds its plane where the free-swollen body puts it, so that the
@@ -499,7 +499,7 @@ class FemSolver:
         point = self.comm.bcast(
             x[int(np.argmin(d))] if self.comm.rank == best[1] else None, root=best[1]
         )
-        Vc = V.sub(0).sub(comp)
+        Vc = V.sub(forms.field_index("u")).sub(comp)
         Vcc, _ = Vc.collapse()
         dofs = fem.locate_dofs_geometrical(
             (Vc, Vcc), lambda X: np.linalg.norm(X[: len(point)].T - point, axis=1) < 1e-12
@@ -633,26 +633,28 @@ class FemSolver:
         law, kin = self.law, self.kin
         phi, q, stretch = self.free_phi, self.free_q, self.free_stretch
         w = self.w
-        Vu, _ = self.V.sub(0).collapse()
+        Vu, _ = self.V.sub(forms.field_index("u")).collapse()
         u = fem.Function(Vu)
         u.interpolate(lambda X: (stretch - 1.0) * X[: kin.gdim])
-        w.sub(0).interpolate(u)
+        w.sub(forms.field_index("u")).interpolate(u)
         mu0 = self.problem.mu_surface if self.problem.mu_surface is not None else 0.0
-        values = [(1, q), (2, -math.log(phi)), (3, mu0 / law.g)]
+        values = [("q", q), ("s", -math.log(phi)), ("m", mu0 / law.g)]
         if self.has_medium:
-            values.append((5, 0.0))  # the medium is stress-free in the free-swollen state
-        for i, value in values:
+            # the medium is stress-free in the free-swollen state
+            values.append((forms.MEDIUM_FIELD, 0.0))
+        for name, value in values:
+            i = forms.field_index(name)
             Vi, _ = self.V.sub(i).collapse()
             f = fem.Function(Vi)
             # interpolated, not set dof by dof: the dofs of the discontinuous P1 of
             # Q2-P1disc are not point values
             f.interpolate(lambda X, value=value: np.full(X.shape[1], value))
             w.sub(i).interpolate(f)
-        VG, _ = self.V.sub(4).collapse()
+        VG, _ = self.V.sub(forms.field_index("G")).collapse()
         g = fem.Function(VG)
         eye = np.array(kin.identity_components())
         g.interpolate(lambda X: np.tile(eye[:, None], (1, X.shape[1])))
-        w.sub(4).interpolate(g)
+        w.sub(forms.field_index("G")).interpolate(g)
         w.x.scatter_forward()
 
     def initial_state(self) -> None:
@@ -660,7 +662,7 @@ class FemSolver:
         self.uniform_guess()
         self.G_fixed.x.array[:] = self.w.x.array
         if self.problem.transient:
-            Vm, dofs = self.V.sub(3).collapse()
+            Vm, dofs = self.V.sub(forms.field_index("m")).collapse()
             self.G_fixed.x.array[dofs] = self.problem.mu_initial / self.law.g
         loading = self.loading
         shell = loading.shell is not None

@@ -218,7 +218,7 @@ def _restricted(solver: Any, argument, weights: dict[str, Any]):
         else:
             comps.append(weights[name] * part if name in weights else 0.0)
     if solver.has_medium:
-        comps.append(parts[len(forms.FIELDS)])
+        comps.append(parts[forms.field_index(forms.MEDIUM_FIELD)])
     return ufl.as_vector(comps)
 
 
@@ -262,7 +262,7 @@ def _kept_counter(solver: Any) -> KeptInertia:
     """The solver's :class:`~swellgrow.fem.inertia.KeptInertia` (made at the first count)."""
     kept = solver.kept_inertia
     if kept is None:
-        Vu, to_parent = solver.V.sub(forms.FIELDS.index("u")).collapse()
+        Vu, to_parent = solver.V.sub(forms.field_index("u")).collapse()
         a = fem.form(_displacement_tangent_form(solver, Vu))
         imap, bs = solver.V.dofmap.index_map, solver.V.dofmap.index_map_bs
         kept = KeptInertia(a, np.asarray(to_parent), imap, bs)
@@ -487,7 +487,7 @@ def _mode(solver: Any, vec, is_unp, ell_max: int | None) -> tuple:
     x.setValues(is_unp.getIndices(), vec.getArray(readonly=True))
     x.assemble()
     full.x.scatter_forward()
-    mode = full.sub(0).collapse()
+    mode = full.sub(forms.field_index("u")).collapse()
     mode.name = "mode"
     ell = wl = wl_dry = r_s = cells = None
     power = np.zeros(0)
@@ -509,9 +509,9 @@ def _kept_dofs(solver: Any, response: str) -> tuple[np.ndarray, ...]:
     V = solver.V
     # the kept fields: u and (undrained) q; a medium's pressure is a constraint like q
     names = ["u"] + (["q"] if response == "undrained" else [])
-    fields = [forms.FIELDS.index(name) for name in names]
     if solver.has_medium:
-        fields.append(len(forms.FIELDS))
+        names.append(forms.MEDIUM_FIELD)
+    fields = [forms.field_index(name) for name in names]
     sub = {i: np.asarray(V.sub(i).collapse()[1]).ravel() for i in fields}
     all_bc = _bc_local(solver.bcs)
     # the pins are the conditions given by a Function (the symmetry planes by a constant)
@@ -545,7 +545,7 @@ def _rigid_modes(solver: Any, K: PETSc.Mat, is_unp: PETSc.IS, pin_dofs) -> list[
     out = []
     k_norm = K.norm(PETSc.NormType.FROBENIUS)
     for comp in range(solver.kin.gdim):
-        comp_dofs = np.asarray(V.sub(0).sub(comp).collapse()[1]).ravel()
+        comp_dofs = np.asarray(V.sub(forms.field_index("u")).sub(comp).collapse()[1]).ravel()
         if not comm.allreduce(bool(np.isin(pin_dofs, comp_dofs).any()), op=MPI.LOR):
             continue
         f = fem.Function(V)
@@ -629,7 +629,7 @@ def _legendre(solver: Any, mode, ell_max: int | None) -> tuple[int | None, float
     dofs = dofs[dofs < n_owned]
     X = Vu.tabulate_dof_coordinates()[dofs, :2]
     um = mode.x.array.reshape(-1, 2)[dofs]
-    state = solver.w.sub(0).collapse()
+    state = solver.w.sub(forms.field_index("u")).collapse()
     Vs = state.function_space
     # same element and mesh: the collapsed spaces share the dof layout
     us = state.x.array.reshape(-1, 2)[dofs] if Vs.dofmap.index_map.size_local == n_owned else um

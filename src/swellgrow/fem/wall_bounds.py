@@ -33,6 +33,7 @@ from dolfinx import fem
 from petsc4py import PETSc
 
 from swellgrow.errors import ParameterError
+from swellgrow.fem import forms
 
 __all__ = ["CONTACT_METHODS", "VI_PETSC_OPTIONS", "WallBounds", "axis_of", "contact_method"]
 
@@ -160,7 +161,7 @@ class WallBounds:
                 raise ParameterError(f"wall bounds: normal {tuple(normal)} is no mesh axis")
             comp, sign = axis
             if comp not in cache:
-                sub = V.sub(0).sub(comp)
+                sub = V.sub(forms.field_index("u")).sub(comp)
                 Vc, _ = sub.collapse()
                 parent, child = fem.locate_dofs_topological((sub, Vc), fdim, facets)
                 X = Vc.tabulate_dof_coordinates()[child, comp]
