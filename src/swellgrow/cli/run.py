@@ -518,7 +518,7 @@ def failure_dict(scenario: Any, exc: ConvergenceError) -> dict[str, Any]:
 
     message = one_line(exc)
     if exc.partial is None:
-        units = getattr(scenario, "units", None)
+        units = scenario.units
         return {
             "model": scenario.model,
             "t": [],

@@ -340,11 +340,11 @@ def write_failure(out_dir: Path, scenario: Any, message: str) -> list[Path]:
     """
     files = ResultSet(out_dir, meta={"swellgrow_version": __version__, "complete": False})
     body = {
-        "model": getattr(scenario, "model", None),
+        "model": None if scenario is None else scenario.model,
         "complete": False,
         "message": message,
         "t": [],
-        "scenario": getattr(scenario, "source", None),
+        "scenario": None if scenario is None else scenario.source,
         "version": __version__,
     }
     files.write("summary.json", lambda fh: fh.write(dumps_lines(body) + "\n"))

@@ -15,12 +15,15 @@ import math
 import numbers
 import sys
 from collections.abc import Callable
-from typing import Any, ClassVar, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any, ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 
 from swellgrow.errors import ParameterError, SwellgrowError
 from swellgrow.scenario.model_rules import OPTIONAL_SCENARIO_KEYS  # noqa: F401 (re-export)
+
+if TYPE_CHECKING:
+    from swellgrow.scenario.schema import Scenario
 
 __all__ = [
     "MAX_CHECKPOINTS",
@@ -131,7 +134,7 @@ class Result:
         out.update(self._meta())
         return out
 
-    def to_xarray(self, scenario: Any = None):
+    def to_xarray(self, scenario: Scenario | None = None):
         """An :class:`xarray.Dataset` of the result, CF-1.10 conformant (the ``io`` extra).
 
         Coordinates: ``time``; with profiles also ``R`` (the dry reference radius of
@@ -163,7 +166,7 @@ class Result:
         data_vars, coords, attrs = self.cf_content(scenario)
         return xr.Dataset(data_vars=data_vars, coords=coords, attrs=attrs)
 
-    def cf_content(self, scenario: Any = None) -> tuple[dict, dict, dict[str, Any]]:
+    def cf_content(self, scenario: Scenario | None = None) -> tuple[dict, dict, dict[str, Any]]:
         """What :meth:`to_xarray` holds, as plain data: ``(data_vars, coords, attrs)``.
 
         Each variable is ``(dims, numpy array, attributes)``; no xarray is needed (the
@@ -203,7 +206,7 @@ class Result:
             "doi:10.1016/j.jmps.2024.105627",
             # the package's version: models sit below the package's top level in the layers
             "swellgrow_version": version,
-            "scenario": strict_dumps(getattr(scenario, "source", None)),
+            "scenario": strict_dumps(None if scenario is None else scenario.source),
             "derived_parameters": strict_dumps(d["parameters"]),
             "solver_statistics": strict_dumps(d["stats"]),
             "events": strict_dumps(d.get("events", {})),
@@ -291,7 +294,9 @@ def _number(value: Any) -> float:
     return math.nan
 
 
-def scenario_coordinates(d: dict[str, Any], scenario: Any) -> dict[str, tuple[float, str]]:
+def scenario_coordinates(
+    d: dict[str, Any], scenario: Scenario | None
+) -> dict[str, tuple[float, str]]:
     """The scalar coordinates of :data:`SCENARIO_COORDS`: ``name -> (value, long_name)``.
 
     ``d`` is the result's dict (its ``parameters``, the groups the model derived,
@@ -299,19 +304,22 @@ def scenario_coordinates(d: dict[str, Any], scenario: Any) -> dict[str, tuple[fl
     all repeat.  ``scenario=None`` leaves what only it knows at ``NaN``.
     """
     par = d.get("parameters", {})
-    mat = getattr(scenario, "material", None)
-    load = getattr(scenario, "loading", None)
-    shell = getattr(load, "shell", None)
-    diff = getattr(scenario, "diffusion", None)
-    units = getattr(scenario, "units", None)
+    model = d.get("model")
+    mat = load = shell = diff = units = None
+    if scenario is not None:
+        mat, load, diff, units = (
+            scenario.material,
+            scenario.loading,
+            scenario.diffusion,
+            scenario.units,
+        )
+        shell = load.shell
 
-    def pick(key: str, *sources: Any) -> float:
+    def pick(key: str, spec: Any) -> float:
+        # the derived group first, then the scenario's field of that name
         if key in par:
             return _number(par[key])
-        for source in sources:
-            if source is not None and getattr(source, key, None) is not None:
-                return _number(getattr(source, key))
-        return math.nan
+        return math.nan if spec is None else _number(getattr(spec, key))
 
     out = {key: pick(key, mat) for key in ("chi", "G_over_mustar", "K_over_G", "eta")}
     out["dmu0_bar"] = pick("dmu0_bar", mat)
@@ -323,7 +331,7 @@ def scenario_coordinates(d: dict[str, Any], scenario: Any) -> dict[str, tuple[fl
     p_h = _number(par.get("P_homeostatic"))
     if load is not None and load.is_free:
         pb = 0.0
-    if shell is not None or getattr(load, "pressure_history", None) is not None:
+    if shell is not None or (load is not None and load.pressure_history is not None):
         # the pressure varies in time (the series ``pressure`` has it): no constant one
         pb = p_ratio = math.nan
     if math.isnan(pb) and math.isfinite(p_ratio) and math.isfinite(p_h):
@@ -331,21 +339,18 @@ def scenario_coordinates(d: dict[str, Any], scenario: Any) -> dict[str, tuple[fl
     if math.isnan(p_ratio) and math.isfinite(pb) and math.isfinite(p_h) and p_h != 0:
         p_ratio = pb / p_h
     out["pressure_over_G"], out["pressure_over_Ph"] = pb, p_ratio
-    out["Gc_over_G"] = _number(getattr(shell, "Gc_over_G", None))
-    out["B_over_A"] = _number(getattr(shell, "B_over_A", None))
-    out["shell_n"] = _number(getattr(shell, "n", None))
-    out["Jc_over_J0"] = _number(getattr(shell, "Jc_over_J0", None))
-    out["tau_g_seconds"] = _number(getattr(units, "tau_g_seconds", None))
+    for key, name in (("Gc_over_G",) * 2, ("B_over_A",) * 2, ("shell_n", "n"), ("Jc_over_J0",) * 2):
+        out[key] = math.nan if shell is None else _number(getattr(shell, name))
+    out["tau_g_seconds"] = math.nan if units is None else _number(units.tau_g_seconds)
     # every scenario carries [diffusion] and [mesh] defaults; only the models that
     # read them say so (the uniform model has no diffusion, only the spherical one a
     # radial mesh)
-    model = d.get("model")
-    transient = getattr(diff, "transient", None) if model != "uniform" else None
-    out["transient"] = math.nan if transient is None else float(bool(transient))
-    mesh = getattr(scenario, "mesh", None) if model == "spherical" else None
-    out["n_cells"] = _number(getattr(mesh, "n_cells", None))
+    reads_diffusion = diff is not None and model != "uniform"
+    out["transient"] = float(bool(diff.transient)) if reads_diffusion else math.nan
+    radial_mesh = scenario is not None and model == "spherical"
+    out["n_cells"] = _number(scenario.mesh.n_cells) if radial_mesh else math.nan
     for key, choices in flag_meanings().items():
-        name = getattr(mat, key, None)
+        name = None if mat is None else getattr(mat, key)
         out[key] = float(choices.index(name)) if name in choices else math.nan
     return {key: (out[key], SCENARIO_COORDS[key]) for key in SCENARIO_COORDS}
 
@@ -363,7 +368,7 @@ def _xarray():
     return xr
 
 
-def presented(d: dict[str, Any], scenario: Any) -> dict[str, Any]:
+def presented(d: dict[str, Any], scenario: Scenario | None) -> dict[str, Any]:
     """A result's dict with ``t`` in the scenario's time unit (``t_unit``).
 
     Dimensionless scenarios (or none) report ``t`` in units of ``tau_g``.  Physical ones
@@ -371,7 +376,7 @@ def presented(d: dict[str, Any], scenario: Any) -> dict[str, Any]:
     derived groups ``G_over_mustar``, ``K_over_G``, ``eta``, ``tau_g_over_tau_d`` and ``J0``.
     """
     par = d.get("parameters", {})
-    units = getattr(scenario, "units", None)
+    units = None if scenario is None else scenario.units
     if units is None:
         d["t_unit"] = "tau_g"
     else:
