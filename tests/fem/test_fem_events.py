@@ -56,8 +56,8 @@ def test_no_contact_before_jc_and_the_burst_at_the_step_end():
 
 
 def test_fem_contact_time_is_the_located_one_close_to_the_spherical_model():
-    """The shell of the checkpoint tests: the step that sees contact ends at t = 0.1527;
-    the located contact is within 1 % of the spherical model's."""
+    """The shell of the checkpoint tests: the contact located inside the step that sees it
+    is within 1 % of the spherical model's (0.26 % with the shared step controller)."""
     common = {
         "material": {"chi": 0.55, "G_over_mustar": 4e-5, "K_over_G": 1e6, "eta": 0.9},
         "diffusion": {"tau_g_over_tau_d": 100.0},
@@ -68,5 +68,5 @@ def test_fem_contact_time_is_the_located_one_close_to_the_spherical_model():
     fem = solve_fem_scenario(parse_scenario(dict(common, model="fem", geometry=geometry)))
     sph = solve_spherical(parse_scenario(dict(common, model="spherical")))
     assert fem.events["burst_time"] == 0.4
-    assert fem.events["contact_time"] == pytest.approx(0.135665424764798, rel=1e-6)
+    assert fem.events["contact_time"] == pytest.approx(0.134039349519393, rel=1e-6)
     assert fem.events["contact_time"] == pytest.approx(sph.events["contact_time"], rel=0.01)

@@ -9,7 +9,7 @@ import pytest
 from scipy.optimize import brentq
 
 from swellgrow.errors import ConvergenceError, ParameterError
-from swellgrow.numerics import bdf
+from swellgrow.numerics import step_control
 from swellgrow.numerics.bdf import BDF, BDFOptions, IntegratorState
 from swellgrow.numerics.jacobian import banded_jacobian, dense_from_banded
 from swellgrow.numerics.mesh import RadialMesh
@@ -124,13 +124,13 @@ def test_error_constants_of_milnes_device_at_constant_steps():
     for k, c in ((1, 1 / 2), (2, 2 / 9), (3, 3 / 22)):
         past = -np.arange(k + 1, 0, -1, dtype=float)  # oldest first, in steps
         corrector = np.concatenate([[0.0], past[::-1][:k]])
-        assert bdf._error_constant(corrector, past) == pytest.approx(c / (1 + c), rel=1e-13)
+        assert step_control.error_constant(corrector, past) == pytest.approx(c / (1 + c), rel=1e-13)
 
 
 def test_bdf_difference_quotients_are_exact_for_polynomials_of_their_order():
     nodes = np.array([0.0, -0.7, -1.9, -2.4])  # variable steps
     for k in (1, 2, 3):
-        a = bdf._derivative_weights(nodes[: k + 1])
+        a = step_control.derivative_weights(nodes[: k + 1])
         for p in range(k + 1):
             assert np.dot(a, nodes[: k + 1] ** p) == pytest.approx(p * 0.0 ** max(p - 1, 0))
 

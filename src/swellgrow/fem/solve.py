@@ -12,12 +12,14 @@ The problem's data are in :mod:`swellgrow.fem.problem` (:class:`FemProblem`,
 :mod:`swellgrow.fem.solver` (:class:`FemSolver`); both are re-exported here.
 
 Time stepping: variable-step BDF1 then BDF2 on the differential unknowns (the growth
-tensor, and the swelling for transient diffusion), with local error control by the
-difference between the corrector and a polynomial predictor (Milne's device: the
-local error is ``1/3`` (BDF1) or ``2/11`` (BDF2) of it for equal steps) in the
-weighted RMS norm ``atol + rtol |x|``.  A step is accepted when that norm is at most 1;
-the next step size follows the usual ``0.9 err^(-1/(p+1))`` rule, limited to a factor
-0.2-2.  The first step, without history to estimate its error, is ``dt_first``.
+tensor, and the swelling for transient diffusion), by the controller the 1D models'
+integrator uses (:mod:`swellgrow.numerics.step_control`): its difference quotient, its
+polynomial predictor, Milne's error constant for the actual step ratios and its step
+policy.  The error is measured in the weighted RMS norm ``atol + rtol |x|`` over all
+ranks; a step is accepted when it is at most 1, and the next step size follows the
+``0.9 err^(-1/(p+1))`` rule within the zero-stable ratio of BDF2 (2); a failed Newton
+solve retries at a quarter of the step.  The first step, without history to estimate
+its error, is ``dt_first``.
 
 The initial state (eq:initialconds, ``F^g = I``) is the consistent state at ``t = 0``:
 the equilibrated diffusion (or, transient, the given initial chemical potential)
@@ -71,6 +73,7 @@ from swellgrow.fem.problem import (
     free_swelling_stretch,
 )
 from swellgrow.fem.solver import FemSolver
+from swellgrow.numerics import step_control as steps
 from swellgrow.physics.cavitation import ISOCHORIC_POSITIVITY_TENSION, tension_over_threshold
 
 __all__ = [
@@ -117,28 +120,9 @@ class FemRun:
     J0: float = math.nan
 
 
-def _bdf_weights(order: int, h: float, h_prev: float) -> tuple[float, float, float]:
-    """``(c0, c1, c2)`` of ``xdot = c0 x + c1 x_n + c2 x_{n-1}`` (variable-step BDF)."""
-    if order == 1:
-        return 1.0 / h, -1.0 / h, 0.0
-    w = h / h_prev
-    return (1.0 + 2.0 * w) / ((1.0 + w) * h), -(1.0 + w) / h, w * w / ((1.0 + w) * h)
-
-
-def _extrapolate(ts: Sequence[float], xs: Sequence[np.ndarray], t: float) -> np.ndarray:
-    """The Lagrange polynomial through ``(ts, xs)`` at ``t`` (the predictor)."""
-    out = np.zeros_like(xs[0])
-    for i, (ti, xi) in enumerate(zip(ts, xs, strict=True)):
-        li = 1.0
-        for j, tj in enumerate(ts):
-            if j != i:
-                li *= (t - tj) / (ti - tj)
-        out += li * xi
-    return out
-
-
-#: Local error over (corrector - predictor) of BDF1 and BDF2 at equal steps.
-_MILNE = {1: 1.0 / 3.0, 2: 2.0 / 11.0}
+#: The highest BDF order of the finite elements' time stepping (the residual's rates
+#: take the state and its last two: BDF2).
+MAX_ORDER = 2
 
 
 def solve_fem(
@@ -270,19 +254,17 @@ def _march(
         if burst_time is not None and not loading.burst and t < burst_time < target:
             target = burst_time
         h = min(h, options.dt_max, target - t)
-        if target - t - h < 1e-3 * h:
-            h = target - t
-        order = 1 if len(hist_t) < 3 else 2
+        h = steps.landing_time(t, h, target) - t
+        order = steps.order_of(len(hist_t), MAX_ORDER)
         ok, err = _attempt(sol, t, hist_t, hist_x, h, order)
-        if not ok or err > 1.0:
+        if not (ok and err <= 1.0):  # a NaN error included
             if not ok:
                 stats["newton_failures"] += 1
             else:
                 stats["rejected"] += 1
             sol.w.x.array[:] = hist_x[-1]
-            factor = 0.25 if not ok else max(0.2, 0.9 * err ** (-1.0 / (order + 1)))
-            h *= factor
-            if h < 1e-10 * max(1.0, t):
+            h *= steps.FAILURE_SHRINK if not ok else steps.rejected_factor(err, order)
+            if h < steps.step_floor(t):
                 msg = (
                     f"fem: the step size fell below {h:.3g} at t = {t:.6g} tau_g "
                     f"({'Newton did not converge' if not ok else 'local error too large'})"
@@ -300,8 +282,7 @@ def _march(
             hist_x.pop(0)
         if _shell_events(sol, loading, hist_t[-2], t, burst_time):
             hist_t, hist_x = [t], [sol.w.x.array.copy()]  # the load jumps: restart at BDF1
-        growth = 2.0 if err == 0.0 else min(2.0, 0.9 * err ** (-1.0 / (order + 1)))
-        h_next = h * max(growth, 0.2)
+        h_next = h * steps.accepted_factor(err, order, steps.order_of(len(hist_t), MAX_ORDER))
         if options.check_stability and "unstable_note" not in rec.state:
             t_prev = hist_t[-2] if len(hist_t) > 1 else 0.0
             restart = _check_stability(sol, rec, switcher, hist_x, t, t_prev)
@@ -380,33 +361,43 @@ def _attempt(
 ) -> tuple[bool, float]:
     """One BDF step from ``t`` of size ``h``: ``(Newton converged, error norm)``.
 
-    The predictor is the polynomial through the last ``order + 1`` states; the error is
-    Milne's estimate ``|x - pred| C`` in the weighted RMS norm of the differential
-    unknowns (``0`` without history).  ``sol.w`` holds the step's solution.
+    The difference quotient, the predictor (the polynomial through the last
+    ``order + 1`` states) and Milne's error constant ``C`` for the actual step ratios
+    are :mod:`swellgrow.numerics.step_control`'s; the error is ``C |x - pred|`` in the
+    weighted RMS norm of the differential unknowns over all ranks (``0`` without
+    history).  ``sol.w`` holds the step's solution.
     """
     options = sol.options
     t_new = t + h
-    h_prev = hist_t[-1] - hist_t[-2] if len(hist_t) > 1 else h
-    for ci, val in zip(sol.c, _bdf_weights(order, h, h_prev), strict=True):
-        ci.value = val
-    sol.w_n.x.array[:] = hist_x[-1]
-    if len(hist_x) > 1:
-        sol.w_nm1.x.array[:] = hist_x[-2]
-    n_pred = min(len(hist_t), order + 1)
-    if n_pred >= 2:
-        pred = _extrapolate(hist_t[-n_pred:], hist_x[-n_pred:], t_new)
-    else:
-        pred = hist_x[-1].copy()
+    _set_rates(sol, steps.difference_weights(hist_t, t_new, order), hist_x)
+    weights = steps.predictor_weights(hist_t, t_new, order)
+    pred = hist_x[-1].copy() if weights.size == 1 else weights[0] * hist_x[-weights.size]
+    for i in range(1, weights.size):
+        pred = pred + weights[i] * hist_x[-weights.size + i]
     sol.w.x.array[:] = pred
     ok = sol._solve_loaded(sol.step_problem, t_new)
     err = 0.0
-    if ok and n_pred >= 2:
+    if ok and weights.size >= 2:
+        const = steps.local_error_constant(hist_t, t_new, order)
         d = sol.diff_dofs
         x_new = sol.w.x.array
         scale = options.atol + options.rtol * np.abs(x_new[d])
-        local = float(np.sum(((x_new[d] - pred[d]) * _MILNE[order] / scale) ** 2))
+        local = float(np.sum(((x_new[d] - pred[d]) * const / scale) ** 2))
         err = math.sqrt(sol.comm.allreduce(local, op=MPI.SUM) / max(sol.n_diff, 1))
     return ok, err
+
+
+def _set_rates(sol: FemSolver, a: np.ndarray, hist_x: Sequence[np.ndarray]) -> None:
+    """Set the residual's rates ``c0 x + c1 x_n + c2 x_{n-1}`` to the BDF weights ``a``.
+
+    BDF1 has two weights (``c2 = 0``); ``hist_x`` are the accepted states, oldest first.
+    """
+    c = [*a, 0.0, 0.0][:3]
+    for ci, val in zip(sol.c, c, strict=True):
+        ci.value = val
+    sol.w_n.x.array[:] = hist_x[-1]
+    if a.size > 2:
+        sol.w_nm1.x.array[:] = hist_x[-2]
 
 
 def _shell_events(
@@ -606,9 +597,7 @@ def _locate_onset(
         return lo, hi, x_lo, x_hi
     for _ in range(n):
         mid = 0.5 * (lo + hi)
-        for ci, val in zip(sol.c, _bdf_weights(1, mid - lo, mid - lo), strict=True):
-            ci.value = val
-        sol.w_n.x.array[:] = x_lo
+        _set_rates(sol, steps.difference_weights([lo], mid, 1), [x_lo])
         sol.w.x.array[:] = 0.5 * (x_lo + x_hi)
         if not sol._solve_loaded(sol.step_problem, mid):
             break

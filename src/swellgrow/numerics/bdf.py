@@ -14,7 +14,9 @@ points (Milne's device); its constant is computed for the actual step ratios
 ``rtol``/``atol``.  The order starts at one after every (re)start and rises to
 ``BDFOptions.order`` as history accumulates.  Steps land exactly on requested
 output times and on restart times, where the history is reset (e.g. when a
-confining shell bursts).
+confining shell bursts).  The order, the difference quotient, the predictor, the
+error constant and the step policy are :mod:`swellgrow.numerics.step_control`'s,
+which the finite elements' time stepping shares.
 """
 
 from __future__ import annotations
@@ -28,6 +30,18 @@ from scipy.linalg import lapack
 
 from swellgrow.errors import ConvergenceError, ParameterError
 from swellgrow.numerics.jacobian import banded_jacobian
+from swellgrow.numerics.step_control import (
+    FAILURE_SHRINK,
+    MAX_RATIO,
+    accepted_factor,
+    difference_weights,
+    landing_time,
+    local_error_constant,
+    order_of,
+    predictor_weights,
+    rejected_factor,
+    step_floor,
+)
 
 __all__ = [
     "BDF",
@@ -43,13 +57,6 @@ __all__ = [
 #: Refactorise ``dF/dx + c0 dF/dxdot`` when ``c0`` (~1/h) moved by more than this;
 #: a smaller mismatch only slows the simplified Newton iteration slightly.
 C0_REFACTOR = 0.2
-
-#: Largest step-size ratio per order, applied to the order of the next step.  BDF1 is
-#: a one-step method; variable-step BDF2 is zero-stable for constant ratios below
-#: 1 + sqrt(2) (Grigorieff 1983).  For BDF3 the spurious roots at a sustained ratio r
-#: leave the unit circle near r = 1.62 (modulus 1.43 at r = 2), and the start-up ramp
-#: does sustain the cap for a dozen steps: 1.5 stays inside.
-MAX_RATIO = {1: 2.0, 2: 2.0, 3: 1.5}
 
 #: Newton stops when the distance to the solution, estimated from the last correction
 #: and the observed contraction rate, is below this fraction of the error tolerance.
@@ -113,43 +120,7 @@ class _History:
 
     def order(self, max_order: int) -> int:
         """The order of the next step: as high as the history allows (BDF1 at a start)."""
-        return max(1, min(max_order, len(self.t) - 1))
-
-
-def _lagrange(nodes: np.ndarray, t: float) -> np.ndarray:
-    """Weights ``w`` with ``p(t) = sum w_j p(nodes_j)`` for the interpolating polynomial."""
-    w = np.ones(nodes.size)
-    for j in range(nodes.size):
-        for m in range(nodes.size):
-            if m != j:
-                w[j] *= (t - nodes[m]) / (nodes[j] - nodes[m])
-    return w
-
-
-def _derivative_weights(nodes: np.ndarray) -> np.ndarray:
-    """Weights ``a`` with ``p'(nodes_0) = sum a_j p(nodes_j)`` (the BDF difference quotient)."""
-    t0 = nodes[0]
-    a = np.empty(nodes.size)
-    a[0] = sum(1.0 / (t0 - tm) for tm in nodes[1:])
-    for j in range(1, nodes.size):
-        others = [tm for m, tm in enumerate(nodes) if m not in (0, j)]
-        a[j] = math.prod((t0 - tm) / (nodes[j] - tm) for tm in others) / (nodes[j] - t0)
-    return a
-
-
-def _error_constant(corrector: np.ndarray, predictor: np.ndarray) -> float:
-    """``C`` with local error ~ ``C |x - x_pred|`` for the actual (scaled) step ratios.
-
-    On ``y = (t - t_new)^(k+1)`` (the leading error term) the corrector's error is
-    ``e_c = -sum_{j>=1} a_j y_j / a_0`` and the predictor's ``e_p = sum w_i y_i``; the
-    local error is ``e_c`` and the corrector-predictor distance ``e_c - e_p``.
-    Nodes are in units of the step, ``corrector[0] = 0`` being the new time.
-    """
-    k = corrector.size - 1
-    a = _derivative_weights(corrector)
-    e_c = -float(np.dot(a[1:], corrector[1:] ** (k + 1))) / a[0]
-    e_p = float(np.dot(_lagrange(predictor, 0.0), predictor ** (k + 1)))
-    return abs(e_c / (e_c - e_p))
+        return order_of(len(self.t), max_order)
 
 
 class BDF:
@@ -356,9 +327,7 @@ class BDF:
     def _coefficients(self, hist: _History, t_new: float) -> tuple[float, np.ndarray]:
         """``D(x) = c0 x + rest``: the BDF difference quotient of the next step's order."""
         k = hist.order(self.opt.order)
-        h = t_new - hist.t[-1]
-        nodes = np.array([t_new, *hist.t[-1 : -k - 1 : -1]])
-        a = _derivative_weights((nodes - t_new) / h) / h
+        a = difference_weights(hist.t, t_new, k)
         rest = a[1] * hist.x[-1]
         for j in range(2, k + 1):
             rest = rest + a[j] * hist.x[-j]
@@ -366,11 +335,10 @@ class BDF:
 
     def _predict(self, hist: _History, t_new: float) -> np.ndarray:
         """Extrapolation through the last ``k + 1`` points (``k`` the next step's order)."""
-        m = min(len(hist.t), hist.order(self.opt.order) + 1)
+        w = predictor_weights(hist.t, t_new, hist.order(self.opt.order))
+        m = w.size
         if m == 1:
             return hist.x[-1].copy()
-        h = t_new - hist.t[-1]
-        w = _lagrange((np.array(hist.t[-m:]) - t_new) / h, 0.0)
         pred = w[0] * hist.x[-m]
         for i in range(1, m):
             pred = pred + w[i] * hist.x[-m + i]
@@ -420,10 +388,7 @@ class BDF:
 
     def _error(self, hist: _History, x_new: np.ndarray, x_pred: np.ndarray, t_new: float) -> float:
         """Weighted local error of the step just solved (needs ``k + 1`` past points)."""
-        k = hist.order(self.opt.order)
-        h = t_new - hist.t[-1]
-        past = (np.array(hist.t[-k - 1 :]) - t_new) / h
-        const = _error_constant(np.concatenate([[0.0], past[::-1][:k]]), past)
+        const = local_error_constant(hist.t, t_new, hist.order(self.opt.order))
         w = self._weights(x_new)[self.diff]
         return self._norm(const * (x_new - x_pred)[self.diff], w)
 
@@ -476,9 +441,7 @@ class BDF:
         while marks:
             target = marks[0]
             h = min(h, opt.h_max)
-            t_new = t + h
-            if t_new + 0.1 * h >= target:
-                t_new = target
+            t_new = landing_time(t, h, target)
             if self.stats.steps + self.stats.rejected_steps >= opt.max_steps:
                 raise ConvergenceError(
                     f"more than {opt.max_steps} steps (accepted and rejected)", time=t
@@ -487,34 +450,31 @@ class BDF:
                 x_pred = self._predict(hist, t_new)  # Newton's start and the error estimate
                 x_new = self.step(hist, t_new, x_pred)
             except ConvergenceError as exc:
-                if opt.fixed_step is not None or (t_new - t) < 1e-12 * max(1.0, abs(t)):
+                if opt.fixed_step is not None or (t_new - t) < step_floor(t):
                     raise ConvergenceError(str(exc), time=t_new, residual=exc.residual) from exc
                 self.stats.rejected_steps += 1
-                h = 0.25 * (t_new - t)
+                h = FAILURE_SHRINK * (t_new - t)
                 self.invalidate()
                 continue
             k = hist.order(opt.order)  # the order of the step just solved
-            factor = math.inf
+            err = 0.0  # no estimate: the first step, or a fixed step
             if opt.fixed_step is None and len(hist.t) >= 2:
                 err = self._error(hist, x_new, x_pred, t_new)
                 if not err <= 1.0:  # NaN included
                     self.stats.rejected_steps += 1
-                    shrink = 0.2 if not math.isfinite(err) else 0.9 * err ** (-1.0 / (k + 1))
-                    h = (t_new - t) * max(0.2, shrink)
-                    if h < 1e-12 * max(1.0, abs(t)):
+                    h = (t_new - t) * rejected_factor(err, k)
+                    if h < step_floor(t):
                         raise ConvergenceError(
                             f"step size {h:.3e} too small for the error tolerance "
                             f"(error estimate {err:.3e}): a singularity or blow-up?",
                             time=t,
                         )
                     continue
-                if err > 0:
-                    factor = max(0.5, 0.9 * err ** (-1.0 / (k + 1)))
             self.stats.steps += 1
             h_taken = t_new - t
             t, x = t_new, x_new
             hist.push(t, x.copy())
-            factor = min(factor, MAX_RATIO[hist.order(opt.order)])  # the next step's cap
+            factor = accepted_factor(err, k, hist.order(opt.order))  # capped by the next order
             if progress is not None:
                 progress(t)
             if on_step is not None:
