@@ -381,7 +381,7 @@ def check_times(data: dict[str, Any], repeat: int = 5) -> dict[str, float]:
     from swellgrow.fem import inertia
     from swellgrow.fem.meshes import build_mesh
     from swellgrow.fem.solve import FemOptions, FemProblem, FemSolver
-    from swellgrow.fem.stability import stability_check
+    from swellgrow.fem.stability import StabilityChecker
     from swellgrow.models.fem import fem_parameters
     from swellgrow.models.loading import ConstantPressure
 
@@ -390,6 +390,7 @@ def check_times(data: dict[str, Any], repeat: int = 5) -> dict[str, float]:
     body = build_mesh(**scn.geometry.mesh_arguments())
     sol = FemSolver(FemProblem(law, eps), body, ConstantPressure(0.0), FemOptions())
     sol.initial_state()
+    checker = StabilityChecker(sol)  # what a run keeps between its checks
     out = {}
     for name, response, keep in (
         ("drained", "drained", False),
@@ -398,15 +399,17 @@ def check_times(data: dict[str, Any], repeat: int = 5) -> dict[str, float]:
     ):
         previous = inertia.keep_between_checks(keep)
         try:
-            stability_check(sol, count_only=True, response=response)  # compile, cache
+            checker.check(count_only=True, response=response)  # compile, cache
             times = []
             for _ in range(repeat):
                 t0 = time.perf_counter()
-                stability_check(sol, count_only=True, response=response)
+                checker.check(count_only=True, response=response)
                 times.append(time.perf_counter() - t0)
         finally:
             inertia.keep_between_checks(previous)
         out[name] = float(np.median(times))
+    checker.destroy()
+    sol.destroy()
     return out
 
 

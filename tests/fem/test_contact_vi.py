@@ -86,13 +86,14 @@ def test_bounds_hold_the_surface_nodes_behind_the_walls_and_nothing_else():
     assert b.violation(x) <= 0.0
     np.testing.assert_array_equal(b.active(x), np.sort(up[np.abs(b.upper[up]) > 1e-10]))
     # the stability check drops the active set's dofs (a state pressed onto the plates)
-    from swellgrow.fem.stability import _inactive_dofs, _kept_dofs
+    from swellgrow.fem.stability import StabilityChecker
 
     sol.uniform_guess()
     assert b.project(sol.w.x.array) > 0
     active = sol.active_contact_dofs()
     assert active.size and np.isin(active, np.concatenate([lo, up])).all()
-    kept, inactive = _kept_dofs(sol, "drained")[0], _inactive_dofs(sol, "drained")[0]
+    checker = StabilityChecker(sol)
+    kept, inactive = checker.kept_dofs("drained")[0], checker.inactive_dofs("drained")[0]
     assert np.isin(active, kept).all() and not np.isin(active, inactive).any()
     np.testing.assert_array_equal(np.setdiff1d(kept, active), inactive)
 

@@ -124,15 +124,15 @@ def test_resume_after_a_passed_instability_keeps_its_note_and_events(monkeypatch
 
     import swellgrow.fem.stability as stability
 
-    real = stability.stability_check
+    real = stability.StabilityChecker.check
 
-    def flips(sol, **kwargs):
-        rep = real(sol, **kwargs)
-        if sol.averages()["Jg_mean"] <= 1.3:
+    def flips(checker, **kwargs):
+        rep = real(checker, **kwargs)
+        if checker.solver.averages()["Jg_mean"] <= 1.3:
             return rep
         return dataclasses.replace(rep, stable=False, n_negative=1, mode_l=rep.mode_l or 7)
 
-    monkeypatch.setattr(stability, "stability_check", flips)
+    monkeypatch.setattr(stability.StabilityChecker, "check", flips)
     src = dict(FREE, solver={"after_instability": "continue"})
     full, snaps = run_with_snapshots(src)
     assert "went on along the symmetric branch" in full.message
@@ -161,15 +161,15 @@ def test_resume_across_branch_switches_keeps_the_baseline_and_the_switches(monke
     import swellgrow.fem.stability as stability
     from swellgrow.fem.branch import MAX_SWITCHES
 
-    real = stability.stability_check
+    real = stability.StabilityChecker.check
 
-    def flips(sol, **kwargs):
-        rep = real(sol, **kwargs)
-        if sol.averages()["Jg_mean"] <= 1.3:
+    def flips(checker, **kwargs):
+        rep = real(checker, **kwargs)
+        if checker.solver.averages()["Jg_mean"] <= 1.3:
             return rep
         return dataclasses.replace(rep, stable=False, n_negative=1)
 
-    monkeypatch.setattr(stability, "stability_check", flips)
+    monkeypatch.setattr(stability.StabilityChecker, "check", flips)
     src = dict(FREE, solver={"after_instability": "branch"})
     full, snaps = run_with_snapshots(src)
     assert full.complete, full.message

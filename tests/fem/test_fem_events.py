@@ -12,7 +12,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from swellgrow.fem import solve as fem_solve
+from swellgrow.fem import stepper as fem_stepper
 from swellgrow.models.fem import solve_fem_scenario
 from swellgrow.models.loading import ShellLoading
 from swellgrow.models.spherical import solve_spherical
@@ -38,7 +38,7 @@ def test_contact_is_located_between_the_steps_ends(h):
     shell.set_contact_volume(1.0)  # Jc = 1.1
     t = 0.25
     sol = FakeSolver(1.09, 1.12)
-    assert fem_solve._shell_events(sol, shell, t - h, t, 0.4) is False
+    assert fem_stepper._shell_events(sol, shell, t - h, t, 0.4) is False
     # J = 1.1 a third of the way through the step
     assert shell.contact_time == pytest.approx(t - h + h / 3.0, rel=1e-13, abs=1e-15)
     assert sol.w.x.array[0] == 1.12  # the step's state is left as it was
@@ -47,11 +47,11 @@ def test_contact_is_located_between_the_steps_ends(h):
 def test_no_contact_before_jc_and_the_burst_at_the_step_end():
     shell = ShellLoading(SHELL_SPEC)
     shell.set_contact_volume(1.0)
-    assert fem_solve._shell_events(FakeSolver(1.0, 1.05), shell, 0.25, 0.3, 0.4) is False
+    assert fem_stepper._shell_events(FakeSolver(1.0, 1.05), shell, 0.25, 0.3, 0.4) is False
     assert shell.contact_time is None and not shell.burst
-    assert fem_solve._shell_events(FakeSolver(1.05, 1.08), shell, 0.35, 0.4, 0.4) is True
+    assert fem_stepper._shell_events(FakeSolver(1.05, 1.08), shell, 0.35, 0.4, 0.4) is True
     assert shell.burst and shell.contact_time is None
-    assert fem_solve._shell_events(FakeSolver(1.08, 1.2), shell, 0.4, 0.45, 0.4) is False
+    assert fem_stepper._shell_events(FakeSolver(1.08, 1.2), shell, 0.4, 0.45, 0.4) is False
     assert shell.contact_time is None  # a burst shell is never touched
 
 

@@ -21,33 +21,34 @@ from test_fem_stability import compressed_disc, free_swollen
 
 from swellgrow.fem import inertia, stability
 from swellgrow.fem.meshes import build_mesh
-from swellgrow.fem.stability import biot_equibiaxial_stretch, stability_check
+from swellgrow.fem.stability import StabilityChecker, biot_equibiaxial_stretch, stability_check
 
 HERE = Path(__file__).resolve().parent
 
 
-def both_counts(sol) -> tuple[tuple[int, int, int], tuple[int, int, int]]:
-    """The former count and the kept one of the solver's current state."""
+def both_counts(checker) -> tuple[tuple[int, int, int], tuple[int, int, int]]:
+    """The former count and the kept one of the checker's solver's current state."""
     previous = inertia.keep_between_checks(False)
     try:
-        former = stability_check(sol, count_only=True).inertia
+        former = checker.check(count_only=True).inertia
     finally:
         inertia.keep_between_checks(previous)
-    kept = stability_check(sol, count_only=True).inertia
+    kept = checker.check(count_only=True).inertia
     return former, kept
 
 
-def former_matrix_values(sol) -> np.ndarray:
+def former_matrix_values(checker) -> np.ndarray:
     """The CSR values of the former path's factorised matrix: ``(K + K^T)/2`` on the
     mixed space, its free block."""
-    a, _ = sol._stability_forms["drained"]
+    sol = checker.solver
+    a, _ = checker.forms("drained")
     K = dolfinx.fem.petsc.assemble_matrix(a)
     K.assemble()
     Kt = K.copy()
     Kt.transpose()
     K.axpy(1.0, Kt)
     K.scale(0.5)
-    free_all = stability._inactive_dofs(sol, "drained")[0]
+    free_all = checker.inactive_dofs("drained")[0]
     rows = stability._is(sol.comm, stability._owned_global(sol.V, free_all))
     K_all = K.createSubMatrix(rows, rows)
     ia, ja, values = K_all.getValuesCSR()
@@ -56,8 +57,8 @@ def former_matrix_values(sol) -> np.ndarray:
     return np.concatenate([ia, ja]), values.copy()
 
 
-def kept_matrix_values(sol):
-    K_free = sol.kept_inertia._objects[1]
+def kept_matrix_values(checker):
+    K_free = checker.kept._objects[1]
     ia, ja, values = K_free.getValuesCSR()
     return np.concatenate([ia, ja]), values.copy()
 
@@ -72,45 +73,52 @@ def law():
 @pytest.mark.parametrize("dimension, level", [("axisymmetric", 1), ("3d", 0)])
 def test_the_kept_count_factorises_the_former_matrix(law, dimension, level):
     sol = free_swollen(law, build_mesh("sphere", dimension, level))
-    former, kept = both_counts(sol)
+    checker = StabilityChecker(sol)
+    former, kept = both_counts(checker)
     assert former == kept and kept[0] == 0
     rng = np.random.default_rng(1)
     for _ in range(2):  # a new state each time: the kept objects are refilled, not stale
         sol.w.x.array[:] += 1e-3 * rng.standard_normal(sol.w.x.array.size)
-        former, kept = both_counts(sol)
+        former, kept = both_counts(checker)
         assert former == kept
-        pattern, values = kept_matrix_values(sol)
-        pattern_0, values_0 = former_matrix_values(sol)
+        pattern, values = kept_matrix_values(checker)
+        pattern_0, values_0 = former_matrix_values(checker)
         np.testing.assert_array_equal(pattern, pattern_0)
         np.testing.assert_array_equal(values, values_0)  # bit for bit
     # one analysis for the three states (five counts)
-    assert sol.kept_inertia.analyses == 1
+    assert checker.kept.analyses == 1
+    checker.destroy()
+    assert checker.kept is None
 
 
 def test_the_kept_count_sees_the_negative_eigenvalues_past_biot(law):
     sol, go = compressed_disc(law, 1, "free")
+    checker = StabilityChecker(sol)
     biot = biot_equibiaxial_stretch()
     counts = []
     for g0, g1 in ((1.0, 1.0 / (1.015 * biot)), (1.0 / (1.015 * biot), 1.0 / (0.95 * biot)),
                    (1.0 / (0.95 * biot), 1.0 / (0.85 * biot))):  # fmt: skip
         go(g0, g1)
-        former, kept = both_counts(sol)
+        former, kept = both_counts(checker)
         assert former == kept
         counts.append(kept[0])
     assert counts[0] == 0 < counts[1] < counts[2]
-    assert sol.kept_inertia.analyses == 1
+    assert checker.kept.analyses == 1
+    checker.destroy()
 
 
 def test_a_new_free_set_rebuilds_the_factorisation(law, monkeypatch):
     """An exact contact's active set leaves the check: the kept objects follow it."""
     sol = free_swollen(law, build_mesh("sphere", "axisymmetric", 1))
-    stability_check(sol, count_only=True)
-    free = stability._kept_dofs(sol, "drained")[0]
+    checker = StabilityChecker(sol)
+    checker.check(count_only=True)
+    free = checker.kept_dofs("drained")[0]
     held = free[::7]
     monkeypatch.setattr(sol, "active_contact_dofs", lambda: held)
-    former, kept = both_counts(sol)
+    former, kept = both_counts(checker)
     assert former == kept and sum(kept) == len(free) - len(held)
-    assert sol.kept_inertia.analyses == 2
+    assert checker.kept.analyses == 2
+    checker.destroy()
 
 
 def test_the_switch_returns_the_previous_setting():
@@ -131,12 +139,14 @@ from mpi4py import MPI
 from test_fem_inertia import both_counts
 from test_fem_stability import EXAMPLE, compressed_disc, fem_parameters, parse_scenario
 from test_fem_stability import tomllib
-from swellgrow.fem.stability import biot_equibiaxial_stretch
+from swellgrow.fem.stability import StabilityChecker, biot_equibiaxial_stretch
 law = fem_parameters(parse_scenario(tomllib.loads(EXAMPLE.read_text())))[0]
 sol, go = compressed_disc(law, 1, "free")
 go(1.0, 1.0 / (0.95 * biot_equibiaxial_stretch()))
-former, kept = both_counts(sol)
-former2, kept2 = both_counts(sol)
+checker = StabilityChecker(sol)
+former, kept = both_counts(checker)
+former2, kept2 = both_counts(checker)
+checker.destroy()
 if MPI.COMM_WORLD.rank == 0:
     print("COUNTS", *former, *kept, *kept2)
 """

@@ -215,15 +215,15 @@ def test_loss_of_stability_stops_the_run_and_keeps_the_results(monkeypatch):
         options=FemOptions(rtol=1e-5, atol=1e-5, check_stability=False),
     )
     jg_at_2 = float(to_2.series["Jg_mean"][-1])
-    real = stability.stability_check
+    real = stability.StabilityChecker.check
 
-    def flips_at_t2(sol, **kwargs):
-        rep = real(sol, **kwargs)
-        if sol.averages()["Jg_mean"] <= jg_at_2:
+    def flips_at_t2(checker, **kwargs):
+        rep = real(checker, **kwargs)
+        if checker.solver.averages()["Jg_mean"] <= jg_at_2:
             return rep
         return dataclasses.replace(rep, stable=False, n_negative=1, mode_l=rep.mode_l or 7)
 
-    monkeypatch.setattr(stability, "stability_check", flips_at_t2)
+    monkeypatch.setattr(stability.StabilityChecker, "check", flips_at_t2)
     with pytest.raises(ConvergenceError, match="lost stability") as info:
         solve_fem(
             FemProblem(p.law, p.eps),

@@ -129,6 +129,8 @@ def check_amplitude(sol: Any, amplitude: float) -> float:
     ----------
     sol
         The run's solver.
+    checker
+        The run's :class:`~swellgrow.fem.stability.StabilityChecker` of ``sol``.
     amplitude
         ``FemOptions.branch_amplitude`` (units of ``R0``).
 
@@ -311,6 +313,8 @@ class BranchSwitcher:
     ----------
     sol
         The run's solver.
+    checker
+        The run's :class:`~swellgrow.fem.stability.StabilityChecker` of ``sol``.
     amplitude
         ``FemOptions.branch_amplitude`` (checked: :func:`check_amplitude`).
     notes, events
@@ -318,8 +322,10 @@ class BranchSwitcher:
         checkpoint) and events (the records), both changed in place.
     """
 
-    def __init__(self, sol: Any, amplitude: float, notes: dict[str, Any], events: dict) -> None:
-        self.sol = sol
+    def __init__(
+        self, sol: Any, checker: Any, amplitude: float, notes: dict[str, Any], events: dict
+    ) -> None:
+        self.sol, self.checker = sol, checker
         self.cell = check_amplitude(sol, amplitude)
         self.amplitude = float(amplitude)
         self.notes, self.events = notes, events
@@ -370,15 +376,13 @@ class BranchSwitcher:
             ``(t_restart, h_restart)`` with ``sol.w`` the perturbed state at
             ``t_restart = lo``; ``None`` when the flip is passed (``sol.w`` is ``x_end``).
         """
-        from swellgrow.fem.stability import stability_check
-
         sol, state = self.sol, self.notes["branch"]
         b = self.baseline
         sol.w.x.array[:] = x_hi
         try:
-            rep = stability_check(sol, n=b + 1, mode_index=b)
+            rep = self.checker.check(n=b + 1, mode_index=b)
         except ConvergenceError:
-            rep = stability_check(sol, count_only=True)
+            rep = self.checker.check(count_only=True)
         events = self.events
         if events.get("instability_time") is None:
             events.update(instability_time=hi, stable_until=lo, instability_mode=rep.mode_l)

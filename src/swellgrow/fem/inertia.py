@@ -4,13 +4,13 @@
 MUMPS's ``LDL^T``, every PETSc object made for it and destroyed after it.
 
 :class:`KeptInertia` is the count a run makes after every step
-(:func:`swellgrow.fem.stability.stability_check` with ``count_only``, drained), with
-the same result and less work.  The matrix is the drained tangent on the collapsed
-displacement space. It has the entries of the displacement block of the mixed-space
-tangent, whose other blocks vanish. Its free rows are taken in the order of the mixed
-space's numbering, so the factorised matrix is the one the mixed-space path factorises,
-entry for entry and row for row.  Between checks the sparsity pattern does not change,
-so every object is kept:
+(:meth:`swellgrow.fem.stability.StabilityChecker.check` with ``count_only``, drained; the
+run's checker keeps it), with the same result and less work.  The matrix is the
+drained tangent on the collapsed displacement space. It has the entries of the
+displacement block of the mixed-space tangent, whose other blocks vanish. Its free rows
+are taken in the order of the mixed space's numbering, so the factorised matrix is the
+one the mixed-space path factorises, entry for entry and row for row.  Between checks
+the sparsity pattern does not change, so every object is kept:
 
 * the matrix is assembled into the same preallocated ``Mat`` (no new sparsity
   pattern), and its free block and transpose are refilled in place

@@ -137,8 +137,6 @@ class FemSolver:
         self.bounds = self._attach_bounds(walls)
         self._bookkeeping(problem, law, kin)
         self.linear_setup = [IterativeSetup(self, nl) for nl in self._iterative_problems()]
-        #: the stability check's kept count (swellgrow.fem.inertia), made at its first
-        self.kept_inertia: Any = None
 
     def _spaces(self, problem: FemProblem, body: Any, options: FemOptions) -> Any:
         """The kinematics, the mixed space and its functions, constants and measures.
@@ -517,9 +515,6 @@ class FemSolver:
         operation on the other rank and hang.  The solver cannot solve afterwards; its
         functions (``w``) keep their values.  Calling it twice does nothing more.
         """
-        if self.kept_inertia is not None:
-            self.kept_inertia.destroy()
-            self.kept_inertia = None
         for setup in self.linear_setup:
             setup.destroy()
         self.linear_setup = []

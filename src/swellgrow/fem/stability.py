@@ -92,15 +92,16 @@ import ufl
 from dolfinx import fem
 from mpi4py import MPI
 from petsc4py import PETSc
-from scipy.special import eval_legendre
 
 from swellgrow.errors import ConvergenceError, ParameterError
 from swellgrow.fem import forms
 from swellgrow.fem.inertia import KeptInertia, asymmetry, inertia_of, kept_enabled
+from swellgrow.fem.stability_modes import mode_of, surface_stretches
 from swellgrow.physics.surface_instability import biot_equibiaxial_stretch
 
 __all__ = [
     "RESPONSES",
+    "StabilityChecker",
     "StabilityReport",
     "biot_equibiaxial_stretch",
     "stability_check",
@@ -258,18 +259,6 @@ def _displacement_tangent_form(solver: Any, Vu):
     return K_uu + _condensed(solver, v, du)
 
 
-def _kept_counter(solver: Any) -> KeptInertia:
-    """The solver's :class:`~swellgrow.fem.inertia.KeptInertia` (made at the first count)."""
-    kept = solver.kept_inertia
-    if kept is None:
-        Vu, to_parent = solver.V.sub(forms.field_index("u")).collapse()
-        a = fem.form(_displacement_tangent_form(solver, Vu))
-        imap, bs = solver.V.dofmap.index_map, solver.V.dofmap.index_map_bs
-        kept = KeptInertia(a, np.asarray(to_parent), imap, bs)
-        solver.kept_inertia = kept
-    return kept
-
-
 def _condensed(solver: Any, v, du):
     """The drained stiffness that ``q`` and ``s`` add to ``K_uu``, condensed pointwise.
 
@@ -325,144 +314,222 @@ def _is(comm, idx: np.ndarray) -> PETSc.IS:
 
 
 # --------------------------------------------------------------------------- check
-def stability_check(
-    solver: Any,
-    *,
-    n: int = 4,
-    response: str = "drained",
-    ell_max: int | None = None,
-    count_only: bool = False,
-    mode_index: int = 0,
-) -> StabilityReport:
-    """Whether the solver's current converged state is a stable equilibrium.
+class StabilityChecker:
+    """The stability check of one solver's states, with what it keeps between checks.
+
+    A run checks after every accepted step: the compiled forms of each response, the
+    dofs each keeps, and the drained count's matrix and MUMPS factorisation
+    (:class:`~swellgrow.fem.inertia.KeptInertia`) belong to the checker, not to the
+    problem it checks (:class:`~swellgrow.fem.solver.FemSolver`: the spaces and
+    conditions, which do not change).  :meth:`destroy` frees the PETSc objects; it is
+    collective, so call it on every rank.
 
     Parameters
     ----------
     solver
-        A :class:`~swellgrow.fem.solve.FemSolver` whose ``w`` is a converged state
-        (after ``initial_state``, a step, or ``static_problem.solve``).
-    n
-        How many of the smallest eigenvalues to compute.
-    response
-        ``"drained"`` (``mu`` held, the solvent free: the onset under slow growth) or
-        ``"undrained"`` (``Js`` held); see the module docstring.
-    ell_max
-        Largest Legendre index of the mode fit; ``None``: what the surface nodes resolve.
-    count_only
-        Only the inertia, no eigenvalues (empty) or mode: the test a run makes after
-        every step (one ``LDL^T``; drained, its objects kept: :mod:`swellgrow.fem.inertia`).
-    mode_index
-        The eigenpair (ascending) of the report's ``mode`` and ``mode_l``: 0 the lowest,
-        ``k`` the one after the ``k`` lowest (a branch switch skips those unstable before).
-
-    Returns
-    -------
-    StabilityReport
-
-    Raises
-    ------
-    ParameterError
-        For a bad ``n`` or ``response``.
-    ConvergenceError
-        When SLEPc finds none of the eigenvalues.
+        The problem whose current state ``solver.w`` each :meth:`check` tests.
     """
-    if response not in RESPONSES:
-        raise ParameterError(f"response must be one of {RESPONSES}, got {response!r}")
-    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
-        raise ParameterError(f"n must be a positive integer, got {n!r}")
-    if isinstance(mode_index, bool) or not isinstance(mode_index, int) or mode_index < 0:
-        raise ParameterError(f"mode_index must be a non-negative integer, got {mode_index!r}")
-    n = max(n, mode_index + 1)
-    V, comm = solver.V, solver.comm
-    if count_only and response == "drained" and not solver.has_medium and kept_enabled():
-        # the per-step count: the same matrix and factorisation, their objects kept
-        free_all, _, p_dofs, _ = _inactive_dofs(solver, response)
-        return _count_report(solver, response, _kept_counter(solver).count(free_all), p_dofs)
-    # the compiled forms are kept on the solver: a run checks after every step
-    cache = solver.__dict__.setdefault("_stability_forms", {})
-    if response not in cache:
-        u_trial, u_test = ufl.TrialFunction(V), ufl.TestFunction(V)
-        mform = ufl.inner(ufl.split(u_trial)[0], ufl.split(u_test)[0])
-        cache[response] = (
-            fem.form(_tangent_form(solver, response)),
-            fem.form(mform * solver.kin.weight * solver.dx),
-        )
-    a, m_form = cache[response]
-    K = dolfinx.fem.petsc.assemble_matrix(a)
-    K.assemble()
-    M = None if count_only else dolfinx.fem.petsc.assemble_matrix(m_form)
-    if M is not None:
-        M.assemble()
 
-    free_all, free_unpinned, p_dofs, pin_dofs = _inactive_dofs(solver, response)
-    is_all = _is(comm, _owned_global(V, free_all))
-    is_unp = _is(comm, _owned_global(V, free_unpinned))
+    def __init__(self, solver: Any) -> None:
+        self.solver = solver
+        self._forms: dict[str, tuple[Any, Any]] = {}
+        self._dofs: dict[str, tuple[np.ndarray, ...]] = {}
+        self.kept: KeptInertia | None = None
 
-    # symmetrise on the kept unknowns (the rows of m and G are zero, so K itself is not)
-    asym = math.nan
-    if not count_only:
-        asym = asymmetry(K, is_unp)
-    Kt = K.copy()
-    Kt.transpose()
-    K.axpy(1.0, Kt)
-    K.scale(0.5)
-    K.setOption(PETSc.Mat.Option.SYMMETRIC, True)
-    Kt.destroy()
+    def forms(self, response: str) -> tuple[Any, Any]:
+        """The compiled tangent of ``response`` and the displacement mass form (cached)."""
+        if response not in self._forms:
+            solver = self.solver
+            V = solver.V
+            u_trial, u_test = ufl.TrialFunction(V), ufl.TestFunction(V)
+            mform = ufl.inner(ufl.split(u_trial)[0], ufl.split(u_test)[0])
+            self._forms[response] = (
+                fem.form(_tangent_form(solver, response)),
+                fem.form(mform * solver.kin.weight * solver.dx),
+            )
+        return self._forms[response]
 
-    # inertia of the pinned tangent; a stable saddle point has one negative eigenvalue
-    # per constraint unknown (module docstring), a count known without factorising the
-    # constraint block (whose pivots, -Jg/k per cell for a discontinuous q, a
-    # factorisation reads as null)
-    K_all = K.createSubMatrix(is_all, is_all)
-    K_all.setOption(PETSc.Mat.Option.SYMMETRIC, True)
-    inertia = inertia_of(K_all)
-    counted = _count_report(solver, response, inertia, p_dofs)
-    if count_only:
-        for m_ in (K, K_all):
+    def _counter(self) -> KeptInertia:
+        """The drained count's :class:`~swellgrow.fem.inertia.KeptInertia` (made at the first)."""
+        if self.kept is None:
+            solver = self.solver
+            Vu, to_parent = solver.V.sub(forms.field_index("u")).collapse()
+            a = fem.form(_displacement_tangent_form(solver, Vu))
+            imap, bs = solver.V.dofmap.index_map, solver.V.dofmap.index_map_bs
+            self.kept = KeptInertia(a, np.asarray(to_parent), imap, bs)
+        return self.kept
+
+    def kept_dofs(self, response: str) -> tuple[np.ndarray, ...]:
+        """Local dofs the check keeps: all free ones, those free but for the pins, the
+        constraint fields' (``q`` undrained, a medium's ``p``) and the pins (cached: the
+        spaces and conditions of a solver do not change)."""
+        if response not in self._dofs:
+            self._dofs[response] = _kept_dofs(self.solver, response)
+        return self._dofs[response]
+
+    def inactive_dofs(self, response: str) -> tuple[np.ndarray, ...]:
+        """:meth:`kept_dofs` less the dofs exact contact holds on a wall (the active set).
+
+        They are fixed like Dirichlet ones: the Hessian on the inactive set, the tangent
+        space of the active bounds (module docstring).
+        """
+        free_all, free_unpinned, p_dofs, pin_dofs = self.kept_dofs(response)
+        active = self.solver.active_contact_dofs()
+        if len(active):
+            free_all, free_unpinned = (np.setdiff1d(f, active) for f in (free_all, free_unpinned))
+        return free_all, free_unpinned, p_dofs, pin_dofs
+
+    def destroy(self) -> None:
+        """Free the kept PETSc objects (collective); the checker may be used again."""
+        if self.kept is not None:
+            self.kept.destroy()
+            self.kept = None
+        self._forms.clear()
+
+    def check(
+        self,
+        *,
+        n: int = 4,
+        response: str = "drained",
+        ell_max: int | None = None,
+        count_only: bool = False,
+        mode_index: int = 0,
+    ) -> StabilityReport:
+        """Whether the solver's current converged state is a stable equilibrium.
+
+        The checker's solver's ``w`` must be a converged state (after ``initial_state``,
+        a step, or ``static_problem.solve``).
+
+        Parameters
+        ----------
+        n
+            How many of the smallest eigenvalues to compute.
+        response
+            ``"drained"`` (``mu`` held, the solvent free: the onset under slow growth) or
+            ``"undrained"`` (``Js`` held); see the module docstring.
+        ell_max
+            Largest Legendre index of the mode fit; ``None``: what the surface nodes resolve.
+        count_only
+            Only the inertia, no eigenvalues (empty) or mode: the test a run makes after
+            every step (one ``LDL^T``; drained, its objects kept: :mod:`swellgrow.fem.inertia`).
+        mode_index
+            The eigenpair (ascending) of the report's ``mode`` and ``mode_l``: 0 the lowest,
+            ``k`` the one after the ``k`` lowest (a branch switch skips those unstable before).
+
+        Returns
+        -------
+        StabilityReport
+
+        Raises
+        ------
+        ParameterError
+            For a bad ``n`` or ``response``.
+        ConvergenceError
+            When SLEPc finds none of the eigenvalues.
+        """
+        if response not in RESPONSES:
+            raise ParameterError(f"response must be one of {RESPONSES}, got {response!r}")
+        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+            raise ParameterError(f"n must be a positive integer, got {n!r}")
+        if isinstance(mode_index, bool) or not isinstance(mode_index, int) or mode_index < 0:
+            raise ParameterError(f"mode_index must be a non-negative integer, got {mode_index!r}")
+        n = max(n, mode_index + 1)
+        solver = self.solver
+        V, comm = solver.V, solver.comm
+        if count_only and response == "drained" and not solver.has_medium and kept_enabled():
+            # the per-step count: the same matrix and factorisation, their objects kept
+            free_all, _, p_dofs, _ = self.inactive_dofs(response)
+            return _count_report(solver, response, self._counter().count(free_all), p_dofs)
+        a, m_form = self.forms(response)
+        K = dolfinx.fem.petsc.assemble_matrix(a)
+        K.assemble()
+        M = None if count_only else dolfinx.fem.petsc.assemble_matrix(m_form)
+        if M is not None:
+            M.assemble()
+
+        free_all, free_unpinned, p_dofs, pin_dofs = self.inactive_dofs(response)
+        is_all = _is(comm, _owned_global(V, free_all))
+        is_unp = _is(comm, _owned_global(V, free_unpinned))
+
+        # symmetrise on the kept unknowns (the rows of m and G are zero, so K itself is not)
+        asym = math.nan
+        if not count_only:
+            asym = asymmetry(K, is_unp)
+        Kt = K.copy()
+        Kt.transpose()
+        K.axpy(1.0, Kt)
+        K.scale(0.5)
+        K.setOption(PETSc.Mat.Option.SYMMETRIC, True)
+        Kt.destroy()
+
+        # inertia of the pinned tangent; a stable saddle point has one negative eigenvalue
+        # per constraint unknown (module docstring), a count known without factorising the
+        # constraint block (whose pivots, -Jg/k per cell for a discontinuous q, a
+        # factorisation reads as null)
+        K_all = K.createSubMatrix(is_all, is_all)
+        K_all.setOption(PETSc.Mat.Option.SYMMETRIC, True)
+        inertia = inertia_of(K_all)
+        counted = _count_report(solver, response, inertia, p_dofs)
+        if count_only:
+            for m_ in (K, K_all):
+                m_.destroy()
+            return counted
+        neg_p, n_negative = counted.n_constraint_negative, counted.n_negative
+
+        # eigenvalues: unpinned, the rigid translation deflated
+        K_u = K.createSubMatrix(is_unp, is_unp)
+        M_u = M.createSubMatrix(is_unp, is_unp)
+        rigid = _rigid_modes(solver, K_u, is_unp, pin_dofs)
+        # the target: below every eigenvalue, so that shift-and-invert finds the lowest
+        # ones (past a surface instability the most negative are the shortest waves, far
+        # from 0); the count below sigma is n_neg(K - sigma M) - n_neg(K_pp) (Haynsworth)
+        sigma = -1e-3
+        if n_negative > 0:
+            sigma = -1.0
+            for _ in range(60):
+                shifted = K_u.copy()
+                shifted.axpy(-sigma, M_u, PETSc.Mat.Structure.SUBSET_NONZERO_PATTERN)
+                below = inertia_of(shifted)[0] - neg_p
+                shifted.destroy()
+                if below <= 0:
+                    break
+                sigma *= 4.0
+        values, vec = _smallest(K_u, M_u, n, rigid, sigma, mode_index)
+
+        mode, ell, wl, wl_dry, r_s, cells, power = mode_of(solver, vec, is_unp, ell_max)
+        for m_ in (K, M, K_all, K_u, M_u):
             m_.destroy()
-        return counted
-    neg_p, n_negative = counted.n_constraint_negative, counted.n_negative
+        return StabilityReport(
+            stable=n_negative == 0,
+            response=response,
+            eigenvalues=values,
+            n_negative=int(n_negative),
+            inertia=inertia,
+            n_constraint_negative=int(neg_p),
+            mode_l=ell,
+            wavelength=wl,
+            wavelength_dry=wl_dry,
+            r_surface=r_s,
+            legendre_power=power,
+            asymmetry=float(asym),
+            surface_cells=cells,
+            mesh_limited=bool(ell is not None and cells is not None and ell > cells / 2),
+            mode=mode,
+        )
 
-    # eigenvalues: unpinned, the rigid translation deflated
-    K_u = K.createSubMatrix(is_unp, is_unp)
-    M_u = M.createSubMatrix(is_unp, is_unp)
-    rigid = _rigid_modes(solver, K_u, is_unp, pin_dofs)
-    # the target: below every eigenvalue, so that shift-and-invert finds the lowest
-    # ones (past a surface instability the most negative are the shortest waves, far
-    # from 0); the count below sigma is n_neg(K - sigma M) - n_neg(K_pp) (Haynsworth)
-    sigma = -1e-3
-    if n_negative > 0:
-        sigma = -1.0
-        for _ in range(60):
-            shifted = K_u.copy()
-            shifted.axpy(-sigma, M_u, PETSc.Mat.Structure.SUBSET_NONZERO_PATTERN)
-            below = inertia_of(shifted)[0] - neg_p
-            shifted.destroy()
-            if below <= 0:
-                break
-            sigma *= 4.0
-    values, vec = _smallest(K_u, M_u, n, rigid, sigma, mode_index)
 
-    mode, ell, wl, wl_dry, r_s, cells, power = _mode(solver, vec, is_unp, ell_max)
-    for m_ in (K, M, K_all, K_u, M_u):
-        m_.destroy()
-    return StabilityReport(
-        stable=n_negative == 0,
-        response=response,
-        eigenvalues=values,
-        n_negative=int(n_negative),
-        inertia=inertia,
-        n_constraint_negative=int(neg_p),
-        mode_l=ell,
-        wavelength=wl,
-        wavelength_dry=wl_dry,
-        r_surface=r_s,
-        legendre_power=power,
-        asymmetry=float(asym),
-        surface_cells=cells,
-        mesh_limited=bool(ell is not None and cells is not None and ell > cells / 2),
-        mode=mode,
-    )
+def stability_check(solver: Any, **options: Any) -> StabilityReport:
+    """One :meth:`StabilityChecker.check` of ``solver``'s current state.
+
+    A checker of its own, destroyed after: for a single check.  A run that checks
+    after every step keeps a :class:`StabilityChecker` (its forms and factorisation).
+    Collective; the keywords are those of :meth:`StabilityChecker.check`.
+    """
+    checker = StabilityChecker(solver)
+    try:
+        return checker.check(**options)
+    finally:
+        checker.destroy()
 
 
 def _count_report(
@@ -477,35 +544,8 @@ def _count_report(
     )  # fmt: skip
 
 
-def _mode(solver: Any, vec, is_unp, ell_max: int | None) -> tuple:
-    """``(mode, ell, wavelength, wavelength_dry, r_surface, surface_cells, power)`` of ``vec``."""
-    if vec is None:
-        return None, None, None, None, None, None, np.zeros(0)
-    full = fem.Function(solver.V)
-    x = full.x.petsc_vec
-    x.set(0.0)
-    x.setValues(is_unp.getIndices(), vec.getArray(readonly=True))
-    x.assemble()
-    full.x.scatter_forward()
-    mode = full.sub(forms.field_index("u")).collapse()
-    mode.name = "mode"
-    ell = wl = wl_dry = r_s = cells = None
-    power = np.zeros(0)
-    if solver.kin.dimension == "axisymmetric" and solver.body.shape in ("sphere", "ellipsoid"):
-        ell, r_s, power = _legendre(solver, mode, ell_max)
-        cells = _surface_cells(solver)
-        if ell is not None and ell > 0:
-            wl, wl_dry = 2.0 * math.pi * r_s / ell, 2.0 * math.pi / ell
-    return mode, ell, wl, wl_dry, r_s, cells, power
-
-
 def _kept_dofs(solver: Any, response: str) -> tuple[np.ndarray, ...]:
-    """Local dofs the check keeps: all free ones, those free but for the pins, the
-    constraint fields' (``q`` undrained, a medium's ``p``) and the pins (cached: the
-    spaces and conditions of a solver do not change)."""
-    cache = solver.__dict__.setdefault("_stability_dofs", {})
-    if response in cache:
-        return cache[response]
+    """:meth:`StabilityChecker.kept_dofs`, computed."""
     V = solver.V
     # the kept fields: u and (undrained) q; a medium's pressure is a constraint like q
     names = ["u"] + (["q"] if response == "undrained" else [])
@@ -522,20 +562,6 @@ def _kept_dofs(solver: Any, response: str) -> tuple[np.ndarray, ...]:
     free_unpinned = np.setdiff1d(kept, np.setdiff1d(all_bc, pin_dofs))
     none = np.zeros(0, dtype=np.int64)
     p_dofs = np.setdiff1d(np.concatenate([sub[i] for i in fields[1:]] + [none]), all_bc)
-    cache[response] = (free_all, free_unpinned, p_dofs, pin_dofs)
-    return cache[response]
-
-
-def _inactive_dofs(solver: Any, response: str) -> tuple[np.ndarray, ...]:
-    """:func:`_kept_dofs` less the dofs exact contact holds on a wall (the active set).
-
-    They are fixed like Dirichlet ones: the Hessian on the inactive set, the tangent
-    space of the active bounds (module docstring).
-    """
-    free_all, free_unpinned, p_dofs, pin_dofs = _kept_dofs(solver, response)
-    active = solver.active_contact_dofs()
-    if len(active):
-        free_all, free_unpinned = (np.setdiff1d(f, active) for f in (free_all, free_unpinned))
     return free_all, free_unpinned, p_dofs, pin_dofs
 
 
@@ -604,97 +630,3 @@ def _smallest(K, M, n: int, rigid, sigma: float, index: int = 0) -> tuple:
     chosen = vecs[int(order[min(index, len(order) - 1)])]
     eps.destroy()
     return values, chosen
-
-
-def _surface_cells(solver: Any) -> int:
-    """The number of facets on the surface (each counted by the rank that owns it)."""
-    body = solver.body
-    mesh = body.mesh
-    fdim = mesh.topology.dim - 1
-    mesh.topology.create_entities(fdim)
-    facets = body.facet_tags.find(body.boundaries["surface"])
-    owned = int(np.sum(facets < mesh.topology.index_map(fdim).size_local))
-    return int(solver.comm.allreduce(owned, op=MPI.SUM))
-
-
-def _legendre(solver: Any, mode, ell_max: int | None) -> tuple[int | None, float, np.ndarray]:
-    """Dominant ``l`` of the surface normal displacement, mean surface radius, spectrum."""
-    body, comm = solver.body, solver.comm
-    mesh = body.mesh
-    fdim = mesh.topology.dim - 1
-    Vu = mode.function_space
-    facets = body.facet_tags.find(body.boundaries["surface"])
-    n_owned = Vu.dofmap.index_map.size_local
-    dofs = fem.locate_dofs_topological(Vu, fdim, facets)
-    dofs = dofs[dofs < n_owned]
-    X = Vu.tabulate_dof_coordinates()[dofs, :2]
-    um = mode.x.array.reshape(-1, 2)[dofs]
-    state = solver.w.sub(forms.field_index("u")).collapse()
-    Vs = state.function_space
-    # same element and mesh: the collapsed spaces share the dof layout
-    us = state.x.array.reshape(-1, 2)[dofs] if Vs.dofmap.index_map.size_local == n_owned else um
-    data = np.hstack([X, um, us])
-    data = np.vstack(comm.allgather(data))
-    X, um, us = data[:, :2], data[:, 2:4], data[:, 4:6]
-    R = np.linalg.norm(X, axis=1)
-    # polar angle from +z; |r|: a node on the axis may sit at r = -1e-17
-    theta = np.arctan2(np.abs(X[:, 0]), X[:, 1])
-    un = np.sum(um * X, axis=1) / R
-    r_s = float(np.mean(np.linalg.norm(X + us, axis=1)))
-    order = np.argsort(theta)
-    theta, un = theta[order], un[order]
-    keep = np.concatenate([[True], np.diff(theta) > 1e-12])
-    theta, un = theta[keep], un[keep]
-    L = len(theta) // 2 if ell_max is None else int(ell_max)
-    x = np.cos(theta)
-    total = np.trapezoid(un**2, -x)
-    if total <= 0:
-        return None, r_s, np.zeros(0)
-    power = np.zeros(L + 1)
-    for ell in range(L + 1):
-        c = (2 * ell + 1) / 2.0 * np.trapezoid(un * eval_legendre(ell, x), -x)
-        power[ell] = c * c * 2.0 / (2 * ell + 1) / total
-    return int(np.argmax(power)), r_s, power
-
-
-def surface_stretches(solver: Any) -> dict[str, float]:
-    """Elastic stretches on the surface of an axisymmetric body, relative to the swollen state.
-
-    ``Fe = Fes / Js^(1/3)`` (eq:Fdecomp with ``Fs = Js^(1/3) I``): the hoop stretch
-    ``Fe_tt = (1 + u_r/r) / (Js^(1/3) F^g_tt)``, the normal one ``n . Fe n`` (``n``
-    the reference radial direction) and their ratio ``xi = hoop/normal``, the
-    argument of Biot's equation (:func:`biot_equibiaxial_stretch`: an incompressible
-    equibiaxial state with this ``xi`` has the stretch ``xi^(1/3)``).  Means over the
-    surface nodes (area-weighted by ``r``, the axisymmetric weight).
-    """
-    kin, body, comm = solver.kin, solver.body, solver.comm
-    if kin.dimension != "axisymmetric":
-        raise ParameterError("surface_stretches: an axisymmetric body is needed")
-    c = solver.cst
-    x = kin.x
-    R = ufl.sqrt(x[0] ** 2 + x[1] ** 2)
-    n = ufl.as_vector([x[0] / R, x[1] / R, 0.0])
-    scale = c.Js ** (1.0 / 3.0)
-    hoop = c.Fes[2, 2] / scale
-    normal = ufl.dot(n, c.Fes * n) / scale
-    mesh = body.mesh
-    P1 = fem.functionspace(mesh, ("Lagrange", 1))
-    facets = body.facet_tags.find(body.boundaries["surface"])
-    dofs = fem.locate_dofs_topological(P1, mesh.topology.dim - 1, facets)
-    dofs = dofs[dofs < P1.dofmap.index_map.size_local]
-    r = P1.tabulate_dof_coordinates()[dofs, 0]
-    # the hoop stretch 1 + u_r/r is 0/0 on the axis (r = 0, weight 0): leave the axis out
-    on_axis = np.abs(r) < 1e-10
-    dofs, r = dofs[~on_axis], r[~on_axis]
-    values = []
-    for expr in (hoop, normal):
-        f = fem.Function(P1)
-        f.interpolate(fem.Expression(expr, P1.element.interpolation_points))
-        values.append(f.x.array[dofs])
-    weight = np.abs(r)
-    sums = comm.allreduce(
-        np.array([weight.sum(), (weight * values[0]).sum(), (weight * values[1]).sum()]),
-        op=MPI.SUM,
-    )
-    h, nn = sums[1] / sums[0], sums[2] / sums[0]
-    return dict(hoop=float(h), normal=float(nn), ratio=float(h / nn))
