@@ -518,7 +518,15 @@ class StabilityChecker:
         )
 
 
-def stability_check(solver: Any, **options: Any) -> StabilityReport:
+def stability_check(
+    solver: Any,
+    *,
+    n: int = 4,
+    response: str = "drained",
+    ell_max: int | None = None,
+    count_only: bool = False,
+    mode_index: int = 0,
+) -> StabilityReport:
     """One :meth:`StabilityChecker.check` of ``solver``'s current state.
 
     A checker of its own, destroyed after: for a single check.  A run that checks
@@ -527,7 +535,13 @@ def stability_check(solver: Any, **options: Any) -> StabilityReport:
     """
     checker = StabilityChecker(solver)
     try:
-        return checker.check(**options)
+        return checker.check(
+            n=n,
+            response=response,
+            ell_max=ell_max,
+            count_only=count_only,
+            mode_index=mode_index,
+        )
     finally:
         checker.destroy()
 
