@@ -1,13 +1,13 @@
 """Solve the swelling-growth problem on a mesh: adaptive BDF steps, SNES Newton, MUMPS.
 
 :func:`solve_fem` is the one entry point: it builds the problem (:class:`FemSolver`)
-and runs the time stepper (:class:`swellgrow.fem.stepper.FemStepper`) to the end.
-Each time step solves the whole coupled
-residual of :mod:`swellgrow.fem.forms` (equilibrium, volume constraint, chemical
-potential, mass balance, growth) by Newton's method with its exact Jacobian
-(``ufl.derivative``), PETSc SNES with a full step (``linesearch basic``: a feasibility
-prototype found backtracking to stall where the full step converges quadratically)
-and the direct solver MUMPS.
+and its stability checker (:class:`swellgrow.fem.stability.StabilityChecker`), and runs
+the time stepper (:class:`swellgrow.fem.stepper.FemStepper`) to the end.  Each time step
+solves the whole coupled residual of :mod:`swellgrow.fem.forms` (equilibrium, volume
+constraint, chemical potential, mass balance, growth) by Newton's method with its exact
+Jacobian (``ufl.derivative``), PETSc SNES with a full step (``linesearch basic``: a
+feasibility prototype found backtracking to stall where the full step converges
+quadratically) and the direct solver MUMPS.
 
 The problem's data are in :mod:`swellgrow.fem.problem` (:class:`FemProblem`,
 :class:`FemOptions`, :class:`Wall`), its spaces, forms and Newton solves in
