@@ -129,8 +129,6 @@ def check_amplitude(sol: Any, amplitude: float) -> float:
     ----------
     sol
         The run's solver.
-    checker
-        The run's :class:`~swellgrow.fem.stability.StabilityChecker` of ``sol``.
     amplitude
         ``FemOptions.branch_amplitude`` (units of ``R0``).
 
@@ -211,7 +209,7 @@ def perturb(sol: Any, mode: Any, amplitude: float) -> float:
     # the growth tensor that carries the displacement: F^g (I + a F^-1 Grad phi); the
     # hoop gradient phi_r/r on the axis is its limit (nodes on the axis are evaluated)
     axis = Kinematics(kin.dimension, kin.x, kin.out_of_plane_stretch, on_axis=True)
-    u, G = ufl.split(w)[0], ufl.split(w)[forms.field_index("G")]
+    u, G = (ufl.split(w)[forms.field_index(name)] for name in ("u", "G"))
     F = axis.deformation_gradient(u)
     Fg = axis.tensor(G)
     grown = Fg * (ufl.Identity(3) + amplitude * ufl.inv(F) * axis.grad_vector(phi))
