@@ -411,6 +411,14 @@ def _numerics(folder: Path) -> None:
     rewrite(folder, edited_json(members(folder), "numerics", rtol=1e-4))
 
 
+def _controller(folder: Path) -> None:
+    """A checkpoint of the stepper before the shared controller: no step_controller."""
+    data = members(folder)
+    text = json.loads(str(data["numerics"]))
+    del text["step_controller"]
+    rewrite(folder, dict(data, numerics=np.asarray(json.dumps(text))))
+
+
 def _mesh(folder: Path) -> None:
     data = members(folder)
     scenario = json.loads(str(data["scenario"]))
@@ -439,6 +447,7 @@ DAMAGE = {
     "edited without its checksum": (_edit_unchecked, "checksum mismatch"),
     "other number of ranks": (_ranks, "written by 2 MPI rank"),
     "other numerics": (_numerics, "other settings \\(rtol"),
+    "another step controller": (_controller, "other settings \\(step_controller None"),
     "other mesh": (_mesh, "other settings \\(dofs"),
     "history of another size": (_history, "hist_x has shape"),
     "outputs missing": (_outputs, "holds outputs at"),

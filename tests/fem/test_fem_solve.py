@@ -70,6 +70,26 @@ def test_fast_diffusion_free_growth_is_exponential(half_disc0):
     np.testing.assert_allclose(run.series["Jg_mean"], np.exp(run.t), rtol=1e-6)
 
 
+def test_no_step_passes_dt_max_and_every_output_is_landed_on(half_disc0):
+    """A step within 10 % of an output is stretched to land on it, but never past dt_max."""
+    scn = scenario(t_end=0.6, outputs=(0.335, 0.6))
+    p, _ = _parameters(scn)
+    times = [0.0]
+    run = solve_fem(
+        FemProblem(p.law, p.eps),
+        half_disc0,
+        ConstantPressure(0.0),
+        t_end=0.6,
+        output_times=[0.335, 0.6],
+        options=FemOptions(rtol=1e-3, atol=1e-3, dt_max=0.1, check_stability=False),
+        progress=times.append,
+    )
+    steps = np.diff(times)
+    assert run.complete and steps.max() <= 0.1 * (1 + 1e-12), steps
+    assert {0.335, 0.6} <= set(times)  # landed exactly
+    assert steps.max() > 0.099  # dt_max binds in this run: the bound is what was tested
+
+
 def test_free_swollen_state_is_stress_free_and_exact(half_disc0):
     scn = scenario()
     p, derived = _parameters(scn)

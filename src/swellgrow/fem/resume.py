@@ -39,6 +39,7 @@ from typing import Any
 import numpy as np
 
 from swellgrow.errors import ParameterError
+from swellgrow.numerics import step_control
 
 __all__ = [
     "FORMAT",
@@ -91,7 +92,8 @@ def numerics(sol: Any, t_end: float, outs: list[float]) -> dict[str, Any]:
     """The settings in effect that a checkpoint must share with the run resuming it.
 
     The options (defaults included: they may change between versions), the element
-    pair, the number of unknowns and of ranks, the end and output times.
+    pair, the number of unknowns and of ranks, the end and output times, and the step
+    controller's :data:`~swellgrow.numerics.step_control.VERSION`.
 
     Parameters
     ----------
@@ -114,6 +116,7 @@ def numerics(sol: Any, t_end: float, outs: list[float]) -> dict[str, Any]:
         ranks=int(sol.comm.size),
         t_end=float(t_end),
         output=[float(t) for t in outs],
+        step_controller=step_control.VERSION,
     )
     # as a checkpoint's JSON reads back (tuples as lists, inf as "inf"): comparable
     return json.loads(json.dumps(_plain(settings), allow_nan=False))

@@ -20,8 +20,10 @@ polynomial predictor, Milne's error constant for the actual step ratios and its 
 policy.  The error is measured in the weighted RMS norm ``atol + rtol |x|`` over all
 ranks; a step is accepted when it is at most 1, and the next step size follows the
 ``0.9 err^(-1/(p+1))`` rule within the zero-stable ratio of BDF2 (2); a failed Newton
-solve retries at a quarter of the step.  The first step, without history to estimate
-its error, is ``dt_first``.
+solve retries at a quarter of the step.  A step within 10 % of an output time (or a
+burst) is stretched to land on it, never past ``dt_max``.  The first step, without
+history to estimate its error, is ``min(dt_first, 0.1 rtol^(1/2))``, or the first
+output time if that is earlier.
 
 The initial state (eq:initialconds, ``F^g = I``) is the consistent state at ``t = 0``:
 the equilibrated diffusion (or, transient, the given initial chemical potential)
@@ -150,8 +152,9 @@ def solve_fem(
         )
     wall0 = _time.perf_counter()
     sol = FemSolver(problem, body, loading, options)
-    checker = StabilityChecker(sol)
+    checker = None
     try:
+        checker = StabilityChecker(sol)
         stepper = FemStepper(
             sol,
             checker,
@@ -174,5 +177,8 @@ def solve_fem(
         return run
     finally:
         # on every rank here, not whenever each rank's collector runs
-        checker.destroy()
-        sol.destroy()
+        try:
+            if checker is not None:
+                checker.destroy()
+        finally:
+            sol.destroy()

@@ -102,6 +102,8 @@ class FemStepper:
         on_checkpoint: Callable[[dict[str, Any]], None] | None = None,
         resume: dict[str, Any] | None = None,
     ) -> None:
+        if options is not sol.options or checker.solver is not sol:
+            raise ValueError("FemStepper: options and checker must be those of sol")
         self.sol, self.checker = sol, checker
         self.loading, self.options, self.outs = loading, options, outs
         self.progress = progress
@@ -180,7 +182,8 @@ class FemStepper:
             if burst_time is not None and not loading.burst and t < burst_time < target:
                 target = burst_time
             h = min(h, options.dt_max, target - t)
-            h = steps.landing_time(t, h, target) - t
+            # land on the mark when near it, unless that step would pass dt_max
+            h = min(steps.landing_time(t, h, target) - t, options.dt_max)
             order = steps.order_of(len(hist_t), MAX_ORDER)
             ok, err = _attempt(sol, t, hist_t, hist_x, h, order)
             if ok and err <= 1.0:
@@ -197,7 +200,7 @@ class FemStepper:
                     + _stop_diagnosis(sol, self.checker, rec.events)
                 )
         stats["steps"] += 1
-        t = t + h
+        t_prev, t = t, t + h
         hist_t.append(t)
         hist_x.append(sol.w.x.array.copy())
         if len(hist_t) > MAX_ORDER + 1:
@@ -208,7 +211,7 @@ class FemStepper:
         h_next = h * steps.accepted_factor(err, order, steps.order_of(len(hist_t), MAX_ORDER))
         self.t, self.hist_t, self.hist_x = t, hist_t, hist_x
         if options.check_stability and "unstable_note" not in rec.state:
-            t_prev = hist_t[-2] if len(hist_t) > 1 else 0.0
+            # the step's start, also after a restart of the history (a burst)
             verdict = _check_stability(self.checker, rec, self.switcher, hist_x, t, t_prev)
             if isinstance(verdict, str):
                 return self._fail(verdict)

@@ -15,7 +15,8 @@ solve_fem`), which differ only in how they solve a step and take a norm.
   the actual step ratios (``1/3`` for BDF1 and ``2/11`` for BDF2 at equal steps).
 - **Policy.** An accepted step's successor grows by ``SAFETY err^(-1/(k+1))``, at
   least :data:`MIN_GROWTH`, at most :data:`MAX_RATIO` of the next order (zero-stable
-  ratios); a rejected step shrinks by the same rule, at least by :data:`MIN_SHRINK`;
+  ratios); a rejected step shrinks by the same rule, by a factor no smaller than
+  :data:`MIN_SHRINK`;
   a step whose nonlinear solve failed by :data:`FAILURE_SHRINK`; a step within
   :data:`LANDING` of a mark (an output, a restart, a stop) lands on it; below
   :func:`step_floor` the integration gives up.
@@ -39,6 +40,7 @@ __all__ = [
     "MIN_SHRINK",
     "SAFETY",
     "STEP_FLOOR",
+    "VERSION",
     "accepted_factor",
     "derivative_weights",
     "difference_weights",
@@ -71,6 +73,9 @@ FAILURE_SHRINK = 0.25
 LANDING = 0.1
 #: Smallest step, relative to ``max(1, |t|)``.
 STEP_FLOOR = 1e-12
+#: Names this controller in a checkpoint: a state saved by another controller would not
+#: continue as the run it came from (a change of the rules above changes the name).
+VERSION = "swellgrow.numerics.step_control 1"
 
 
 def order_of(n_points: int, max_order: int) -> int:
