@@ -57,3 +57,12 @@ def test_step_policy_at_its_bounds():
     assert sc.landing_time(1.0, 0.1, 1.2) == pytest.approx(1.1)
     assert sc.step_floor(0.5) == sc.STEP_FLOOR
     assert sc.step_floor(-4.0) == 4.0 * sc.STEP_FLOOR
+
+
+def test_predict_applies_the_predictor_weights_to_the_states():
+    times = [0.0, 0.3, 0.7]
+    states = [np.array([t**2, 1.0 - t]) for t in times]
+    pred = sc.predict(times, states, 1.6, 2)
+    np.testing.assert_allclose(pred, [1.6**2, 1.0 - 1.6], rtol=1e-13)
+    start = sc.predict([0.5], [states[0]], 0.7, 2)
+    assert start is not states[0] and np.array_equal(start, states[0])  # a copy

@@ -263,14 +263,11 @@ def _attempt(
     options = sol.options
     t_new = t + h
     _set_rates(sol, steps.difference_weights(hist_t, t_new, order), hist_x)
-    weights = steps.predictor_weights(hist_t, t_new, order)
-    pred = hist_x[-1].copy() if weights.size == 1 else weights[0] * hist_x[-weights.size]
-    for i in range(1, weights.size):
-        pred = pred + weights[i] * hist_x[-weights.size + i]
+    pred = steps.predict(hist_t, hist_x, t_new, order)
     sol.w.x.array[:] = pred
     ok = sol._solve_loaded(sol.step_problem, t_new)
     err = 0.0
-    if ok and weights.size >= 2:
+    if ok and len(hist_t) >= 2:  # a history to extrapolate: an error estimate
         const = steps.local_error_constant(hist_t, t_new, order)
         d = sol.diff_dofs
         x_new = sol.w.x.array

@@ -38,7 +38,7 @@ from swellgrow.numerics.step_control import (
     landing_time,
     local_error_constant,
     order_of,
-    predictor_weights,
+    predict,
     rejected_factor,
     step_floor,
 )
@@ -335,14 +335,7 @@ class BDF:
 
     def _predict(self, hist: _History, t_new: float) -> np.ndarray:
         """Extrapolation through the last ``k + 1`` points (``k`` the next step's order)."""
-        w = predictor_weights(hist.t, t_new, hist.order(self.opt.order))
-        m = w.size
-        if m == 1:
-            return hist.x[-1].copy()
-        pred = w[0] * hist.x[-m]
-        for i in range(1, m):
-            pred = pred + w[i] * hist.x[-m + i]
-        return pred
+        return predict(hist.t, hist.x, t_new, hist.order(self.opt.order))
 
     def step(self, hist: _History, t_new: float, x_pred: np.ndarray) -> np.ndarray:
         """Solve one BDF step to ``t_new`` from the predictor ``x_pred``; returns ``x_{n+1}``.

@@ -49,6 +49,7 @@ __all__ = [
     "landing_time",
     "local_error_constant",
     "order_of",
+    "predict",
     "predictor_weights",
     "rejected_factor",
     "step_floor",
@@ -139,6 +140,23 @@ def predictor_weights(times: Sequence[float], t_new: float, order: int) -> np.nd
         return np.ones(1)
     h = t_new - times[-1]
     return lagrange_weights((np.array(times[-m:]) - t_new) / h, 0.0)
+
+
+def predict(
+    times: Sequence[float], states: Sequence[np.ndarray], t_new: float, order: int
+) -> np.ndarray:
+    """The predictor at ``t_new``: :func:`predictor_weights` applied to ``states`` (a new array).
+
+    ``states[i]`` is the state at ``times[i]``, oldest first; one point gives a copy of it.
+    """
+    w = predictor_weights(times, t_new, order)
+    m = w.size
+    if m == 1:
+        return states[-1].copy()
+    pred = w[0] * states[-m]
+    for i in range(1, m):
+        pred = pred + w[i] * states[-m + i]
+    return pred
 
 
 def local_error_constant(times: Sequence[float], t_new: float, order: int) -> float:
