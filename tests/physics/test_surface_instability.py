@@ -123,3 +123,17 @@ def test_tumor_case_a_centre_passes_the_cavitation_estimate_before_its_linear_on
     assert margin[i - 1] > 0.0 >= margin[i]
     assert np.interp(t_cav, res.t, margin) == pytest.approx(0.0, abs=1e-12)
     assert f"{t_cav:.4g}" in res.message and "cavitation estimate" in res.message
+
+
+def test_another_solid_gets_no_neo_hookean_estimates(tumor_a):
+    """Both estimates are the neo-Hookean solid's: a Mooney-Rivlin run reports neither
+    time and says why, while its Y_l analysis still runs."""
+    import dataclasses
+
+    scn, _ = tumor_a
+    material = dataclasses.replace(scn.material, solid="mooney_rivlin", solid_n=0.2)
+    time = dataclasses.replace(scn.time, t_end=2.0, output=(0.0, 1.0, 2.0))
+    res = solve(dataclasses.replace(scn, material=material, time=time))
+    assert res.events["crease_time"] is None and res.events["cavitation_time"] is None
+    assert "not evaluated for solid 'mooney_rivlin'" in res.message
+    assert "instability_time" in res.events and np.all(np.isfinite(res.J_bar))

@@ -38,17 +38,12 @@ from swellgrow.models.material_groups import growth_groups
 from swellgrow.models.spherical_resume import check_resume
 from swellgrow.models.spherical_states import consistent_state, initialising, uniform_guess
 from swellgrow.models.stability_check import (
-    cavitation_note,
-    cavitation_time,
-    central_cavitation_margin,
-    crease_note,
-    crease_time,
+    estimate_events,
     first_crossing,
     instability_note,
     lowest_margins,
     stability_modes,
     state_margins,
-    surface_hoop_stretch,
 )
 from swellgrow.numerics import spherical_fv as fv
 from swellgrow.numerics.bdf import BDF, BDFOptions, IntegratorState
@@ -587,18 +582,14 @@ class SphericalDriver:
             low, mode = lowest_margins(values, self.ells)
             extra = dict(stability_margin=low, critical_mode=mode)
             t_c, ell_c = first_crossing(t, values, self.ells)
-            t_cr = crease_time(t, surface_hoop_stretch(profiles, mesh.centre))
-            t_cav = cavitation_time(t, central_cavitation_margin(profiles))
-            events = dict(events, instability_time=t_c, instability_mode=ell_c, crease_time=t_cr)
-            events["cavitation_time"] = t_cav
+            estimates, notes = estimate_events(t, profiles, mesh.centre, self.p.solid)
+            events = dict(events, instability_time=t_c, instability_mode=ell_c, **estimates)
             if t_c is not None:
                 drained = self.scn.stability.drained
                 note = instability_note(t_c, ell_c, t, profiles["r"][:, -1], drained=drained)
                 message = _join_messages(message, note)
-            if t_cr is not None:
-                message = _join_messages(message, crease_note(t_cr))
-            if t_cav is not None:
-                message = _join_messages(message, cavitation_note(t_cav))
+            for note in notes:
+                message = _join_messages(message, note)
         return SphericalResult(
             t=t,
             J_bar=jbar,

@@ -24,6 +24,7 @@ from swellgrow.errors import ConvergenceError
 from swellgrow.models.blas_threads import one_blas_thread
 from swellgrow.numerics import spherical_fv as fv
 from swellgrow.physics.cavitation import tension_over_threshold
+from swellgrow.physics.solids import NEO_HOOKEAN, SolidEnergy
 from swellgrow.physics.surface_instability import CREASE_STRETCH_RATIO, crease_equibiaxial_stretch
 from swellgrow.scenario.schema import StabilitySpec
 
@@ -33,6 +34,7 @@ __all__ = [
     "central_cavitation_margin",
     "crease_note",
     "crease_time",
+    "estimate_events",
     "first_crossing",
     "instability_note",
     "lowest_margins",
@@ -254,6 +256,31 @@ def cavitation_note(t_cavitation: float) -> str:
         "network's current shear modulus): a void may open there, which the Y_l analysis "
         "of smooth modes cannot see"
     )
+
+
+def estimate_events(
+    t: np.ndarray, profiles: dict[str, np.ndarray], R: np.ndarray, solid: SolidEnergy
+) -> tuple[dict[str, float | None], list[str]]:
+    """The creasing and cavitation estimates of a spherical result: events and notes.
+
+    ``crease_time`` (:func:`crease_time` of :func:`surface_hoop_stretch`) and
+    ``cavitation_time`` (:func:`cavitation_time` of :func:`central_cavitation_margin`),
+    with the notes of those reached.  Both estimates are those of the neo-Hookean solid
+    (Hong, Zhao & Suo 2009; Ball 1982): for another ``solid`` neither is evaluated, both
+    events are ``None`` and one note says so.
+    """
+    if solid.name != NEO_HOOKEAN.name:
+        note = (
+            f"the creasing and cavitation estimates are those of the neo-Hookean solid: not "
+            f"evaluated for solid {solid.name!r}"
+        )
+        return dict(crease_time=None, cavitation_time=None), [note]
+    t_cr = crease_time(t, surface_hoop_stretch(profiles, R))
+    t_cav = cavitation_time(t, central_cavitation_margin(profiles))
+    notes = [crease_note(t_cr)] if t_cr is not None else []
+    if t_cav is not None:
+        notes.append(cavitation_note(t_cav))
+    return dict(crease_time=t_cr, cavitation_time=t_cav), notes
 
 
 def crease_note(t_crease: float) -> str:
