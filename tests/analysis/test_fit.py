@@ -244,6 +244,35 @@ def test_more_parameters_than_data_is_refused(tmp_path, day_data):
         fit(parse_fit_config(cfg, where="cfg.toml", base_dir=tmp_path))
 
 
+def test_the_estimate_does_not_depend_on_the_overall_size_of_the_errors(tmp_path):
+    """Without ``absolute_sigma`` a common factor on every error changes neither the
+    estimate nor its interval.  Until 2026-12-25 errors far above the data (relative
+    errors from about 1e4 on) left the optimiser at the initial values, whose
+    gradient was below SciPy's absolute ``gtol``; errors whose weights underflow are
+    refused."""
+    data = write(
+        tmp_path,
+        "n.csv",
+        GOOD.replace(",error", "")
+        .replace(",0.05\n", "\n")
+        .replace(",0.1\n", "\n")
+        .replace(",0.2\n", "\n"),
+    )
+    results = {}
+    for rel in (0.05, 1e8, 1e150):
+        cfg = config(data, datasets=[{"file": str(data), "relative_error": rel}])
+        results[rel] = fit(parse_fit_config(cfg, where="cfg.toml", base_dir=tmp_path))
+    ref = results[0.05].parameters[0]
+    assert abs(ref.estimate - 1.5) > 0.01  # the fit moved from its initial value
+    for rel in (1e8, 1e150):
+        p = results[rel].parameters[0]
+        assert p.estimate == pytest.approx(ref.estimate, rel=1e-6), rel
+        assert p.std_error == pytest.approx(ref.std_error, rel=1e-4), rel
+    cfg = config(data, datasets=[{"file": str(data), "relative_error": 1e160}])
+    with pytest.raises(ConfigError, match="weights 1/sigma\\^2 of the fit underflow"):
+        fit(parse_fit_config(cfg, where="cfg.toml", base_dir=tmp_path))
+
+
 def test_time_scale_given_for_model_time_data_is_refused(tmp_path):
     path = write(tmp_path, "t.csv", GOOD.replace("day", "tau_g"))
     with pytest.raises(ConfigError, match="already in units of tau_g"):

@@ -177,9 +177,9 @@ def fit(
     opts = config.options
     with _pool(problem, opts.workers if workers is None else workers):
         res = least_squares(
-            problem.residuals,
+            problem.optimizer_residuals,
             problem.z0,
-            jac=problem.jac_for_least_squares,
+            jac=problem.optimizer_jacobian,
             bounds=(problem.lower, problem.upper),
             method="trf",
             x_scale=problem.scale,

@@ -24,6 +24,11 @@ from swellgrow.analysis.fit_config import FitConfig, FreeParameter
 from swellgrow.errors import ConvergenceError, SwellgrowError
 from swellgrow.models.spherical import FIT_RTOL as SPHERICAL_FIT_RTOL_MODEL
 
+#: The largest error (sigma, in the residuals' units) of a data point: beyond it the
+#: weight 1/sigma^2 underflows in double precision, the weighted residuals and chi^2 are
+#: 0 and the fit would stay at its initial values.
+MAX_SIGMA = 1.0 / math.sqrt(float(np.finfo(float).tiny))
+
 __all__ = [
     "SPHERICAL_FIT_RTOL",
     "FitError",
@@ -111,6 +116,14 @@ class FitProblem:
                 f"{self.n_data} data points; need more data points than parameters"
             )
         self.sigmas = [self._sigma(d) for d in config.datasets]
+        for spec, sigma in zip(config.datasets, self.sigmas, strict=True):
+            if not np.all(sigma < MAX_SIGMA):
+                raise ConfigError(
+                    f"{config.where}: dataset {spec.name!r}: errors up to {np.max(sigma):.3g} "
+                    f"(in the residuals' units): the weights 1/sigma^2 of the fit underflow "
+                    f"above {MAX_SIGMA:.3g}, where the data would no longer move it"
+                )
+        self.optimizer_scale = self._optimizer_scale()
         self.weighted = all(
             d.data.error is not None or d.sigma is not None for d in config.datasets
         )
@@ -194,6 +207,36 @@ class FitProblem:
                 solver["atol"] = self.rtol
             scn["solver"] = solver
         return scn
+
+    def _optimizer_scale(self) -> float:
+        """The common factor the optimiser's residuals are divided by: 1, or a power of 2.
+
+        SciPy's ``gtol`` is absolute, so with errors far larger than the data (weighted
+        residuals of order ``1/relative_error``) the optimiser would stop at the initial
+        values.  Where the RMS of ``|value|/sigma`` (``1/sigma`` for log residuals) is
+        below 1, the residuals and the Jacobian the optimiser sees are divided by the
+        power of 2 below it, exactly, so that they are of order one; the minimiser is
+        the same.  Otherwise 1: the residuals are used as they are.
+        """
+        log = self.config.options.residuals == "log"
+        ratios = np.concatenate(
+            [
+                (1.0 if log else np.abs(d.data.value)) / sigma
+                for d, sigma in zip(self.config.datasets, self.sigmas, strict=True)
+            ]
+        )
+        rms = float(np.sqrt(np.mean(ratios**2)))
+        if not 0.0 < rms < 1.0:
+            return 1.0
+        return 2.0 ** math.floor(math.log2(rms))
+
+    def optimizer_residuals(self, z: np.ndarray) -> np.ndarray:
+        """:meth:`residuals` over :attr:`optimizer_scale`, for the optimiser."""
+        return self.residuals(z) / self.optimizer_scale
+
+    def optimizer_jacobian(self, z: np.ndarray, *args: Any) -> np.ndarray:
+        """:meth:`jac_for_least_squares` over :attr:`optimizer_scale`, for the optimiser."""
+        return self.jac_for_least_squares(z) / self.optimizer_scale
 
     def _sigma(self, spec) -> np.ndarray:
         d = spec.data
