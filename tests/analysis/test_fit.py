@@ -248,8 +248,9 @@ def test_the_estimate_does_not_depend_on_the_overall_size_of_the_errors(tmp_path
     """Without ``absolute_sigma`` a common factor on every error changes neither the
     estimate nor its interval.  Until 2026-12-25 errors far above the data (relative
     errors from about 1e4 on) left the optimiser at the initial values, whose
-    gradient was below SciPy's absolute ``gtol``; errors whose weights underflow are
-    refused."""
+    gradient was below SciPy's absolute ``gtol``, and the intervals overflowed where the
+    singular values of the weighted Jacobian fell below 1e-154; errors whose
+    ``1/sigma^2`` underflows are refused."""
     data = write(
         tmp_path,
         "n.csv",
@@ -268,8 +269,23 @@ def test_the_estimate_does_not_depend_on_the_overall_size_of_the_errors(tmp_path
         p = results[rel].parameters[0]
         assert p.estimate == pytest.approx(ref.estimate, rel=1e-6), rel
         assert p.std_error == pytest.approx(ref.std_error, rel=1e-4), rel
+    # data that barely constrain tau_g: singular values of the weighted Jacobian near
+    # 1e-155 at relative errors 5e153 (std_error was inf there)
+    short = write(
+        tmp_path,
+        "s.csv",
+        "# condition: c\n# source: s\n# time_unit: day\ntime,volume_ratio\n"
+        "0,1.0\n0.05,1.04\n0.1,1.09\n",
+    )
+    got = []
+    for rel in (0.05, 5e153):
+        cfg = config(short, datasets=[{"file": str(short), "relative_error": rel}])
+        got.append(fit(parse_fit_config(cfg, where="cfg.toml", base_dir=tmp_path)).parameters[0])
+    assert math.isfinite(got[1].std_error)
+    assert got[1].std_error == pytest.approx(got[0].std_error, rel=1e-4)
+    assert got[1].estimate == pytest.approx(got[0].estimate, rel=1e-6)
     cfg = config(data, datasets=[{"file": str(data), "relative_error": 1e160}])
-    with pytest.raises(ConfigError, match="weights 1/sigma\\^2 of the fit underflow"):
+    with pytest.raises(ConfigError, match="underflows in double precision"):
         fit(parse_fit_config(cfg, where="cfg.toml", base_dir=tmp_path))
 
 

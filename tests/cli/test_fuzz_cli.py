@@ -758,8 +758,9 @@ def test_fuzz_run_spherical(c):
 # a dataset named "-inf": its name is echoed as a string, which is not a non-finite result
 # (the long fuzz of the fifth session flagged it)
 @example(case("fit_uniform", ("set", ("datasets",), [dict(FIT_DATASET, name="-inf")])))
-# errors whose weights underflow: exit 0 with an undetermined tau_g ('inf' errors) until
-# 2026-12-25, now refused (exit 2); smaller ones no longer leave the fit at its start
+# errors whose 1/sigma^2 underflows: exit 0 with an undetermined tau_g ('inf' errors)
+# until 2026-12-25, now refused (exit 2); 1e8 keeps the contract (tests/analysis/test_fit.py
+# checks that such a fit also leaves its initial values)
 @example(case("fit_uniform", ("set", ("datasets",), [dict(FIT_DATASET, relative_error=5e298)])))
 @example(case("fit_uniform", ("set", ("datasets",), [dict(FIT_DATASET, relative_error=1e8)])))
 def test_fuzz_fit(c):

@@ -8,10 +8,9 @@ Fit configuration (``swellgrow fit``)::
     file = "data/case_C.csv"             # relative to the configuration file
     loading = { shell = { ... } }        # optional: replaces the base [loading] ({}: free)
     burst_time = 10.35                   # optional: shell burst, in the data's time unit
-    relative_error = 0.05                # optional, if the file has no error column (any
-                                         #   size: the optimiser sees the residuals scaled
-                                         #   to order one; weights 1/sigma^2 that
-                                         #   underflow, sigma > 6.7e153, are refused)
+    relative_error = 0.05                # optional, if the file has no error column (the
+                                         #   optimiser sees the residuals scaled to order
+                                         #   one; errors above 6.7e153 are refused)
     # error = 0.1                        #   (or an absolute 1-sigma error)
     [parameters.eta]                     # free: initial value and bounds
     initial = 0.95

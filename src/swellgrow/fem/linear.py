@@ -22,8 +22,8 @@ iterations of smoothed-aggregation AMG (PETSc's GAMG; the installed PETSc has no
 with the rigid-body near-nullspace (:func:`rigid_body_modes`), each local field by ILU
 (the discontinuous ``q``'s mass matrix is block diagonal by cells, so ILU(0) is exact
 there; ``s`` and ``G`` carry mass matrices), the chemical potential ``m`` (a diffusion
-operator) by AMG with SOR smoothing.  The Krylov iterations grow under mesh refinement,
-from the displacement's AMG (docs/fem.md, "Linear solvers").
+operator) by AMG with SOR-preconditioned Chebyshev smoothing.  The Krylov iterations
+grow under mesh refinement, from the displacement's AMG (docs/fem.md, "Linear solvers").
 
 The stability check (:mod:`swellgrow.fem.stability`) keeps its own MUMPS LDL^T on its own
 matrices, whichever solver the Newton steps use.
@@ -101,8 +101,9 @@ ITERATIVE_OPTIONS: dict[str, Any] = {
     "fieldsplit_u_mg_levels_pc_type": "jacobi",
     "fieldsplit_m_ksp_type": "preonly",
     "fieldsplit_m_pc_type": "gamg",
-    # SOR smoothing: GAMG's default Chebyshev-Jacobi took 7.5, 11.4, 16.2, 20.6 iterations
-    # to 1e-6 on this block at plane-strain levels 0-3, SOR 5.3, 5.7, 6.3, 9.3 (measured)
+    # Chebyshev smoothing preconditioned by SOR: with Jacobi (GAMG's default) this block
+    # took 7.5, 11.4, 16.2, 20.6 iterations to 1e-6 at plane-strain levels 0-3, with SOR
+    # 5.3, 5.7, 6.3, 9.3 (measured)
     "fieldsplit_m_mg_levels_pc_type": "sor",
     **{f"fieldsplit_{name}_{key}": value for name in ("q", "s", "G") for key, value in _ILU},
 }

@@ -60,7 +60,10 @@ def sample_posterior(
     rng_seed = seed if seed is not None else b.seed
     if not 0 <= n_burn < n_steps:
         raise ConfigError(f"{config.where}: bayes.burn: must be below steps = {n_steps}")
-    scale = 1.0 if config.options.absolute_sigma else max(result.reduced_chi2, 1e-300)
+    # residuals over FitProblem.optimizer_scale (of order one): chi^2 / reduced chi^2 is
+    # the same, and neither underflows where the errors are far larger than the data
+    c = 1.0 if config.options.absolute_sigma else problem.optimizer_scale
+    scale = 1.0 if config.options.absolute_sigma else max(result.reduced_chi2 / c**2, 1e-300)
     z_hat = np.array([problem._to_z(par, result[par.name].estimate) for par in problem.free])
 
     def log_prob(z: np.ndarray) -> float:
@@ -69,7 +72,8 @@ def sample_posterior(
         r = problem.try_residuals(z)
         if r is None:
             return -np.inf
-        return -0.5 * float(r @ r) / scale
+        rs = r / c
+        return -0.5 * float(rs @ rs) / scale
 
     width = problem.upper - problem.lower
     sd = np.sqrt(np.clip(np.diag(result.covariance), 0.0, None))

@@ -24,12 +24,13 @@ from swellgrow.analysis.fit_config import FitConfig, FreeParameter
 from swellgrow.errors import ConvergenceError, SwellgrowError
 from swellgrow.models.spherical import FIT_RTOL as SPHERICAL_FIT_RTOL_MODEL
 
-#: The largest error (sigma, in the residuals' units) of a data point: beyond it the
-#: weight 1/sigma^2 underflows in double precision, the weighted residuals and chi^2 are
-#: 0 and the fit would stay at its initial values.
+#: The largest error (sigma, in the residuals' units) of a data point: ``1/sigma^2``
+#: stays a normal double below it, so that the chi^2 of residuals of the data's own
+#: size is representable (the reported chi^2 of a good fit may still underflow).
 MAX_SIGMA = 1.0 / math.sqrt(float(np.finfo(float).tiny))
 
 __all__ = [
+    "MAX_SIGMA",
     "SPHERICAL_FIT_RTOL",
     "FitError",
     "FitProblem",
@@ -120,8 +121,8 @@ class FitProblem:
             if not np.all(sigma < MAX_SIGMA):
                 raise ConfigError(
                     f"{config.where}: dataset {spec.name!r}: errors up to {np.max(sigma):.3g} "
-                    f"(in the residuals' units): the weights 1/sigma^2 of the fit underflow "
-                    f"above {MAX_SIGMA:.3g}, where the data would no longer move it"
+                    f"(in the residuals' units), above {MAX_SIGMA:.3g}, where 1/sigma^2 "
+                    f"underflows in double precision: give errors the data can be fitted with"
                 )
         self.optimizer_scale = self._optimizer_scale()
         self.weighted = all(
@@ -225,7 +226,8 @@ class FitProblem:
                 for d, sigma in zip(self.config.datasets, self.sigmas, strict=True)
             ]
         )
-        rms = float(np.sqrt(np.mean(ratios**2)))
+        top = float(np.max(ratios))
+        rms = top * float(np.sqrt(np.mean((ratios / top) ** 2))) if top > 0 else 0.0
         if not 0.0 < rms < 1.0:
             return 1.0
         return 2.0 ** math.floor(math.log2(rms))
@@ -361,7 +363,7 @@ class FitProblem:
                 raise FitError(f"the model fails at the initial values: {self.failure_at(z)}")
             return np.full(self.n_data, self.penalty)
         if self.penalty is None:
-            self.penalty = 1e3 * (float(np.max(np.abs(r))) + 1.0)
+            self.penalty = 1e3 * (float(np.max(np.abs(r))) + self.optimizer_scale)
         if self.log:
             self.log(
                 f"  evaluation {self.n_evaluations}: chi2 = {float(r @ r):.6g} at "

@@ -56,9 +56,13 @@ def uncertainty(problem: FitProblem, z: np.ndarray, r: np.ndarray, jac: np.ndarr
     opts = problem.config.options
     m, p = jac.shape
     dof = m - p
-    chi2 = float(r @ r)
-    red = chi2 / dof
-    scaled = jac * problem.scale  # columns: residual change per typical parameter change
+    # in the optimiser's units (residuals over a power of 2 that makes them of order one,
+    # FitProblem.optimizer_scale), so that neither chi^2 nor the singular values underflow
+    c = problem.optimizer_scale
+    rs = r / c
+    red_scaled = float(rs @ rs) / dof
+    red = red_scaled * c * c
+    scaled = jac / c * problem.scale  # columns: residual change per typical parameter change
     _, s, vt = np.linalg.svd(scaled, full_matrices=False)
     s_max = float(s[0]) if s.size and s[0] > 0 else 0.0
     rel = s / s_max if s_max > 0 else np.zeros_like(s)
@@ -66,8 +70,7 @@ def uncertainty(problem: FitProblem, z: np.ndarray, r: np.ndarray, jac: np.ndarr
     inv = np.where(null, 0.0, 1.0 / np.where(null, 1.0, s) ** 2)
     cov_scaled = (vt.T * inv) @ vt
     cov = cov_scaled * np.outer(problem.scale, problem.scale)
-    if not opts.absolute_sigma:
-        cov = cov * red
+    cov = cov * red_scaled if not opts.absolute_sigma else cov / (c * c)
     undetermined = np.zeros(p, dtype=bool)
     for k in np.flatnonzero(null):
         undetermined |= np.abs(vt[k]) > 0.05
