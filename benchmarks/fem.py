@@ -18,17 +18,21 @@ spherical model runs in the same process and the time ratio to it is reported):
    message), against the spherical model up to there;
 3. ``octant``: free growth of the 3D octant of ``examples/fem_octant_3d.toml``
    (infinitely fast diffusion: J/J0 = exp(t) exactly) to t = 5 tau_g on an octant of
-   52,755 unknowns (the issue asks about 50k; the built-in levels 1 and 2 have 28k
-   and about 200k): the built-in octant's block model with 5 core cells per edge and
-   15 graded radial layers (level 1 has 4 and 12, the same proportions), written by
-   gmsh into a temporary ``.msh`` file and read back as ``shape = "mesh"``; at 1 and
-   2 MPI ranks (``mpirun -np 2`` of this script), with the parallel efficiency
-   T1 / (2 T2) and the difference between the two runs' J/J0.
+   56,174 unknowns with the default pair Q2-P1disc (52,755 with Q2-Q1; the built-in
+   levels 1 and 2 have 29,798 and 218,174): the built-in octant's block model with 5
+   core cells per edge and 15 graded radial layers (level 1 has 4 and 12, the same
+   proportions), written by gmsh into a temporary ``.msh`` file and read back as
+   ``shape = "mesh"``; at 1 and 2 MPI ranks (``mpirun -np 2`` of this script), with
+   the parallel efficiency T1 / (2 T2) and the difference between the two runs' J/J0.
 
 5. ``linear``: ``[solver] linear = "iterative"`` against ``"direct"`` (MUMPS) on the
    axisymmetric sphere at levels 0-2 and the 3D octant at levels 0-1, a few steps each
    (``benchmarks/fem_linear.py``): Krylov iterations per Newton iteration, seconds per
    step and their ratio, and the difference of J/J0 between the two.
+
+6. ``scale``: the chi 0.55 sphere in the 3D octant to t = 2 at 1 and 2 MPI ranks, strong
+   scaling at the built-in levels of ``--scale-level`` (default 1) and weak scaling to a
+   gmsh octant of 56,174 unknowns at np 2 (``benchmarks/fem_scale.py``; the check off).
 
 4. ``check``: the per-step stability check's share of the CPU time of a run (the free
    sphere to t = 2 at level 1 and the built-in 3D octant to t = 1 at level 1, each run
@@ -72,11 +76,12 @@ EXAMPLES = ROOT / "examples"
 #: one axisymmetric mesh for the sphere cases (build_mesh's docstring lists its cells)
 AXISYMMETRIC = {"shape": "sphere", "dimension": "axisymmetric", "refinement": 1}
 #: the 3D octant's block model (core cells per edge, graded radial layers): built-in
-#: level 1 is (4, 12), 28,095 unknowns; level 2 (8, 24) about 200k, too much for a shared
-#: 2-core machine; (5, 15) keeps level 1's proportions at 52,755 unknowns (1250
-#: hexahedra, 1581 vertices, 11261 Q2 nodes: 3 unknowns per Q2 node, 12 per vertex)
+#: level 1 is (4, 12), 29,798 unknowns; level 2 (8, 24) 218,174, too much for a shared
+#: 2-core machine; (5, 15) keeps level 1's proportions at 56,174 unknowns (1250
+#: hexahedra, 1581 vertices, 11261 Q2 nodes: 3 unknowns per Q2 node, 11 per vertex and
+#: 4 per hexahedron with Q2-P1disc; 52,755 with Q2-Q1, 12 per vertex)
 OCTANT_CELLS = (5, 15)
-#: ``--quick``: level 0's (2, 6), 4263 unknowns, through the same file route
+#: ``--quick``: level 0's (2, 6), 4442 unknowns (4263 with Q2-Q1), through the same file route
 OCTANT_CELLS_QUICK = (2, 6)
 
 
@@ -360,8 +365,8 @@ def table(rows: list[dict[str, Any]]) -> str:
             notes.append(
                 f"{r['case']}: J/J0 = {r['J_over_J0_reached']:.4g} at t = {r['t_reached']:.4g}"
             )
-        if "linear_note" in r:
-            notes.append(r["linear_note"])
+        if "extra_table" in r:
+            notes.append(r["extra_table"])
         if not r["complete"]:
             notes.append(f"{r['case']}: last output t = {r['t_reached']:.4g}; {r['message']}")
     checks = [r for r in rows if "check_share_before" in r]
@@ -541,7 +546,21 @@ def case_linear(quick: bool, stability: bool = True) -> list[dict[str, Any]]:
     from fem_linear import linear_rows, linear_table
 
     rows = linear_rows(sys.modules[__name__], quick)
-    rows[-1]["linear_note"] = "linear solvers, iterative against direct:\n" + linear_table(rows)
+    rows[-1]["extra_table"] = "linear solvers, iterative against direct:\n" + linear_table(rows)
+    return rows
+
+
+#: ``--scale-level``, ``--scale-linear`` (set by :func:`main`)
+SCALE_OPTIONS: dict[str, Any] = {"levels": (1,), "linear": "direct"}
+
+
+def case_scale(quick: bool, stability: bool = True) -> list[dict[str, Any]]:
+    """Strong and weak scaling of the 3D octant (``benchmarks/fem_scale.py``; the check off)."""
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from fem_scale import scale_rows, scale_table
+
+    rows = scale_rows(sys.modules[__name__], quick, **SCALE_OPTIONS)
+    rows[-1]["extra_table"] = "scaling, 3D octant of the chi 0.55 sphere:\n" + scale_table(rows)
     return rows
 
 
@@ -551,6 +570,7 @@ CASES = {
     "octant": case_octant,
     "check": case_check,
     "linear": case_linear,
+    "scale": case_scale,
 }
 
 
@@ -562,11 +582,32 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument(
         "--no-stability", action="store_true", help="switch the per-step stability check off"
     )
+    ap.add_argument(
+        "--scale-level",
+        action="append",
+        type=int,
+        choices=(1, 2),
+        help="scale case: built-in octant levels (default 1; 2 has 218,174 unknowns: hours)",
+    )
+    ap.add_argument(
+        "--scale-linear",
+        choices=("direct", "iterative"),
+        default="direct",
+        help="scale case: [solver] linear",
+    )
     ap.add_argument("--octant-worker", metavar="MSH", help=argparse.SUPPRESS)
+    ap.add_argument("--scale-worker", metavar="JSON", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     import dolfinx_solver  # noqa: F401  (before any dolfinx import of the fem model)
 
     stability = not args.no_stability
+    SCALE_OPTIONS.update(levels=tuple(args.scale_level or (1,)), linear=args.scale_linear)
+    if args.scale_worker:
+        sys.path.insert(0, str(Path(__file__).resolve().parent))
+        from fem_scale import scale_worker
+
+        scale_worker(sys.modules[__name__], args.scale_worker)
+        return 0
     if args.octant_worker:
         octant_worker(args.quick, args.octant_worker, stability)
         return 0
