@@ -120,6 +120,34 @@ def test_bad_arguments_are_refused(law_eps):
         stability_check(sol, n=0)
 
 
+def test_a_failing_eigen_solve_destroys_what_the_check_made(law_eps, monkeypatch):
+    """The check's PETSc matrices are destroyed even when the eigen solve raises (they
+    were left to Python's collector, whose timing differs between ranks)."""
+    import dolfinx.fem.petsc
+
+    import swellgrow.fem.stability as st
+
+    law, _ = law_eps
+    sol = free_swollen(law, build_mesh("sphere", "axisymmetric", 0))
+    made, real = [], dolfinx.fem.petsc.assemble_matrix
+
+    def recording(*args, **kwargs):
+        made.append(real(*args, **kwargs))
+        return made[-1]
+
+    def failing(*args, **kwargs):
+        assert all(A.handle != 0 for A in made)  # alive while the check runs
+        raise RuntimeError("no eigenvalues")
+
+    monkeypatch.setattr(dolfinx.fem.petsc, "assemble_matrix", recording)
+    monkeypatch.setattr(st, "_smallest", failing)
+    with pytest.raises(RuntimeError, match="no eigenvalues"):
+        stability_check(sol)
+    # (assemble_matrix may call itself through the patched name: the same matrix twice)
+    assert len({id(A) for A in made}) == 2 and all(A.handle == 0 for A in made)
+    sol.destroy()
+
+
 def _tangent_matrix(sol: FemSolver):
     from dolfinx.fem.petsc import assemble_matrix
 

@@ -435,50 +435,74 @@ class StabilityChecker:
             raise ParameterError(f"mode_index must be a non-negative integer, got {mode_index!r}")
         n = max(n, mode_index + 1)
         solver = self.solver
-        V, comm = solver.V, solver.comm
         if count_only and response == "drained" and not solver.has_medium and kept_enabled():
             # the per-step count: the same matrix and factorisation, their objects kept
             free_all, _, p_dofs, _ = self.inactive_dofs(response)
             return _count_report(solver, response, self._counter().count(free_all), p_dofs)
         a, m_form = self.forms(response)
+        made: list[Any] = []  # destroyed on the way out, whatever happens
+        try:
+            return self._full_check(a, m_form, response, n, ell_max, count_only, mode_index, made)
+        finally:
+            for obj in made:
+                obj.destroy()
+
+    def _full_check(
+        self,
+        a: Any,
+        m_form: Any,
+        response: str,
+        n: int,
+        ell_max: int | None,
+        count_only: bool,
+        mode_index: int,
+        made: list[Any],
+    ) -> StabilityReport:
+        """The assembling path of :meth:`check`; every PETSc object it makes goes into
+        ``made``, which the caller destroys."""
+        solver = self.solver
+        comm, V = solver.comm, solver.V
         K = dolfinx.fem.petsc.assemble_matrix(a)
+        made.append(K)
         K.assemble()
         M = None if count_only else dolfinx.fem.petsc.assemble_matrix(m_form)
         if M is not None:
+            made.append(M)
             M.assemble()
 
         free_all, free_unpinned, p_dofs, pin_dofs = self.inactive_dofs(response)
         is_all = _is(comm, _owned_global(V, free_all))
         is_unp = _is(comm, _owned_global(V, free_unpinned))
+        made += [is_all, is_unp]
 
         # symmetrise on the kept unknowns (the rows of m and G are zero, so K itself is not)
         asym = math.nan
         if not count_only:
             asym = asymmetry(K, is_unp)
         Kt = K.copy()
+        made.append(Kt)
         Kt.transpose()
         K.axpy(1.0, Kt)
         K.scale(0.5)
         K.setOption(PETSc.Mat.Option.SYMMETRIC, True)
-        Kt.destroy()
 
         # inertia of the pinned tangent; a stable saddle point has one negative eigenvalue
         # per constraint unknown (module docstring), a count known without factorising the
         # constraint block (whose pivots, -Jg/k per cell for a discontinuous q, a
         # factorisation reads as null)
         K_all = K.createSubMatrix(is_all, is_all)
+        made.append(K_all)
         K_all.setOption(PETSc.Mat.Option.SYMMETRIC, True)
         inertia = inertia_of(K_all)
         counted = _count_report(solver, response, inertia, p_dofs)
         if count_only:
-            for m_ in (K, K_all):
-                m_.destroy()
             return counted
         neg_p, n_negative = counted.n_constraint_negative, counted.n_negative
 
         # eigenvalues: unpinned, the rigid translation deflated
         K_u = K.createSubMatrix(is_unp, is_unp)
         M_u = M.createSubMatrix(is_unp, is_unp)
+        made += [K_u, M_u]
         rigid = _rigid_modes(solver, K_u, is_unp, pin_dofs)
         # the target: below every eigenvalue, so that shift-and-invert finds the lowest
         # ones (past a surface instability the most negative are the shortest waves, far
@@ -488,17 +512,17 @@ class StabilityChecker:
             sigma = -1.0
             for _ in range(60):
                 shifted = K_u.copy()
-                shifted.axpy(-sigma, M_u, PETSc.Mat.Structure.SUBSET_NONZERO_PATTERN)
-                below = inertia_of(shifted)[0] - neg_p
-                shifted.destroy()
+                try:
+                    shifted.axpy(-sigma, M_u, PETSc.Mat.Structure.SUBSET_NONZERO_PATTERN)
+                    below = inertia_of(shifted)[0] - neg_p
+                finally:
+                    shifted.destroy()
                 if below <= 0:
                     break
                 sigma *= 4.0
         values, vec = _smallest(K_u, M_u, n, rigid, sigma, mode_index)
 
         mode, ell, wl, wl_dry, r_s, cells, power = mode_of(solver, vec, is_unp, ell_max)
-        for m_ in (K, M, K_all, K_u, M_u):
-            m_.destroy()
         return StabilityReport(
             stable=n_negative == 0,
             response=response,
