@@ -257,6 +257,10 @@ class IterativeSetup:
             if norm > 1e-12:
                 v.scale(1.0 / norm)
                 basis.append(v)
+            else:
+                v.destroy()
+        #: the basis vectors, destroyed with the set-up (the null space references them)
+        self.near_nullspace_vectors = basis
         self.near_nullspace = PETSc.NullSpace().create(vectors=basis, comm=solver.comm)
         is_.compose("nearnullspace", self.near_nullspace)
 
@@ -283,8 +287,10 @@ class IterativeSetup:
         """Destroy the PETSc objects this set-up made (the solver's own are its), and take
         its splits' options out of PETSc's database, where a later solver with the same
         prefix would otherwise find them."""
-        for obj in (self.P, self.schur, self.near_nullspace, *(is_ for _, is_ in self.splits)):
+        objects = (self.P, self.schur, self.near_nullspace, *self.near_nullspace_vectors)
+        for obj in (*objects, *(is_ for _, is_ in self.splits)):
             obj.destroy()
+        self.near_nullspace_vectors = []
         db = PETSc.Options()
         for name in self.db_keys:
             db.delValue(name)
