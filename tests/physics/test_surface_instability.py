@@ -99,6 +99,15 @@ def test_the_analysis_reports_the_same_crease_time_from_its_own_base_states(tumo
     )
 
 
+def test_onset_reports_the_runs_cavitation_time(tumor_a):
+    """``analysis.stability.onset`` finds the centre's passage of ``5 mu/2`` where the run
+    does, from its own base states (the tension of the mode stiffness, ``Je Js = J/Jg``)."""
+    scn, res = tumor_a
+    on = S.onset(res, [2, 8], scenario=scn)
+    assert on.cavitation_time is not None
+    assert on.cavitation_time == pytest.approx(res.events["cavitation_time"], rel=1e-12)
+
+
 def test_a_run_without_stability_has_no_crease_event(tumor_a):
     scn, _ = tumor_a
     import dataclasses
@@ -137,3 +146,5 @@ def test_another_solid_gets_no_neo_hookean_estimates(tumor_a):
     assert res.events["crease_time"] is None and res.events["cavitation_time"] is None
     assert "not evaluated for solid 'mooney_rivlin'" in res.message
     assert "instability_time" in res.events and np.all(np.isfinite(res.J_bar))
+    on = S.onset(res, [2, 8], scenario=dataclasses.replace(scn, material=material, time=time))
+    assert on.crease_time is None and on.cavitation_time is None

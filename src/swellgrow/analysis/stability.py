@@ -35,8 +35,10 @@ from typing import Any
 import numpy as np
 
 from swellgrow.errors import ParameterError
-from swellgrow.models.stability_check import crease_time
+from swellgrow.models.stability_check import cavitation_time, crease_time
 from swellgrow.numerics.spherical_stability import BaseState, ModeStiffness, margin
+from swellgrow.physics.cavitation import tension_over_threshold
+from swellgrow.physics.solids import NEO_HOOKEAN
 
 __all__ = [
     "Margins",
@@ -57,7 +59,10 @@ class Margins:
 
     ``values[i, j]``: smallest eigenvalue of mode ``ells[j]`` at ``t[i]`` (``G/R0^2``);
     ``r_surface`` the current radius ``r(R = 1)/R0``; ``hoop_stretch`` the surface hoop
-    elastic stretch relative to the swollen state, ``lt/(lt^g Js^(1/3))`` of the last cell.
+    elastic stretch relative to the swollen state, ``lt/(lt^g Js^(1/3))`` of the last cell;
+    ``cavitation_margin`` ``1 - T/T_cav`` of the innermost cell (as
+    :func:`~swellgrow.models.stability_check.central_cavitation_margin`; ``None`` where
+    not computed); ``solid`` the name of the states' solid energy.
     """
 
     t: np.ndarray
@@ -66,6 +71,8 @@ class Margins:
     r_surface: np.ndarray
     hoop_stretch: np.ndarray
     drained: bool
+    cavitation_margin: np.ndarray | None = None
+    solid: str = NEO_HOOKEAN.name
 
     def relative(self) -> np.ndarray:
         """``values / values[0]``: 1 at the first time, 0 where a mode is critical."""
@@ -84,6 +91,10 @@ class Onset:
     surface hoop elastic stretch falls to the creasing estimate
     (:func:`~swellgrow.physics.surface_instability.crease_equibiaxial_stretch`, 0.747;
     ``None``: it does not in the times analysed), set whether or not a mode crosses zero.
+    ``cavitation_time``: the first time the centre's hydrostatic tension reaches the
+    cavitation estimate ``5 mu/2``
+    (:func:`~swellgrow.physics.cavitation.cavitation_tension`; ``None``: not in the times
+    analysed).  Both estimates are the neo-Hookean solid's: ``None`` for another solid.
     """
 
     t_c: float | None
@@ -97,6 +108,7 @@ class Onset:
     margins: Margins
     crossing_times: np.ndarray
     crease_time: float | None = None
+    cavitation_time: float | None = None
 
 
 def auto_ells(ell_max: int = 400) -> np.ndarray:
@@ -201,10 +213,15 @@ def stability_margins(
         raise ParameterError("ells: give degrees >= 0")
     states = base_states(source, scenario)
     vals = np.empty((len(states), ells.size))
+    cavitation = np.empty(len(states))
     with one_blas_thread():
         for i, st in enumerate(states):
             ms = ModeStiffness.of(st, drained=drained)
             vals[i] = [margin(ms, int(ell)) for ell in ells]
+            # the innermost cell: tension -tr T/3, network volume ratio Je Js = J/Jg
+            j_cell = (st.r[1] / st.nodes[1]) ** 3
+            jes = j_cell / (st.lrg[0] * st.ltg[0] ** 2)
+            cavitation[i] = 1.0 - tension_over_threshold(-ms.pi[0], jes, 1.0)
     return Margins(
         t=np.array([s.t for s in states]),
         ells=ells,
@@ -212,6 +229,8 @@ def stability_margins(
         r_surface=np.array([s.r[-1] for s in states]),
         hoop_stretch=np.array([s.hoop_elastic_stretch()[-1] for s in states]),
         drained=drained,
+        cavitation_margin=cavitation,
+        solid=states[0].law.solid.name if states else NEO_HOOKEAN.name,
     )
 
 
@@ -258,6 +277,12 @@ def _join(a: Margins, b: Margins) -> Margins:
         r_surface=cat(a.r_surface, b.r_surface),
         hoop_stretch=cat(a.hoop_stretch, b.hoop_stretch),
         drained=a.drained,
+        cavitation_margin=(
+            None
+            if a.cavitation_margin is None or b.cavitation_margin is None
+            else cat(a.cavitation_margin, b.cavitation_margin)
+        ),
+        solid=a.solid,
     )
 
 
@@ -294,9 +319,13 @@ def onset(
             fine = dataclasses.replace(fine, time=dataclasses.replace(fine.time, t_end=m.t[i]))
             m = _join(m, stability_margins(fine, ells, drained=drained))
             cross = _crossings(m)
-    t_crease = crease_time(m.t, m.hoop_stretch)
+    t_crease = t_cav = None
+    if m.solid == NEO_HOOKEAN.name:  # both estimates are the neo-Hookean solid's
+        t_crease = crease_time(m.t, m.hoop_stretch)
+        if m.cavitation_margin is not None:
+            t_cav = cavitation_time(m.t, m.cavitation_margin)
     if not np.isfinite(cross).any():
-        return Onset(None, None, None, (), None, None, None, drained, m, cross, t_crease)
+        return Onset(None, None, None, (), None, None, None, drained, m, cross, t_crease, t_cav)
     j = int(np.argmin(cross))
     t_c, ell_c = float(cross[j]), int(m.ells[j])
     rs = float(np.interp(t_c, m.t, m.r_surface))
@@ -317,4 +346,5 @@ def onset(
         margins=m,
         crossing_times=cross,
         crease_time=t_crease,
+        cavitation_time=t_cav,
     )
