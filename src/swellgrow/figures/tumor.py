@@ -47,7 +47,6 @@ from swellgrow.figures.spherical_runs import (
     run_note,
 )
 from swellgrow.physics.groups import groups_from_values
-from swellgrow.physics.solids import NEO_HOOKEAN
 from swellgrow.scenario.schema import MeshSpec
 
 __all__ = ["SECONDS_PER_DAY", "TUMOR_PARAMETERS", "build_tumor", "tumor_groups", "tumor_scenario"]
@@ -337,8 +336,6 @@ def _add_onset(onsets: Table, case: str, p: Mapping[str, Any], tau_day: float, r
             f"passes the creasing estimate at {crease * tau_day:.4g} day"
             if crease is not None
             else "does not pass the creasing estimate"
-            if scn.material.solid == NEO_HOOKEAN.name
-            else "the creasing estimate (neo-Hookean) is not evaluated for this solid"
         )
     )
 
