@@ -148,6 +148,40 @@ def test_a_failing_eigen_solve_destroys_what_the_check_made(law_eps, monkeypatch
     sol.destroy()
 
 
+def test_an_eigen_solve_that_finds_nothing_destroys_its_solver(law_eps, monkeypatch):
+    """SLEPc converging no eigenvalue raises a ConvergenceError, and the solver (which
+    holds the shift-and-invert factorisation) and the check's matrices are destroyed."""
+    import dolfinx.fem.petsc
+    from slepc4py import SLEPc
+
+    from swellgrow.errors import ConvergenceError
+
+    law, _ = law_eps
+    sol = free_swollen(law, build_mesh("sphere", "axisymmetric", 0))
+    made, real = [], dolfinx.fem.petsc.assemble_matrix
+    solvers = []
+
+    def recording(*args, **kwargs):
+        made.append(real(*args, **kwargs))
+        return made[-1]
+
+    class NoneConverged(SLEPc.EPS):
+        def create(self, comm=None):
+            solvers.append(self)
+            return super().create(comm)
+
+        def getConverged(self):
+            return 0
+
+    monkeypatch.setattr(dolfinx.fem.petsc, "assemble_matrix", recording)
+    monkeypatch.setattr(SLEPc, "EPS", NoneConverged)
+    with pytest.raises(ConvergenceError, match="found no eigenvalue"):
+        stability_check(sol)
+    assert len(solvers) == 1 and solvers[0].handle == 0
+    assert made and all(A.handle == 0 for A in made)
+    sol.destroy()
+
+
 def _tangent_matrix(sol: FemSolver):
     from dolfinx.fem.petsc import assemble_matrix
 

@@ -146,5 +146,9 @@ def test_another_solid_gets_no_neo_hookean_estimates(tumor_a):
     assert res.events["crease_time"] is None and res.events["cavitation_time"] is None
     assert "not evaluated for solid 'mooney_rivlin'" in res.message
     assert "instability_time" in res.events and np.all(np.isfinite(res.J_bar))
-    on = S.onset(res, [2, 8], scenario=dataclasses.replace(scn, material=material, time=time))
+    # onset, over the whole run, where the neo-Hookean estimates would be passed
+    mr = dataclasses.replace(scn, material=material)
+    on = S.onset(solve(mr), [2, 8], scenario=mr)
     assert on.crease_time is None and on.cavitation_time is None
+    assert np.min(on.margins.cavitation_margin) < 0.0  # computed, and past the estimate
+    assert np.min(on.margins.hoop_stretch) < si.crease_equibiaxial_stretch()

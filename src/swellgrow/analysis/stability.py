@@ -62,7 +62,8 @@ class Margins:
     elastic stretch relative to the swollen state, ``lt/(lt^g Js^(1/3))`` of the last cell;
     ``cavitation_margin`` ``1 - T/T_cav`` of the innermost cell (as
     :func:`~swellgrow.models.stability_check.central_cavitation_margin`; ``None`` where
-    not computed); ``solid`` the name of the states' solid energy.
+    not computed; the neo-Hookean estimate, computed for any solid, which :func:`onset`
+    uses for the neo-Hookean one only); ``solid`` the name of the states' solid energy.
     """
 
     t: np.ndarray

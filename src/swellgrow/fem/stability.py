@@ -483,6 +483,7 @@ class StabilityChecker:
         made.append(Kt)
         Kt.transpose()
         K.axpy(1.0, Kt)
+        Kt.destroy()  # at once (a full copy of K); again in the caller's finally: a no-op
         K.scale(0.5)
         K.setOption(PETSc.Mat.Option.SYMMETRIC, True)
 
@@ -504,6 +505,7 @@ class StabilityChecker:
         M_u = M.createSubMatrix(is_unp, is_unp)
         made += [K_u, M_u]
         rigid = _rigid_modes(solver, K_u, is_unp, pin_dofs)
+        made += rigid
         # the target: below every eigenvalue, so that shift-and-invert finds the lowest
         # ones (past a surface instability the most negative are the shortest waves, far
         # from 0); the count below sigma is n_neg(K - sigma M) - n_neg(K_pp) (Haynsworth)
@@ -521,6 +523,7 @@ class StabilityChecker:
                     break
                 sigma *= 4.0
         values, vec = _smallest(K_u, M_u, n, rigid, sigma, mode_index)
+        made.append(vec)  # mode_of copies its values into a Function of its own
 
         mode, ell, wl, wl_dry, r_s, cells, power = mode_of(solver, vec, is_unp, ell_max)
         return StabilityReport(
@@ -621,9 +624,13 @@ def _rigid_modes(solver: Any, K: PETSc.Mat, is_unp: PETSc.IS, pin_dofs) -> list[
         r = e.duplicate()
         K.mult(e, r)
         # a translation the loads resist (walls) is no rigid mode
-        if r.norm() <= 1e-8 * k_norm * e.norm():
+        rigid = r.norm() <= 1e-8 * k_norm * e.norm()
+        r.destroy()
+        if rigid:
             e.normalize()
             out.append(e)
+        else:
+            e.destroy()
     return out
 
 
@@ -652,19 +659,25 @@ def _smallest(K, M, n: int, rigid, sigma: float, index: int = 0) -> tuple:
     if rigid:
         eps.setDeflationSpace(rigid)
     eps.setTolerances(1e-10, 500)
-    eps.solve()
-    nconv = eps.getConverged()
-    if nconv == 0:
-        raise ConvergenceError("stability_check: SLEPc found no eigenvalue of the tangent")
-    vals = []
+    vecs: list[PETSc.Vec] = []
     vr = K.createVecRight()
-    vecs = []
-    for i in range(nconv):
-        val = eps.getEigenpair(i, vr)
-        vals.append(val.real)
-        vecs.append(vr.copy())
+    try:  # the solver holds a (parallel) factorisation: destroyed whatever happens
+        eps.solve()
+        nconv = eps.getConverged()
+        if nconv == 0:
+            raise ConvergenceError("stability_check: SLEPc found no eigenvalue of the tangent")
+        vals = []
+        for i in range(nconv):
+            val = eps.getEigenpair(i, vr)
+            vals.append(val.real)
+            vecs.append(vr.copy())
+    finally:
+        eps.destroy()
+        vr.destroy()
     order = np.argsort(vals)
     values = np.asarray(vals)[order][:n]
-    chosen = vecs[int(order[min(index, len(order) - 1)])]
-    eps.destroy()
-    return values, chosen
+    k = int(order[min(index, len(order) - 1)])
+    for i, v in enumerate(vecs):
+        if i != k:
+            v.destroy()
+    return values, vecs[k]
