@@ -7,6 +7,7 @@ the true parameters must lie inside the reported confidence intervals.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -454,6 +455,40 @@ def test_bayes_posterior_agrees_with_least_squares(tmp_path):
     assert again["samples"] == post["samples"]  # seeded
     files = {p.name for p in write_fit_outputs(res, tmp_path / "out")}
     assert {"posterior_samples.csv", "posterior.png"} <= files
+
+
+def test_bayes_posterior_does_not_depend_on_the_overall_size_of_the_errors(tmp_path):
+    """The likelihood is scaled by the reduced chi^2 in the optimiser's units: with
+    errors 1e150 times the data the posterior spread is the one of errors of 3 %
+    (until 2026-12-25 the clamped chi^2 flattened it to the bounds)."""
+    pytest.importorskip("emcee")
+    from swellgrow.analysis import sample_posterior
+
+    data = synthesize(
+        uniform_scenario(),
+        np.linspace(0.0, 36.0, 7),
+        relative_noise=0.03,
+        seed=8,
+        time_unit="hour",
+        tau_g_seconds=12 * 3600.0,
+    )
+    path = write_data(tmp_path / "f.csv", dataclasses.replace(data, error=None))
+    spread = {}
+    for rel in (0.03, 1e150):
+        cfg = {
+            "scenario": uniform_scenario(),
+            "datasets": [{"file": str(path), "relative_error": rel}],
+            "parameters": {"tau_g": {"initial": 15.0, "bounds": [5.0, 30.0], "unit": "hour"}},
+            "bayes": {"walkers": 4, "steps": 30, "burn": 10, "seed": 3},
+        }
+        conf = parse_fit_config(cfg, where="cfg", base_dir=tmp_path)
+        res = fit(conf)
+        post = sample_posterior(conf, res)["parameters"]["tau_g"]
+        spread[rel] = (post["median"], post["std"], res["tau_g"].std_error)
+    (m0, w0, s0), (m1, w1, s1) = spread[0.03], spread[1e150]
+    assert s1 == pytest.approx(s0, rel=1e-4)
+    assert m1 == pytest.approx(m0, rel=1e-3) and w1 == pytest.approx(w0, rel=0.05)
+    assert w1 < 0.1 * (30.0 - 5.0)  # not the bounds
 
 
 def test_bayes_without_emcee_names_the_extra(tmp_path, day_data, monkeypatch):
