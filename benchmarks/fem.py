@@ -293,22 +293,29 @@ def octant_worker(quick: bool, path: str, stability: bool) -> None:
         print("OCTANT " + json.dumps(fem), flush=True)
 
 
-def _mpirun(nprocs: int, quick: bool, path: Path, stability: bool) -> dict[str, Any]:
+def run_mpi(nprocs: int, args: list[str], tag: str) -> dict[str, Any]:
+    """Run this script with ``args`` under ``mpirun -np nprocs``; the JSON its rank 0
+    printed on the last line starting with ``tag`` (one thread per rank, local ranks)."""
     mpirun = Path(sys.executable).with_name("mpirun")
-    cmd = [str(mpirun), "-np", str(nprocs), sys.executable, __file__, "--octant-worker", str(path)]
-    if quick:
-        cmd.append("--quick")
-    if not stability:
-        cmd.append("--no-stability")
+    cmd = [str(mpirun), "-np", str(nprocs), sys.executable, __file__, *args]
     env = dict(os.environ)
     env.setdefault("HYDRA_LAUNCHER", "fork")  # local ranks, no ssh
     for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
         env.setdefault(var, "1")  # one thread per rank: -np 2 on 2 cores
     res = subprocess.run(cmd, capture_output=True, text=True, env=env, check=False)
-    lines = [ln for ln in res.stdout.splitlines() if ln.startswith("OCTANT ")]
+    lines = [ln for ln in res.stdout.splitlines() if ln.startswith(tag + " ")]
     if res.returncode != 0 or not lines:
         raise RuntimeError(f"mpirun -np {nprocs} failed ({res.returncode}):\n{res.stderr[-3000:]}")
-    return json.loads(lines[-1].removeprefix("OCTANT "))
+    return json.loads(lines[-1].removeprefix(tag + " "))
+
+
+def _mpirun(nprocs: int, quick: bool, path: Path, stability: bool) -> dict[str, Any]:
+    args = ["--octant-worker", str(path)]
+    if quick:
+        args.append("--quick")
+    if not stability:
+        args.append("--no-stability")
+    return run_mpi(nprocs, args, "OCTANT")
 
 
 def case_octant(quick: bool, stability: bool = True) -> list[dict[str, Any]]:
@@ -559,8 +566,10 @@ def case_scale(quick: bool, stability: bool = True) -> list[dict[str, Any]]:
     sys.path.insert(0, str(Path(__file__).resolve().parent))
     from fem_scale import scale_rows, scale_table
 
-    rows = scale_rows(sys.modules[__name__], quick, **SCALE_OPTIONS)
-    rows[-1]["extra_table"] = "scaling, 3D octant of the chi 0.55 sphere:\n" + scale_table(rows)
+    bench = sys.modules[__name__]
+    rows = scale_rows(bench, quick, **SCALE_OPTIONS)
+    table_text = scale_table(bench, rows)
+    rows[-1]["extra_table"] = "scaling, 3D octant of the chi 0.55 sphere:\n" + table_text
     return rows
 
 

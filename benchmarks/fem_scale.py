@@ -20,10 +20,7 @@ difference of J/J0 at ``t = 2`` from the spherical model's.
 from __future__ import annotations
 
 import json
-import os
 import resource
-import subprocess
-import sys
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -59,20 +56,9 @@ def scale_worker(bench: Any, spec_json: str) -> None:
         print("SCALE " + json.dumps(fem), flush=True)
 
 
-def _mpirun(nprocs: int, spec: dict[str, Any]) -> dict[str, Any]:
-    script = Path(__file__).with_name("fem.py")
-    mpirun = Path(sys.executable).with_name("mpirun")
-    cmd = [str(mpirun), "-np", str(nprocs), sys.executable, str(script)]
-    cmd += ["--scale-worker", json.dumps(spec)]
-    env = dict(os.environ)
-    env.setdefault("HYDRA_LAUNCHER", "fork")  # local ranks, no ssh
-    for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
-        env.setdefault(var, "1")
-    res = subprocess.run(cmd, capture_output=True, text=True, env=env, check=False)
-    lines = [ln for ln in res.stdout.splitlines() if ln.startswith("SCALE ")]
-    if res.returncode != 0 or not lines:
-        raise RuntimeError(f"mpirun -np {nprocs} failed ({res.returncode}):\n{res.stderr[-3000:]}")
-    return json.loads(lines[-1].removeprefix("SCALE "))
+def _scale_run(bench: Any, nprocs: int, spec: dict[str, Any]) -> dict[str, Any]:
+    """One :func:`scale_worker` run at ``nprocs`` ranks (``bench.run_mpi``)."""
+    return bench.run_mpi(nprocs, ["--scale-worker", json.dumps(spec)], "SCALE")
 
 
 def _row(bench: Any, name: str, fem: dict[str, Any], j_ref: float) -> dict[str, Any]:
@@ -98,7 +84,7 @@ def scale_rows(
     rows, runs = [], {}
     for level in levels:
         for n in (1, 2):
-            fem = _mpirun(n, {"level": level, "linear": linear})
+            fem = _scale_run(bench, n, {"level": level, "linear": linear})
             runs[level, n] = fem
             rows.append(_row(bench, f"scale: octant L{level} {linear}, np = {n}", fem, j_ref))
         t1, t2 = runs[level, 1]["seconds"], runs[level, 2]["seconds"]
@@ -109,18 +95,16 @@ def scale_rows(
         with tempfile.TemporaryDirectory(prefix="swellgrow-scale-") as tmp:
             path = Path(tmp) / "octant.msh"
             bench.write_octant_msh(path, WEAK_CELLS)
-            fem = _mpirun(2, {"path": str(path), "linear": linear})
+            fem = _scale_run(bench, 2, {"path": str(path), "linear": linear})
         cells = f"{WEAK_CELLS[0]},{WEAK_CELLS[1]}"
         rows.append(_row(bench, f"scale: octant ({cells}) {linear}, np = 2", fem, j_ref))
         rows[-1]["weak_efficiency"] = runs[1, 1]["seconds"] / fem["seconds"]
     return rows
 
 
-def scale_table(rows: list[dict[str, Any]]) -> str:
-    """The table of :func:`scale_rows`."""
-
-    def f(v: Any, spec: str) -> str:
-        return "-" if v is None else format(v, spec)
+def scale_table(bench: Any, rows: list[dict[str, Any]]) -> str:
+    """The table of :func:`scale_rows` (``bench``: benchmarks/fem.py, for its ``_fmt``)."""
+    f = bench._fmt
 
     head = (
         f"{'run':<36} {'DOFs':>7} {'steps':>5} {'Newton/step':>11} {'Krylov/Newton':>13} "

@@ -427,11 +427,9 @@ def test_identifiability_flag_fires_for_eta_in_free_growth(tmp_path):
     assert "NOT all parameters determined" in format_report(res)
 
 
-def test_bayes_posterior_agrees_with_least_squares(tmp_path):
-    pytest.importorskip("emcee")
-    from swellgrow.analysis import sample_posterior
-
-    data = synthesize(
+def posterior_data():
+    """Seven seeded synthetic points of free uniform growth (tau_g = 12 h, 3 % noise)."""
+    return synthesize(
         uniform_scenario(),
         np.linspace(0.0, 36.0, 7),
         relative_noise=0.03,
@@ -439,6 +437,13 @@ def test_bayes_posterior_agrees_with_least_squares(tmp_path):
         time_unit="hour",
         tau_g_seconds=12 * 3600.0,
     )
+
+
+def test_bayes_posterior_agrees_with_least_squares(tmp_path):
+    pytest.importorskip("emcee")
+    from swellgrow.analysis import sample_posterior
+
+    data = posterior_data()
     cfg = {
         "scenario": uniform_scenario(),
         "datasets": [{"file": str(write_data(tmp_path / "f.csv", data))}],
@@ -464,14 +469,7 @@ def test_bayes_posterior_does_not_depend_on_the_overall_size_of_the_errors(tmp_p
     pytest.importorskip("emcee")
     from swellgrow.analysis import sample_posterior
 
-    data = synthesize(
-        uniform_scenario(),
-        np.linspace(0.0, 36.0, 7),
-        relative_noise=0.03,
-        seed=8,
-        time_unit="hour",
-        tau_g_seconds=12 * 3600.0,
-    )
+    data = posterior_data()
     path = write_data(tmp_path / "f.csv", dataclasses.replace(data, error=None))
     spread = {}
     for rel in (0.03, 1e150):
