@@ -205,21 +205,89 @@ def _cavity(method, penalty, t_end_days=1.0, **kw):
     )
 
 
-def test_augmented_lagrangian_closes_the_filling_cavity_to_its_tolerance():
-    """The sphere in the rigid spherical cavity (level 0) to day 1.0, as it fills.
+def test_augmented_lagrangian_closes_the_cavity_to_its_tolerance_and_holds_it_full():
+    """The sphere in the rigid spherical cavity (level 0) to day 1.2, past its filling.
 
     The penalty (k = 6e3, the walls study's level-0 run) lets the body in by about P/k;
     Uzawa's multipliers close the nodes' penetration to 1e-6 R0, and J/J0 is at most
-    the cavity's volume but for the P2 facets' bulge between the nodes.
+    the cavity's volume but for the P2 facets' bulge between the nodes.  Once the cavity
+    is full (day 1.0) Uzawa's update with k = 6e3 grows instead of contracting, and the
+    run stopped at t = 1.036 tau_g; the penalty now grows there and the run goes on.
     """
-    aug, pen = _cavity("augmented", 6e3), _cavity("penalty", 6e3)
+    aug, pen = _cavity("augmented", 6e3, t_end_days=1.2), _cavity("penalty", 6e3)
     for run in (aug, pen):
         assert run.complete, run.message
     touching = aug.contact_area > 0.0
     assert touching[-1]
     assert np.max(aug.penetration) <= 1.5e-6, aug.penetration
     assert pen.penetration[-1] > 100 * max(aug.penetration[-1], 1e-8), pen.penetration
-    assert aug.J_over_J0[-1] <= aug.bound * (1.0 + 1e-3), (aug.J_over_J0[-1], aug.bound)
+    full = aug.days >= 1.0 - 1e-9
+    assert np.all(np.abs(aug.J_over_J0[full] / aug.bound - 1.0) < 1e-5), aug.J_over_J0
+    assert aug.stats["wall_penalty_increases"] >= 1
+    assert aug.stats["wall_penalty"] == 6e3 * 4.0 ** aug.stats["wall_penalty_increases"]
+
+
+def test_uzawa_grows_the_penalty_only_where_an_update_does_not_contract():
+    """The update rule of ``WallMultipliers`` on a level-0 sphere against one plane: a
+    penetration that stays (no contraction) multiplies k by PENALTY_GROWTH, one that
+    falls does not; a snapshot restores the multipliers but keeps the grown penalty."""
+    from dolfinx import fem
+
+    from swellgrow.fem.augmented import PENALTY_GROWTH, RELAXATION, WallMultipliers
+    from swellgrow.fem.meshes import build_mesh
+
+    body = build_mesh("sphere", "axisymmetric", 0)
+    mesh = body.mesh
+    wall = (np.array([0.0, 0.9, 0.0]), np.array([0.0, -1.0, 0.0]))  # z <= 0.9
+    k0 = 1e3
+    mult = WallMultipliers(mesh, body, [wall], 0.0, k0, tolerance=1e-9)
+    u = fem.Function(fem.functionspace(mesh, ("Lagrange", 2, (2,))))
+    lam = mult.fields[0]
+    # the top node (X_z = 1) sits 0.1 behind the wall; the others are clear
+    mult.begin()
+    assert mult.update(u) == pytest.approx(0.1)
+    assert np.max(lam.x.array) == pytest.approx(RELAXATION * k0 * 0.1)
+    assert float(mult.k.value) == k0
+    saved = mult.snapshot()
+    u.x.array[1::2] = -0.075  # the penetration falls to a quarter: contracts
+    mult.update(u)
+    assert float(mult.k.value) == k0 and mult.penalty_increases == 0
+    mult.update(u)  # the same penetration again: no contraction, the penalty grows
+    assert float(mult.k.value) == PENALTY_GROWTH * k0 and mult.penalty_increases == 1
+    mult.restore(saved)
+    assert np.array_equal(lam.x.array, saved[0])
+    assert float(mult.k.value) == PENALTY_GROWTH * k0
+    mult.begin()  # a new solve: its first update is not compared with the last one
+    mult.update(u)
+    assert mult.penalty_increases == 1
+
+
+def test_a_failed_attempt_undoes_its_multiplier_updates(monkeypatch):
+    """A step attempt that fails leaves no trace in the augmented Lagrangian's
+    multipliers: the retry starts from the multipliers the failed attempt started from
+    (here the failing attempt leaves them shifted by 1e3 G)."""
+    from swellgrow.fem.solver import FemSolver
+
+    real = FemSolver._solve_loaded
+    entry = []  # the multipliers at the start of each step attempt (t > 0)
+
+    def flaky(self, nl, t):
+        if t <= 0.0:
+            return real(self, nl, t)
+        entry.append([lam.x.array.copy() for lam in self.multipliers.fields])
+        if len(entry) == 2:  # the second attempt fails after changing the multipliers
+            for lam in self.multipliers.fields:
+                lam.x.array[:] += 1e3
+            return False
+        return real(self, nl, t)
+
+    monkeypatch.setattr(FemSolver, "_solve_loaded", flaky)
+    run = _cavity("augmented", 6e3, t_end_days=0.1)
+    assert run.complete, run.message
+    assert run.stats["newton_failures"] >= 1
+    assert len(entry) > 2
+    for failed, retry in zip(entry[1], entry[2], strict=True):
+        assert np.array_equal(failed, retry)
 
 
 @pytest.mark.slow
@@ -235,11 +303,23 @@ def test_augmented_penetration_does_not_depend_on_k():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="Uzawa diverges once the cavity is full (augmented.py)")
-def test_augmented_lagrangian_holds_the_full_cavity():
-    """Known limit: past day 1.05 the multipliers' update oscillates and the run stops."""
-    aug = _cavity("augmented", 6e3, t_end_days=1.4)
-    assert aug.complete, aug.message
+def test_augmented_lagrangian_holds_the_full_cavity_to_homeostasis():
+    """The full cavity to day 3: J/J0 stays at the cavity's volume (the issue's bound is
+    0.5 %; 1e-5 here), the nodes' penetration at the tolerance, and the growth rate
+    falls to nothing (the contact pressure reaches the homeostatic one).  Started at
+    k = 6e3 (grown where Uzawa stalled) and at k = 6e4, the runs agree to about the
+    closing tolerance: the result does not depend on k."""
+    runs = {k: _cavity("augmented", k, t_end_days=3.0) for k in (6e3, 6e4)}
+    for run in runs.values():
+        assert run.complete, run.message
+        full = run.days >= 1.0 - 1e-9
+        assert np.all(np.abs(run.J_over_J0[full] / run.bound - 1.0) < 1e-5)
+        assert np.max(run.penetration) <= 1.5e-6
+        assert run.growth_rate_mean[-1] < 1e-3 * run.growth_rate_mean[0]
+    a, b = runs[6e3], runs[6e4]
+    assert np.allclose(a.J_over_J0, b.J_over_J0, rtol=1e-5, atol=0.0)
+    # the growth rates to 2e-5 of the free one (measured: 5.3e-6)
+    assert np.max(np.abs(a.growth_rate_mean - b.growth_rate_mean)) < 2e-5 * a.growth_rate_mean[0]
 
 
 @pytest.mark.slow

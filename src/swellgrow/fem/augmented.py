@@ -13,17 +13,23 @@ scalar space, on the surface nodes (it is the displacement's nodes, interpolated
 between them as the gap is), one field per obstacle (the rounded box is one; plane
 walls one each); it is kept from step to step (a warm start).  It applies to the
 rounded box and the spherical cavity, where bounds (:mod:`swellgrow.fem.wall_bounds`)
-cannot, within the known limit below.
+cannot.
 
-**Known limit (experimental).**  Measured on the tumor's spherical cavity (level 0,
-``k = 6e3``): while the cavity fills, Uzawa converges (about 0.2 per update at
-``omega = 1``, 0.6 at the ``omega = 0.5`` used) and the nodes' penetration closes to
-the tolerance (``8e-7 R0``; ``J/J0`` at the cavity's volume to ``2e-6``); once it is full
-the update oscillates and grows (about 1.8 per update at ``omega = 1``), Newton then
-leaves the domain and the run stops at ``t = 1.00-1.05 tau_g`` (``omega`` 1 to 0.25, P1
-multipliers alike), where the penalty runs on.  The nodal multiplier of the same
-degree as the displacement is the suspect (a contact multiplier needs an inf-sup
-stable space, e.g. a coarser one); not resolved.
+**The penalty grows where Uzawa does not contract.**  Uzawa's update converges for
+any ``k`` while the body's own stiffness against the normal motion of its contact
+surface is positive; a growing body pressed into the spherical cavity's curved wall is
+softened there by its contact pressure, and once that softening passes about half of
+``omega k`` the update oscillates and grows (our explanation of the measurement below;
+that stiffness was not computed).  Measured on the tumor's cavity (level 0):
+with ``k = 6e3`` fixed the cavity fills (``J/J0`` at its volume to ``2e-6``), then the
+update grows by about 1.8 per update (``omega = 1``; ``0.5``, ``0.25`` and P1
+multipliers only delay it) and the run stops at ``t = 1.04 tau_g``; with ``k = 2e4``
+or ``6e4`` it runs on to homeostasis.  So an update that moves ``lambda/(omega k)`` by
+more than :data:`CONTRACTION` times the previous update of the same solve multiplies
+``k`` by :data:`PENALTY_GROWTH` (at most :data:`MAX_PENALTY_GROWTH` times the given
+``k``): the method of multipliers with a growing penalty.  ``k`` is a
+``fem.Constant`` that the residual and the stability check's tangent share, so both
+see the grown value; it is kept from step to step like ``lambda``.
 """
 
 from __future__ import annotations
@@ -45,14 +51,25 @@ from mpi4py import MPI
 from swellgrow.errors import ParameterError
 from swellgrow.physics.walls import rounded_gap_values
 
-__all__ = ["DEFAULT_TOLERANCE", "WallMultipliers"]
+__all__ = ["CONTRACTION", "DEFAULT_TOLERANCE", "PENALTY_GROWTH", "WallMultipliers"]
 
 #: the fraction ``omega`` of Uzawa's step ``lambda <- max(lambda - omega k g, 0)``: the
 #: nodal update of a P2 multiplier whose traction is integrated between the nodes is not
 #: the exact dual step, and the full step (``omega = 1``) was measured to grow an
 #: oscillation by about 1.8 per update once the spherical cavity is full (level 0,
-#: ``k = 6e3``); ``omega = 0.5`` only delays it (module docstring, known limit)
+#: ``k = 6e3`` held fixed); ``omega = 0.5`` only delays it, the growing penalty
+#: (:data:`CONTRACTION`) cures it (module docstring)
 RELAXATION = 0.5
+
+#: an update that moves the multipliers by more than this fraction of the previous
+#: update of the same solve has not contracted: the penalty grows
+CONTRACTION = 0.9
+
+#: the factor by which the penalty grows where an update has not contracted
+PENALTY_GROWTH = 4.0
+
+#: the largest penalty, over the given one
+MAX_PENALTY_GROWTH = 1024.0
 
 #: the multipliers' Lagrange degree (the displacement's nodes; P1, on the vertices only,
 #: was measured to fail earlier in the full cavity)
@@ -74,7 +91,7 @@ class WallMultipliers:
     rounding
         The walls' rounding radius (one obstacle when ``> 0``).
     penalty
-        ``k``, units of ``G/R0`` per ``R0``, finite and ``> 0``.
+        The initial ``k``, units of ``G/R0`` per ``R0``, finite and ``> 0``.
     tolerance
         The closing tolerance of ``lambda/k`` (units of ``R0``), finite and ``> 0``.
 
@@ -82,8 +99,13 @@ class WallMultipliers:
     ----------
     fields
         One P2 scalar ``Function`` per obstacle (``lambda``, units of ``G``).
+    k
+        The penalty in use (a ``fem.Constant``, units of ``G/R0`` per ``R0``): the
+        forms' ``wall_penalty``.
     iterations
         Uzawa updates made so far.
+    penalty_increases
+        How often ``k`` grew (:data:`PENALTY_GROWTH`).
     """
 
     def __init__(
@@ -103,6 +125,7 @@ class WallMultipliers:
         self.gdim = mesh.geometry.dim
         self.walls = [(np.asarray(p, float), np.asarray(n, float)) for p, n in walls]
         self.rounding, self.penalty, self.tolerance = float(rounding), float(penalty), tolerance
+        self.k = fem.Constant(mesh, float(penalty))
         S = fem.functionspace(mesh, ("Lagrange", MULTIPLIER_DEGREE))
         self._U = fem.functionspace(mesh, ("Lagrange", MULTIPLIER_DEGREE, (self.gdim,)))
         self._u = fem.Function(self._U)
@@ -112,6 +135,22 @@ class WallMultipliers:
         self.nodes = fem.locate_dofs_topological(S, mesh.topology.dim - 1, facets)
         self.X = S.tabulate_dof_coordinates()[self.nodes]
         self.iterations = 0
+        self.penalty_increases = 0
+        self._last_move: float | None = None
+
+    def begin(self) -> None:
+        """Start the updates of a new solve (the contraction is judged within one)."""
+        self._last_move = None
+
+    def snapshot(self) -> list[np.ndarray]:
+        """Copies of the multipliers (every local entry), for :meth:`restore`."""
+        return [lam.x.array.copy() for lam in self.fields]
+
+    def restore(self, saved: Sequence[np.ndarray]) -> None:
+        """Put back the multipliers of :meth:`snapshot` (a failed or rejected step's
+        updates are undone with its state; the grown penalty is kept)."""
+        for lam, arr in zip(self.fields, saved, strict=True):
+            lam.x.array[:] = arr
 
     def gaps(self, u: Any) -> list[np.ndarray]:
         """Each obstacle's gap at the surface nodes for the displacement ``u`` (units ``R0``)."""
@@ -125,14 +164,18 @@ class WallMultipliers:
     def update(self, u: Any) -> float:
         """One Uzawa update from the displacement ``u``; the largest move of ``lambda/k``.
 
+        An update that moves ``lambda`` by more than :data:`CONTRACTION` times the
+        previous one since :meth:`begin` multiplies ``k`` by :data:`PENALTY_GROWTH`
+        (module docstring), up to :data:`MAX_PENALTY_GROWTH` times the given penalty.
+
         Returns
         -------
         float
             ``max |lambda_new - lambda| / (omega k)`` over the surface nodes of every obstacle
-            (all ranks), units of ``R0``: at most the tolerance means converged (and then
-            nothing is changed).
+            (all ranks), units of ``R0``, with the ``k`` of this update: at most the
+            tolerance means converged (and then nothing is changed).
         """
-        k = self.penalty
+        k = float(self.k.value)
         news, move = [], 0.0
         for lam, g in zip(self.fields, self.gaps(u), strict=True):
             old = lam.x.array[self.nodes]
@@ -146,4 +189,13 @@ class WallMultipliers:
                 lam.x.array[self.nodes] = new
                 lam.x.scatter_forward()
             self.iterations += 1
+            last, self._last_move = self._last_move, move * k  # in units of lambda
+            if (
+                last is not None
+                and move * k > CONTRACTION * last
+                and k * PENALTY_GROWTH <= MAX_PENALTY_GROWTH * self.penalty
+            ):
+                self.k.value = k * PENALTY_GROWTH
+                self.penalty_increases += 1
+                self._last_move = None  # the new penalty's updates: a new sequence
         return move

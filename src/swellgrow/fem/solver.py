@@ -301,22 +301,44 @@ class FemSolver:
                 penalty,
                 o.wall_tolerance,
             )
+            return self.multipliers.k  # grown by Uzawa where it does not contract
         return penalty
 
     def _uzawa(self, nl) -> bool:
         """Uzawa's iteration on the converged state of ``nl`` (augmented Lagrangian).
 
         Updates the multipliers and solves again until they move by at most the
-        tolerance (:meth:`swellgrow.fem.augmented.WallMultipliers.update`); ``False``
-        when a solve fails or 50 updates do not close the gap.
+        tolerance (:meth:`swellgrow.fem.augmented.WallMultipliers.update`, which grows
+        the penalty where an update does not contract); ``False`` when a solve fails or
+        50 updates do not close the gap.  The statistics get ``uzawa_updates``,
+        ``wall_penalty`` (the penalty in use) and ``wall_penalty_increases``.
         """
+        mult = self.multipliers
         u = self.w.sub(forms.field_index("u"))
+        mult.begin()
+        ok = False
         for _ in range(50):
-            if self.multipliers.update(u.collapse()) <= self.multipliers.tolerance:
-                return True
+            if mult.update(u.collapse()) <= mult.tolerance:
+                ok = True
+                break
             if not self._newton_once(nl):
-                return False
-        return False
+                break
+        self.stats.update(
+            uzawa_updates=mult.iterations,
+            wall_penalty=float(mult.k.value),
+            wall_penalty_increases=mult.penalty_increases,
+        )
+        return ok
+
+    def contact_snapshot(self) -> list[np.ndarray] | None:
+        """The augmented Lagrangian's multipliers (``None`` without), for
+        :meth:`restore_contact`: a step that fails or is rejected undoes its updates."""
+        return None if self.multipliers is None else self.multipliers.snapshot()
+
+    def restore_contact(self, saved: list[np.ndarray] | None) -> None:
+        """Put back the multipliers of :meth:`contact_snapshot` (nothing for ``None``)."""
+        if saved is not None:
+            self.multipliers.restore(saved)
 
     def _attach_bounds(self, walls: Sequence[tuple[Any, Any]]) -> WallBounds | None:
         """The walls' bounds on both Newton solvers (``None`` for the penalty)."""

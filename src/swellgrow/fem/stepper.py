@@ -176,6 +176,7 @@ class FemStepper:
             steps_msg = f"fem: {options.max_steps} steps reached at t = {self.t:.6g} before t_end"
             return self._fail(steps_msg)
         t, h, hist_t, hist_x = self.t, self.h, self.hist_t, self.hist_x
+        contact = sol.contact_snapshot()  # an augmented Lagrangian's multipliers
         while True:
             target = self.outs[self.i_out]
             burst_time = self.burst_time
@@ -191,6 +192,7 @@ class FemStepper:
             # rejected (a NaN error included) or Newton failed: retry smaller
             stats["newton_failures" if not ok else "rejected"] += 1
             sol.w.x.array[:] = hist_x[-1]
+            sol.restore_contact(contact)
             h *= steps.FAILURE_SHRINK if not ok else steps.rejected_factor(err, order)
             if h < steps.step_floor(t):
                 self.h = h
@@ -343,7 +345,7 @@ def _check_stability(
     count = checker.check(count_only=True).n_negative
     if not (switcher.flipped(count) if switcher else count > 0):
         return None
-    x_end = sol.w.x.array.copy()
+    x_end, contact_end = sol.w.x.array.copy(), sol.contact_snapshot()
     x_lo = hist_x[-2].copy() if len(hist_x) > 1 else None
     if switcher is not None:
         onset = _locate_onset(checker, x_lo, t_prev, t, x_end, baseline=switcher.baseline)
@@ -357,6 +359,7 @@ def _check_stability(
         rep = checker.check(count_only=True)
     prev, t_unstable, _, _ = _locate_onset(checker, x_lo, t_prev, t, x_end)
     sol.w.x.array[:] = x_end  # the step's own state is the one recorded
+    sol.restore_contact(contact_end)
     events = rec.events
     events["instability_time"] = t_unstable
     events["stable_until"] = prev
