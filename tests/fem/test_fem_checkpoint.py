@@ -24,6 +24,7 @@ import numpy as np
 import pytest
 
 from swellgrow.cli import main as cli
+from swellgrow.errors import ParameterError
 from swellgrow.fem.resume import LATER_OPTIONS
 from swellgrow.io import checkpoint as ck
 from swellgrow.io.atomic import check_manifest
@@ -115,6 +116,58 @@ def test_resume_equals_the_uninterrupted_run_bit_for_bit(src, picks):
         for key in LATER_OPTIONS:
             del old["numerics"][key]
         assert_same(solve_fem_scenario(parse_scenario(src), resume=old), full)
+
+
+#: the free sphere (swollen radius 1.70) meets a plane at z = 1.74 before t = 0.25; the
+#: augmented Lagrangian's multipliers then carry over the checkpoints
+WALL = dict(
+    FREE,
+    geometry=dict(GEOMETRY, walls=[{"point": [0.0, 1.74], "normal": [0.0, -1.0]}]),
+    solver={"wall_contact": "augmented", "wall_penalty": 1e3},
+)
+
+
+def test_resume_with_augmented_contact_keeps_the_multipliers_bit_for_bit():
+    """The multipliers and the penalty in use are checkpointed: a run resumed in contact
+    equals the uninterrupted one bit for bit (with zero multipliers it would take other
+    Uzawa updates); a checkpoint without them is refused."""
+    full, snaps = run_with_snapshots(WALL)
+    assert full.complete, full.message
+    assert full.stats["uzawa_updates"] > 0
+    touching = [s for s in snaps if np.max(s["state"]["contact_multipliers"]) > 0.0]
+    assert touching, "no checkpoint in contact"
+    for snap in (touching[0], snaps[-1]):
+        resumed = solve_fem_scenario(
+            parse_scenario(WALL),
+            checkpoint_every=EVERY,
+            on_checkpoint=lambda s: None,
+            resume=snap["state"],
+        )
+        assert_same(resumed, full)
+    old = copy.deepcopy(touching[0]["state"])
+    for key in ("contact_multipliers", "contact_sizes", "wall_penalty"):
+        del old[key]
+    with pytest.raises(ParameterError, match="no contact multipliers"):
+        solve_fem_scenario(parse_scenario(WALL), resume=old)
+    # the file's members: read back as written, damaged ones refused
+    from swellgrow.io.fem_checkpoint import fem_members, validate_fem
+
+    members = fem_members(touching[0]["state"], WALL, EVERY)
+    state, _, _ = validate_fem(members)
+    np.testing.assert_array_equal(
+        state["contact_multipliers"], touching[0]["state"]["contact_multipliers"]
+    )
+    assert state["wall_penalty"] == touching[0]["state"]["wall_penalty"]
+    damaged = {
+        "negative": dict(members, contact_multipliers=-members["contact_multipliers"] - 1.0),
+        "shape": dict(members, contact_multipliers=members["contact_multipliers"][:, 1:]),
+        "penalty": dict(members, wall_penalty=np.asarray(0.0)),
+        "partial": {k: v for k, v in members.items() if k != "wall_penalty"},
+    }
+    for name, bad in damaged.items():
+        with pytest.raises(ParameterError, match="contact|wall_penalty"):
+            validate_fem(bad)
+            pytest.fail(name)
 
 
 def test_resume_after_a_passed_instability_keeps_its_note_and_events(monkeypatch):

@@ -152,6 +152,20 @@ class WallMultipliers:
         for lam, arr in zip(self.fields, saved, strict=True):
             lam.x.array[:] = arr
 
+    def owned_values(self) -> np.ndarray:
+        """This rank's owned multiplier entries, one row per obstacle (a checkpoint's)."""
+        n = self.fields[0].function_space.dofmap.index_map.size_local
+        return np.array([lam.x.array[:n] for lam in self.fields], dtype=float).reshape(
+            len(self.fields), n
+        )
+
+    def set_owned_values(self, values: np.ndarray) -> None:
+        """Set the owned entries of :meth:`owned_values` (the ghosts by a scatter)."""
+        n = self.fields[0].function_space.dofmap.index_map.size_local
+        for lam, row in zip(self.fields, np.asarray(values, dtype=float), strict=True):
+            lam.x.array[:n] = row
+            lam.x.scatter_forward()
+
     def gaps(self, u: Any) -> list[np.ndarray]:
         """Each obstacle's gap at the surface nodes for the displacement ``u`` (units ``R0``)."""
         self._u.interpolate(u)

@@ -8,7 +8,8 @@ the events, its notes (``J0``, the message of a passed instability and, with
 negative eigenvalues, the time of the last switch and the number of switches,
 :mod:`swellgrow.fem.branch`), the rows
 recorded so far, the loading's state (a shell's burst and contact time) and the
-pressure of the last solve (the start of a shell's secant iteration).  That is all:
+pressure of the last solve (the start of a shell's secant iteration), and, with the
+augmented Lagrangian's contact, its multipliers and the penalty in use.  That is all:
 the Newton solves assemble their Jacobian afresh and the step coefficients and the
 predictor are computed from the history at every step, so a run continued from a
 :class:`StepperState` takes the very steps of the run never stopped, bit for bit in
@@ -174,7 +175,9 @@ def capture(
     else:
         hist_x = np.zeros((len(state.hist_t), 0))
         sizes, digests = [], []
+    contact = _capture_contact(sol)
     return dict(
+        **contact,
         format=FORMAT,
         t=float(state.t),
         h=float(state.h),
@@ -196,6 +199,62 @@ def capture(
         pressure=float(state.pressure),
         numerics=dict(settings),
     )
+
+
+def _capture_contact(sol: Any) -> dict[str, Any]:
+    """The augmented Lagrangian's multipliers, gathered like the history, and its
+    penalty (collective; nothing without multipliers)."""
+    mult = sol.multipliers
+    if mult is None:
+        return {}
+    values = mult.owned_values()
+    parts = sol.comm.gather(values, root=0)
+    sizes = sol.comm.gather(values.shape[1], root=0)
+    if sol.comm.rank != 0:
+        parts, sizes = [np.zeros((values.shape[0], 0))], []
+    return dict(
+        contact_multipliers=np.concatenate(parts, axis=1),
+        contact_sizes=np.asarray(sizes, dtype=np.int64),
+        wall_penalty=float(mult.k.value),
+    )
+
+
+def _contact_problem(sol: Any, saved: dict[str, Any]) -> str | None:
+    """Why the checkpoint's multipliers do not fit this run (``None``: they do)."""
+    mult, has = sol.multipliers, "contact_multipliers" in saved
+    if mult is None or not has:
+        if mult is None and not has:
+            return None
+        return (
+            "the checkpoint holds no contact multipliers but this run's walls have them "
+            "(written before they were checkpointed): run the scenario again from the start"
+            if mult is not None
+            else "the checkpoint holds contact multipliers this run does not have"
+        )
+    values = np.asarray(saved["contact_multipliers"])
+    sizes = [int(n) for n in np.asarray(saved["contact_sizes"])]
+    n_own = mult.owned_values().shape[1]
+    if values.shape[0] != len(mult.fields) or sizes[sol.comm.rank] != n_own:
+        return (
+            f"rank {sol.comm.rank}: the checkpoint's contact multipliers ({values.shape[0]} "
+            f"obstacles, {sizes[sol.comm.rank]} owned) are not this run's "
+            f"({len(mult.fields)}, {n_own})"
+        )
+    return None
+
+
+def _restore_contact(sol: Any, saved: dict[str, Any], stats: dict[str, Any]) -> None:
+    """Set the checkpoint's multipliers, penalty and update counts into ``sol``."""
+    mult = sol.multipliers
+    if mult is None:
+        return
+    sizes = [int(n) for n in np.asarray(saved["contact_sizes"])]
+    offset = sum(sizes[: sol.comm.rank])
+    values = np.asarray(saved["contact_multipliers"], dtype=float)
+    mult.set_owned_values(values[:, offset : offset + sizes[sol.comm.rank]])
+    mult.k.value = float(saved["wall_penalty"])
+    mult.iterations = int(stats.get("uzawa_updates", 0))
+    mult.penalty_increases = int(stats.get("wall_penalty_increases", 0))
 
 
 def _refuse(sol: Any, problem: str | None) -> None:
@@ -257,6 +316,8 @@ def restore(
         )
     elif list(saved["out_fields"]) != list(series):
         problem = f"the checkpoint records {saved['out_fields']!r}, this version {list(series)!r}"
+    elif (contact := _contact_problem(sol, saved)) is not None:
+        problem = contact
     else:
         outs, i_out, t = settings["output"], int(saved["i_out"]), float(saved["t"])
         expected = [0.0, *outs[:i_out]]
@@ -275,6 +336,7 @@ def restore(
         sol.w.x.array[:n] = row[offset : offset + n]
         sol.w.x.scatter_forward()  # the ghosts: copies of other ranks' owned entries
         hist_x.append(sol.w.x.array.copy())
+    _restore_contact(sol, saved, saved["stats"])
     rows = [dict(zip(series, map(float, r), strict=True)) for r in np.asarray(saved["out_rows"])]
     return StepperState(
         t=float(saved["t"]),

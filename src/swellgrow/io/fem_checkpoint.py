@@ -24,7 +24,7 @@ import numpy as np
 from swellgrow.errors import ParameterError
 from swellgrow.io.jsonout import dumps, json_texts
 
-__all__ = ["FEM_ARRAYS", "FEM_JSON", "FEM_REQUIRED", "fem_members", "validate_fem"]
+__all__ = ["FEM_ARRAYS", "FEM_CONTACT", "FEM_JSON", "FEM_REQUIRED", "fem_members", "validate_fem"]
 
 #: Members holding JSON text.
 FEM_JSON = ("stats", "events", "notes", "loading", "numerics", "scenario", "out_fields")
@@ -44,6 +44,10 @@ FEM_ARRAYS = (
     "field_segment",
 )
 FEM_REQUIRED = ("format", *FEM_JSON, *FEM_ARRAYS)
+#: Members of a run with the augmented Lagrangian's contact only (all or none): the
+#: multipliers' owned entries (obstacles x every rank's, in rank order), their sizes
+#: per rank and the penalty in use.
+FEM_CONTACT = ("contact_multipliers", "contact_sizes", "wall_penalty")
 
 
 def fem_members(
@@ -64,9 +68,18 @@ def fem_members(
     Returns
     -------
     dict of str to numpy.ndarray
-        One array per member of :data:`FEM_REQUIRED`.
+        One array per member of :data:`FEM_REQUIRED` (and of :data:`FEM_CONTACT` when
+        ``state`` has them).
     """
+    contact = {}
+    if "contact_multipliers" in state:
+        contact = dict(
+            contact_multipliers=np.asarray(state["contact_multipliers"], dtype=float),
+            contact_sizes=np.asarray(state["contact_sizes"], dtype=np.int64),
+            wall_penalty=np.asarray(float(state["wall_penalty"])),
+        )
     return dict(
+        **contact,
         format=np.asarray(str(state["format"])),
         **{name: np.asarray(dumps(state[name])) for name in FEM_JSON if name != "scenario"},
         scenario=np.asarray(dumps(scenario_source)),
@@ -90,6 +103,34 @@ def _scalar(members: dict[str, np.ndarray], name: str, kind: str) -> float:
     if value.shape != () or value.dtype.kind not in kind:
         raise ParameterError(f"{name} is not a number of kind {kind!r}")
     return value.item()
+
+
+def _contact_members(members: dict[str, np.ndarray], ranks: int) -> dict[str, Any]:
+    """The :data:`FEM_CONTACT` members, checked (all or none; ``{}`` for none)."""
+    present = [name for name in FEM_CONTACT if name in members]
+    if not present:
+        return {}
+    if len(present) != len(FEM_CONTACT):
+        raise ParameterError(f"contact members {present} without the others of {FEM_CONTACT}")
+    values, sizes = members["contact_multipliers"], members["contact_sizes"]
+    if sizes.dtype.kind != "i" or sizes.shape != (ranks,) or np.any(sizes < 0):
+        raise ParameterError("contact_sizes is not a list of sizes, one per rank")
+    if (
+        values.dtype.kind != "f"
+        or values.ndim != 2
+        or values.shape[0] < 1
+        or values.shape[1] != int(sizes.sum())
+        or not np.all(np.isfinite(values))
+        or np.any(values < 0)
+    ):
+        raise ParameterError(
+            f"contact_multipliers has shape {values.shape}, not (obstacles, "
+            f"{int(sizes.sum())}), or is not finite and >= 0"
+        )
+    penalty = _scalar(members, "wall_penalty", "f")
+    if not (math.isfinite(penalty) and penalty > 0):
+        raise ParameterError(f"wall_penalty = {penalty!r} is not finite and positive")
+    return dict(contact_multipliers=values, contact_sizes=sizes, wall_penalty=penalty)
 
 
 def validate_fem(
@@ -166,6 +207,7 @@ def validate_fem(
     ):
         raise ParameterError(f"out_rows has shape {rows.shape}, not one row per output time")
     state = dict(
+        **_contact_members(members, sizes.size),
         format=str(members["format"]),
         t=t,
         h=h,
