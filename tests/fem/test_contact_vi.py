@@ -225,6 +225,10 @@ def test_augmented_lagrangian_closes_the_cavity_to_its_tolerance_and_holds_it_fu
     assert np.all(np.abs(aug.J_over_J0[full] / aug.bound - 1.0) < 1e-5), aug.J_over_J0
     assert aug.stats["wall_penalty_increases"] >= 1
     assert aug.stats["wall_penalty"] == 6e3 * 4.0 ** aug.stats["wall_penalty_increases"]
+    # the contact pressure (the residual's traction with the multipliers) rises towards
+    # P_h once full: 0.23, 0.60, 0.82 of it at days 1.0-1.2 (measured)
+    p = aug.mean_pressure[full] / aug.P_h
+    assert np.all(np.diff(p) > 0) and 0.5 < p[-1] < 1.0, p
 
 
 def test_uzawa_grows_the_penalty_only_where_an_update_does_not_contract():
@@ -302,11 +306,29 @@ def test_augmented_penetration_does_not_depend_on_k():
         assert runs["augmented", k].penetration.max() <= 1.5e-6
 
 
+def _rigid_capsule(bound, days):
+    """The spherical model's pressure (units of G) of tumor case A in a nearly rigid
+    medium around a cavity of volume ``bound`` times the body's, at ``days``."""
+    from swellgrow.figures.contact_study import SECONDS_PER_DAY
+    from swellgrow.figures.tumor import tumor_groups, tumor_scenario
+    from swellgrow.models.registry import get_model
+
+    _, grp = tumor_groups("tumor")
+    tau_day = float(grp.tau_g) / SECONDS_PER_DAY
+    src = tumor_scenario("A", [float(d) / tau_day for d in days])
+    shell = {"Gc_over_G": 1e4, "B_over_A": "inf", "n": 0.0, "Jc_over_J0": float(bound)}
+    src["loading"] = {"shell": shell}
+    res = get_model("spherical").solve(parse_scenario(src))
+    assert res.complete, res.message
+    return np.asarray(res.pressure)
+
+
 @pytest.mark.slow
 def test_augmented_lagrangian_holds_the_full_cavity_to_homeostasis():
-    """The full cavity to day 3: J/J0 stays at the cavity's volume (the issue's bound is
-    0.5 %; 1e-5 here), the nodes' penetration at the tolerance, and the growth rate
-    falls to nothing (the contact pressure reaches the homeostatic one).  Started at
+    """The full cavity to day 3: J/J0 stays at the cavity's volume (the bound asked for
+    is 0.5 %; 1e-5 here), the nodes' penetration at the tolerance, the growth rate
+    falls to nothing and the contact pressure reaches the homeostatic one, within 1e-3
+    of the 1D capsule's (measured: 1.00222 against 1.00209 P_h at day 3).  Started at
     k = 6e3 (grown where Uzawa stalled) and at k = 6e4, the runs agree to about the
     closing tolerance: the result does not depend on k."""
     runs = {k: _cavity("augmented", k, t_end_days=3.0) for k in (6e3, 6e4)}
@@ -317,6 +339,12 @@ def test_augmented_lagrangian_holds_the_full_cavity_to_homeostasis():
         assert np.max(run.penetration) <= 1.5e-6
         assert run.growth_rate_mean[-1] < 1e-3 * run.growth_rate_mean[0]
     a, b = runs[6e3], runs[6e4]
+    # the contact pressure reaches the homeostatic one, as in the 1D capsule
+    # (a nearly rigid medium, G_c/G = 1e4, around a cavity of the same volume)
+    capsule = _rigid_capsule(a.bound, a.days)
+    for run in runs.values():
+        assert run.mean_pressure[-1] / run.P_h == pytest.approx(1.0, abs=5e-3)
+        assert run.mean_pressure[-1] / run.P_h == pytest.approx(capsule[-1] / run.P_h, abs=1e-3)
     assert np.allclose(a.J_over_J0, b.J_over_J0, rtol=1e-5, atol=0.0)
     # the growth rates to 2e-5 of the free one (measured: 5.3e-6)
     assert np.max(np.abs(a.growth_rate_mean - b.growth_rate_mean)) < 2e-5 * a.growth_rate_mean[0]

@@ -35,7 +35,7 @@ see the grown value; it is kept from step to step like ``lambda``.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 try:
@@ -51,7 +51,7 @@ from mpi4py import MPI
 from swellgrow.errors import ParameterError
 from swellgrow.physics.walls import rounded_gap_values
 
-__all__ = ["CONTRACTION", "DEFAULT_TOLERANCE", "PENALTY_GROWTH", "WallMultipliers"]
+__all__ = ["CONTRACTION", "DEFAULT_TOLERANCE", "MAX_UPDATES", "PENALTY_GROWTH", "WallMultipliers"]
 
 #: the fraction ``omega`` of Uzawa's step ``lambda <- max(lambda - omega k g, 0)``: the
 #: nodal update of a P2 multiplier whose traction is integrated between the nodes is not
@@ -77,6 +77,9 @@ MULTIPLIER_DEGREE = 2
 
 #: the default closing tolerance of the nodes' penetration, units of ``R0``
 DEFAULT_TOLERANCE = 1e-6
+
+#: Uzawa's updates per solve before the solve counts as failed
+MAX_UPDATES = 50
 
 
 class WallMultipliers:
@@ -151,6 +154,42 @@ class WallMultipliers:
         updates are undone with its state; the grown penalty is kept)."""
         for lam, arr in zip(self.fields, saved, strict=True):
             lam.x.array[:] = arr
+
+    def iterate(
+        self, displacement: Callable[[], Any], solve: Callable[[], bool], stats: dict[str, Any]
+    ) -> bool:
+        """Uzawa's iteration around a converged solve: update, solve again, until closed.
+
+        Parameters
+        ----------
+        displacement
+            Returns the current displacement (a P2 vector ``Function``).
+        solve
+            One Newton solve with the updated multipliers; ``True`` if it converged.
+        stats
+            The run's statistics: ``uzawa_updates``, ``wall_penalty`` (the ``k`` in use)
+            and ``wall_penalty_increases`` are set.
+
+        Returns
+        -------
+        bool
+            ``True`` when an update moves the multipliers by at most the tolerance;
+            ``False`` when a solve fails or :data:`MAX_UPDATES` updates do not close the gap.
+        """
+        self.begin()
+        ok = False
+        for _ in range(MAX_UPDATES):
+            if self.update(displacement()) <= self.tolerance:
+                ok = True
+                break
+            if not solve():
+                break
+        stats.update(
+            uzawa_updates=self.iterations,
+            wall_penalty=float(self.k.value),
+            wall_penalty_increases=self.penalty_increases,
+        )
+        return ok
 
     def owned_values(self) -> np.ndarray:
         """This rank's owned multiplier entries, one row per obstacle (a checkpoint's)."""

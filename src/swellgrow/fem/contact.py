@@ -57,6 +57,7 @@ __all__ = [
     "ContactState",
     "bound_contact",
     "default_wall_penalty",
+    "output_multipliers",
     "rounded_gap",
     "surface_outline",
     "surface_points",
@@ -237,6 +238,7 @@ def wall_contact(
     penalty: float,
     smoothing: float = 0.0,
     rounding: float = 0.0,
+    multipliers: Sequence[Any] | None = None,
 ) -> ContactState:
     """Contact area, force and mean pressure of the displacement ``u`` against ``walls``.
 
@@ -260,6 +262,13 @@ def wall_contact(
         The radius of the walls' rounded edges and corners (``FemProblem.wall_rounding``,
         units of ``R0``; :func:`rounded_gap`).  With a rounding the walls are one obstacle:
         ``per_wall`` has one entry.
+    multipliers
+        An augmented-Lagrangian run's multipliers, one per obstacle (the output fields
+        ``wall_multiplier_<i>``, :mod:`swellgrow.fem.augmented`, with ``penalty`` the
+        ``k`` in use, the output's ``wall_penalty``; :func:`output_multipliers`): the
+        traction is then the residual's ``k r_delta(lambda/k - g)``, its gap shifted by
+        ``lambda/k``.  Between the nodes, where the P2 facets bulge past the closed
+        nodal gaps, it differs from ``lambda``.
 
     Returns
     -------
@@ -289,7 +298,13 @@ def wall_contact(
     else:
         check_wall_rounding([], rounding)
         gaps = [ufl.dot(x - ufl.as_vector(p.tolist()), ufl.as_vector(n.tolist())) for p, n in vecs]
-    for gap in gaps:
+    if multipliers is not None and len(multipliers) != len(gaps):
+        raise ParameterError(
+            f"wall_contact: {len(multipliers)} multipliers for {len(gaps)} obstacles"
+        )
+    for i, gap in enumerate(gaps):
+        if multipliers is not None:  # the residual's shifted gap (forms.residual)
+            gap = gap - multipliers[i] / penalty
         behind = ufl.conditional(ufl.lt(gap, 0.0), 1.0, 0.0)
         area = fem.form(behind * nanson * kin.weight * ds)
         force = fem.form(penalty * wall_push(gap, smoothing) * kin.weight * ds)
@@ -308,6 +323,19 @@ def wall_contact(
     penetration = mesh.comm.allreduce(max(pen, default=-math.inf), op=MPI.MAX)
     mean = force_total / area_total if area_total > 0.0 else math.nan
     return ContactState(area_total, force_total, mean, penetration, tuple(per_wall))
+
+
+def output_multipliers(fields: dict[str, Any]) -> tuple[list[Any] | None, float | None]:
+    """An output's augmented-Lagrangian multipliers in obstacle order (the fields
+    ``wall_multiplier_<i>``) and the penalty in use (``wall_penalty``), for
+    :func:`wall_contact`; ``(None, None)`` for another method."""
+    names = sorted(
+        (k for k in fields if k.startswith("wall_multiplier_")),
+        key=lambda k: int(k.rsplit("_", 1)[1]),
+    )
+    if not names:
+        return None, None
+    return [fields[k] for k in names], float(fields["wall_penalty"])
 
 
 def bound_contact(

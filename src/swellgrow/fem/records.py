@@ -113,7 +113,9 @@ class Records:
 
 
 def output_fields(sol: FemSolver) -> dict[str, Any]:
-    """Fields of the current state for output: P1 scalars, the P2 displacement, DG stress."""
+    """Fields of the current state for output: P1 scalars, the P2 displacement, DG stress
+    (and an augmented Lagrangian's multipliers, ``wall_multiplier_<i>``, P2, with the
+    penalty in use, ``wall_penalty``, a number)."""
     mesh = sol.body.mesh
     cst = sol.cst
     if sol.kin.dimension == "axisymmetric":
@@ -141,4 +143,9 @@ def output_fields(sol: FemSolver) -> dict[str, Any]:
         f = fem.Function(space, name=name)
         f.interpolate(fem.Expression(expr, space.element.interpolation_points))
         out[name] = f
+    if sol.multipliers is not None:  # the augmented Lagrangian's contact: lambda, k
+        for lam in sol.multipliers.fields:
+            out[lam.name] = lam.copy()
+            out[lam.name].name = lam.name
+        out["wall_penalty"] = float(sol.multipliers.k.value)
     return out

@@ -305,30 +305,10 @@ class FemSolver:
         return penalty
 
     def _uzawa(self, nl) -> bool:
-        """Uzawa's iteration on the converged state of ``nl`` (augmented Lagrangian).
-
-        Updates the multipliers and solves again until they move by at most the
-        tolerance (:meth:`swellgrow.fem.augmented.WallMultipliers.update`, which grows
-        the penalty where an update does not contract); ``False`` when a solve fails or
-        50 updates do not close the gap.  The statistics get ``uzawa_updates``,
-        ``wall_penalty`` (the penalty in use) and ``wall_penalty_increases``.
-        """
-        mult = self.multipliers
+        """Uzawa's iteration on the converged state of ``nl`` (augmented Lagrangian,
+        :meth:`swellgrow.fem.augmented.WallMultipliers.iterate`)."""
         u = self.w.sub(forms.field_index("u"))
-        mult.begin()
-        ok = False
-        for _ in range(50):
-            if mult.update(u.collapse()) <= mult.tolerance:
-                ok = True
-                break
-            if not self._newton_once(nl):
-                break
-        self.stats.update(
-            uzawa_updates=mult.iterations,
-            wall_penalty=float(mult.k.value),
-            wall_penalty_increases=mult.penalty_increases,
-        )
-        return ok
+        return self.multipliers.iterate(u.collapse, lambda: self._newton_once(nl), self.stats)
 
     def contact_snapshot(self) -> list[np.ndarray] | None:
         """The augmented Lagrangian's multipliers (``None`` without), for

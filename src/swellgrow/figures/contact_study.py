@@ -148,7 +148,7 @@ def run_contact(
     ParameterError
         For an unknown case or method, a penalty with ``"vi"``, or bad days.
     """
-    from swellgrow.fem.contact import bound_contact, wall_contact
+    from swellgrow.fem.contact import bound_contact, output_multipliers, wall_contact
     from swellgrow.fem.meshes import build_mesh
     from swellgrow.fem.solve import FemOptions, FemProblem, solve_fem
     from swellgrow.models.fem import fem_parameters
@@ -183,7 +183,11 @@ def run_contact(
     def on_output(out: Any) -> None:
         u = out.fields["u"]
         b = bound_contact(u, out.fields["stress"], body, walls)
-        c = b if method == "vi" else wall_contact(u, body, walls, k, smoothing, rho)
+        c = b
+        if method != "vi":  # the penalty's traction, shifted by the multipliers if any
+            lams, k_used = output_multipliers(out.fields)
+            k_used = k if k_used is None else k_used
+            c = wall_contact(u, body, walls, k_used, smoothing, rho, lams)
         row = out.row
         rows.append(
             (

@@ -287,6 +287,7 @@ class _Contact:
     def __call__(self, out: Any) -> None:
         from swellgrow.fem.contact import (
             default_wall_penalty,
+            output_multipliers,
             surface_outline,
             surface_points,
             wall_contact,
@@ -299,7 +300,9 @@ class _Contact:
         u = out.fields["u"]
         pts = surface_points(u, body)
         if self.walls:
-            c = wall_contact(u, body, self.walls, self.penalty, self.smoothing, self.rounding)
+            lams, k = output_multipliers(out.fields)
+            k = self.penalty if k is None else k
+            c = wall_contact(u, body, self.walls, k, self.smoothing, self.rounding, lams)
             area, mean, clear = c.area, c.mean_pressure, -c.max_penetration
         else:
             area, mean = 0.0, math.nan
