@@ -220,7 +220,7 @@ def test_augmented_lagrangian_closes_the_cavity_to_its_tolerance_and_holds_it_fu
     touching = aug.contact_area > 0.0
     assert touching[-1]
     assert np.max(aug.penetration) <= 1.5e-6, aug.penetration
-    assert pen.penetration[-1] > 100 * max(aug.penetration[-1], 1e-8), pen.penetration
+    assert pen.penetration[-1] > 100 * max(aug.at(1.0, "penetration"), 1e-8), pen.penetration
     full = aug.days >= 1.0 - 1e-9
     assert np.all(np.abs(aug.J_over_J0[full] / aug.bound - 1.0) < 1e-5), aug.J_over_J0
     assert aug.stats["wall_penalty_increases"] >= 1
@@ -258,12 +258,18 @@ def test_uzawa_grows_the_penalty_only_where_an_update_does_not_contract():
     assert float(mult.k.value) == k0 and mult.penalty_increases == 0
     mult.update(u)  # the same penetration again: no contraction, the penalty grows
     assert float(mult.k.value) == PENALTY_GROWTH * k0 and mult.penalty_increases == 1
-    mult.restore(saved)
-    assert np.array_equal(lam.x.array, saved[0])
+    mult.restore(saved)  # the multipliers back, the grown penalty kept
+    assert np.array_equal(lam.x.array, saved[0][0])
     assert float(mult.k.value) == PENALTY_GROWTH * k0
-    mult.begin()  # a new solve: its first update is not compared with the last one
-    mult.update(u)
-    assert mult.penalty_increases == 1
+    mult.restore(saved, penalty=True)  # the penalty too
+    assert float(mult.k.value) == k0
+    # a new solve: its first update is not compared with the previous solve's last one
+    mult.update(u)  # the sequence restarted at the growth: not judged
+    mult.begin()
+    mult.update(u)  # the same move, but the first of a new solve: not judged either
+    assert mult.penalty_increases == 1 and float(mult.k.value) == k0
+    mult.update(u)  # the second of the solve, no contraction: judged, grows
+    assert mult.penalty_increases == 2
 
 
 def test_a_failed_attempt_undoes_its_multiplier_updates(monkeypatch):

@@ -127,15 +127,22 @@ WALL = dict(
 )
 
 
-def test_resume_with_augmented_contact_keeps_the_multipliers_bit_for_bit():
+def test_resume_with_augmented_contact_keeps_the_multipliers_bit_for_bit(monkeypatch):
     """The multipliers and the penalty in use are checkpointed: a run resumed in contact
     equals the uninterrupted one bit for bit (with zero multipliers it would take other
-    Uzawa updates); a checkpoint without them is refused."""
+    Uzawa updates; with the given penalty, other solves); a checkpoint without them is
+    refused.  A stricter contraction makes the penalty grow here (the plane's updates
+    contract by about 0.5)."""
+    import swellgrow.fem.augmented as augmented
+
+    monkeypatch.setattr(augmented, "CONTRACTION", 0.3)
     full, snaps = run_with_snapshots(WALL)
     assert full.complete, full.message
     assert full.stats["uzawa_updates"] > 0
+    assert full.stats["wall_penalty_increases"] >= 1
     touching = [s for s in snaps if np.max(s["state"]["contact_multipliers"]) > 0.0]
     assert touching, "no checkpoint in contact"
+    assert touching[-1]["state"]["wall_penalty"] > WALL["solver"]["wall_penalty"]
     for snap in (touching[0], snaps[-1]):
         resumed = solve_fem_scenario(
             parse_scenario(WALL),

@@ -51,7 +51,14 @@ from mpi4py import MPI
 from swellgrow.errors import ParameterError
 from swellgrow.physics.walls import rounded_gap_values
 
-__all__ = ["CONTRACTION", "DEFAULT_TOLERANCE", "MAX_UPDATES", "PENALTY_GROWTH", "WallMultipliers"]
+__all__ = [
+    "CONTRACTION",
+    "DEFAULT_TOLERANCE",
+    "JUDGED_ABOVE",
+    "MAX_UPDATES",
+    "PENALTY_GROWTH",
+    "WallMultipliers",
+]
 
 #: the fraction ``omega`` of Uzawa's step ``lambda <- max(lambda - omega k g, 0)``: the
 #: nodal update of a P2 multiplier whose traction is integrated between the nodes is not
@@ -64,6 +71,10 @@ RELAXATION = 0.5
 #: an update that moves the multipliers by more than this fraction of the previous
 #: update of the same solve has not contracted: the penalty grows
 CONTRACTION = 0.9
+
+#: the contraction is judged only for moves above this many closing tolerances (near
+#: the tolerance an update's move can stall at Newton's own noise)
+JUDGED_ABOVE = 10.0
 
 #: the factor by which the penalty grows where an update has not contracted
 PENALTY_GROWTH = 4.0
@@ -102,6 +113,8 @@ class WallMultipliers:
     ----------
     fields
         One P2 scalar ``Function`` per obstacle (``lambda``, units of ``G``).
+    penalty
+        The given (initial) ``k``; the cap :data:`MAX_PENALTY_GROWTH` is relative to it.
     k
         The penalty in use (a ``fem.Constant``, units of ``G/R0`` per ``R0``): the
         forms' ``wall_penalty``.
@@ -145,15 +158,33 @@ class WallMultipliers:
         """Start the updates of a new solve (the contraction is judged within one)."""
         self._last_move = None
 
-    def snapshot(self) -> list[np.ndarray]:
-        """Copies of the multipliers (every local entry), for :meth:`restore`."""
-        return [lam.x.array.copy() for lam in self.fields]
+    def snapshot(self) -> tuple[list[np.ndarray], float]:
+        """Copies of the multipliers (every local entry) and the penalty in use.
 
-    def restore(self, saved: Sequence[np.ndarray]) -> None:
-        """Put back the multipliers of :meth:`snapshot` (a failed or rejected step's
-        updates are undone with its state; the grown penalty is kept)."""
-        for lam, arr in zip(self.fields, saved, strict=True):
+        Returns
+        -------
+        tuple
+            ``(arrays, k)`` for :meth:`restore`.
+        """
+        return [lam.x.array.copy() for lam in self.fields], float(self.k.value)
+
+    def restore(self, saved: tuple[list[np.ndarray], float], penalty: bool = False) -> None:
+        """Put back the multipliers of :meth:`snapshot` (and its penalty if ``penalty``).
+
+        Parameters
+        ----------
+        saved
+            A :meth:`snapshot`.
+        penalty
+            Also put back ``k``: for a state that was solved with it (the step's own,
+            after the onset's bisection).  A failed or rejected attempt keeps the grown
+            ``k``: its retry solves again with it.
+        """
+        arrays, k = saved
+        for lam, arr in zip(self.fields, arrays, strict=True):
             lam.x.array[:] = arr
+        if penalty:
+            self.k.value = k
 
     def iterate(
         self, displacement: Callable[[], Any], solve: Callable[[], bool], stats: dict[str, Any]
@@ -192,14 +223,26 @@ class WallMultipliers:
         return ok
 
     def owned_values(self) -> np.ndarray:
-        """This rank's owned multiplier entries, one row per obstacle (a checkpoint's)."""
+        """This rank's owned multiplier entries, one row per obstacle (a checkpoint's).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape ``(obstacles, owned entries)``.
+        """
         n = self.fields[0].function_space.dofmap.index_map.size_local
         return np.array([lam.x.array[:n] for lam in self.fields], dtype=float).reshape(
             len(self.fields), n
         )
 
     def set_owned_values(self, values: np.ndarray) -> None:
-        """Set the owned entries of :meth:`owned_values` (the ghosts by a scatter)."""
+        """Set the owned entries of :meth:`owned_values` (the ghosts by a scatter).
+
+        Parameters
+        ----------
+        values
+            Shape ``(obstacles, owned entries)``, as :meth:`owned_values` gives.
+        """
         n = self.fields[0].function_space.dofmap.index_map.size_local
         for lam, row in zip(self.fields, np.asarray(values, dtype=float), strict=True):
             lam.x.array[:n] = row
@@ -218,8 +261,10 @@ class WallMultipliers:
         """One Uzawa update from the displacement ``u``; the largest move of ``lambda/k``.
 
         An update that moves ``lambda`` by more than :data:`CONTRACTION` times the
-        previous one since :meth:`begin` multiplies ``k`` by :data:`PENALTY_GROWTH`
-        (module docstring), up to :data:`MAX_PENALTY_GROWTH` times the given penalty.
+        previous one since :meth:`begin` (and by more than :data:`JUDGED_ABOVE` closing
+        tolerances) multiplies ``k`` by :data:`PENALTY_GROWTH` (module docstring), up to
+        :data:`MAX_PENALTY_GROWTH` times the given penalty; the growth is kept for the
+        rest of the run (the budget of increases is the run's, not the solve's).
 
         Returns
         -------
@@ -245,6 +290,7 @@ class WallMultipliers:
             last, self._last_move = self._last_move, move * k  # in units of lambda
             if (
                 last is not None
+                and move > JUDGED_ABOVE * self.tolerance  # not Newton's noise near the end
                 and move * k > CONTRACTION * last
                 and k * PENALTY_GROWTH <= MAX_PENALTY_GROWTH * self.penalty
             ):

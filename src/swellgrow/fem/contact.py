@@ -59,6 +59,7 @@ __all__ = [
     "default_wall_penalty",
     "output_multipliers",
     "rounded_gap",
+    "shifted_gap",
     "surface_outline",
     "surface_points",
     "wall_contact",
@@ -304,7 +305,7 @@ def wall_contact(
         )
     for i, gap in enumerate(gaps):
         if multipliers is not None:  # the residual's shifted gap (forms.residual)
-            gap = gap - multipliers[i] / penalty
+            gap = shifted_gap(gap, multipliers[i], penalty)
         behind = ufl.conditional(ufl.lt(gap, 0.0), 1.0, 0.0)
         area = fem.form(behind * nanson * kin.weight * ds)
         force = fem.form(penalty * wall_push(gap, smoothing) * kin.weight * ds)
@@ -325,17 +326,38 @@ def wall_contact(
     return ContactState(area_total, force_total, mean, penetration, tuple(per_wall))
 
 
-def output_multipliers(fields: dict[str, Any]) -> tuple[list[Any] | None, float | None]:
-    """An output's augmented-Lagrangian multipliers in obstacle order (the fields
-    ``wall_multiplier_<i>``) and the penalty in use (``wall_penalty``), for
-    :func:`wall_contact`; ``(None, None)`` for another method."""
+def output_multipliers(
+    fields: dict[str, Any], default: float | None = None
+) -> tuple[list[Any] | None, float | None]:
+    """An output's augmented-Lagrangian multipliers and the penalty in use.
+
+    Parameters
+    ----------
+    fields
+        ``FemOutput.fields``: the multipliers are ``wall_multiplier_<i>``, the penalty
+        ``wall_penalty``.
+    default
+        The penalty to return for a run without multipliers.
+
+    Returns
+    -------
+    tuple
+        ``(multipliers in obstacle order, k)`` for :func:`wall_contact`;
+        ``(None, default)`` for another contact method.
+    """
     names = sorted(
         (k for k in fields if k.startswith("wall_multiplier_")),
         key=lambda k: int(k.rsplit("_", 1)[1]),
     )
     if not names:
-        return None, None
+        return None, default
     return [fields[k] for k in names], float(fields["wall_penalty"])
+
+
+def shifted_gap(gap: Any, multiplier: Any, penalty: Any) -> Any:
+    """The augmented Lagrangian's gap ``g - lambda/k`` (UFL), of its traction
+    ``k r_delta(lambda/k - g)``: one law for the residual and the post-processing."""
+    return gap - multiplier / penalty
 
 
 def bound_contact(

@@ -391,7 +391,7 @@ def _with_wall_traction(
     """``res`` less the walls' contact traction's virtual work (:func:`residual`'s ``walls``)."""
     x3 = kin.vector3(ufl.SpatialCoordinate(w.function_space.mesh)) + kin.vector3(u)
     # one law, shared with the post-processing
-    from swellgrow.fem.contact import WALL_QUADRATURE_DEGREE, rounded_gap, wall_push
+    from swellgrow.fem.contact import WALL_QUADRATURE_DEGREE, rounded_gap, shifted_gap, wall_push
 
     # a fixed degree: an estimated one differs between this residual and its Jacobian
     # (30 and 42 for the surface integral on the P2 octant), so each saw its own contact
@@ -410,7 +410,7 @@ def _with_wall_traction(
     shifts = wall_multipliers or [None] * len(obstacles)
     for (gap, n), lam in zip(obstacles, shifts, strict=True):
         if lam is not None:
-            gap = gap - lam / wall_penalty
+            gap = shifted_gap(gap, lam, wall_penalty)
         push = wall_push(gap, wall_smoothing)
         res -= wall_penalty * push * ufl.dot(n, v3) * kin.weight * ds_walls
     return res

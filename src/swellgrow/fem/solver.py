@@ -268,8 +268,9 @@ class FemSolver:
         return (self.step_problem, self.static_problem)
 
     # ------------------------------------------------------------------ contact
-    def _contact_method(self, walls: Sequence[tuple[Any, Any]]) -> float | None:
-        """Set :attr:`contact` and :attr:`multipliers`; return the walls' penalty.
+    def _contact_method(self, walls: Sequence[tuple[Any, Any]]) -> Any:
+        """Set :attr:`contact` and :attr:`multipliers`; return the walls' penalty (a
+        float, ``None`` for ``"vi"``, the multipliers' ``fem.Constant`` for ``"augmented"``).
 
         ``"vi"``: exact bounds (:mod:`swellgrow.fem.wall_bounds`), no penalty (``None``);
         ``"penalty"`` and ``"augmented"``: ``FemOptions.wall_penalty``, by default ``1e3``
@@ -310,15 +311,16 @@ class FemSolver:
         u = self.w.sub(forms.field_index("u"))
         return self.multipliers.iterate(u.collapse, lambda: self._newton_once(nl), self.stats)
 
-    def contact_snapshot(self) -> list[np.ndarray] | None:
-        """The augmented Lagrangian's multipliers (``None`` without), for
+    def contact_snapshot(self) -> Any:
+        """The augmented Lagrangian's multipliers and penalty (``None`` without), for
         :meth:`restore_contact`: a step that fails or is rejected undoes its updates."""
         return None if self.multipliers is None else self.multipliers.snapshot()
 
-    def restore_contact(self, saved: list[np.ndarray] | None) -> None:
-        """Put back the multipliers of :meth:`contact_snapshot` (nothing for ``None``)."""
+    def restore_contact(self, saved: Any, penalty: bool = False) -> None:
+        """Put back a :meth:`contact_snapshot` (nothing for ``None``; the penalty too if
+        ``penalty``: :meth:`swellgrow.fem.augmented.WallMultipliers.restore`)."""
         if saved is not None:
-            self.multipliers.restore(saved)
+            self.multipliers.restore(saved, penalty=penalty)
 
     def _attach_bounds(self, walls: Sequence[tuple[Any, Any]]) -> WallBounds | None:
         """The walls' bounds on both Newton solvers (``None`` for the penalty)."""
@@ -666,16 +668,18 @@ class FemSolver:
         p_target = 0.0 if shell else float(np.real(loading.pressure(0.0, 1.0)))
         eps_target = self.problem.eps / self.law.g
         done, step = 0.0, 1.0
-        good = self.w.x.array.copy()
+        good, good_contact = self.w.x.array.copy(), self.contact_snapshot()
         while done < 1.0:
             theta = min(1.0, done + step)
             self.eps_over_g.value = theta * eps_target
             self.pressure.value = theta * p_target
             if self._newton(self.static_problem):
                 done, good = theta, self.w.x.array.copy()
+                good_contact = self.contact_snapshot()
                 step *= 2.0
             else:
                 self.w.x.array[:] = good
+                self.restore_contact(good_contact)
                 step *= 0.25
                 if step < 1e-6:
                     raise ConvergenceError(

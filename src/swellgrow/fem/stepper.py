@@ -350,8 +350,11 @@ def _check_stability(
     if switcher is not None:
         onset = _locate_onset(checker, x_lo, t_prev, t, x_end, baseline=switcher.baseline)
         lo, hi, x_lo, x_hi = onset
-        return switcher.switch(t=t, lo=lo, hi=hi, x_lo=x_lo, x_hi=x_hi, x_end=x_end,
-                               lost=_lost)  # fmt: skip
+        restart = switcher.switch(t=t, lo=lo, hi=hi, x_lo=x_lo, x_hi=x_hi, x_end=x_end,
+                                  lost=_lost)  # fmt: skip
+        if restart is None:  # passed: the step's own state (x_end) and its multipliers
+            sol.restore_contact(contact_end, penalty=True)
+        return restart
     try:
         rep = checker.check(n=1)
     except ConvergenceError:
@@ -359,7 +362,7 @@ def _check_stability(
         rep = checker.check(count_only=True)
     prev, t_unstable, _, _ = _locate_onset(checker, x_lo, t_prev, t, x_end)
     sol.w.x.array[:] = x_end  # the step's own state is the one recorded
-    sol.restore_contact(contact_end)
+    sol.restore_contact(contact_end, penalty=True)  # and what it was solved with
     events = rec.events
     events["instability_time"] = t_unstable
     events["stable_until"] = prev

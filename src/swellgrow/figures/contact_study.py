@@ -185,8 +185,7 @@ def run_contact(
         b = bound_contact(u, out.fields["stress"], body, walls)
         c = b
         if method != "vi":  # the penalty's traction, shifted by the multipliers if any
-            lams, k_used = output_multipliers(out.fields)
-            k_used = k if k_used is None else k_used
+            lams, k_used = output_multipliers(out.fields, default=k)
             c = wall_contact(u, body, walls, k_used, smoothing, rho, lams)
         row = out.row
         rows.append(
@@ -268,6 +267,8 @@ def summary(runs: Sequence[ContactRun]) -> list[dict[str, Any]]:
                 case=r.case,
                 method=r.method,
                 penalty=r.penalty,
+                # an augmented Lagrangian's penalty may grow (augmented.PENALTY_GROWTH)
+                penalty_in_use=r.stats.get("wall_penalty", r.penalty),
                 level=r.level,
                 complete=r.complete,
                 day=float(r.days[-1]) if r.days.size else math.nan,
