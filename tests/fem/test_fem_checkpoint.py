@@ -72,6 +72,17 @@ def assert_same(a, b) -> None:
     assert (a.complete, a.message) == (b.complete, b.message)
 
 
+def assert_resumes_to(full, src: dict, snap: dict) -> None:
+    """The run of ``src`` resumed from checkpoint ``snap`` is ``full`` (:func:`assert_same`)."""
+    resumed = solve_fem_scenario(
+        parse_scenario(src),
+        checkpoint_every=EVERY,
+        on_checkpoint=lambda s: None,
+        resume=snap["state"],
+    )
+    assert_same(resumed, full)
+
+
 def run_with_snapshots(src: dict):
     snaps: list[dict] = []
     full = solve_fem_scenario(
@@ -104,13 +115,7 @@ def test_resume_equals_the_uninterrupted_run_bit_for_bit(src, picks):
         assert chosen[0]["state"]["pressure"] > 0
         assert len(chosen[1]["state"]["hist_t"]) == 1  # restarted at the burst
     for snap in chosen:
-        resumed = solve_fem_scenario(
-            parse_scenario(src),
-            checkpoint_every=EVERY,
-            on_checkpoint=lambda s: None,
-            resume=snap["state"],
-        )
-        assert_same(resumed, full)
+        assert_resumes_to(full, src, snap)
     if src is FREE:  # a checkpoint written before the options added later still resumes
         old = copy.deepcopy(chosen[-1]["state"])
         for key in LATER_OPTIONS:
@@ -144,13 +149,7 @@ def test_resume_with_augmented_contact_keeps_the_multipliers_bit_for_bit(monkeyp
     assert touching, "no checkpoint in contact"
     assert touching[-1]["state"]["wall_penalty"] > WALL["solver"]["wall_penalty"]
     for snap in (touching[0], snaps[-1]):
-        resumed = solve_fem_scenario(
-            parse_scenario(WALL),
-            checkpoint_every=EVERY,
-            on_checkpoint=lambda s: None,
-            resume=snap["state"],
-        )
-        assert_same(resumed, full)
+        assert_resumes_to(full, WALL, snap)
     old = copy.deepcopy(touching[0]["state"])
     for key in ("contact_multipliers", "contact_sizes", "wall_penalty"):
         del old[key]
@@ -201,13 +200,7 @@ def test_resume_after_a_passed_instability_keeps_its_note_and_events(monkeypatch
     before = [s for s in snaps if "unstable_note" not in s["state"]["notes"]]
     assert after and before
     for snap in (before[-1], after[0]):
-        resumed = solve_fem_scenario(
-            parse_scenario(src),
-            checkpoint_every=EVERY,
-            on_checkpoint=lambda s: None,
-            resume=snap["state"],
-        )
-        assert_same(resumed, full)
+        assert_resumes_to(full, src, snap)
 
 
 def test_resume_across_branch_switches_keeps_the_baseline_and_the_switches(monkeypatch):
