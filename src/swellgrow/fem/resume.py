@@ -164,17 +164,12 @@ def capture(
     dict
         The members :func:`swellgrow.io.fem_checkpoint.fem_members` writes.
     """
-    comm = sol.comm
     n = _owned(sol)
     owned = np.array([x[:n] for x in state.hist_x], dtype=float).reshape(len(state.hist_x), n)
-    parts = comm.gather(owned, root=0)
-    sizes = comm.gather(n, root=0)
-    digests = comm.gather(_mesh_digest(sol), root=0)
-    if comm.rank == 0:
-        hist_x = np.concatenate(parts, axis=1)
-    else:
-        hist_x = np.zeros((len(state.hist_t), 0))
-        sizes, digests = [], []
+    hist_x, sizes = _gather_owned(sol.comm, owned)
+    digests = sol.comm.gather(_mesh_digest(sol), root=0)
+    if sol.comm.rank != 0:
+        digests = []
     contact = _capture_contact(sol)
     return dict(
         **contact,
@@ -201,19 +196,33 @@ def capture(
     )
 
 
+def _gather_owned(comm: Any, owned: np.ndarray) -> tuple[np.ndarray, list[int]]:
+    """Every rank's owned columns of ``owned`` (rows x owned entries), concatenated in
+    rank order on rank 0, with each rank's size (collective); other ranks get no
+    columns and no sizes."""
+    parts = comm.gather(owned, root=0)
+    sizes = comm.gather(owned.shape[1], root=0)
+    if comm.rank != 0:
+        return np.zeros((owned.shape[0], 0)), []
+    return np.concatenate(parts, axis=1), sizes
+
+
+def _rank_columns(values: Any, sizes: Sequence[int], rank: int) -> np.ndarray:
+    """The columns of ``values`` that rank ``rank`` owns (:func:`_gather_owned`'s order)."""
+    sizes = [int(n) for n in np.asarray(sizes)]
+    offset = sum(sizes[:rank])
+    return np.asarray(values, dtype=float)[:, offset : offset + sizes[rank]]
+
+
 def _capture_contact(sol: Any) -> dict[str, Any]:
     """The augmented Lagrangian's multipliers, gathered like the history, and its
     penalty (collective; nothing without multipliers)."""
     mult = sol.multipliers
     if mult is None:
         return {}
-    values = mult.owned_values()
-    parts = sol.comm.gather(values, root=0)
-    sizes = sol.comm.gather(values.shape[1], root=0)
-    if sol.comm.rank != 0:
-        parts, sizes = [np.zeros((values.shape[0], 0))], []
+    values, sizes = _gather_owned(sol.comm, mult.owned_values())
     return dict(
-        contact_multipliers=np.concatenate(parts, axis=1),
+        contact_multipliers=values,
         contact_sizes=np.asarray(sizes, dtype=np.int64),
         wall_penalty=float(mult.k.value),
     )
@@ -222,14 +231,12 @@ def _capture_contact(sol: Any) -> dict[str, Any]:
 def _contact_problem(sol: Any, saved: dict[str, Any]) -> str | None:
     """Why the checkpoint's multipliers do not fit this run (``None``: they do)."""
     mult, has = sol.multipliers, "contact_multipliers" in saved
-    if mult is None or not has:
-        if mult is None and not has:
-            return None
+    if mult is None:
+        return "the checkpoint holds contact multipliers this run does not have" if has else None
+    if not has:
         return (
             "the checkpoint holds no contact multipliers but this run's walls have them "
             "(written before they were checkpointed): run the scenario again from the start"
-            if mult is not None
-            else "the checkpoint holds contact multipliers this run does not have"
         )
     values = np.asarray(saved["contact_multipliers"])
     sizes = [int(n) for n in np.asarray(saved["contact_sizes"])]
@@ -243,18 +250,16 @@ def _contact_problem(sol: Any, saved: dict[str, Any]) -> str | None:
     return None
 
 
-def _restore_contact(sol: Any, saved: dict[str, Any], stats: dict[str, Any]) -> None:
+def _restore_contact(sol: Any, saved: dict[str, Any]) -> None:
     """Set the checkpoint's multipliers, penalty and update counts into ``sol``."""
     mult = sol.multipliers
     if mult is None:
         return
-    sizes = [int(n) for n in np.asarray(saved["contact_sizes"])]
-    offset = sum(sizes[: sol.comm.rank])
-    values = np.asarray(saved["contact_multipliers"], dtype=float)
-    mult.set_owned_values(values[:, offset : offset + sizes[sol.comm.rank]])
+    rank = sol.comm.rank
+    mult.set_owned_values(_rank_columns(saved["contact_multipliers"], saved["contact_sizes"], rank))
     mult.k.value = float(saved["wall_penalty"])
-    mult.iterations = int(stats.get("uzawa_updates", 0))
-    mult.penalty_increases = int(stats.get("wall_penalty_increases", 0))
+    mult.iterations = int(saved["stats"].get("uzawa_updates", 0))
+    mult.penalty_increases = int(saved["stats"].get("wall_penalty_increases", 0))
 
 
 def _refuse(sol: Any, problem: str | None) -> None:
@@ -329,14 +334,13 @@ def restore(
                 f"waits for the one at {waits!r}; this run's output times are {outs}"
             )
     _refuse(sol, problem)
-    offset = sum(sizes[: comm.rank])
     n = _owned(sol)
     hist_x = []
-    for row in np.asarray(saved["hist_x"], dtype=float):
-        sol.w.x.array[:n] = row[offset : offset + n]
+    for row in _rank_columns(saved["hist_x"], sizes, comm.rank):
+        sol.w.x.array[:n] = row
         sol.w.x.scatter_forward()  # the ghosts: copies of other ranks' owned entries
         hist_x.append(sol.w.x.array.copy())
-    _restore_contact(sol, saved, saved["stats"])
+    _restore_contact(sol, saved)
     rows = [dict(zip(series, map(float, r), strict=True)) for r in np.asarray(saved["out_rows"])]
     return StepperState(
         t=float(saved["t"]),
