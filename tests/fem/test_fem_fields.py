@@ -369,3 +369,45 @@ def test_axisymmetric_fields_are_finite_on_the_axis():
     for name, f in fields.items():
         assert np.all(np.isfinite(f.x.array)), name
     assert np.abs(fields["stress"].x.array).max() < 1e-8
+
+
+def test_contact_multipliers_are_fields_and_their_penalty_is_not(tmp_path: Path):
+    """An augmented-Lagrangian run's outputs carry its multipliers as fields (written
+    like any other) and the penalty they go with as ``FemOutput.wall_penalty``, so that
+    every entry of ``fields`` is a function a writer can take (a number there made the
+    writer fail with an AttributeError instead of naming the field)."""
+    from swellgrow.fem.contact import output_multipliers
+    from swellgrow.fem.meshes import build_mesh
+    from swellgrow.fem.solve import FemOptions, FemProblem, Wall, solve_fem
+    from swellgrow.models.loading import ConstantPressure
+    from swellgrow.physics.law import Law
+
+    L = 3.0  # a spherical cavity the free-swollen body (radius 1.94) does not reach
+    walls = (Wall((0.0, -L), (0.0, 1.0)), Wall((0.0, L), (0.0, -1.0)), Wall((L, 0.0), (-1.0, 0.0)))
+    body = build_mesh("sphere", "axisymmetric", 0)
+    outputs = []
+    with FieldWriter(tmp_path, fields=("u", "wall_multiplier_0")) as writer:
+
+        def keep(out):
+            outputs.append(out)
+            writer(out)
+
+        solve_fem(
+            FemProblem(Law(chi=0.55, g=4e-5, k=1e4), 0.0, walls=walls, wall_rounding=L),
+            body,
+            ConstantPressure(0.0),
+            t_end=0.01,
+            output_times=[0.0, 0.01],
+            options=FemOptions(wall_contact="augmented", wall_penalty=2e3),
+            on_output=keep,
+        )
+    assert [out.t for out in outputs] == pytest.approx([0.0, 0.01])
+    for out in outputs:
+        assert all(isinstance(f, fem.Function) for f in out.fields.values())
+        assert out.wall_penalty == 2e3
+        lams, k = output_multipliers(out)
+        assert k == 2e3 and [lam.name for lam in lams] == ["wall_multiplier_0"]
+    assert writer.times == pytest.approx([0.0, 0.01])
+    assert "wall_multiplier_0" in writer.functions
+    with pytest.raises(ParameterError, match="wall_penalty"):
+        FieldWriter(tmp_path / "k", fields=("wall_penalty",))(outputs[-1])

@@ -266,7 +266,7 @@ def wall_contact(
     multipliers
         An augmented-Lagrangian run's multipliers, one per obstacle (the output fields
         ``wall_multiplier_<i>``, :mod:`swellgrow.fem.augmented`, with ``penalty`` the
-        ``k`` in use, the output's ``wall_penalty``; :func:`output_multipliers`): the
+        ``k`` in use, ``FemOutput.wall_penalty``; :func:`output_multipliers`): the
         traction is then the residual's ``k r_delta(lambda/k - g)``, its gap shifted by
         ``lambda/k``.  Between the nodes, where the P2 facets bulge past the closed
         nodal gaps, it differs from ``lambda``.
@@ -327,15 +327,15 @@ def wall_contact(
 
 
 def output_multipliers(
-    fields: dict[str, Any], default: float | None = None
+    output: Any, default: float | None = None
 ) -> tuple[list[Any] | None, float | None]:
     """An output's augmented-Lagrangian multipliers and the penalty in use.
 
     Parameters
     ----------
-    fields
-        ``FemOutput.fields``: the multipliers are ``wall_multiplier_<i>``, the penalty
-        ``wall_penalty``.
+    output
+        A :class:`~swellgrow.fem.records.FemOutput`: the multipliers are its fields
+        ``wall_multiplier_<i>``, the penalty its ``wall_penalty``.
     default
         The penalty to return for a run without multipliers.
 
@@ -345,13 +345,16 @@ def output_multipliers(
         ``(multipliers in obstacle order, k)`` for :func:`wall_contact`;
         ``(None, default)`` for another contact method.
     """
+    fields = output.fields
     names = sorted(
         (k for k in fields if k.startswith("wall_multiplier_")),
         key=lambda k: int(k.rsplit("_", 1)[1]),
     )
     if not names:
         return None, default
-    return [fields[k] for k in names], float(fields["wall_penalty"])
+    if output.wall_penalty is None:
+        raise ParameterError("an output with contact multipliers but no wall_penalty")
+    return [fields[k] for k in names], float(output.wall_penalty)
 
 
 def shifted_gap(gap: Any, multiplier: Any, penalty: Any) -> Any:

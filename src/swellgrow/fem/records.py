@@ -36,12 +36,18 @@ SERIES = ("J_over_J0", "Js_mean", "Jg_mean", "pressure", "growth_rate_mean")
 
 @dataclass
 class FemOutput:
-    """The state at one output time (given to ``on_output``; the call is collective)."""
+    """The state at one output time (given to ``on_output``; the call is collective).
+
+    ``fields`` holds ``dolfinx.fem.Function`` objects only (:func:`output_fields`);
+    ``wall_penalty`` is the augmented Lagrangian's penalty ``k`` in use (``G/R0`` per
+    unit gap), ``None`` for another contact method or none.
+    """
 
     t: float
     row: dict[str, float]
     fields: dict[str, Any]
     body: Any
+    wall_penalty: float | None = None
 
 
 @dataclass
@@ -109,13 +115,15 @@ class Records:
         self.rows.append(row)
         self.times.append(t)
         if self.on_output is not None:
-            self.on_output(FemOutput(t, dict(row), output_fields(sol), sol.body))
+            mult = sol.multipliers
+            k = None if mult is None else float(mult.k.value)
+            self.on_output(FemOutput(t, dict(row), output_fields(sol), sol.body, k))
 
 
 def output_fields(sol: FemSolver) -> dict[str, Any]:
     """Fields of the current state for output: P1 scalars, the P2 displacement, DG stress
-    (and an augmented Lagrangian's multipliers, ``wall_multiplier_<i>``, P2, with the
-    penalty in use, ``wall_penalty``, a number)."""
+    (and an augmented Lagrangian's multipliers, ``wall_multiplier_<i>``, P2; the penalty
+    they go with is ``FemOutput.wall_penalty``)."""
     mesh = sol.body.mesh
     cst = sol.cst
     if sol.kin.dimension == "axisymmetric":
@@ -143,9 +151,8 @@ def output_fields(sol: FemSolver) -> dict[str, Any]:
         f = fem.Function(space, name=name)
         f.interpolate(fem.Expression(expr, space.element.interpolation_points))
         out[name] = f
-    if sol.multipliers is not None:  # the augmented Lagrangian's contact: lambda, k
+    if sol.multipliers is not None:  # the augmented Lagrangian's contact multipliers
         for lam in sol.multipliers.fields:
             out[lam.name] = lam.copy()
             out[lam.name].name = lam.name
-        out["wall_penalty"] = float(sol.multipliers.k.value)
     return out

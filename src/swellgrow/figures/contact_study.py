@@ -123,17 +123,18 @@ def run_contact(
     wall_tolerance: float = 1e-6,
     name: str = "tumor",
 ) -> ContactRun:
-    """One plates or box run of tumor case A with the given contact method.
+    """One plates, box or cavity run of tumor case A with the given contact method.
 
     Parameters
     ----------
     case
-        ``"plates"`` or ``"box"`` (:data:`CONTACT_CASES`).
+        ``"plates"``, ``"box"`` or ``"cavity"`` (:data:`CONTACT_CASES`).
     method
-        ``"vi"`` or ``"penalty"`` (``FemOptions.wall_contact``).
+        One of :data:`METHODS` (``FemOptions.wall_contact``).
     penalty
-        The penalty (``G/R0`` per ``R0``) of a ``"penalty"`` run; ``None``: the solver's
-        default.  Must be ``None`` for ``"vi"``.
+        The penalty (``G/R0`` per ``R0``) of a ``"penalty"`` or ``"augmented"`` run (the
+        latter's starting one); ``None``: the solver's default.  Must be ``None`` for
+        ``"vi"``.
     level, t_end_days, dt_days, gap, smoothing, rtol, petsc_options, check_stability
         Mesh level, end and output step (days), the walls' gap over ``r_0``, the penalty
         law's blend width, the step tolerance, PETSc options and the per-step check.
@@ -185,7 +186,7 @@ def run_contact(
         b = bound_contact(u, out.fields["stress"], body, walls)
         c = b
         if method != "vi":  # the penalty's traction, shifted by the multipliers if any
-            lams, k_used = output_multipliers(out.fields, default=k)
+            lams, k_used = output_multipliers(out, default=k)
             c = wall_contact(u, body, walls, k_used, smoothing, rho, lams)
         row = out.row
         rows.append(

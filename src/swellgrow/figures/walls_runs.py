@@ -300,7 +300,7 @@ class _Contact:
         u = out.fields["u"]
         pts = surface_points(u, body)
         if self.walls:
-            lams, k = output_multipliers(out.fields, default=self.penalty)
+            lams, k = output_multipliers(out, default=self.penalty)
             c = wall_contact(u, body, self.walls, k, self.smoothing, self.rounding, lams)
             area, mean, clear = c.area, c.mean_pressure, -c.max_penetration
         else:
