@@ -73,3 +73,24 @@ def test_fem_benchmark_runs_and_meets_its_accuracy_claims():
     assert octant["dofs"] == 3 * 857 + 11 * 141 + 4 * 80 and octant["ranks"] == 2
     assert octant["complete"] and abs(octant["rel_error"]) < 5e-3  # J/J0 = exp(t)
     assert len(octant["cpu_seconds"]) == 2 and min(octant["cpu_seconds"]) > 0
+
+
+def test_contact_benchmark_runs_the_augmented_lagrangian_in_the_cavity():
+    """``benchmarks/contact.py --case cavity``: no VI row (a curved wall), the penalty
+    lets the body in by about P/k where the augmented Lagrangian closes the nodes to
+    its tolerance and J/J0 to the cavity's volume (level 0, to day 1, just full); its
+    ``--json`` is valid JSON (NaN as null)."""
+    if importlib.util.find_spec("dolfinx") is None:
+        pytest.skip("DOLFINx is not installed")
+    out = _run_json(
+        "contact.py",
+        *("--case", "cavity", "--days", "1.0", "--dt", "0.25", "--smoothing", "1e-3"),
+        *("--penalty", "6000", "--augmented", "6000", "--continue", "--json"),
+    )
+    rows = {row["method"]: row for row in out["rows"]}
+    assert set(rows) == {"penalty", "augmented"} and out["richardson"] is None
+    pen, aug = rows["penalty"], rows["augmented"]
+    for row in (pen, aug):
+        assert row["complete"] and row["day"] == pytest.approx(1.0)
+    assert aug["penetration"] <= 1.5e-6 < 1e-3 < pen["penetration"]
+    assert abs(aug["J_over_bound"] - 1.0) < 1e-5 < 1e-3 < pen["J_over_bound"] - 1.0
