@@ -149,3 +149,35 @@ def test_rigid_body_modes(setting):
     assert np.allclose(axial[1::2], 1.0) and np.allclose(axial[::2], 0.0)
     assert np.allclose(radial[::2], 1.0) and np.allclose(radial[1::2], 0.0)
     assert len(rigid_body_modes(V, axisymmetric=False)) == 3
+
+
+@pytest.mark.parametrize("linear", ["direct", "iterative"])
+def test_the_static_problem_gives_back_its_factor_and_still_solves(setting, linear):
+    """After the initial state the static (frozen-growth) problem's MUMPS factor is freed
+    (it would stay beside the step's: 2.0 instead of 1.3 GB on the 3D octant of level 1);
+    the iterative solver keeps its set-up.  Solved again, as a branch switch's settling
+    does, the static problem factorises anew and finds the same state."""
+    from petsc4py import PETSc
+
+    law, eps, body = setting
+    sol = FemSolver(FemProblem(law, eps), body, ConstantPressure(0.0), FemOptions(linear=linear))
+    try:
+        sol.initial_state()
+        static, step = (nl.solver.getKSP().getPC() for nl in (sol.static_problem, sol.step_problem))
+        if linear == "direct":
+            with pytest.raises(PETSc.Error):
+                static.getFactorMatrix()
+        else:
+            assert static.getType() == "fieldsplit" and static.getFieldSplitSubKSP()
+        state = sol.w.x.array.copy()
+        sol.w.x.array[:] += 1e-3 * np.sin(np.arange(state.size))
+        assert sol._newton(sol.static_problem)
+        assert np.allclose(sol.w.x.array, state, rtol=0.0, atol=1e-8)
+        if linear == "direct":
+            assert static.getFactorMatrix() is not None  # factorised again
+            sol.release_static()
+            with pytest.raises(PETSc.Error):
+                static.getFactorMatrix()
+        assert step.getType() == ("lu" if linear == "direct" else "fieldsplit")
+    finally:
+        sol.destroy()

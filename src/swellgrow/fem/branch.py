@@ -251,7 +251,9 @@ def settle(sol: Any, t: float, x_before: np.ndarray) -> float | None:
     """
     perturbed = sol.w.x.array.copy()
     sol.G_fixed.x.array[:] = perturbed
-    if not sol._solve_loaded(sol.static_problem, t):
+    settled = sol._solve_loaded(sol.static_problem, t)
+    sol.release_static()
+    if not settled:
         sol.w.x.array[:] = perturbed
         return None
     Vu, u_map = sol.V.sub(forms.field_index("u")).collapse()

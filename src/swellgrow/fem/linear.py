@@ -55,6 +55,7 @@ __all__ = [
     "IterativeSetup",
     "linear_method",
     "linear_options",
+    "release_factorization",
     "rigid_body_modes",
     "schur_weight",
 ]
@@ -142,6 +143,21 @@ def linear_options(method: str, base: dict[str, Any], user: dict[str, Any]) -> d
     """The Newton solvers' PETSc options: ``base``, the method's, then the user's."""
     extra = ITERATIVE_OPTIONS if method == "iterative" else {}
     return {**base, **extra, **user}
+
+
+def release_factorization(nl: Any, method: str) -> None:
+    """Free the LU factor the direct solver of the Newton problem ``nl`` holds.
+
+    The next solve factorises anew, MUMPS's analysis included; until then the problem's
+    options, operators and state are kept.  For the static (frozen-growth) problem, solved
+    for the initial state and again only where a branch switch settles, whose factor is
+    as large as the step's and would otherwise stay beside it: on the 3D octant of level
+    1 (29,798 unknowns) the peak memory falls from 2.0 to 1.3 GB (docs/fem.md, "Scaling,
+    measured here and projected").  ``method`` is the solver's resolved ``linear``; with
+    ``"iterative"`` nothing is freed (its fieldsplit's set-up is kept).
+    """
+    if method == "direct":
+        nl.solver.getKSP().reset()
 
 
 def schur_weight(solver: Any) -> float:

@@ -32,7 +32,12 @@ from swellgrow.fem.augmented import WallMultipliers
 from swellgrow.fem.callbacks import weak_method
 from swellgrow.fem.contact import default_wall_penalty
 from swellgrow.fem.kinematics import Kinematics
-from swellgrow.fem.linear import IterativeSetup, linear_method, linear_options
+from swellgrow.fem.linear import (
+    IterativeSetup,
+    linear_method,
+    linear_options,
+    release_factorization,
+)
 from swellgrow.fem.problem import (
     PETSC_DEFAULTS,
     FemOptions,
@@ -688,3 +693,8 @@ class FemSolver:
                         time=0.0,
                     )
         self.eps_over_g.value = eps_target
+        self.release_static()
+
+    def release_static(self) -> None:
+        """Free the static problem's LU factor until its next solve (linear.py's release)."""
+        release_factorization(self.static_problem, self.linear)
