@@ -136,8 +136,8 @@ def test_resume_with_augmented_contact_keeps_the_multipliers_bit_for_bit(monkeyp
     """The multipliers and the penalty in use are checkpointed: a run resumed in contact
     equals the uninterrupted one bit for bit (with zero multipliers it would take other
     Uzawa updates; with the given penalty, other solves); a checkpoint without them is
-    refused.  A stricter contraction makes the penalty grow here (the plane's updates
-    contract by about 0.5)."""
+    refused, and so is one with them for a run without.  A stricter contraction makes the
+    penalty grow here (the plane's updates contract by about 0.5)."""
     import swellgrow.fem.augmented as augmented
 
     monkeypatch.setattr(augmented, "CONTRACTION", 0.3)
@@ -155,6 +155,11 @@ def test_resume_with_augmented_contact_keeps_the_multipliers_bit_for_bit(monkeyp
         del old[key]
     with pytest.raises(ParameterError, match="no contact multipliers"):
         solve_fem_scenario(parse_scenario(WALL), resume=old)
+    # and the reverse: multipliers for a run that has none (the plain penalty)
+    penalty = copy.deepcopy(WALL)
+    penalty["solver"]["wall_contact"] = "penalty"
+    with pytest.raises(ParameterError, match="wall_contact 'augmented' -> 'penalty'"):
+        solve_fem_scenario(parse_scenario(penalty), resume=touching[0]["state"])
     # the file's members: read back as written, damaged ones refused
     from swellgrow.io.fem_checkpoint import fem_members, validate_fem
 
