@@ -47,7 +47,7 @@ def _richardson(runs, vi: bool) -> dict | None:
 
 def _print_table(rows: list[dict]) -> None:
     print(
-        "| case | method | k (at the end) | day reached | J/J0 (over the bound) | "
+        "| case | method | k (grown to) | day reached | J/J0 (over the bound) | "
         "penetration (R0) | max P/P_h | steps | Newton its / solves | failures | wall s |"
     )
     print("|---|---|---|---|---|---|---|---|---|---|---|")
@@ -101,7 +101,9 @@ def main(argv: list[str] | None = None) -> int:
     limit = _richardson(runs, vi)
     if args.json:  # machine-readable only: NaN (a case without a bound) as null
         clean = [{k: _finite(v) for k, v in r.items()} for r in rows]
-        print(json.dumps({"rows": clean, "richardson": limit}))
+        if limit is not None:
+            limit = {k: _finite(v) for k, v in limit.items()}
+        print(json.dumps({"rows": clean, "richardson": limit}, allow_nan=False))
         return 0
     _print_table(rows)
     if limit is not None:

@@ -136,8 +136,9 @@ def test_resume_with_augmented_contact_keeps_the_multipliers_bit_for_bit(monkeyp
     """The multipliers and the penalty in use are checkpointed: a run resumed in contact
     equals the uninterrupted one bit for bit (with zero multipliers it would take other
     Uzawa updates; with the given penalty, other solves); a checkpoint without them is
-    refused, and so is one with them for a run without.  A stricter contraction makes the
-    penalty grow here (the plane's updates contract by about 0.5)."""
+    refused, and so is one with them for a run with the plain penalty (by the settings'
+    check, which names ``wall_contact``).  A stricter contraction makes the penalty grow
+    here (the plane's updates contract by about 0.5)."""
     import swellgrow.fem.augmented as augmented
 
     monkeypatch.setattr(augmented, "CONTRACTION", 0.3)

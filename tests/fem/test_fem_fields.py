@@ -4,7 +4,8 @@ The outputs are built by hand here (a small mesh, fields with known closed forms
 the writer is tested independently of the solver: the files hold the fields and the
 times written, interpolation into the files' spaces is exact, and the picture's
 triangles cover exactly the deformed body (affine displacements map the mesh onto a
-body of known area).
+body of known area).  The last tests take the fields of real runs (the solver's
+``output_fields``, an augmented-Lagrangian run's multipliers).
 """
 
 from __future__ import annotations
@@ -49,6 +50,7 @@ except ImportError:
         row: dict[str, float] = field(default_factory=dict)
         fields: dict[str, Any] = field(default_factory=dict)
         body: Any = None
+        wall_penalty: float | None = None
 
 
 COMM = MPI.COMM_SELF
@@ -411,3 +413,11 @@ def test_contact_multipliers_are_fields_and_their_penalty_is_not(tmp_path: Path)
     assert "wall_multiplier_0" in writer.functions
     with pytest.raises(ParameterError, match="wall_penalty"):
         FieldWriter(tmp_path / "k", fields=("wall_penalty",))(outputs[-1])
+    # multipliers without the penalty they go with cannot be post-processed
+    bare = FemOutput(0.0, {}, dict(outputs[-1].fields), body)
+    with pytest.raises(ParameterError, match="no wall_penalty"):
+        output_multipliers(bare)
+    assert output_multipliers(FemOutput(0.0, {}, {"u": outputs[-1].fields["u"]}, body), 5.0) == (
+        None,
+        5.0,
+    )

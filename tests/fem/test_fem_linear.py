@@ -4,6 +4,8 @@
 * the iterative solver gives the direct one's J/J0 to the solvers' tolerance on level 0,
   with the same steps and Newton iterations, and counts its Krylov iterations;
 * the per-step stability check (MUMPS LDL^T on its own matrices) runs unchanged under it;
+* the static problem's factor is freed after the initial state and made again when
+  that problem is solved again;
 * bad words are refused with a ParameterError naming the key, in FemOptions and in the
   scenario, and so is ``"iterative"`` with exact contact (``"vi"``, where it did not
   converge); ``"auto"`` picks by size, and MUMPS with exact contact.
@@ -154,17 +156,22 @@ def test_rigid_body_modes(setting):
 @pytest.mark.parametrize("linear", ["direct", "iterative"])
 def test_the_static_problem_gives_back_its_factor_and_still_solves(setting, linear):
     """After the initial state the static (frozen-growth) problem's MUMPS factor is freed
-    (it would stay beside the step's: 2.0 instead of 1.3 GB on the 3D octant of level 1);
-    the iterative solver keeps its set-up.  Solved again, as a branch switch's settling
-    does, the static problem factorises anew and finds the same state."""
+    (it would stay beside the step's); the iterative solver keeps its set-up, and the
+    step's factor is untouched.  Solved again, as a branch switch's settling does, the
+    static problem factorises anew and finds the same state."""
     from petsc4py import PETSc
+
+    from swellgrow.fem.linear import release_factorization
 
     law, eps, body = setting
     sol = FemSolver(FemProblem(law, eps), body, ConstantPressure(0.0), FemOptions(linear=linear))
+    pcs = []
     try:
         sol.initial_state()
-        static, step = (nl.solver.getKSP().getPC() for nl in (sol.static_problem, sol.step_problem))
-        if linear == "direct":
+        pcs = [nl.solver.getKSP().getPC() for nl in (sol.static_problem, sol.step_problem)]
+        static, step = pcs
+        direct = linear == "direct"
+        if direct:
             with pytest.raises(PETSc.Error):
                 static.getFactorMatrix()
         else:
@@ -173,11 +180,18 @@ def test_the_static_problem_gives_back_its_factor_and_still_solves(setting, line
         sol.w.x.array[:] += 1e-3 * np.sin(np.arange(state.size))
         assert sol._newton(sol.static_problem)
         assert np.allclose(sol.w.x.array, state, rtol=0.0, atol=1e-8)
-        if linear == "direct":
-            assert static.getFactorMatrix() is not None  # factorised again
-            sol.release_static()
+        if direct:  # factorised again, then freed again; the step's factor stays
+            size = sol.static_problem.A.getSize()
+            assert static.getFactorMatrix().getSize() == size
+            sol.step_problem.solver.solve(None, sol.step_problem.x)
+            release_factorization(sol.static_problem)
             with pytest.raises(PETSc.Error):
                 static.getFactorMatrix()
-        assert step.getType() == ("lu" if linear == "direct" else "fieldsplit")
+            assert step.getFactorMatrix().getSize() == size
+        else:
+            release_factorization(sol.static_problem)  # not a factor: nothing is freed
+            assert static.getFieldSplitSubKSP()
     finally:
+        for pc in pcs:
+            pc.destroy()
         sol.destroy()

@@ -77,6 +77,7 @@ from mpi4py import MPI
 from swellgrow.errors import ConvergenceError, ParameterError
 from swellgrow.fem import forms
 from swellgrow.fem.kinematics import Kinematics
+from swellgrow.fem.linear import release_factorization
 
 __all__ = [
     "BRANCH_AMPLITUDE",
@@ -252,7 +253,7 @@ def settle(sol: Any, t: float, x_before: np.ndarray) -> float | None:
     perturbed = sol.w.x.array.copy()
     sol.G_fixed.x.array[:] = perturbed
     settled = sol._solve_loaded(sol.static_problem, t)
-    sol.release_static()
+    release_factorization(sol.static_problem)  # its factor is not kept between settlings
     if not settled:
         sol.w.x.array[:] = perturbed
         return None

@@ -344,6 +344,11 @@ def output_multipliers(
     tuple
         ``(multipliers in obstacle order, k)`` for :func:`wall_contact`;
         ``(None, default)`` for another contact method.
+
+    Raises
+    ------
+    ParameterError
+        For an output with multipliers but no ``wall_penalty``.
     """
     fields = output.fields
     names = sorted(

@@ -145,19 +145,25 @@ def linear_options(method: str, base: dict[str, Any], user: dict[str, Any]) -> d
     return {**base, **extra, **user}
 
 
-def release_factorization(nl: Any, method: str) -> None:
-    """Free the LU factor the direct solver of the Newton problem ``nl`` holds.
+def release_factorization(nl: Any) -> None:
+    """Free the factor (LU or Cholesky) the linear solver of the Newton problem ``nl`` holds.
 
-    The next solve factorises anew, MUMPS's analysis included; until then the problem's
-    options, operators and state are kept.  For the static (frozen-growth) problem, solved
+    ``KSPReset``: the next solve sets the preconditioner up again and factorises anew,
+    MUMPS's analysis included (the SNES hands the KSP its operators at every solve, and
+    the solver types and options stay).  For the static (frozen-growth) problem, solved
     for the initial state and again only where a branch switch settles, whose factor is
-    as large as the step's and would otherwise stay beside it: on the 3D octant of level
-    1 (29,798 unknowns) the peak memory falls from 2.0 to 1.3 GB (docs/fem.md, "Scaling,
-    measured here and projected").  ``method`` is the solver's resolved ``linear``; with
-    ``"iterative"`` nothing is freed (its fieldsplit's set-up is kept).
+    as large as the step's and would otherwise stay beside it (docs/fem.md, "Scaling,
+    measured here and projected").  Any other preconditioner is left alone: a reset
+    fieldsplit would lose the index sets of :class:`IterativeSetup`.
+
+    Parameters
+    ----------
+    nl
+        A ``dolfinx.fem.petsc.NonlinearProblem`` (its ``solver`` the SNES).
     """
-    if method == "direct":
-        nl.solver.getKSP().reset()
+    ksp = nl.solver.getKSP()
+    if ksp.getPC().getType() in ("lu", "cholesky"):
+        ksp.reset()
 
 
 def schur_weight(solver: Any) -> float:

@@ -120,7 +120,7 @@ class Records:
             self.on_output(FemOutput(t, dict(row), output_fields(sol), sol.body, k))
 
 
-def output_fields(sol: FemSolver) -> dict[str, Any]:
+def output_fields(sol: FemSolver) -> dict[str, fem.Function]:
     """Fields of the current state for output: P1 scalars, the P2 displacement, DG stress
     (and an augmented Lagrangian's multipliers, ``wall_multiplier_<i>``, P2; the penalty
     they go with is ``FemOutput.wall_penalty``)."""

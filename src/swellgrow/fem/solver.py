@@ -27,17 +27,11 @@ from dolfinx import fem
 from mpi4py import MPI
 
 from swellgrow.errors import ConvergenceError, ParameterError
-from swellgrow.fem import forms
+from swellgrow.fem import forms, linear
 from swellgrow.fem.augmented import WallMultipliers
 from swellgrow.fem.callbacks import weak_method
 from swellgrow.fem.contact import default_wall_penalty
 from swellgrow.fem.kinematics import Kinematics
-from swellgrow.fem.linear import (
-    IterativeSetup,
-    linear_method,
-    linear_options,
-    release_factorization,
-)
 from swellgrow.fem.problem import (
     PETSC_DEFAULTS,
     FemOptions,
@@ -141,7 +135,7 @@ class FemSolver:
             nl.solver.setConvergenceTest(weak_method(self._converged))
         self.bounds = self._attach_bounds(walls)
         self._bookkeeping(problem, law, kin)
-        self.linear_setup = [IterativeSetup(self, nl) for nl in self._iterative_problems()]
+        self.linear_setup = [linear.IterativeSetup(self, nl) for nl in self._iterative_problems()]
 
     def _spaces(self, problem: FemProblem, body: Any, options: FemOptions) -> Any:
         """The kinematics, the mixed space and its functions, constants and measures.
@@ -260,9 +254,9 @@ class FemSolver:
         """The Newton solvers' PETSc options; sets :attr:`linear` (``"direct"`` or
         ``"iterative"``, :func:`swellgrow.fem.linear.linear_method`)."""
         size = V.dofmap.index_map.size_global * V.dofmap.index_map_bs
-        self.linear = linear_method(self.options.linear, size, self.contact)
+        self.linear = linear.linear_method(self.options.linear, size, self.contact)
         base = dict(PETSC_DEFAULTS, **self.contact_petsc)
-        return linear_options(self.linear, base, dict(self.options.petsc_options))
+        return linear.linear_options(self.linear, base, dict(self.options.petsc_options))
 
     def _iterative_problems(self) -> tuple:
         """The Newton problems whose fieldsplit is to be set up (none for ``"direct"``)."""
@@ -693,8 +687,5 @@ class FemSolver:
                         time=0.0,
                     )
         self.eps_over_g.value = eps_target
-        self.release_static()
-
-    def release_static(self) -> None:
-        """Free the static problem's LU factor until its next solve (linear.py's release)."""
-        release_factorization(self.static_problem, self.linear)
+        # solved again only where a branch switch settles: its factor is not kept
+        linear.release_factorization(self.static_problem)

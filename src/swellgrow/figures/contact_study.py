@@ -1,4 +1,5 @@
-"""Exact contact against the penalty: the tumor spheroid between plates and in a box (FEM).
+"""Exact contact against the penalty: the tumor spheroid between plates, in a box and in a
+spherical cavity (FEM).
 
 The set-ups of the walls study (:mod:`swellgrow.figures.fem_walls`: tumor case A, walls
 at ``(1 + gap) r_0`` from the centre, ``r_0`` the free-swollen radius): ``"plates"``, the
@@ -10,12 +11,12 @@ augmented Lagrangian of :mod:`swellgrow.fem.augmented`).  Each runs with the con
 of :mod:`swellgrow.fem.wall_bounds` (post-processed by
 :func:`~swellgrow.fem.contact.bound_contact`, the force as the nodal reaction), or
 ``"penalty"`` (:func:`~swellgrow.fem.contact.wall_contact`, the force of the penalty
-law) or ``"augmented"`` (the same post-processing: its force and pressure leave out the
-multiplier's share and are not the walls'; only ``J/J0`` and the penetration are
-meant).  ``penetration`` is the largest ``-g`` over the surface nodes, so that the
-methods compare alike.  :func:`richardson` is the penalty's ``k -> infinity`` limit from
-two penalties (its error first order in ``1/k``).  ``benchmarks/contact.py`` prints the
-table of docs/fem.md from these runs.
+law) or ``"augmented"`` (the same with the residual's traction, shifted by the output's
+multipliers: :func:`~swellgrow.fem.contact.output_multipliers`).  ``penetration`` is
+the largest ``-g`` over the surface nodes, so that the methods compare alike.
+:func:`richardson` is the penalty's ``k -> infinity`` limit from two penalties (its error
+first order in ``1/k``).  ``benchmarks/contact.py`` prints the table of docs/fem.md from
+these runs.
 """
 
 from __future__ import annotations
