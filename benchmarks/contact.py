@@ -20,14 +20,10 @@ Serial only; each run is one FEM process after the other.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 
 from swellgrow.figures.contact_study import richardson, run_contact, summary
-
-
-def _finite(v):
-    return None if isinstance(v, float) and not math.isfinite(v) else v
+from swellgrow.models.base import strict_dumps
 
 
 def _richardson(runs, vi: bool) -> dict | None:
@@ -99,11 +95,8 @@ def main(argv: list[str] | None = None) -> int:
             runs.append(run_contact(args.case, method, penalty=k, smoothing=args.smoothing, **kw))
     rows = summary(runs)
     limit = _richardson(runs, vi)
-    if args.json:  # machine-readable only: NaN (a case without a bound) as null
-        clean = [{k: _finite(v) for k, v in r.items()} for r in rows]
-        if limit is not None:
-            limit = {k: _finite(v) for k, v in limit.items()}
-        print(json.dumps({"rows": clean, "richardson": limit}, allow_nan=False))
+    if args.json:  # machine-readable only: NaN (a case without a bound) as "nan"
+        print(strict_dumps({"rows": rows, "richardson": limit}))
         return 0
     _print_table(rows)
     if limit is not None:

@@ -79,7 +79,7 @@ def test_contact_benchmark_runs_the_augmented_lagrangian_in_the_cavity():
     """``benchmarks/contact.py --case cavity``: no VI row (a curved wall), the penalty
     lets the body in by about P/k where the augmented Lagrangian closes the nodes to
     its tolerance and J/J0 to the cavity's volume (level 0, to day 1, just full); its
-    ``--json`` is valid JSON (NaN as null)."""
+    ``--json`` is valid JSON (NaN as "nan", as swellgrow's ``strict_dumps`` writes it)."""
     if importlib.util.find_spec("dolfinx") is None:
         pytest.skip("DOLFINx is not installed")
     out = _run_json(
